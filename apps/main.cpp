@@ -1,0 +1,72 @@
+/// @file main.cpp
+/// The gbm command line: `gbm tessellate`, `gbm scene`, `gbm info`.
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/tessellate_command.hpp"
+#include "engine/core/diagnostics.hpp"
+#include "io/scene.hpp"
+
+namespace {
+
+constexpr const char* build = GBM_BUILD;
+
+gbm::io::Scene scene_from(const std::string& path) {
+  return path.empty() ? gbm::io::default_scene() : gbm::io::load_scene(path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gbm: grain-based discrete-element modelling of rock"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("gbm ") + build);
+
+  std::string scene_path;
+  std::string out_dir = "out";
+  bool no_write = false;
+  auto* tessellate = app.add_subcommand("tessellate", "build, regularise and zone the specimen's grains");
+  tessellate->add_option("scene", scene_path, "scene file (TOML); the built-in default when omitted");
+  tessellate->add_option("--out", out_dir, "output folder for geometry.h5 and geometry.xdmf")->capture_default_str();
+  tessellate->add_flag("--no-write", no_write, "print the summary only");
+
+  bool print_default = false;
+  std::string check_path;
+  auto* scene = app.add_subcommand("scene", "print the default scene, or check a scene file");
+  scene->add_flag("--default", print_default, "print the built-in default scene");
+  scene->add_option("file", check_path, "scene file to validate");
+
+  auto* info = app.add_subcommand("info", "print the version and build");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*tessellate) {
+      const auto s = scene_from(scene_path);
+      std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build) << std::flush;
+    } else if (*scene) {
+      if (print_default || check_path.empty()) {
+        std::cout << gbm::io::default_scene_text();
+      } else {
+        const auto s = gbm::io::load_scene(check_path);
+        std::cout << check_path << ": valid scene \"" << s.name << "\"\n";
+      }
+    } else if (*info) {
+      std::cout << "gbm " << build << "\n";
+    }
+  } catch (const gbm::InputError& e) {
+    std::cerr << "gbm: invalid input:\n" << e.what() << "\n";
+    return 2;
+  } catch (const gbm::GeometryError& e) {
+    std::cerr << "gbm: geometry error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "gbm: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

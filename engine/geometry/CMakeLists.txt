@@ -1,0 +1,13 @@
+# Geometry: tessellation (CGAL regular triangulation), clipping, regularisation, zoning, interfaces,
+# Neper .tess import. The only target that includes CGAL.
+add_library(gbm_geometry
+  tessellation.cpp
+  laguerre.cpp
+  polyhedron.cpp
+  morphology.cpp
+  regularise.cpp
+  zoning.cpp
+  neper_tess.cpp
+)
+target_include_directories(gbm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gbm_geometry PUBLIC gbm_core Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -1,0 +1,84 @@
+#pragma once
+/// @file specimen.hpp
+/// What a specimen is made of, as plain structs in SI units (m, rad). `io/scene` fills these from a
+/// scene file and validates them; `engine/geometry` turns them into grains and zones.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace gbm::geometry {
+
+/// Shape of the specimen.
+enum class DomainKind {
+  cylinder,   ///< axis z, base at z = 0, top at z = height, centred on x = y = 0
+  box,        ///< [-Lx/2, Lx/2] x [-Ly/2, Ly/2] x [0, Lz]
+  polyhedra,  ///< explicit convex polyhedra, each one grain (no tessellation)
+};
+
+/// One explicit convex polyhedron: the convex hull of its vertices (m).
+struct ConvexPolyhedronSpec {
+  std::vector<Eigen::Vector3d> vertices;
+};
+
+struct DomainSpec {
+  DomainKind kind = DomainKind::cylinder;
+  double diameter = 0.05;  ///< cylinder diameter (m)
+  double height = 0.1;     ///< cylinder height (m)
+  /// Number of flat facets that replace the curved surface of the cylinder. The facets are the
+  /// sides of a regular polygon inscribed in the circle of `diameter`; every boundary grain is cut by
+  /// the same planes, so neighbouring boundary faces match.
+  int facets = 64;
+  Eigen::Vector3d box_size{0.01, 0.01, 0.01};  ///< box edge lengths along x, y, z (m)
+  std::vector<ConvexPolyhedronSpec> polyhedra;  ///< explicit grains, for kind == polyhedra
+};
+
+/// How seeds are placed.
+enum class SeedMethod {
+  laguerre,  ///< Laguerre cells optimised towards the morphology targets (Neper's grain-growth default)
+  poisson,   ///< plain Poisson-Voronoi: uniform random seeds, equal weights, no optimisation
+};
+
+/// Morphology targets of Laguerre seeds. Each is a log-normal distribution given by the arithmetic
+/// mean and standard deviation of the variable itself (Neper's convention).
+struct MorphologySpec {
+  double diameq_mean = 1.0;       ///< equivalent diameter, relative to its mean (so 1)
+  double diameq_sd = 0.35;        ///< standard deviation of diameq relative to its mean
+  double roundness_mean = 0.145;  ///< mean of 1 - sphericity
+  double roundness_sd = 0.03;     ///< standard deviation of 1 - sphericity
+  int iterations = 40;            ///< optimisation iterations (tessellations) at most
+};
+
+struct GrainSpec {
+  int count = 5300;          ///< number of grains (seeds)
+  std::uint64_t seed = 1;    ///< random seed: the same seed gives byte-identical geometry
+  SeedMethod method = SeedMethod::laguerre;
+  MorphologySpec morphology;
+  /// Edges shorter than this fraction of the mean equivalent grain diameter are collapsed
+  /// (0 switches regularisation off).
+  double regularisation = 0.05;
+  /// When not empty, grains are read from this Neper `.tess` file instead of being generated.
+  std::string tess_file;
+  /// Length of one `.tess` coordinate unit (m): 1e-3 when the file is in mm.
+  double tess_length_scale = 1.0;
+};
+
+enum class ZoningMode {
+  fan,      ///< grain centroid + one triangulation of each face: one tetrahedron per face triangle
+  refined,  ///< longest-edge bisection of the fan until every zone edge is <= max_edge
+};
+
+struct ZoningSpec {
+  ZoningMode mode = ZoningMode::fan;
+  double max_edge = 0.0;  ///< refined mode: longest zone edge h (m)
+};
+
+struct SpecimenSpec {
+  DomainSpec domain;
+  GrainSpec grains;
+  ZoningSpec zoning;
+};
+
+}  // namespace gbm::geometry

@@ -1,0 +1,10 @@
+# Input and output: scene parsing and validation with units, HDF5/XDMF writers.
+add_library(gbm_io
+  units.cpp
+  scene.cpp
+  default_scene.cpp
+  geometry_writer.cpp
+)
+target_include_directories(gbm_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gbm_io PUBLIC gbm_core gbm_geometry gbm_model
+                      PRIVATE tomlplusplus::tomlplusplus fmt::fmt HDF5::HDF5)

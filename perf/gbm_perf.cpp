@@ -1,0 +1,106 @@
+/// @file gbm_perf.cpp
+/// Benchmarks that print JSON. `gbm-perf tessellate`: Laguerre tessellation, regularisation and fan
+/// zoning of the default 5,300-grain cylinder; wall time (median of --repeat runs), peak memory,
+/// counts, throughput, and the machine's memory bandwidth from a triad loop for reference.
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "io/scene.hpp"
+
+namespace {
+
+double peak_rss_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+/// Sustained memory bandwidth (GB/s) of a[i] = b[i] + s c[i] over arrays much larger than caches;
+/// counts 3 x 8 bytes per element (no write-allocate), best of 5.
+double triad_bandwidth() {
+  const std::size_t n = 1u << 24;  // 3 x 128 MiB
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  double best = 0.0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / s / 1e9);
+  }
+  if (a[n / 2] != 7.0) std::fprintf(stderr, "triad check failed\n");
+  return best;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gbm-perf: benchmarks printing JSON"};
+  app.require_subcommand(1);
+  int grains = 5300;
+  int repeat = 3;
+  std::uint64_t seed = 1;
+  auto* tess = app.add_subcommand("tessellate", "tessellation + regularisation + fan zoning of the default cylinder");
+  tess->add_option("--grains", grains, "number of grains")->capture_default_str();
+  tess->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
+  tess->add_option("--seed", seed, "tessellation seed")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  scene.specimen.grains.seed = seed;
+  std::vector<double> tess_s, zone_s, total_s;
+  gbm::geometry::Tessellation t;
+  gbm::geometry::Mesh mesh;
+  gbm::geometry::TessellationReport report;
+  for (int r = 0; r < std::max(repeat, 1); ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    t = gbm::geometry::tessellate(scene.specimen, &report);
+    const auto mid = std::chrono::steady_clock::now();
+    mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
+    const auto end = std::chrono::steady_clock::now();
+    tess_s.push_back(std::chrono::duration<double>(mid - start).count());
+    zone_s.push_back(std::chrono::duration<double>(end - mid).count());
+    total_s.push_back(std::chrono::duration<double>(end - start).count());
+  }
+  const double wall = median(total_s);
+  const double bandwidth = triad_bandwidth();
+  std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) + mesh.zones.size() * 20 +
+                           mesh.pair_front.size() * 16 + mesh.front_triangles.size() * 24;
+  std::cout << "{\n"
+            << fmt::format("  \"benchmark\": \"tessellate\",\n  \"grains\": {},\n  \"faces\": {},\n", t.grain_count(),
+                           t.face_count())
+            << fmt::format("  \"zones\": {},\n  \"grid_points\": {},\n  \"interface_pairs\": {},\n", mesh.zones.size(),
+                           mesh.points.size(), mesh.pair_front.size())
+            << fmt::format("  \"repeat\": {},\n  \"wall_s\": {:.4f},\n  \"tessellate_s\": {:.4f},\n  \"zoning_s\": {:.4f},\n",
+                           total_s.size(), wall, median(tess_s), median(zone_s))
+            << fmt::format("  \"wall_s_min\": {:.4f},\n  \"wall_s_max\": {:.4f},\n",
+                           *std::min_element(total_s.begin(), total_s.end()),
+                           *std::max_element(total_s.begin(), total_s.end()))
+            << fmt::format("  \"grains_per_s\": {:.1f},\n  \"zones_per_s\": {:.1f},\n",
+                           static_cast<double>(t.grain_count()) / wall, static_cast<double>(mesh.zones.size()) / wall)
+            << fmt::format("  \"optimisation_iterations\": {},\n  \"ks_diameq\": {:.4f},\n  \"ks_roundness\": {:.4f},\n",
+                           report.iterations, report.morphology.ks_diameq, report.morphology.ks_roundness)
+            << fmt::format("  \"mesh_bytes\": {},\n  \"bandwidth_GBps\": {:.2f},\n", mesh_bytes, bandwidth)
+            << fmt::format("  \"mesh_bytes_per_s_over_bandwidth\": {:.3g},\n",
+                           static_cast<double>(mesh_bytes) / wall / (bandwidth * 1e9))
+            << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", peak_rss_mib())
+            << fmt::format("  \"targets\": {{\"wall_s_max\": 10, \"peak_rss_MiB_max\": 1024}}\n")
+            << "}\n";
+  return 0;
+}

@@ -1,0 +1,22 @@
+# Catch2 tests, one file per module under the same sub-path as the source.
+include(Catch)
+
+add_executable(gbm_tests
+  main.cpp
+  engine/geometry/test_polyhedron.cpp
+  engine/geometry/test_tessellation.cpp
+  engine/geometry/test_morphology.cpp
+  engine/geometry/test_regularise.cpp
+  engine/geometry/test_zoning.cpp
+  engine/geometry/test_neper_tess.cpp
+  io/test_units.cpp
+  io/test_scene.cpp
+  io/test_geometry_writer.cpp
+  apps/test_tessellate_command.cpp
+)
+target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry Catch2::Catch2 HDF5::HDF5)
+target_compile_definitions(gbm_tests PRIVATE
+  GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GBM_CLI="$<TARGET_FILE:gbm>")
+add_dependencies(gbm_tests gbm)
+catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
