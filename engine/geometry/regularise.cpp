@@ -237,15 +237,30 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     (void)queued_length;  // the length may be stale: it is measured again below
     if ((t.vertices[a] - t.vertices[b]).norm() >= length) continue;
     if (!edge_exists(w, a, b)) continue;
-    Eigen::Vector3d p;
     if (fixed[a] && fixed[b]) {
       ++result.rejected;
       continue;
     }
     if (fixed[b]) std::swap(a, b);  // keep the fixed one as the survivor
+    // Candidate positions of the merged vertex, tried in order: the constrained least-squares
+    // point, then (when they satisfy the same domain constraints) the midpoint and either end.
+    std::vector<Eigen::Vector3d> positions;
+    Eigen::Vector3d p;
     if (fixed[a]) {
-      p = t.vertices[a];
-    } else if (!merged_position(w, a, b, planes, on_plane, p)) {
+      positions.push_back(t.vertices[a]);
+    } else {
+      if (merged_position(w, a, b, planes, on_plane, p)) positions.push_back(p);
+      for (const Eigen::Vector3d& q : {Eigen::Vector3d(0.5 * (t.vertices[a] + t.vertices[b])), t.vertices[a], t.vertices[b]}) {
+        bool on_all = true;
+        for (const auto& plane : planes) {
+          const bool needed = std::abs(plane.normal.dot(t.vertices[a]) - plane.offset) <= on_plane ||
+                              std::abs(plane.normal.dot(t.vertices[b]) - plane.offset) <= on_plane;
+          if (needed && std::abs(plane.normal.dot(q) - plane.offset) > on_plane) on_all = false;
+        }
+        if (on_all) positions.push_back(q);
+      }
+    }
+    if (positions.empty()) {
       ++result.rejected;
       continue;
     }
@@ -271,13 +286,17 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     std::sort(grains.begin(), grains.end());
     grains.erase(std::unique(grains.begin(), grains.end()), grains.end());
     const Eigen::Vector3d old_a = t.vertices[a];
-    t.vertices[a] = p;
-    bool ok = true;
-    for (auto g : grains) {
-      if (!grain_valid(w, g, shape_tolerance)) {
-        ok = false;
-        break;
+    bool ok = false;
+    for (const auto& candidate : positions) {
+      t.vertices[a] = candidate;
+      ok = true;
+      for (auto g : grains) {
+        if (!grain_valid(w, g, shape_tolerance)) {
+          ok = false;
+          break;
+        }
       }
+      if (ok) break;
     }
     if (!ok) {
       t.vertices[a] = old_a;
