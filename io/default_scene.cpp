@@ -1,0 +1,57 @@
+#include "io/scene.hpp"
+
+namespace gbm::io {
+
+std::string_view default_scene_text() {
+  return R"toml(# Default scene: Yunnan sandstone, the paper's Table 2.
+# Copy this file as a template; every key is optional and takes the value shown here when omitted.
+# Quantities are SI numbers (m, Pa, rad, ...) or strings with units ("50 mm", "27 deg").
+# The format is documented in docs/scenes.md.
+
+[scene]
+name = "yunnan-sandstone"
+
+# Specimen: a 50 mm x 100 mm cylinder, its curved surface replaced by 64 flat facets.
+[specimen]
+shape = "cylinder"
+diameter = "50 mm"
+height = "100 mm"
+facets = 64
+
+# Grains: 5,300 Laguerre cells from seed 1; edges shorter than 5 % of the mean grain size collapse.
+[grains]
+count = 5300
+seed = 1
+method = "laguerre"
+regularisation = 0.05
+
+# Morphology targets of the Laguerre cells (log-normal; sd of the equivalent diameter relative to
+# its mean, mean and sd of 1 - sphericity) and the optimisation budget.
+[grains.morphology]
+diameq_sd = 0.35
+roundness_mean = 0.145
+roundness_sd = 0.03
+iterations = 40
+
+# Zoning: one tetrahedron per grain face triangle, fanned from the grain centroid.
+[zoning]
+mode = "fan"
+
+# Grain material: linear elastic.
+[material.grain]
+young = "12 GPa"
+poisson = 0.27
+density = "2188 kg/m3"
+
+# Sub-contacts between grains: springs per unit area, tension cut-off, Coulomb slip with cohesion.
+[material.contact]
+normal_stiffness = "40 GPa/mm"
+shear_stiffness = "20 GPa/mm"
+tensile_strength = "7.6 MPa"
+cohesion = "31.2 MPa"
+friction = "27 deg"
+residual_friction = "6 deg"
+)toml";
+}
+
+}  // namespace gbm::io

@@ -1,0 +1,564 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "engine/core/diagnostics.hpp"
+#include "io/scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gbm::Diagnostic;
+using gbm::InputError;
+using gbm::io::parse_scene;
+using gbm::io::Scene;
+
+constexpr double degree = std::numbers::pi / 180.0;
+
+/// Parses `text`, requires an InputError and returns its diagnostics.
+std::vector<Diagnostic> problems_of(const std::string& text) {
+  try {
+    parse_scene(text, "test.toml");
+  } catch (const InputError& error) {
+    return error.diagnostics();
+  }
+  FAIL("expected an InputError for:\n" << text);
+  return {};
+}
+
+/// The only diagnostic of `text`; requires that there is exactly one.
+Diagnostic problem_of(const std::string& text) {
+  const auto problems = problems_of(text);
+  std::string all;
+  for (const auto& d : problems) all += d.format() + "\n";
+  INFO("scene:\n" << text << "problems:\n" << all);
+  REQUIRE(problems.size() == 1);
+  return problems.front();
+}
+
+/// Checks key, line, and the value/unit/range fields a diagnostic should carry.
+void check_problem(const Diagnostic& d, const std::string& key, int line, bool has_unit = true,
+                   bool has_range = true, bool has_value = true) {
+  INFO(d.format());
+  CHECK(d.file == "test.toml");
+  CHECK(d.key == key);
+  CHECK(d.line == line);
+  CHECK(d.column > 0);
+  CHECK_FALSE(d.message.empty());
+  if (has_value) CHECK_FALSE(d.value.empty());
+  if (has_unit) CHECK_FALSE(d.unit.empty());
+  if (has_range) CHECK_FALSE(d.range.empty());
+}
+
+/// A fresh empty folder under the system temporary folder.
+fs::path scratch_folder() {
+  static std::atomic<int> counter{0};
+  const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+  const fs::path dir = fs::temp_directory_path() / ("gbm_test_scene_" + std::to_string(stamp) +
+                                                    "_" + std::to_string(++counter));
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+}  // namespace
+
+TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]") {
+  const Scene scene = gbm::io::default_scene();
+  CHECK(scene.name == "yunnan-sandstone");
+  CHECK(scene.source == "<default>");
+  CHECK(scene.text == gbm::io::default_scene_text());
+
+  const gbm::geometry::SpecimenSpec defaults;
+  const auto& domain = scene.specimen.domain;
+  CHECK(domain.kind == gbm::geometry::DomainKind::cylinder);
+  CHECK(domain.diameter == Approx(0.05));
+  CHECK(domain.height == Approx(0.1));
+  CHECK(domain.diameter == Approx(defaults.domain.diameter));
+  CHECK(domain.height == Approx(defaults.domain.height));
+  CHECK(domain.facets == 64);
+  CHECK(domain.facets == defaults.domain.facets);
+  CHECK(domain.polyhedra.empty());
+
+  const auto& grains = scene.specimen.grains;
+  CHECK(grains.count == 5300);
+  CHECK(grains.count == defaults.grains.count);
+  CHECK(grains.seed == 1);
+  CHECK(grains.method == gbm::geometry::SeedMethod::laguerre);
+  CHECK(grains.regularisation == Approx(0.05));
+  CHECK(grains.tess_file.empty());
+  CHECK(grains.tess_length_scale == Approx(1.0));
+  CHECK(grains.morphology.diameq_mean == Approx(defaults.grains.morphology.diameq_mean));
+  CHECK(grains.morphology.diameq_sd == Approx(0.35));
+  CHECK(grains.morphology.roundness_mean == Approx(0.145));
+  CHECK(grains.morphology.roundness_sd == Approx(0.03));
+  CHECK(grains.morphology.iterations == 40);
+  CHECK(scene.specimen.zoning.mode == gbm::geometry::ZoningMode::fan);
+
+  const gbm::model::Material material_defaults;
+  const auto& grain = scene.material.grain;
+  CHECK(grain.young == Approx(12e9));
+  CHECK(grain.young == Approx(material_defaults.grain.young));
+  CHECK(grain.poisson == Approx(0.27));
+  CHECK(grain.density == Approx(2188.0));
+  const auto& contact = scene.material.contact;
+  CHECK(contact.normal_stiffness == Approx(40e12));
+  CHECK(contact.normal_stiffness == Approx(material_defaults.contact.normal_stiffness));
+  CHECK(contact.shear_stiffness == Approx(20e12));
+  CHECK(contact.tensile_strength == Approx(7.6e6));
+  CHECK(contact.cohesion == Approx(31.2e6));
+  CHECK(contact.friction == Approx(27.0 * degree));
+  CHECK(contact.friction == Approx(material_defaults.contact.friction));
+  CHECK(contact.residual_friction == Approx(6.0 * degree));
+  CHECK(contact.residual_friction == Approx(material_defaults.contact.residual_friction));
+}
+
+TEST_CASE("an empty scene takes every default", "[io][fast]") {
+  const Scene scene = parse_scene("", "empty.toml");
+  CHECK(scene.name == "default");
+  CHECK(scene.source == "empty.toml");
+  CHECK(scene.specimen.domain.diameter == Approx(0.05));
+  CHECK(scene.specimen.grains.count == 5300);
+  CHECK(scene.material.contact.friction == Approx(27.0 * degree));
+}
+
+TEST_CASE("a scene with units and SI numbers maps into the specs", "[io][fast]") {
+  const std::string text = R"(
+[scene]
+name = "small-box"
+[specimen]
+shape = "box"
+size = ["10 mm", 0.012, "2 cm"]
+[grains]
+count = 40
+seed = 7
+method = "poisson"
+regularisation = 0
+[grains.morphology]
+diameq_sd = 0.2
+roundness_mean = 0.2
+roundness_sd = 0.01
+iterations = 0
+[zoning]
+mode = "refined"
+max_edge = "1 mm"
+[material.grain]
+young = 3e10
+poisson = -0.2
+density = "2.5 g/cm3"
+[material.contact]
+normal_stiffness = "1 GPa/mm"
+shear_stiffness = 5e11
+tensile_strength = 0
+cohesion = "1 kPa"
+friction = 0.5
+residual_friction = "0.1 rad"
+)";
+  const Scene scene = parse_scene(text, "box.toml");
+  CHECK(scene.name == "small-box");
+  CHECK(scene.text == text);
+  const auto& d = scene.specimen.domain;
+  CHECK(d.kind == gbm::geometry::DomainKind::box);
+  CHECK(d.box_size.x() == Approx(0.010));
+  CHECK(d.box_size.y() == Approx(0.012));
+  CHECK(d.box_size.z() == Approx(0.020));
+  const auto& g = scene.specimen.grains;
+  CHECK(g.count == 40);
+  CHECK(g.seed == 7);
+  CHECK(g.method == gbm::geometry::SeedMethod::poisson);
+  CHECK(g.regularisation == 0.0);
+  CHECK(g.morphology.diameq_sd == Approx(0.2));
+  CHECK(g.morphology.roundness_mean == Approx(0.2));
+  CHECK(g.morphology.roundness_sd == Approx(0.01));
+  CHECK(g.morphology.iterations == 0);
+  CHECK(scene.specimen.zoning.mode == gbm::geometry::ZoningMode::refined);
+  CHECK(scene.specimen.zoning.max_edge == Approx(1e-3));
+  const auto& m = scene.material;
+  CHECK(m.grain.young == Approx(3e10));
+  CHECK(m.grain.poisson == Approx(-0.2));
+  CHECK(m.grain.density == Approx(2500.0));
+  CHECK(m.contact.normal_stiffness == Approx(1e12));
+  CHECK(m.contact.shear_stiffness == Approx(5e11));
+  CHECK(m.contact.tensile_strength == 0.0);
+  CHECK(m.contact.cohesion == Approx(1e3));
+  CHECK(m.contact.friction == Approx(0.5));
+  CHECK(m.contact.residual_friction == Approx(0.1));
+}
+
+TEST_CASE("range checks report key, line, value, unit and range", "[io][fast]") {
+  SECTION("zero diameter") {
+    const auto d = problem_of("[specimen]\ndiameter = 0\n");
+    check_problem(d, "specimen.diameter", 2);
+    CHECK(d.value == "0");
+    CHECK(d.unit == "length (m)");
+    CHECK(d.range == "> 0 and <= 10 m");
+  }
+  SECTION("negative diameter with a unit") {
+    const auto d = problem_of("[specimen]\ndiameter = \"-50 mm\"\n");
+    check_problem(d, "specimen.diameter", 2);
+    CHECK(d.value == "\"-50 mm\"");
+  }
+  SECTION("diameter above 10 m") {
+    check_problem(problem_of("[specimen]\ndiameter = \"11 m\"\n"), "specimen.diameter", 2);
+  }
+  SECTION("negative height") {
+    check_problem(problem_of("[specimen]\nshape = \"cylinder\"\nheight = \"-1 mm\"\n"),
+                  "specimen.height", 3);
+  }
+  SECTION("two facets") {
+    const auto d = problem_of("[specimen]\nfacets = 2\n");
+    check_problem(d, "specimen.facets", 2, false);
+    CHECK(d.value == "2");
+    CHECK(d.range == ">= 3 and <= 4096");
+  }
+  SECTION("a box side of zero") {
+    check_problem(problem_of("[specimen]\nshape = \"box\"\nsize = [\"1 mm\", 0, \"1 mm\"]\n"),
+                  "specimen.size[1]", 3);
+  }
+  SECTION("a box size with two entries") {
+    check_problem(problem_of("[specimen]\nshape = \"box\"\nsize = [0.01, 0.01]\n"), "specimen.size",
+                  3);
+  }
+  SECTION("zero grains") {
+    check_problem(problem_of("[grains]\ncount = 0\n"), "grains.count", 2, false);
+  }
+  SECTION("negative seed") {
+    check_problem(problem_of("[grains]\nseed = -1\n"), "grains.seed", 2, false);
+  }
+  SECTION("regularisation above 0.5") {
+    check_problem(problem_of("[grains]\nregularisation = 0.6\n"), "grains.regularisation", 2,
+                  false);
+  }
+  SECTION("roundness mean of 1") {
+    check_problem(problem_of("[grains.morphology]\nroundness_mean = 1.0\n"),
+                  "grains.morphology.roundness_mean", 2, false);
+  }
+  SECTION("Poisson's ratio 0.5") {
+    const auto d = problem_of("[material.grain]\npoisson = 0.5\n");
+    check_problem(d, "material.grain.poisson", 2, false);
+    CHECK(d.range == "> -1 and < 0.5");
+  }
+  SECTION("Young's modulus of zero") {
+    check_problem(problem_of("[material.grain]\nyoung = \"0 GPa\"\n"), "material.grain.young", 2);
+  }
+  SECTION("negative cohesion") {
+    check_problem(problem_of("[material.contact]\ncohesion = \"-1 MPa\"\n"),
+                  "material.contact.cohesion", 2);
+  }
+  SECTION("friction of 90 deg") {
+    const auto d = problem_of("[material.contact]\nfriction = \"90 deg\"\n");
+    check_problem(d, "material.contact.friction", 2);
+    CHECK(d.value == "\"90 deg\"");
+    CHECK(d.unit == "angle (rad, deg)");
+    CHECK(d.range == ">= 0 and < 90 deg");
+  }
+  SECTION("residual friction above friction") {
+    const auto d =
+        problem_of("[material.contact]\nfriction = \"20 deg\"\nresidual_friction = \"25 deg\"\n");
+    check_problem(d, "material.contact.residual_friction", 3);
+    CHECK_THAT(d.range, Catch::Contains("friction"));
+  }
+  SECTION("residual friction above the default friction") {
+    check_problem(problem_of("[material.contact]\nresidual_friction = \"30 deg\"\n"),
+                  "material.contact.residual_friction", 2);
+  }
+  SECTION("refined zoning without max_edge") {
+    const auto d = problem_of("[zoning]\nmode = \"refined\"\n");
+    check_problem(d, "zoning.max_edge", 2, true, true, false);
+    CHECK_THAT(d.message, Catch::Contains("refined"));
+  }
+  SECTION("max_edge larger than a grain") {
+    // 5300 grains in a 50 mm x 100 mm cylinder: mean equivalent diameter about 4.1 mm.
+    const auto d = problem_of("[zoning]\nmode = \"refined\"\nmax_edge = \"5 mm\"\n");
+    check_problem(d, "zoning.max_edge", 3);
+    CHECK_THAT(d.range, Catch::Contains("mean equivalent grain diameter"));
+    CHECK_NOTHROW(parse_scene("[zoning]\nmode = \"refined\"\nmax_edge = \"4 mm\"\n", "t.toml"));
+  }
+  SECTION("zero max_edge") {
+    check_problem(problem_of("[zoning]\nmode = \"refined\"\nmax_edge = 0\n"), "zoning.max_edge", 3);
+  }
+}
+
+TEST_CASE("structural problems are diagnosed", "[io][fast]") {
+  SECTION("unknown key lists the accepted keys") {
+    const auto d = problem_of("[specimen]\ndiameter = \"50 mm\"\ncolour = \"red\"\n");
+    check_problem(d, "specimen.colour", 3, false, false);
+    CHECK(d.value == "\"red\"");
+    CHECK_THAT(d.message, Catch::Contains("colour") && Catch::Contains("diameter") &&
+                              Catch::Contains("facets"));
+  }
+  SECTION("unknown section") {
+    const auto d = problem_of("[scene]\nname = \"x\"\n\n[solver]\nsteps = 3\n");
+    check_problem(d, "solver", 4, false, false, false);
+    CHECK_THAT(d.message, Catch::Contains("unknown section") && Catch::Contains("specimen"));
+  }
+  SECTION("unknown key at the top level") {
+    check_problem(problem_of("steps = 3\n"), "steps", 1, false, false);
+  }
+  SECTION("unknown sub-section") {
+    check_problem(problem_of("[material.fluid]\nviscosity = 1\n"), "material.fluid", 1, false,
+                  false, false);
+  }
+  SECTION("an integer written as a string") {
+    const auto d = problem_of("[specimen]\nfacets = \"64\"\n");
+    check_problem(d, "specimen.facets", 2, false);
+    CHECK_THAT(d.message, Catch::Contains("integer") && Catch::Contains("string"));
+  }
+  SECTION("an integer written as a float") {
+    const auto d = problem_of("[grains]\ncount = 5300.0\n");
+    check_problem(d, "grains.count", 2, false);
+    CHECK_THAT(d.message, Catch::Contains("integer"));
+  }
+  SECTION("a boolean for a length") {
+    const auto d = problem_of("[specimen]\ndiameter = true\n");
+    check_problem(d, "specimen.diameter", 2);
+    CHECK(d.value == "true");
+    CHECK_THAT(d.message, Catch::Contains("boolean"));
+  }
+  SECTION("a section that is not a table") {
+    check_problem(problem_of("specimen = 3\n"), "specimen", 1, false, false);
+  }
+  SECTION("unknown shape") {
+    const auto d = problem_of("[specimen]\nshape = \"sphere\"\n");
+    check_problem(d, "specimen.shape", 2, false);
+    CHECK_THAT(d.message, Catch::Contains("cylinder") && Catch::Contains("polyhedra"));
+  }
+  SECTION("a unit of the wrong dimension") {
+    const auto d = problem_of("[material.contact]\nfriction = \"27 mm\"\n");
+    check_problem(d, "material.contact.friction", 2);
+    CHECK(d.value == "\"27 mm\"");
+    CHECK(d.unit == "angle (rad, deg)");
+    CHECK_THAT(d.message, Catch::Contains("wrong dimension") && Catch::Contains("angle"));
+  }
+  SECTION("a pressure given for a stiffness") {
+    const auto d = problem_of("[material.contact]\nnormal_stiffness = \"40 GPa\"\n");
+    check_problem(d, "material.contact.normal_stiffness", 2);
+    CHECK(d.unit == "stiffness per area (Pa/m)");
+  }
+  SECTION("an unknown unit") {
+    const auto d = problem_of("[specimen]\nheight = \"100 furlong\"\n");
+    check_problem(d, "specimen.height", 2);
+    CHECK_THAT(d.message, Catch::Contains("furlong"));
+  }
+  SECTION("a missing tess_file") {
+    const auto d = problem_of("[grains]\ntess_file = \"no/such/file.tess\"\n");
+    check_problem(d, "grains.tess_file", 2, false);
+    CHECK(d.value == "\"no/such/file.tess\"");
+    CHECK_THAT(d.message, Catch::Contains("not found") && Catch::Contains("file.tess"));
+  }
+  SECTION("a TOML syntax error") {
+    const auto problems = problems_of("[specimen]\nfacets = 64\ndiameter = = 3\n");
+    REQUIRE(problems.size() == 1);
+    CHECK(problems[0].file == "test.toml");
+    CHECK(problems[0].line == 3);
+    CHECK(problems[0].column > 0);
+    CHECK_THAT(problems[0].message, Catch::Contains("syntax"));
+  }
+  SECTION("a duplicated key") {
+    const auto problems = problems_of("[grains]\ncount = 3\ncount = 4\n");
+    REQUIRE(problems.size() == 1);
+    CHECK(problems[0].line == 3);
+  }
+}
+
+TEST_CASE("every problem of a scene is reported at once, in file order", "[io][fast]") {
+  const std::string text = R"([specimen]
+diameter = 0
+facets = 2
+colour = "red"
+[grains]
+count = 5300.5
+[material.grain]
+poisson = 0.5
+[material.contact]
+friction = "27 mm"
+[solver]
+steps = 1
+)";
+  try {
+    parse_scene(text, "many.toml");
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    const auto& problems = error.diagnostics();
+    REQUIRE(problems.size() == 7);
+    const std::vector<std::string> keys = {
+        "specimen.diameter",      "specimen.facets",           "specimen.colour", "grains.count",
+        "material.grain.poisson", "material.contact.friction", "solver"};
+    const std::vector<int> lines = {2, 3, 4, 6, 8, 10, 11};
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      CHECK(problems[i].key == keys[i]);
+      CHECK(problems[i].line == lines[i]);
+      CHECK(problems[i].file == "many.toml");
+    }
+    const std::string what = error.what();
+    CHECK(std::count(what.begin(), what.end(), '\n') == 6);
+    CHECK_THAT(what, Catch::Contains("many.toml:2:") && Catch::Contains("specimen.diameter = 0"));
+  }
+}
+
+TEST_CASE("explicit polyhedra parse into vertices in metres", "[io][fast]") {
+  const std::string text = R"([specimen]
+shape = "polyhedra"
+
+[[specimen.polyhedron]]
+unit = "mm"
+vertices = [[0, 0, 0], [2.5, 0, 0], [2.5, 2.5, 0], [0, 2.5, 0],
+            [0, 0, 2.5], [2.5, 0, 2.5], [2.5, 2.5, 2.5], [0, 2.5, 2.5]]
+
+[[specimen.polyhedron]]
+vertices = [["0 mm", "0 mm", "2.5 mm"], ["2.5 mm", "0 mm", "2.5 mm"],
+            ["2.5 mm", "2.5 mm", "2.5 mm"], ["0 mm", "2.5 mm", "2.5 mm"],
+            ["0 mm", "0 mm", "5 mm"], ["2.5 mm", "0 mm", "5 mm"],
+            ["2.5 mm", "2.5 mm", "5 mm"], ["0 mm", "2.5 mm", "5 mm"]]
+
+[zoning]
+mode = "refined"
+max_edge = "1 mm"
+)";
+  const Scene scene = parse_scene(text, "cubes.toml");
+  const auto& domain = scene.specimen.domain;
+  CHECK(domain.kind == gbm::geometry::DomainKind::polyhedra);
+  REQUIRE(domain.polyhedra.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& vertices = domain.polyhedra[k].vertices;
+    REQUIRE(vertices.size() == 8);
+    const double z0 = 0.0025 * static_cast<double>(k);
+    double zmin = 1.0;
+    double zmax = -1.0;
+    for (const auto& v : vertices) {
+      CHECK(v.x() >= -1e-12);
+      CHECK(v.x() <= 0.0025 + 1e-12);
+      CHECK(v.y() <= 0.0025 + 1e-12);
+      zmin = std::min(zmin, v.z());
+      zmax = std::max(zmax, v.z());
+    }
+    CHECK(zmin == Approx(z0));
+    CHECK(zmax == Approx(z0 + 0.0025));
+  }
+  CHECK(domain.polyhedra[0].vertices[6].x() == Approx(0.0025));
+  CHECK(domain.polyhedra[0].vertices[6].z() == Approx(0.0025));
+  CHECK(domain.polyhedra[1].vertices[4].z() == Approx(0.005));
+}
+
+TEST_CASE("polyhedra problems are diagnosed", "[io][fast]") {
+  SECTION("shape polyhedra without polyhedra") {
+    const auto d = problem_of("[specimen]\nshape = \"polyhedra\"\n");
+    CHECK(d.key == "specimen.polyhedron");
+    CHECK(d.line == 2);
+  }
+  SECTION("too few vertices") {
+    const auto d = problem_of(
+        "[specimen]\nshape = \"polyhedra\"\n[[specimen.polyhedron]]\n"
+        "vertices = [[0,0,0],[1,0,0],[0,1,0]]\n");
+    check_problem(d, "specimen.polyhedron[0].vertices", 4);
+  }
+  SECTION("coplanar vertices") {
+    const auto d = problem_of(
+        "[specimen]\nshape = \"polyhedra\"\n[[specimen.polyhedron]]\nunit = \"mm\"\n"
+        "vertices = [[0,0,0],[1,0,0],[0,1,0],[1,1,0]]\n");
+    check_problem(d, "specimen.polyhedron[0].vertices", 5);
+    CHECK_THAT(d.message, Catch::Contains("coplanar"));
+  }
+  SECTION("a point with two coordinates, in the second polyhedron") {
+    const auto d = problem_of(
+        "[specimen]\nshape = \"polyhedra\"\n"
+        "[[specimen.polyhedron]]\nvertices = [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]\n"
+        "[[specimen.polyhedron]]\nvertices = [[0,0,0],[1,0,0],[0,1],[0,0,1]]\n");
+    check_problem(d, "specimen.polyhedron[1].vertices[2]", 6);
+  }
+  SECTION("a coordinate of the wrong dimension") {
+    const auto d = problem_of(
+        "[specimen]\nshape = \"polyhedra\"\n"
+        "[[specimen.polyhedron]]\nvertices = [[0,0,0],[1,0,0],[0,\"1 deg\",0],[0,0,1]]\n");
+    check_problem(d, "specimen.polyhedron[0].vertices[2][1]", 4);
+  }
+  SECTION("a unit that is not a length") {
+    const auto d = problem_of(
+        "[specimen]\nshape = \"polyhedra\"\n"
+        "[[specimen.polyhedron]]\nunit = \"s\"\nvertices = [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]\n");
+    check_problem(d, "specimen.polyhedron[0].unit", 4);
+  }
+  SECTION("polyhedra with a cylinder") {
+    const auto d =
+        problem_of("[[specimen.polyhedron]]\nvertices = [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]\n");
+    CHECK(d.key == "specimen.polyhedron");
+    CHECK(d.line > 0);
+  }
+}
+
+TEST_CASE("tess_file is resolved against the scene file's folder", "[io][fast]") {
+  const fs::path dir = scratch_folder();
+  fs::create_directories(dir / "grains");
+  write_file(dir / "grains" / "cells.tess", "***tess\n");
+  write_file(dir / "scene.toml",
+             "[grains]\ntess_file = \"grains/cells.tess\"\ntess_unit = \"1 mm\"\n");
+  const Scene scene = gbm::io::load_scene((dir / "scene.toml").string());
+  CHECK(scene.source == (dir / "scene.toml").string());
+  CHECK(fs::equivalent(scene.specimen.grains.tess_file, dir / "grains" / "cells.tess"));
+  CHECK(fs::path(scene.specimen.grains.tess_file).is_absolute());
+  CHECK(scene.specimen.grains.tess_length_scale == Approx(1e-3));
+
+  // A bare unit is accepted for tess_unit too; a missing file is reported with the resolved path.
+  write_file(dir / "other.toml", "[grains]\ntess_file = \"missing.tess\"\ntess_unit = \"mm\"\n");
+  try {
+    gbm::io::load_scene((dir / "other.toml").string());
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    REQUIRE(error.diagnostics().size() == 1);
+    const auto& d = error.diagnostics()[0];
+    CHECK(d.key == "grains.tess_file");
+    CHECK(d.line == 2);
+    CHECK(d.file == (dir / "other.toml").string());
+    CHECK_THAT(d.message, Catch::Contains((dir / "missing.tess").string()));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("tess_unit rejects non-lengths and non-positive values", "[io][fast]") {
+  check_problem(problem_of("[grains]\ntess_unit = \"1 s\"\n"), "grains.tess_unit", 2);
+  check_problem(problem_of("[grains]\ntess_unit = 0\n"), "grains.tess_unit", 2);
+}
+
+TEST_CASE("load_scene reads a file and names a missing one", "[io][fast]") {
+  const fs::path dir = scratch_folder();
+  const std::string text = "[specimen]\ndiameter = \"25 mm\"\n";
+  write_file(dir / "s.toml", text);
+  const Scene scene = gbm::io::load_scene((dir / "s.toml").string());
+  CHECK(scene.text == text);
+  CHECK(scene.specimen.domain.diameter == Approx(0.025));
+
+  const std::string missing = (dir / "absent.toml").string();
+  try {
+    gbm::io::load_scene(missing);
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    REQUIRE(error.diagnostics().size() == 1);
+    CHECK(error.diagnostics()[0].file == missing);
+    CHECK_THAT(std::string(error.what()), Catch::Contains(missing));
+  }
+  CHECK_THROWS_AS(gbm::io::load_scene(dir.string()), InputError);
+
+  // Problems in a loaded file name that file.
+  write_file(dir / "bad.toml", "[specimen]\nfacets = 1\n");
+  try {
+    gbm::io::load_scene((dir / "bad.toml").string());
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    REQUIRE(error.diagnostics().size() == 1);
+    CHECK(error.diagnostics()[0].file == (dir / "bad.toml").string());
+    CHECK(error.diagnostics()[0].line == 2);
+  }
+  fs::remove_all(dir);
+}
