@@ -30,9 +30,12 @@ int main(int argc, char** argv) {
   std::string scene_path;
   std::string out_dir = "out";
   bool no_write = false;
-  auto* tessellate = app.add_subcommand("tessellate", "build, regularise and zone the specimen's grains");
-  tessellate->add_option("scene", scene_path, "scene file (TOML); the built-in default when omitted");
-  tessellate->add_option("--out", out_dir, "output folder for geometry.h5 and geometry.xdmf")->capture_default_str();
+  auto* tessellate =
+      app.add_subcommand("tessellate", "build, regularise and zone the specimen's grains");
+  tessellate->add_option("scene", scene_path,
+                         "scene file (TOML); the built-in default when omitted");
+  tessellate->add_option("--out", out_dir, "output folder for geometry.h5 and geometry.xdmf")
+      ->capture_default_str();
   tessellate->add_flag("--no-write", no_write, "print the summary only");
 
   bool print_default = false;
@@ -47,7 +50,8 @@ int main(int argc, char** argv) {
   try {
     if (*tessellate) {
       const auto s = scene_from(scene_path);
-      std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build) << std::flush;
+      std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build)
+                << std::flush;
     } else if (*scene) {
       if (print_default || check_path.empty()) {
         std::cout << gbm::io::default_scene_text();

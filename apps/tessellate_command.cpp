@@ -13,7 +13,8 @@
 
 namespace gbm::apps {
 
-std::string run_tessellate(const io::Scene& scene, const std::string& out_dir, const std::string& build) {
+std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
+                           const std::string& build) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   geometry::TessellationReport report;

@@ -12,6 +12,7 @@ namespace gbm::apps {
 /// Tessellates, regularises and zones the scene's specimen. Writes DIR/geometry.h5 (+ .xdmf)
 /// unless `out_dir` is empty. Returns the JSON summary (one object, keys documented in README.md).
 /// @throws InputError, GeometryError, std::runtime_error (writing).
-std::string run_tessellate(const io::Scene& scene, const std::string& out_dir, const std::string& build);
+std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
+                           const std::string& build);
 
 }  // namespace gbm::apps

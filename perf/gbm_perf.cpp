@@ -11,8 +11,8 @@
 #include <iostream>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
@@ -35,7 +35,8 @@ double triad_bandwidth() {
   for (int rep = 0; rep < 5; ++rep) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / s / 1e9);
   }
   if (a[n / 2] != 7.0) std::fprintf(stderr, "triad check failed\n");
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   int grains = 5300;
   int repeat = 3;
   std::uint64_t seed = 1;
-  auto* tess = app.add_subcommand("tessellate", "tessellation + regularisation + fan zoning of the default cylinder");
+  auto* tess = app.add_subcommand(
+      "tessellate", "tessellation + regularisation + fan zoning of the default cylinder");
   tess->add_option("--grains", grains, "number of grains")->capture_default_str();
   tess->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
   tess->add_option("--seed", seed, "tessellation seed")->capture_default_str();
@@ -80,23 +82,31 @@ int main(int argc, char** argv) {
   }
   const double wall = median(total_s);
   const double bandwidth = triad_bandwidth();
-  std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) + mesh.zones.size() * 20 +
-                           mesh.pair_front.size() * 16 + mesh.front_triangles.size() * 24;
+  std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) +
+                           mesh.zones.size() * 20 + mesh.pair_front.size() * 16 +
+                           mesh.front_triangles.size() * 24;
   std::cout << "{\n"
-            << fmt::format("  \"benchmark\": \"tessellate\",\n  \"grains\": {},\n  \"faces\": {},\n", t.grain_count(),
-                           t.face_count())
-            << fmt::format("  \"zones\": {},\n  \"grid_points\": {},\n  \"interface_pairs\": {},\n", mesh.zones.size(),
-                           mesh.points.size(), mesh.pair_front.size())
-            << fmt::format("  \"repeat\": {},\n  \"wall_s\": {:.4f},\n  \"tessellate_s\": {:.4f},\n  \"zoning_s\": {:.4f},\n",
-                           total_s.size(), wall, median(tess_s), median(zone_s))
+            << fmt::format(
+                   "  \"benchmark\": \"tessellate\",\n  \"grains\": {},\n  \"faces\": {},\n",
+                   t.grain_count(), t.face_count())
+            << fmt::format("  \"zones\": {},\n  \"grid_points\": {},\n  \"interface_pairs\": {},\n",
+                           mesh.zones.size(), mesh.points.size(), mesh.pair_front.size())
+            << fmt::format(
+                   "  \"repeat\": {},\n  \"wall_s\": {:.4f},\n  \"tessellate_s\": {:.4f},\n  "
+                   "\"zoning_s\": {:.4f},\n",
+                   total_s.size(), wall, median(tess_s), median(zone_s))
             << fmt::format("  \"wall_s_min\": {:.4f},\n  \"wall_s_max\": {:.4f},\n",
                            *std::min_element(total_s.begin(), total_s.end()),
                            *std::max_element(total_s.begin(), total_s.end()))
             << fmt::format("  \"grains_per_s\": {:.1f},\n  \"zones_per_s\": {:.1f},\n",
-                           static_cast<double>(t.grain_count()) / wall, static_cast<double>(mesh.zones.size()) / wall)
-            << fmt::format("  \"optimisation_iterations\": {},\n  \"ks_diameq\": {:.4f},\n  \"ks_roundness\": {:.4f},\n",
-                           report.iterations, report.morphology.ks_diameq, report.morphology.ks_roundness)
-            << fmt::format("  \"mesh_bytes\": {},\n  \"bandwidth_GBps\": {:.2f},\n", mesh_bytes, bandwidth)
+                           static_cast<double>(t.grain_count()) / wall,
+                           static_cast<double>(mesh.zones.size()) / wall)
+            << fmt::format(
+                   "  \"optimisation_iterations\": {},\n  \"ks_diameq\": {:.4f},\n  "
+                   "\"ks_roundness\": {:.4f},\n",
+                   report.iterations, report.morphology.ks_diameq, report.morphology.ks_roundness)
+            << fmt::format("  \"mesh_bytes\": {},\n  \"bandwidth_GBps\": {:.2f},\n", mesh_bytes,
+                           bandwidth)
             << fmt::format("  \"mesh_bytes_per_s_over_bandwidth\": {:.3g},\n",
                            static_cast<double>(mesh_bytes) / wall / (bandwidth * 1e9))
             << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", peak_rss_mib())

@@ -59,7 +59,8 @@ class InputError : public std::runtime_error {
  public:
   explicit InputError(std::vector<Diagnostic> diagnostics)
       : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
-  explicit InputError(Diagnostic diagnostic) : InputError(std::vector<Diagnostic>{std::move(diagnostic)}) {}
+  explicit InputError(Diagnostic diagnostic)
+      : InputError(std::vector<Diagnostic>{std::move(diagnostic)}) {}
 
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 

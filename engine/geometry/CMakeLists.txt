@@ -10,4 +10,5 @@ add_library(gbm_geometry
   neper_tess.cpp
 )
 target_include_directories(gbm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gbm_geometry PUBLIC gbm_core Eigen3::Eigen PRIVATE CGAL::CGAL)
+find_package(Threads REQUIRED)
+target_link_libraries(gbm_geometry PUBLIC gbm_core Eigen3::Eigen PRIVATE CGAL::CGAL Threads::Threads)

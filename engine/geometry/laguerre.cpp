@@ -6,19 +6,24 @@
 /// from the log-normal target and scaled so their spheres fill the domain; seeds start from a
 /// random sequential packing of spheres of those diameters (largest first) with weights equal to
 /// their radii. Each iteration computes the cells, then
-///   - moves each weight so the cell's volume approaches its target: a cell grows by dV when all its
+///   - moves each weight so the cell's volume approaches its target: a cell grows by dV when all
+///   its
 ///     faces move out by dV / A, which a change of the squared radius of about 4 r_eq dV / A gives;
-///   - when the mean sphericity is below target, moves seeds part of the way to their cell centroids
+///   - when the mean sphericity is below target, moves seeds part of the way to their cell
+///   centroids
 ///     (Lloyd steps make cells rounder).
 /// The iteration with the smallest sum of the two Kolmogorov-Smirnov distances is kept.
 
 #include "engine/geometry/laguerre.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <thread>
 #include <unordered_map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -34,8 +39,9 @@ namespace gbm::geometry {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel,
-                                                               CGAL::Regular_triangulation_vertex_base_3<Kernel>>;
+using VertexBase =
+    CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel,
+                                                CGAL::Regular_triangulation_vertex_base_3<Kernel>>;
 using CellBase = CGAL::Regular_triangulation_cell_base_3<Kernel>;
 using DataStructure = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
 using RegularTriangulation = CGAL::Regular_triangulation_3<Kernel, DataStructure>;
@@ -86,7 +92,10 @@ CellMeasures measure_cells(const std::vector<ConvexCell>& cells) {
   m.volume.resize(cells.size());
   m.surface.resize(cells.size());
   m.centroid.resize(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i) cells[i].measure(m.volume[i], m.surface[i], m.centroid[i]);
+  for_blocks(cells.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      cells[i].measure(m.volume[i], m.surface[i], m.centroid[i]);
+  });
   return m;
 }
 
@@ -102,7 +111,43 @@ MorphologyStats stats_of(const CellMeasures& m, const MorphologySpec& target) {
   return morphology_stats(g, target);
 }
 
+std::atomic<int> requested_threads{0};
+
 }  // namespace
+
+void set_geometry_threads(int threads) {
+  requested_threads = std::max(threads, 0);
+}
+
+int geometry_threads() {
+  const int requested = requested_threads.load();
+  if (requested > 0) return requested;
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+}
+
+void for_blocks(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(geometry_threads()),
+                                                    std::max<std::size_t>(n / 64, 1));
+  if (workers <= 1) {
+    body(0, n);
+    return;
+  }
+  std::vector<std::thread> threads;
+  std::vector<std::exception_ptr> errors(workers);
+  for (std::size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&, w] {
+      try {
+        body(n * w / workers, n * (w + 1) / workers);
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+}
 
 ConvexDomain make_convex_domain(const DomainSpec& spec) {
   ConvexDomain d;
@@ -114,7 +159,8 @@ ConvexDomain make_convex_domain(const DomainSpec& spec) {
     const double apothem = r * std::cos(std::numbers::pi / n);
     for (int k = 0; k < n; ++k) {
       const double angle = 2.0 * std::numbers::pi * (k + 0.5) / n;
-      d.planes.push_back({Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0), apothem, Boundary::lateral});
+      d.planes.push_back(
+          {Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0), apothem, Boundary::lateral});
     }
     d.lo = Eigen::Vector3d(-r, -r, 0.0);
     d.hi = Eigen::Vector3d(r, r, spec.height);
@@ -137,21 +183,24 @@ ConvexDomain make_convex_domain(const DomainSpec& spec) {
   return d;
 }
 
-std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain& domain, std::size_t* hidden) {
+std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain& domain,
+                                       std::size_t* hidden) {
   const std::size_t n = seeds.position.size();
   std::vector<std::pair<WeightedPoint, std::uint32_t>> points;
   points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = seeds.position[i];
-    points.emplace_back(WeightedPoint(Kernel::Point_3(p.x(), p.y(), p.z()), seeds.radius[i] * seeds.radius[i]),
-                        static_cast<std::uint32_t>(i));
+    points.emplace_back(
+        WeightedPoint(Kernel::Point_3(p.x(), p.y(), p.z()), seeds.radius[i] * seeds.radius[i]),
+        static_cast<std::uint32_t>(i));
   }
   RegularTriangulation triangulation(points.begin(), points.end());
 
   // Power neighbours of every seed, ascending (independent of CGAL's internal order).
   std::vector<std::vector<std::uint32_t>> neighbours(n);
   std::vector<std::uint8_t> present(n, 0);
-  for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end(); ++v) {
+  for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end();
+       ++v) {
     present[v->info()] = 1;
   }
   for (auto e = triangulation.finite_edges_begin(); e != triangulation.finite_edges_end(); ++e) {
@@ -173,34 +222,41 @@ std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain&
   const double tolerance = 1e-13 * domain.length;
 
   std::vector<ConvexCell> cells(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!present[i]) continue;
-    auto& list = neighbours[i];
+  for (auto& list : neighbours) {
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
-    ConvexCell cell = start;
-    const Eigen::Vector3d& xi = seeds.position[i];
-    const double wi = seeds.radius[i] * seeds.radius[i];
-    for (std::uint32_t j : list) {
-      const Eigen::Vector3d& xj = seeds.position[j];
-      const double wj = seeds.radius[j] * seeds.radius[j];
-      const Eigen::Vector3d delta = xj - xi;
-      const double length = delta.norm();
-      // |x - xi|^2 - wi <= |x - xj|^2 - wj, relative to xi: 2 (x - xi).delta <= |delta|^2 + wi - wj.
-      const double offset = (delta.squaredNorm() + (wi - wj)) / (2.0 * length);
-      cell.clip(delta / length, offset + (delta / length).dot(xi), static_cast<std::int64_t>(j), tolerance);
-      if (cell.empty()) break;
-    }
-    for (std::size_t k = 0; k < domain.planes.size() && !cell.empty(); ++k) {
-      cell.clip(domain.planes[k].normal, domain.planes[k].offset, domain_label(k), tolerance);
-    }
-    if (cell.empty()) cell = ConvexCell{};
-    cells[i] = std::move(cell);
   }
+  for_blocks(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!present[i]) continue;
+      const auto& list = neighbours[i];
+      ConvexCell cell = start;
+      const Eigen::Vector3d& xi = seeds.position[i];
+      const double wi = seeds.radius[i] * seeds.radius[i];
+      for (std::uint32_t j : list) {
+        const Eigen::Vector3d& xj = seeds.position[j];
+        const double wj = seeds.radius[j] * seeds.radius[j];
+        const Eigen::Vector3d delta = xj - xi;
+        const double length = delta.norm();
+        // |x - xi|^2 - wi <= |x - xj|^2 - wj, relative to xi: 2 (x - xi).delta <= |delta|^2 + wi -
+        // wj.
+        const double offset = (delta.squaredNorm() + (wi - wj)) / (2.0 * length);
+        cell.clip(delta / length, offset + (delta / length).dot(xi), static_cast<std::int64_t>(j),
+                  tolerance);
+        if (cell.empty()) break;
+      }
+      for (std::size_t k = 0; k < domain.planes.size() && !cell.empty(); ++k) {
+        cell.clip(domain.planes[k].normal, domain.planes[k].offset, domain_label(k), tolerance);
+      }
+      if (cell.empty()) cell = ConvexCell{};
+      cells[i] = std::move(cell);
+    }
+  });
   return cells;
 }
 
-SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, TessellationReport* report) {
+SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,
+                       TessellationReport* report) {
   const std::size_t n = static_cast<std::size_t>(spec.count);
   Random random(spec.seed);
   SeedSet seeds;
@@ -218,7 +274,8 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, Tessel
     return seeds;
   }
 
-  // Target diameters: log-normal with the requested relative mean and sd, scaled to fill the domain.
+  // Target diameters: log-normal with the requested relative mean and sd, scaled to fill the
+  // domain.
   const MorphologySpec& m = spec.morphology;
   const double sigma2 = std::log1p(m.diameq_sd * m.diameq_sd / (m.diameq_mean * m.diameq_mean));
   const double mu = std::log(m.diameq_mean) - 0.5 * sigma2;
@@ -232,7 +289,8 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, Tessel
   for (auto& d : diameter) d *= scale;
   std::sort(diameter.begin(), diameter.end(), std::greater<>());
   std::vector<double> target_volume(n);
-  for (std::size_t i = 0; i < n; ++i) target_volume[i] = std::numbers::pi * std::pow(diameter[i], 3) / 6.0;
+  for (std::size_t i = 0; i < n; ++i)
+    target_volume[i] = std::numbers::pi * std::pow(diameter[i], 3) / 6.0;
 
   // Random sequential packing of spheres of 0.8 x the target diameters, largest first.
   const double cell_size = 0.8 * diameter.front();
@@ -289,7 +347,8 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, Tessel
     const auto cells = laguerre_cells(seeds, domain, &hidden);
     const CellMeasures measures = measure_cells(cells);
     const MorphologyStats stats = stats_of(measures, m);
-    const double objective = stats.ks_diameq + stats.ks_roundness + static_cast<double>(hidden) / static_cast<double>(n);
+    const double objective =
+        stats.ks_diameq + stats.ks_roundness + static_cast<double>(hidden) / static_cast<double>(n);
     if (objective < best_objective) {
       best_objective = objective;
       best = seeds;
@@ -311,7 +370,8 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, Tessel
     }
     // Weights enter the power distance only through differences: shift them so the smallest is 0.
     const double shift = *std::min_element(squared.begin(), squared.end());
-    for (std::size_t i = 0; i < n; ++i) seeds.radius[i] = std::sqrt(std::max(squared[i] - shift, 0.0));
+    for (std::size_t i = 0; i < n; ++i)
+      seeds.radius[i] = std::sqrt(std::max(squared[i] - shift, 0.0));
   }
   if (report) {
     report->iterations = iterations;

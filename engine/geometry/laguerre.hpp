@@ -4,6 +4,7 @@
 /// that drives their morphology towards the targets. Internal to engine/geometry.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,18 +30,26 @@ struct ConvexDomain {
 };
 
 /// Label of domain plane k in ConvexCell::face_label (neighbour seeds have labels >= 0).
-inline std::int64_t domain_label(std::size_t k) { return -static_cast<std::int64_t>(k) - 1; }
+inline std::int64_t domain_label(std::size_t k) {
+  return -static_cast<std::int64_t>(k) - 1;
+}
 /// Label of the faces of the starting box that the domain planes must cut away.
 inline constexpr std::int64_t bounding_label = -1000000;
 
 ConvexDomain make_convex_domain(const DomainSpec& spec);
 
+/// Runs body(begin, end) over [0, n) split into contiguous blocks, one per worker thread
+/// (geometry_threads()). Each item must be independent, so results do not depend on the count.
+void for_blocks(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
+
 /// Power cells of `seeds` clipped to `domain`. Cells of hidden seeds (not vertices of the regular
 /// triangulation) are empty. Deterministic for a given input.
-std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain& domain, std::size_t* hidden = nullptr);
+std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain& domain,
+                                       std::size_t* hidden = nullptr);
 
 /// Seeds for spec.grains: Poisson (uniform random, zero weights) or Laguerre optimised towards the
 /// morphology targets. Fills report->iterations and report->hidden_seeds.
-SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain, TessellationReport* report);
+SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,
+                       TessellationReport* report);
 
 }  // namespace gbm::geometry

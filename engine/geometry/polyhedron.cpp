@@ -13,10 +13,12 @@
 
 namespace gbm::geometry {
 
-ConvexCell ConvexCell::box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const std::int64_t labels[6]) {
+ConvexCell ConvexCell::box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                           const std::int64_t labels[6]) {
   ConvexCell c;
   for (int k = 0; k < 8; ++k) {
-    c.vertices.emplace_back((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+    c.vertices.emplace_back((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                            (k & 4) ? hi.z() : lo.z());
   }
   // CCW seen from outside.
   const std::uint32_t loops[6][4] = {
@@ -37,7 +39,8 @@ ConvexCell ConvexCell::box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
   return c;
 }
 
-bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, std::int64_t label, double tolerance) {
+bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, std::int64_t label,
+                      double tolerance) {
   const std::size_t nv = vertices.size();
   thread_local std::vector<double> side;
   side.resize(nv);
@@ -123,13 +126,15 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, std::int64_t
       new_offsets.push_back(static_cast<std::uint32_t>(new_loops.size()));
       new_labels.push_back(face_label[f]);
       if (exit_point >= 0 && entry_point >= 0) {
-        cap_edges.emplace_back(static_cast<std::uint32_t>(entry_point), static_cast<std::uint32_t>(exit_point));
+        cap_edges.emplace_back(static_cast<std::uint32_t>(entry_point),
+                               static_cast<std::uint32_t>(exit_point));
       }
     } else {
       new_loops.resize(start_size);
       // A face reduced to an edge on the plane still bounds the cap.
       if (exit_point >= 0 && entry_point >= 0 && exit_point != entry_point) {
-        cap_edges.emplace_back(static_cast<std::uint32_t>(entry_point), static_cast<std::uint32_t>(exit_point));
+        cap_edges.emplace_back(static_cast<std::uint32_t>(entry_point),
+                               static_cast<std::uint32_t>(exit_point));
       }
     }
   }

@@ -20,7 +20,7 @@ using Loop = std::vector<std::uint32_t>;
 
 struct Work {
   std::vector<Eigen::Vector3d>& vertices;
-  std::vector<Loop> loops;                          ///< face loops; empty when the face is gone
+  std::vector<Loop> loops;                           ///< face loops; empty when the face is gone
   std::vector<std::vector<std::uint32_t>> faces_of;  ///< vertex -> faces that use it
   std::vector<std::vector<std::uint32_t>> grain_faces;
   const std::vector<std::int32_t>& front;
@@ -28,7 +28,8 @@ struct Work {
 };
 
 /// Plane through the vertex centroid of a loop with its Newell normal.
-void loop_plane(const std::vector<Eigen::Vector3d>& x, const Loop& loop, Eigen::Vector3d& normal, Eigen::Vector3d& centre) {
+void loop_plane(const std::vector<Eigen::Vector3d>& x, const Loop& loop, Eigen::Vector3d& normal,
+                Eigen::Vector3d& centre) {
   normal.setZero();
   centre.setZero();
   for (std::size_t k = 0; k < loop.size(); ++k) {
@@ -72,7 +73,8 @@ bool grain_valid(const Work& w, std::size_t g, double tolerance) {
   }
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  const long euler = static_cast<long>(vertices.size()) - static_cast<long>(directed.size() / 2) + static_cast<long>(faces);
+  const long euler = static_cast<long>(vertices.size()) - static_cast<long>(directed.size() / 2) +
+                     static_cast<long>(faces);
   if (euler != 2) return false;
   // Flat faces, convex grain, positive fan volumes about the vertex centroid.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -106,8 +108,8 @@ bool grain_valid(const Work& w, std::size_t g, double tolerance) {
 
 /// Position of the merged vertex: least squares on the planes of the faces around a and b, with a
 /// small pull to the midpoint, subject to staying on every domain plane that a or b lies on.
-bool merged_position(const Work& w, std::uint32_t a, std::uint32_t b, const std::vector<Plane>& planes,
-                     double on_plane, Eigen::Vector3d& p) {
+bool merged_position(const Work& w, std::uint32_t a, std::uint32_t b,
+                     const std::vector<Plane>& planes, double on_plane, Eigen::Vector3d& p) {
   const Eigen::Vector3d mid = 0.5 * (w.vertices[a] + w.vertices[b]);
   Eigen::Matrix3d m = Eigen::Matrix3d::Identity() * 1e-2;
   Eigen::Vector3d rhs = 1e-2 * mid;
@@ -155,7 +157,8 @@ bool merged_position(const Work& w, std::uint32_t a, std::uint32_t b, const std:
   p = particular + null * y;
   // Project exactly onto the constraint planes (one or two of them).
   for (int pass = 0; pass < 3; ++pass) {
-    for (const Plane* plane : constraints) p -= (plane->normal.dot(p) - plane->offset) * plane->normal;
+    for (const Plane* plane : constraints)
+      p -= (plane->normal.dot(p) - plane->offset) * plane->normal;
   }
   return p.allFinite();
 }
@@ -223,7 +226,8 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     }
   }
   using Candidate = std::tuple<double, std::uint32_t, std::uint32_t>;
-  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue(std::greater<>{}, std::move(candidates));
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue(
+      std::greater<>{}, std::move(candidates));
 
   std::vector<std::uint8_t> dead(t.vertices.size(), 0);
   std::vector<std::pair<std::uint32_t, Loop>> saved;
@@ -250,11 +254,13 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
       positions.push_back(t.vertices[a]);
     } else {
       if (merged_position(w, a, b, planes, on_plane, p)) positions.push_back(p);
-      for (const Eigen::Vector3d& q : {Eigen::Vector3d(0.5 * (t.vertices[a] + t.vertices[b])), t.vertices[a], t.vertices[b]}) {
+      for (const Eigen::Vector3d& q :
+           {Eigen::Vector3d(0.5 * (t.vertices[a] + t.vertices[b])), t.vertices[a], t.vertices[b]}) {
         bool on_all = true;
         for (const auto& plane : planes) {
-          const bool needed = std::abs(plane.normal.dot(t.vertices[a]) - plane.offset) <= on_plane ||
-                              std::abs(plane.normal.dot(t.vertices[b]) - plane.offset) <= on_plane;
+          const bool needed =
+              std::abs(plane.normal.dot(t.vertices[a]) - plane.offset) <= on_plane ||
+              std::abs(plane.normal.dot(t.vertices[b]) - plane.offset) <= on_plane;
           if (needed && std::abs(plane.normal.dot(q) - plane.offset) > on_plane) on_all = false;
         }
         if (on_all) positions.push_back(q);

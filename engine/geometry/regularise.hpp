@@ -16,8 +16,8 @@ struct RegularisationResult {
 };
 
 /// Collapses edges shorter than `length`, shortest first. The merged vertex minimises the squared
-/// distances to the planes of the faces around it, and stays exactly on every domain plane either end
-/// lay on (`planes`; empty for explicit polyhedra, whose vertices then stay fixed when on the
+/// distances to the planes of the faces around it, and stays exactly on every domain plane either
+/// end lay on (`planes`; empty for explicit polyhedra, whose vertices then stay fixed when on the
 /// boundary). A collapse is kept only when every affected grain stays a closed convex polyhedron
 /// (each face within a flatness tolerance of its plane, every vertex on the inner side of every
 /// face plane) with positive volume; otherwise it is undone. Faces reduced to fewer than three

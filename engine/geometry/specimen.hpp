@@ -28,16 +28,17 @@ struct DomainSpec {
   double diameter = 0.05;  ///< cylinder diameter (m)
   double height = 0.1;     ///< cylinder height (m)
   /// Number of flat facets that replace the curved surface of the cylinder. The facets are the
-  /// sides of a regular polygon inscribed in the circle of `diameter`; every boundary grain is cut by
-  /// the same planes, so neighbouring boundary faces match.
+  /// sides of a regular polygon inscribed in the circle of `diameter`; every boundary grain is cut
+  /// by the same planes, so neighbouring boundary faces match.
   int facets = 64;
-  Eigen::Vector3d box_size{0.01, 0.01, 0.01};  ///< box edge lengths along x, y, z (m)
+  Eigen::Vector3d box_size{0.01, 0.01, 0.01};   ///< box edge lengths along x, y, z (m)
   std::vector<ConvexPolyhedronSpec> polyhedra;  ///< explicit grains, for kind == polyhedra
 };
 
 /// How seeds are placed.
 enum class SeedMethod {
-  laguerre,  ///< Laguerre cells optimised towards the morphology targets (Neper's grain-growth default)
+  laguerre,  ///< Laguerre cells optimised towards the morphology targets (Neper's grain-growth
+             ///< default)
   poisson,   ///< plain Poisson-Voronoi: uniform random seeds, equal weights, no optimisation
 };
 
@@ -52,8 +53,8 @@ struct MorphologySpec {
 };
 
 struct GrainSpec {
-  int count = 5300;          ///< number of grains (seeds)
-  std::uint64_t seed = 1;    ///< random seed: the same seed gives byte-identical geometry
+  int count = 5300;        ///< number of grains (seeds)
+  std::uint64_t seed = 1;  ///< random seed: the same seed gives byte-identical geometry
   SeedMethod method = SeedMethod::laguerre;
   MorphologySpec morphology;
   /// Edges shorter than this fraction of the mean equivalent grain diameter are collapsed

@@ -22,14 +22,22 @@ namespace gbm::geometry {
 
 const char* boundary_name(Boundary b) {
   switch (b) {
-    case Boundary::interior: return "interior";
-    case Boundary::top: return "top";
-    case Boundary::bottom: return "bottom";
-    case Boundary::lateral: return "lateral";
-    case Boundary::x_min: return "x_min";
-    case Boundary::x_max: return "x_max";
-    case Boundary::y_min: return "y_min";
-    case Boundary::y_max: return "y_max";
+    case Boundary::interior:
+      return "interior";
+    case Boundary::top:
+      return "top";
+    case Boundary::bottom:
+      return "bottom";
+    case Boundary::lateral:
+      return "lateral";
+    case Boundary::x_min:
+      return "x_min";
+    case Boundary::x_max:
+      return "x_max";
+    case Boundary::y_min:
+      return "y_min";
+    case Boundary::y_max:
+      return "y_max";
   }
   return "unknown";
 }
@@ -38,7 +46,8 @@ namespace {
 
 /// Shape quality of triangle (a, b, c): 4 sqrt(3) area / (sum of squared edges); 1 for the
 /// equilateral triangle, 0 for a degenerate one.
-double triangle_quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+double triangle_quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
   const Eigen::Vector3d u = b - a;
   const Eigen::Vector3d v = c - a;
   const double squares = u.squaredNorm() + v.squaredNorm() + (c - b).squaredNorm();
@@ -51,8 +60,8 @@ std::vector<std::array<std::uint32_t, 3>> face_triangles(const Tessellation& t, 
   return triangulate_loop(t.vertices, t.face(f));
 }
 
-std::vector<std::array<std::uint32_t, 3>> triangulate_loop(const std::vector<Eigen::Vector3d>& vertices,
-                                                           std::span<const std::uint32_t> loop) {
+std::vector<std::array<std::uint32_t, 3>> triangulate_loop(
+    const std::vector<Eigen::Vector3d>& vertices, std::span<const std::uint32_t> loop) {
   const std::size_t n = loop.size();
   std::vector<std::array<std::uint32_t, 3>> triangles;
   if (n < 3) return triangles;
@@ -77,7 +86,8 @@ std::vector<std::array<std::uint32_t, 3>> triangulate_loop(const std::vector<Eig
     }
   }
   for (std::size_t k = 1; k + 1 < n; ++k) {
-    triangles.push_back({loop[best_apex], loop[(best_apex + k) % n], loop[(best_apex + k + 1) % n]});
+    triangles.push_back(
+        {loop[best_apex], loop[(best_apex + k) % n], loop[(best_apex + k + 1) % n]});
   }
   return triangles;
 }
@@ -96,7 +106,9 @@ Eigen::Vector3d face_normal(const Tessellation& t, std::size_t f) {
 double face_area(const Tessellation& t, std::size_t f) {
   double area = 0.0;
   for (const auto& tri : face_triangles(t, f)) {
-    area += 0.5 * (t.vertices[tri[1]] - t.vertices[tri[0]]).cross(t.vertices[tri[2]] - t.vertices[tri[0]]).norm();
+    area += 0.5 * (t.vertices[tri[1]] - t.vertices[tri[0]])
+                      .cross(t.vertices[tri[2]] - t.vertices[tri[0]])
+                      .norm();
   }
   return area;
 }
@@ -168,11 +180,13 @@ std::vector<std::string> check_tessellation(const Tessellation& t) {
   };
   const std::size_t grains = t.grain_count();
   const std::size_t faces = t.face_count();
-  if (t.face_offsets.size() != faces + 1 || t.face_back.size() != faces || t.face_boundary.size() != faces) {
+  if (t.face_offsets.size() != faces + 1 || t.face_back.size() != faces ||
+      t.face_boundary.size() != faces) {
     report("face arrays have inconsistent sizes");
     return problems;
   }
-  if (t.seeds.size() != grains || t.weights.size() != grains) report("seed arrays have inconsistent sizes");
+  if (t.seeds.size() != grains || t.weights.size() != grains)
+    report("seed arrays have inconsistent sizes");
   for (std::size_t f = 0; f < faces; ++f) {
     if (t.face(f).size() < 3) report("face " + std::to_string(f) + " has fewer than 3 vertices");
     for (auto v : t.face(f)) {
@@ -181,9 +195,11 @@ std::vector<std::string> check_tessellation(const Tessellation& t) {
     if (t.face_front[f] < 0 || static_cast<std::size_t>(t.face_front[f]) >= grains) {
       report("face " + std::to_string(f) + " has no valid front grain");
     }
-    if (t.face_back[f] >= static_cast<std::int32_t>(grains)) report("face " + std::to_string(f) + " has a bad back grain");
+    if (t.face_back[f] >= static_cast<std::int32_t>(grains))
+      report("face " + std::to_string(f) + " has a bad back grain");
     if ((t.face_back[f] >= 0) != (t.face_boundary[f] == Boundary::interior)) {
-      report("face " + std::to_string(f) + ": shared faces must be interior and boundary faces tagged");
+      report("face " + std::to_string(f) +
+             ": shared faces must be interior and boundary faces tagged");
     }
   }
   if (!problems.empty()) return problems;
@@ -195,15 +211,19 @@ std::vector<std::string> check_tessellation(const Tessellation& t) {
         report("grain " + std::to_string(g) + " lists a missing face");
         continue;
       }
-      if (t.face_front[f] != static_cast<std::int32_t>(g) && t.face_back[f] != static_cast<std::int32_t>(g)) {
-        report("grain " + std::to_string(g) + " lists face " + std::to_string(f) + " of other grains");
+      if (t.face_front[f] != static_cast<std::int32_t>(g) &&
+          t.face_back[f] != static_cast<std::int32_t>(g)) {
+        report("grain " + std::to_string(g) + " lists face " + std::to_string(f) +
+               " of other grains");
       }
       ++listed[f];
     }
   }
   for (std::size_t f = 0; f < faces; ++f) {
     const int expected = t.face_back[f] >= 0 ? 2 : 1;
-    if (listed[f] != expected) report("face " + std::to_string(f) + " is listed by " + std::to_string(listed[f]) + " grains");
+    if (listed[f] != expected)
+      report("face " + std::to_string(f) + " is listed by " + std::to_string(listed[f]) +
+             " grains");
   }
   // Closed surfaces: every directed edge of a grain's (outward-oriented) faces has its reverse.
   const GrainGeometry geometry = measure_grains(t);
@@ -230,10 +250,14 @@ std::vector<std::string> check_tessellation(const Tessellation& t) {
       if (count != 1 || reverse == directed.end() || reverse->second != 1) closed = false;
       if (edge.first < edge.second) ++edges;
     }
-    if (!closed) report("grain " + std::to_string(g) + " is not a closed, consistently oriented surface");
-    const long euler = static_cast<long>(vertices.size()) - static_cast<long>(edges) + static_cast<long>(face_count);
-    if (euler != 2) report("grain " + std::to_string(g) + " has V - E + F = " + std::to_string(euler));
-    if (!(geometry.volume[g] > 0)) report("grain " + std::to_string(g) + " has non-positive volume");
+    if (!closed)
+      report("grain " + std::to_string(g) + " is not a closed, consistently oriented surface");
+    const long euler = static_cast<long>(vertices.size()) - static_cast<long>(edges) +
+                       static_cast<long>(face_count);
+    if (euler != 2)
+      report("grain " + std::to_string(g) + " has V - E + F = " + std::to_string(euler));
+    if (!(geometry.volume[g] > 0))
+      report("grain " + std::to_string(g) + " has non-positive volume");
   }
   return problems;
 }
@@ -264,23 +288,26 @@ struct RawPlane {
   double offset;
 };
 
-RawPlane site_plane(const SeedSet& seeds, const ConvexDomain& domain, std::int64_t a, std::int64_t b) {
+RawPlane site_plane(const SeedSet& seeds, const ConvexDomain& domain, std::int64_t a,
+                    std::int64_t b) {
   if (b < 0) {
     const auto& p = domain.planes[static_cast<std::size_t>(-b - 1)];
     return {p.normal, p.offset};
   }
   const Eigen::Vector3d& xa = seeds.position[static_cast<std::size_t>(a)];
   const Eigen::Vector3d& xb = seeds.position[static_cast<std::size_t>(b)];
-  const double wa = seeds.radius[static_cast<std::size_t>(a)] * seeds.radius[static_cast<std::size_t>(a)];
-  const double wb = seeds.radius[static_cast<std::size_t>(b)] * seeds.radius[static_cast<std::size_t>(b)];
+  const double wa =
+      seeds.radius[static_cast<std::size_t>(a)] * seeds.radius[static_cast<std::size_t>(a)];
+  const double wb =
+      seeds.radius[static_cast<std::size_t>(b)] * seeds.radius[static_cast<std::size_t>(b)];
   const Eigen::Vector3d delta = xb - xa;
   return {delta, 0.5 * (delta.squaredNorm() + (wa - wb)) + delta.dot(xa)};
 }
 
 /// Coordinates of the vertex with this key: intersection of three of its planes, chosen from the
 /// key alone. Returns false when the planes are nearly dependent.
-bool key_position(const std::vector<std::int64_t>& key, const SeedSet& seeds, const ConvexDomain& domain,
-                  Eigen::Vector3d& position) {
+bool key_position(const std::vector<std::int64_t>& key, const SeedSet& seeds,
+                  const ConvexDomain& domain, Eigen::Vector3d& position) {
   std::vector<RawPlane> planes;
   std::int64_t first_seed = -1;
   for (auto s : key) {
@@ -307,7 +334,8 @@ bool key_position(const std::vector<std::int64_t>& key, const SeedSet& seeds, co
 }
 
 /// Turns clipped cells into a tessellation with shared vertices and faces.
-Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds, const ConvexDomain& domain) {
+Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds,
+                      const ConvexDomain& domain) {
   Tessellation t;
   const std::size_t n = cells.size();
   std::vector<std::int32_t> grain_of(n, -1);
@@ -335,7 +363,8 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
     incident.assign(cell.vertices.size(), {static_cast<std::int64_t>(i)});
     for (std::size_t f = 0; f < cell.face_count(); ++f) {
       if (cell.face_label[f] == bounding_label) {
-        throw GeometryError("a grain reaches outside the specimen domain (seed " + std::to_string(i) + ")");
+        throw GeometryError("a grain reaches outside the specimen domain (seed " +
+                            std::to_string(i) + ")");
       }
       for (std::uint32_t k = cell.face_offsets[f]; k < cell.face_offsets[f + 1]; ++k) {
         incident[cell.face_vertices[k]].push_back(cell.face_label[f]);
@@ -347,7 +376,8 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
       if (key.size() < 2) continue;  // not on any face
       std::sort(key.begin(), key.end());
       key.erase(std::unique(key.begin(), key.end()), key.end());
-      const auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(t.vertices.size()));
+      const auto [it, inserted] =
+          vertex_of.try_emplace(key, static_cast<std::uint32_t>(t.vertices.size()));
       if (inserted) {
         Eigen::Vector3d p;
         if (key.size() != 4 || !key_position(key, seeds, domain, p)) p = cell.vertices[v];
@@ -370,8 +400,9 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
         const auto it = shared_face.find(key);
         if (it == shared_face.end()) {
           if (loop.size() >= 3) {
-            throw GeometryError("grains of seeds " + std::to_string(label) + " and " + std::to_string(i) +
-                                " disagree on their shared face (a degenerate configuration; try another seed)");
+            throw GeometryError(
+                "grains of seeds " + std::to_string(label) + " and " + std::to_string(i) +
+                " disagree on their shared face (a degenerate configuration; try another seed)");
           }
           continue;
         }
@@ -381,8 +412,9 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
         std::sort(a.begin(), a.end());
         std::sort(b.begin(), b.end());
         if (a != b) {
-          throw GeometryError("grains of seeds " + std::to_string(label) + " and " + std::to_string(i) +
-                              " disagree on their shared face (a degenerate configuration; try another seed)");
+          throw GeometryError(
+              "grains of seeds " + std::to_string(label) + " and " + std::to_string(i) +
+              " disagree on their shared face (a degenerate configuration; try another seed)");
         }
         grain_faces[g].push_back(it->second);
         continue;
@@ -393,10 +425,12 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
       t.face_offsets.push_back(static_cast<std::uint32_t>(t.face_vertices.size()));
       t.face_front.push_back(g);
       if (label >= 0) {
-        if (grain_of[label] < 0) throw GeometryError("a grain has a face with an empty neighbour cell");
+        if (grain_of[label] < 0)
+          throw GeometryError("a grain has a face with an empty neighbour cell");
         t.face_back.push_back(grain_of[label]);
         t.face_boundary.push_back(Boundary::interior);
-        shared_face.emplace((static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint64_t>(label), face);
+        shared_face.emplace(
+            (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint64_t>(label), face);
       } else {
         t.face_back.push_back(-1);
         t.face_boundary.push_back(domain.planes[static_cast<std::size_t>(-label - 1)].tag);
@@ -433,18 +467,20 @@ Tessellation explicit_polyhedra(const DomainSpec& spec) {
     const auto& points = spec.polyhedra[p].vertices;
     ConvexCell cell = polyhedron_hull(points, tolerance);
     if (cell.empty()) {
-      throw InputError(Diagnostic{"", 0, 0, "specimen.polyhedron[" + std::to_string(p) + "].vertices", "", "m",
-                                  "at least 4 points not in one plane",
-                                  "the convex hull of the vertices has no volume"});
+      throw InputError(Diagnostic{
+          "", 0, 0, "specimen.polyhedron[" + std::to_string(p) + "].vertices", "", "m",
+          "at least 4 points not in one plane", "the convex hull of the vertices has no volume"});
     }
     cells.push_back(std::move(cell));
   }
   // Weld vertices of all polyhedra that coincide within the tolerance.
   std::map<std::array<std::int64_t, 3>, std::uint32_t> welded;
   auto weld = [&](const Eigen::Vector3d& x) {
-    const std::array<std::int64_t, 3> key{std::llround(x.x() / tolerance / 8), std::llround(x.y() / tolerance / 8),
+    const std::array<std::int64_t, 3> key{std::llround(x.x() / tolerance / 8),
+                                          std::llround(x.y() / tolerance / 8),
                                           std::llround(x.z() / tolerance / 8)};
-    const auto [it, inserted] = welded.try_emplace(key, static_cast<std::uint32_t>(t.vertices.size()));
+    const auto [it, inserted] =
+        welded.try_emplace(key, static_cast<std::uint32_t>(t.vertices.size()));
     if (inserted) t.vertices.push_back(x);
     return it->second;
   };
@@ -528,8 +564,8 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     t = explicit_polyhedra(spec.domain);
   } else {
     if (spec.grains.count < 1) {
-      throw InputError(Diagnostic{"", 0, 0, "grains.count", std::to_string(spec.grains.count), "", ">= 1",
-                                  "a specimen needs at least one grain"});
+      throw InputError(Diagnostic{"", 0, 0, "grains.count", std::to_string(spec.grains.count), "",
+                                  ">= 1", "a specimen needs at least one grain"});
     }
     const ConvexDomain domain = make_convex_domain(spec.domain);
     const SeedSet seeds = generate_seeds(spec.grains, domain, &r);

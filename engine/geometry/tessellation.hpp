@@ -46,9 +46,10 @@ struct Plane {
 };
 
 struct Tessellation {
-  DomainSpec domain;             ///< the domain the grains fill
-  std::vector<Plane> domain_planes;  ///< the bounding planes of a convex domain (empty for polyhedra)
-  double domain_volume = 0.0;    ///< exact volume of the (faceted) domain (m3)
+  DomainSpec domain;  ///< the domain the grains fill
+  std::vector<Plane>
+      domain_planes;           ///< the bounding planes of a convex domain (empty for polyhedra)
+  double domain_volume = 0.0;  ///< exact volume of the (faceted) domain (m3)
 
   std::vector<Eigen::Vector3d> vertices;  ///< (m)
 
@@ -62,31 +63,36 @@ struct Tessellation {
   std::vector<std::uint32_t> grain_faces;         ///< face ids of each grain, ascending
 
   std::vector<Eigen::Vector3d> seeds;  ///< generating point of each grain (m); centroid for imports
-  std::vector<double> weights;         ///< Laguerre weight of each grain: a radius (m), 0 for Voronoi
+  std::vector<double> weights;  ///< Laguerre weight of each grain: a radius (m), 0 for Voronoi
 
-  std::size_t grain_count() const { return grain_face_offsets.empty() ? 0 : grain_face_offsets.size() - 1; }
+  std::size_t grain_count() const {
+    return grain_face_offsets.empty() ? 0 : grain_face_offsets.size() - 1;
+  }
   std::size_t face_count() const { return face_front.size(); }
   std::span<const std::uint32_t> face(std::size_t f) const {
     return {face_vertices.data() + face_offsets[f], face_offsets[f + 1] - face_offsets[f]};
   }
   std::span<const std::uint32_t> grain(std::size_t g) const {
-    return {grain_faces.data() + grain_face_offsets[g], grain_face_offsets[g + 1] - grain_face_offsets[g]};
+    return {grain_faces.data() + grain_face_offsets[g],
+            grain_face_offsets[g + 1] - grain_face_offsets[g]};
   }
   bool shared(std::size_t f) const { return face_back[f] >= 0; }
   /// True when grain g sees face f with the stored orientation (g is the front grain).
-  bool outward(std::size_t f, std::size_t g) const { return face_front[f] == static_cast<std::int32_t>(g); }
+  bool outward(std::size_t f, std::size_t g) const {
+    return face_front[f] == static_cast<std::int32_t>(g);
+  }
 };
 
 /// The triangles of face f, as vertex ids, CCW seen from outside the front grain. The rule is
 /// deterministic and depends on the face loop only, so both grains of a shared face get the same
-/// triangles. Faces are split as a fan from one vertex of their loop (no new points); the rule picks
-/// the apex whose worst triangle has the best shape quality 4 sqrt(3) area / (sum of squared edges),
-/// the first such apex on ties.
+/// triangles. Faces are split as a fan from one vertex of their loop (no new points); the rule
+/// picks the apex whose worst triangle has the best shape quality 4 sqrt(3) area / (sum of squared
+/// edges), the first such apex on ties.
 std::vector<std::array<std::uint32_t, 3>> face_triangles(const Tessellation& t, std::size_t f);
 
 /// The rule of face_triangles applied to any vertex loop.
-std::vector<std::array<std::uint32_t, 3>> triangulate_loop(const std::vector<Eigen::Vector3d>& vertices,
-                                                           std::span<const std::uint32_t> loop);
+std::vector<std::array<std::uint32_t, 3>> triangulate_loop(
+    const std::vector<Eigen::Vector3d>& vertices, std::span<const std::uint32_t> loop);
 
 /// Area-weighted (Newell) normal of face f, unit length, pointing out of the front grain.
 Eigen::Vector3d face_normal(const Tessellation& t, std::size_t f);
@@ -105,12 +111,12 @@ GrainGeometry measure_grains(const Tessellation& t);
 
 /// Achieved morphology against the targets.
 struct MorphologyStats {
-  double diameq_mean = 0;     ///< (m)
-  double diameq_sd = 0;       ///< relative to the mean
+  double diameq_mean = 0;  ///< (m)
+  double diameq_sd = 0;    ///< relative to the mean
   double sphericity_mean = 0;
   double sphericity_sd = 0;
-  double ks_diameq = 0;       ///< Kolmogorov-Smirnov distance of diameq/mean to lognormal(1, sd target)
-  double ks_roundness = 0;    ///< KS distance of 1 - sphericity to its lognormal target
+  double ks_diameq = 0;  ///< Kolmogorov-Smirnov distance of diameq/mean to lognormal(1, sd target)
+  double ks_roundness = 0;  ///< KS distance of 1 - sphericity to its lognormal target
 };
 MorphologyStats morphology_stats(const GrainGeometry& g, const MorphologySpec& target);
 
@@ -125,8 +131,8 @@ EdgeFaceStats edge_face_stats(const Tessellation& t);
 /// What building a tessellation did.
 struct TessellationReport {
   std::size_t seeds = 0;
-  std::size_t hidden_seeds = 0;   ///< seeds whose Laguerre cell is empty in the domain
-  int iterations = 0;             ///< morphology optimisation iterations run
+  std::size_t hidden_seeds = 0;  ///< seeds whose Laguerre cell is empty in the domain
+  int iterations = 0;            ///< morphology optimisation iterations run
   MorphologyStats morphology;
   EdgeFaceStats before_regularisation;
   EdgeFaceStats after_regularisation;
@@ -134,6 +140,11 @@ struct TessellationReport {
   std::size_t rejected_collapses = 0;  ///< short edges kept because collapsing them broke convexity
   double regularisation_length = 0;    ///< edges shorter than this were candidates (m)
 };
+
+/// Worker threads used to build Laguerre cells (0, the default, means one per hardware thread,
+/// at most 16). Results are byte-identical for every count: each cell is computed on its own.
+void set_geometry_threads(int threads);
+int geometry_threads();
 
 /// Builds the grains of a specimen: Laguerre or Poisson-Voronoi cells clipped to the domain,
 /// explicit polyhedra, or a Neper `.tess` import (spec.grains.tess_file), then regularised.
@@ -143,8 +154,8 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report = n
 
 /// Checks the invariants every tessellation must satisfy and returns a list of violations
 /// (empty when valid): every face has >= 3 vertices and a valid front grain, every shared face
-/// is listed by both its grains, every grain is a closed surface (each edge used by two of its faces,
-/// V - E + F = 2) with positive volume.
+/// is listed by both its grains, every grain is a closed surface (each edge used by two of its
+/// faces, V - E + F = 2) with positive volume.
 std::vector<std::string> check_tessellation(const Tessellation& t);
 
 }  // namespace gbm::geometry
