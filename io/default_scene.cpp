@@ -18,12 +18,12 @@ diameter = "50 mm"
 height = "100 mm"
 facets = 64
 
-# Grains: 5,300 Laguerre cells from seed 1; edges shorter than 5 % of the mean grain size collapse.
+# Grains: 5,300 Laguerre cells from seed 1; edges shorter than 10 % of the mean grain size collapse.
 [grains]
 count = 5300
 seed = 1
 method = "laguerre"
-regularisation = 0.05
+regularisation = 0.1
 
 # Morphology targets of the Laguerre cells (log-normal; sd of the equivalent diameter relative to
 # its mean, mean and sd of 1 - sphericity) and the optimisation budget.

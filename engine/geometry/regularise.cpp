@@ -76,16 +76,35 @@ bool grain_valid(const Work& w, std::size_t g, double tolerance) {
   const long euler = static_cast<long>(vertices.size()) - static_cast<long>(directed.size() / 2) +
                      static_cast<long>(faces);
   if (euler != 2) return false;
-  // Flat faces, convex grain, positive fan volumes about the vertex centroid.
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (auto v : vertices) centre += w.vertices[v];
-  centre /= static_cast<double>(vertices.size());
+  // Flat faces, convex grain, and positive fan zones about the volume centroid (the apex the fan
+  // zoning uses), with a small margin so rounding cannot flip a zone.
+  Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+  for (auto v : vertices) ref += w.vertices[v];
+  ref /= static_cast<double>(vertices.size());
+  double volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (auto f : w.grain_faces[g]) {
+    const Loop& loop = w.loops[f];
+    if (loop.empty()) continue;
+    const double sign = w.front[f] == static_cast<std::int32_t>(g) ? 1.0 : -1.0;
+    for (const auto& tri : triangulate_loop(w.vertices, loop)) {
+      const Eigen::Vector3d a = w.vertices[tri[0]] - ref;
+      const Eigen::Vector3d b = w.vertices[tri[1]] - ref;
+      const Eigen::Vector3d c = w.vertices[tri[2]] - ref;
+      const double v = sign * a.dot(b.cross(c)) / 6.0;
+      volume += v;
+      moment += v * (a + b + c) / 4.0;
+    }
+  }
+  if (!(volume > 0)) return false;
+  const Eigen::Vector3d centre = ref + moment / volume;
   for (auto f : w.grain_faces[g]) {
     const Loop& loop = w.loops[f];
     if (loop.empty()) continue;
     Eigen::Vector3d normal, point;
     loop_plane(w.vertices, loop, normal, point);
-    if (w.front[f] != static_cast<std::int32_t>(g)) normal = -normal;
+    const double sign = w.front[f] == static_cast<std::int32_t>(g) ? 1.0 : -1.0;
+    normal *= sign;
     for (auto v : loop) {
       if (std::abs(normal.dot(w.vertices[v] - point)) > tolerance) return false;
     }
@@ -93,42 +112,49 @@ bool grain_valid(const Work& w, std::size_t g, double tolerance) {
       if (normal.dot(w.vertices[v] - point) > tolerance) return false;
     }
     if (normal.dot(point - centre) <= tolerance) return false;
-    // The zones zoning will make from this face must have positive volume.
     for (const auto& tri : triangulate_loop(w.vertices, loop)) {
-      const Eigen::Vector3d& a = w.vertices[tri[0]];
-      const Eigen::Vector3d& b = w.vertices[tri[1]];
-      const Eigen::Vector3d& c = w.vertices[tri[2]];
-      double v = (a - centre).dot((b - centre).cross(c - centre));
-      if (w.front[f] != static_cast<std::int32_t>(g)) v = -v;
-      if (!(v > 0)) return false;
+      const Eigen::Vector3d a = w.vertices[tri[0]] - centre;
+      const Eigen::Vector3d b = w.vertices[tri[1]] - centre;
+      const Eigen::Vector3d c = w.vertices[tri[2]] - centre;
+      const double zone = sign * a.dot(b.cross(c)) / 6.0;
+      if (!(zone > 1e-9 * volume)) return false;
+      // Also positive about the vertex centroid: a second apex guards against faces bent so far
+      // that the fan is only just valid for one apex.
+      const Eigen::Vector3d shift = centre - ref;
+      if (!(sign * (a + shift).dot((b + shift).cross(c + shift)) > 0)) return false;
     }
   }
   return true;
 }
 
-/// Position of the merged vertex: least squares on the planes of the faces around a and b, with a
-/// small pull to the midpoint, subject to staying on every domain plane that a or b lies on.
-bool merged_position(const Work& w, std::uint32_t a, std::uint32_t b,
+/// Position of the merged vertex of a cluster: least squares on the planes of the faces around
+/// the cluster, with a small pull to the cluster's mean, subject to staying on every domain plane
+/// that a vertex of the cluster lies on.
+bool merged_position(const Work& w, const std::vector<std::uint32_t>& cluster,
                      const std::vector<Plane>& planes, double on_plane, Eigen::Vector3d& p) {
-  const Eigen::Vector3d mid = 0.5 * (w.vertices[a] + w.vertices[b]);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (auto v : cluster) mean += w.vertices[v];
+  mean /= static_cast<double>(cluster.size());
   Eigen::Matrix3d m = Eigen::Matrix3d::Identity() * 1e-2;
-  Eigen::Vector3d rhs = 1e-2 * mid;
-  for (auto v : {a, b}) {
-    for (auto f : w.faces_of[v]) {
-      const Loop& loop = w.loops[f];
-      if (loop.size() < 3) continue;
-      // A face containing both ends loses the edge; its plane still applies.
-      Eigen::Vector3d normal, point;
-      loop_plane(w.vertices, loop, normal, point);
-      m += normal * normal.transpose();
-      rhs += normal * normal.dot(point);
-    }
+  Eigen::Vector3d rhs = 1e-2 * mean;
+  std::vector<std::uint32_t> faces;
+  for (auto v : cluster) faces.insert(faces.end(), w.faces_of[v].begin(), w.faces_of[v].end());
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  for (auto f : faces) {
+    const Loop& loop = w.loops[f];
+    if (loop.size() < 3) continue;
+    Eigen::Vector3d normal, point;
+    loop_plane(w.vertices, loop, normal, point);
+    m += normal * normal.transpose();
+    rhs += normal * normal.dot(point);
   }
   std::vector<const Plane*> constraints;
   for (const auto& plane : planes) {
-    const bool on_a = std::abs(plane.normal.dot(w.vertices[a]) - plane.offset) <= on_plane;
-    const bool on_b = std::abs(plane.normal.dot(w.vertices[b]) - plane.offset) <= on_plane;
-    if (on_a || on_b) constraints.push_back(&plane);
+    bool on = false;
+    for (auto v : cluster)
+      on = on || std::abs(plane.normal.dot(w.vertices[v]) - plane.offset) <= on_plane;
+    if (on) constraints.push_back(&plane);
   }
   if (constraints.empty()) {
     p = m.ldlt().solve(rhs);
@@ -203,7 +229,7 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
       }
     }
   }
-  // Tolerances relative to the collapse length.
+  // Tolerances relative to the specimen and to the collapse length.
   Eigen::Vector3d lo = t.vertices.front();
   Eigen::Vector3d hi = t.vertices.front();
   for (const auto& v : t.vertices) {
@@ -214,7 +240,8 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
   const double shape_tolerance = 0.25 * length;
 
   // Candidate edges in a min-heap, shortest first; edges at a merged vertex are queued again.
-  std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> candidates;
+  using Candidate = std::tuple<double, std::uint32_t, std::uint32_t>;
+  std::vector<Candidate> candidates;
   for (std::size_t f = 0; f < faces; ++f) {
     const Loop& loop = w.loops[f];
     for (std::size_t k = 0; k < loop.size(); ++k) {
@@ -225,63 +252,61 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
       if (l < length) candidates.emplace_back(l, a, b);
     }
   }
-  using Candidate = std::tuple<double, std::uint32_t, std::uint32_t>;
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue(
       std::greater<>{}, std::move(candidates));
 
   std::vector<std::uint8_t> dead(t.vertices.size(), 0);
   std::vector<std::pair<std::uint32_t, Loop>> saved;
   std::vector<std::size_t> grains;
-  while (!queue.empty()) {
-    const auto [queued_length, a0, b0] = queue.top();
-    queue.pop();
-    std::uint32_t a = a0;
-    std::uint32_t b = b0;
-    if (dead[a] || dead[b]) continue;
-    (void)queued_length;  // the length may be stale: it is measured again below
-    if ((t.vertices[a] - t.vertices[b]).norm() >= length) continue;
-    if (!edge_exists(w, a, b)) continue;
-    if (fixed[a] && fixed[b]) {
-      ++result.rejected;
-      continue;
+  std::vector<std::uint32_t> touched;
+
+  // Merges every vertex of `cluster` into cluster[0]; keeps the merge only when every grain around
+  // it stays valid at one of the candidate positions.
+  auto try_merge = [&](std::vector<std::uint32_t> cluster) {
+    std::size_t fixed_count = 0;
+    for (auto v : cluster) fixed_count += fixed[v];
+    if (fixed_count > 1) return false;
+    for (std::size_t k = 0; k < cluster.size(); ++k) {
+      if (fixed[cluster[k]]) std::swap(cluster[0], cluster[k]);  // the fixed one survives
     }
-    if (fixed[b]) std::swap(a, b);  // keep the fixed one as the survivor
-    // Candidate positions of the merged vertex, tried in order: the constrained least-squares
-    // point, then (when they satisfy the same domain constraints) the midpoint and either end.
+    const std::uint32_t a = cluster[0];
+    // Candidate positions, tried in order: the constrained least-squares point, then (when they
+    // keep the same domain constraints) the cluster's mean and each of its vertices.
     std::vector<Eigen::Vector3d> positions;
-    Eigen::Vector3d p;
     if (fixed[a]) {
       positions.push_back(t.vertices[a]);
     } else {
-      if (merged_position(w, a, b, planes, on_plane, p)) positions.push_back(p);
-      for (const Eigen::Vector3d& q :
-           {Eigen::Vector3d(0.5 * (t.vertices[a] + t.vertices[b])), t.vertices[a], t.vertices[b]}) {
+      Eigen::Vector3d p;
+      if (merged_position(w, cluster, planes, on_plane, p)) positions.push_back(p);
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (auto v : cluster) mean += t.vertices[v];
+      mean /= static_cast<double>(cluster.size());
+      std::vector<Eigen::Vector3d> others{mean};
+      for (auto v : cluster) others.push_back(t.vertices[v]);
+      for (const Eigen::Vector3d& q : others) {
         bool on_all = true;
         for (const auto& plane : planes) {
-          const bool needed =
-              std::abs(plane.normal.dot(t.vertices[a]) - plane.offset) <= on_plane ||
-              std::abs(plane.normal.dot(t.vertices[b]) - plane.offset) <= on_plane;
+          bool needed = false;
+          for (auto v : cluster)
+            needed = needed || std::abs(plane.normal.dot(t.vertices[v]) - plane.offset) <= on_plane;
           if (needed && std::abs(plane.normal.dot(q) - plane.offset) > on_plane) on_all = false;
         }
         if (on_all) positions.push_back(q);
       }
     }
-    if (positions.empty()) {
-      ++result.rejected;
-      continue;
-    }
-    // Apply: b becomes a.
+    if (positions.empty()) return false;
     saved.clear();
     grains.clear();
-    std::vector<std::uint32_t> touched = w.faces_of[a];
-    touched.insert(touched.end(), w.faces_of[b].begin(), w.faces_of[b].end());
+    touched.clear();
+    for (auto v : cluster)
+      touched.insert(touched.end(), w.faces_of[v].begin(), w.faces_of[v].end());
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
     for (auto f : touched) {
       saved.emplace_back(f, w.loops[f]);
       Loop& loop = w.loops[f];
       for (auto& v : loop) {
-        if (v == b) v = a;
+        if (std::find(cluster.begin() + 1, cluster.end(), v) != cluster.end()) v = a;
       }
       loop.erase(std::unique(loop.begin(), loop.end()), loop.end());
       while (loop.size() > 1 && loop.front() == loop.back()) loop.pop_back();
@@ -307,17 +332,18 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     if (!ok) {
       t.vertices[a] = old_a;
       for (auto& [f, loop] : saved) w.loops[f] = std::move(loop);
-      ++result.rejected;
-      continue;
+      return false;
     }
-    dead[b] = 1;
     std::vector<std::uint32_t> merged;
     for (auto f : touched) {
       if (!w.loops[f].empty()) merged.push_back(f);
     }
+    for (std::size_t k = 1; k < cluster.size(); ++k) {
+      dead[cluster[k]] = 1;
+      w.faces_of[cluster[k]].clear();
+    }
     w.faces_of[a] = std::move(merged);
-    w.faces_of[b].clear();
-    ++result.collapsed;
+    result.collapsed += cluster.size() - 1;
     // Edges at the merged vertex changed length: queue the short ones again.
     for (auto f : w.faces_of[a]) {
       const Loop& loop = w.loops[f];
@@ -330,6 +356,45 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
         if (l < length) queue.emplace(l, p, q);
       }
     }
+    return true;
+  };
+
+  // The cluster of vertices joined to a or b by edges shorter than the length (at most 8).
+  auto short_cluster = [&](std::uint32_t a, std::uint32_t b) {
+    std::vector<std::uint32_t> cluster{a, b};
+    for (std::size_t k = 0; k < cluster.size() && cluster.size() < 8; ++k) {
+      const std::uint32_t v = cluster[k];
+      for (auto f : w.faces_of[v]) {
+        const Loop& loop = w.loops[f];
+        for (std::size_t i = 0; i < loop.size(); ++i) {
+          if (loop[i] != v) continue;
+          for (const std::uint32_t u :
+               {loop[(i + 1) % loop.size()], loop[(i + loop.size() - 1) % loop.size()]}) {
+            if (cluster.size() < 8 &&
+                std::find(cluster.begin(), cluster.end(), u) == cluster.end() &&
+                (t.vertices[u] - t.vertices[v]).norm() < length) {
+              cluster.push_back(u);
+            }
+          }
+        }
+      }
+    }
+    return cluster;
+  };
+
+  while (!queue.empty()) {
+    const auto [queued_length, a, b] = queue.top();
+    queue.pop();
+    (void)queued_length;  // the length may be stale: it is measured again below
+    if (dead[a] || dead[b]) continue;
+    if ((t.vertices[a] - t.vertices[b]).norm() >= length) continue;
+    if (!edge_exists(w, a, b)) continue;
+    if (try_merge({a, b})) continue;
+    // A pair that cannot merge alone often sits in a cluster of short edges (a tiny face): merge
+    // the whole cluster into one vertex.
+    const auto cluster = short_cluster(a, b);
+    if (cluster.size() > 2 && try_merge(cluster)) continue;
+    ++result.rejected;
   }
   if (result.collapsed == 0) return result;
 

@@ -59,7 +59,7 @@ struct GrainSpec {
   MorphologySpec morphology;
   /// Edges shorter than this fraction of the mean equivalent grain diameter are collapsed
   /// (0 switches regularisation off).
-  double regularisation = 0.05;
+  double regularisation = 0.1;
   /// When not empty, grains are read from this Neper `.tess` file instead of being generated.
   std::string tess_file;
   /// Length of one `.tess` coordinate unit (m): 1e-3 when the file is in mm.

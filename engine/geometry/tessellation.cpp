@@ -66,21 +66,28 @@ std::vector<std::array<std::uint32_t, 3>> triangulate_loop(
   std::vector<std::array<std::uint32_t, 3>> triangles;
   if (n < 3) return triangles;
   triangles.reserve(n - 2);
-  // Choose the fan apex that maximises the smallest angle; ties go to the lowest position, so the
-  // choice depends on the stored loop only.
+  // Choose the fan apex whose worst triangle is best. Fans with a triangle turned against the face
+  // normal (possible at a reflex vertex of a face bent by regularisation) come last; ties go to the
+  // lowest position, so the choice depends on the stored loop only.
   std::size_t best_apex = 0;
   if (n > 3) {
-    double best = -1.0;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < n; ++k)
+      normal += vertices[loop[k]].cross(vertices[loop[(k + 1) % n]]);
+    double best = -std::numeric_limits<double>::infinity();
     for (std::size_t apex = 0; apex < n; ++apex) {
       double worst = std::numeric_limits<double>::infinity();
+      bool turned = false;
       for (std::size_t k = 1; k + 1 < n; ++k) {
         const auto& a = vertices[loop[apex]];
         const auto& b = vertices[loop[(apex + k) % n]];
         const auto& c = vertices[loop[(apex + k + 1) % n]];
         worst = std::min(worst, triangle_quality(a, b, c));
+        if ((b - a).cross(c - a).dot(normal) <= 0) turned = true;
       }
-      if (worst > best) {
-        best = worst;
+      const double score = turned ? worst - 2.0 : worst;
+      if (score > best) {
+        best = score;
         best_apex = apex;
       }
     }

@@ -97,7 +97,7 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(grains.count == defaults.grains.count);
   CHECK(grains.seed == 1);
   CHECK(grains.method == gbm::geometry::SeedMethod::laguerre);
-  CHECK(grains.regularisation == Approx(0.05));
+  CHECK(grains.regularisation == Approx(0.1));
   CHECK(grains.tess_file.empty());
   CHECK(grains.tess_length_scale == Approx(1.0));
   CHECK(grains.morphology.diameq_mean == Approx(defaults.grains.morphology.diameq_mean));
