@@ -3,6 +3,7 @@ include(Catch)
 
 add_executable(gbm_tests
   main.cpp
+  engine/geometry/test_laguerre.cpp
   engine/geometry/test_polyhedron.cpp
   engine/geometry/test_tessellation.cpp
   engine/geometry/test_morphology.cpp
