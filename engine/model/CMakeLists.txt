@@ -1,4 +1,4 @@
-# Materials and (later) the structure-of-arrays stores of the mechanical model.
-add_library(gbm_model INTERFACE)
-target_include_directories(gbm_model INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gbm_model INTERFACE gbm_core gbm_kernels)
+# The structure-of-arrays stores of the mechanical model and building them from a zoned mesh.
+add_library(gbm_model model.cpp)
+target_include_directories(gbm_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gbm_model PUBLIC gbm_core gbm_kernels gbm_geometry)

@@ -1,0 +1,180 @@
+/// @file model.cpp
+/// Building the structure-of-arrays model from a zoned mesh.
+
+#include "engine/model/model.hpp"
+
+#include <cmath>
+
+namespace gbm::model {
+
+namespace {
+
+template <class... Columns>
+bool same_length(std::size_t n, const Columns&... columns) {
+  return ((columns.size() == n) && ...);
+}
+
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  return v.size() * sizeof(T);
+}
+
+}  // namespace
+
+bool Model::consistent() const {
+  const auto& p = points;
+  const std::size_t np = p.size();
+  if (!same_length(np, p.x, p.y, p.z, p.x0, p.y0, p.z0, p.vx, p.vy, p.vz, p.fx, p.fy, p.fz, p.mass,
+                   p.grain, p.boundary)) {
+    return false;
+  }
+  const auto& z = zones;
+  if (!same_length(z.size(), z.n0, z.n1, z.n2, z.n3, z.sxx, z.syy, z.szz, z.sxy, z.syz, z.szx,
+                   z.volume0, z.grain)) {
+    return false;
+  }
+  const auto& c = contacts;
+  if (!same_length(c.size(), c.a, c.b0, c.b1, c.b2, c.w0, c.w1, c.w2, c.area, c.nx, c.ny, c.nz,
+                   c.sn, c.tx, c.ty, c.tz, c.tensile_strength, c.cohesion, c.tan_friction,
+                   c.tan_residual, c.tensile_strength0, c.cohesion0, c.state, c.failure_cycle,
+                   c.failure_time, c.face)) {
+    return false;
+  }
+  if (grains.zone_offsets.size() != grains.point_offsets.size()) return false;
+  if (point_contact_offsets.size() != np + 1 ||
+      point_contact_offsets.back() != point_contacts.size())
+    return false;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (z.n0[i] >= np || z.n1[i] >= np || z.n2[i] >= np || z.n3[i] >= np) return false;
+  }
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.a[i] >= np || c.b0[i] >= np) return false;
+    if ((c.b1[i] != invalid_id && c.b1[i] >= np) || (c.b2[i] != invalid_id && c.b2[i] >= np))
+      return false;
+  }
+  return true;
+}
+
+void Model::rebuild_gather() {
+  const std::size_t np = points.size();
+  const auto& c = contacts;
+  point_contact_offsets.assign(np + 1, 0);
+  auto each_slot = [&](auto&& visit) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      visit(c.a[i], 4 * i + 0);
+      visit(c.b0[i], 4 * i + 1);
+      if (c.b1[i] != invalid_id) visit(c.b1[i], 4 * i + 2);
+      if (c.b2[i] != invalid_id) visit(c.b2[i], 4 * i + 3);
+    }
+  };
+  each_slot([&](std::uint32_t p, std::size_t) { ++point_contact_offsets[p + 1]; });
+  for (std::size_t p = 0; p < np; ++p) point_contact_offsets[p + 1] += point_contact_offsets[p];
+  point_contacts.assign(point_contact_offsets.back(), 0);
+  std::vector<std::uint32_t> fill(point_contact_offsets.begin(), point_contact_offsets.end() - 1);
+  each_slot([&](std::uint32_t p, std::size_t entry) {
+    point_contacts[fill[p]++] = static_cast<std::uint32_t>(entry);
+  });
+}
+
+std::size_t Model::bytes() const {
+  std::size_t b = 0;
+  const auto& p = points;
+  for (const auto* v :
+       {&p.x, &p.y, &p.z, &p.x0, &p.y0, &p.z0, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.mass}) {
+    b += bytes_of(*v);
+  }
+  b += bytes_of(p.grain) + bytes_of(p.boundary);
+  const auto& z = zones;
+  for (const auto* v : {&z.sxx, &z.syy, &z.szz, &z.sxy, &z.syz, &z.szx, &z.volume0})
+    b += bytes_of(*v);
+  for (const auto* v : {&z.n0, &z.n1, &z.n2, &z.n3, &z.grain}) b += bytes_of(*v);
+  const auto& c = contacts;
+  for (const auto* v : {&c.w0, &c.w1, &c.w2, &c.area, &c.nx, &c.ny, &c.nz, &c.sn, &c.tx, &c.ty,
+                        &c.tz, &c.tensile_strength, &c.cohesion, &c.tan_friction, &c.tan_residual,
+                        &c.tensile_strength0, &c.cohesion0, &c.failure_time}) {
+    b += bytes_of(*v);
+  }
+  for (const auto* v : {&c.a, &c.b0, &c.b1, &c.b2, &c.face}) b += bytes_of(*v);
+  b += bytes_of(c.state) + bytes_of(c.failure_cycle);
+  b += bytes_of(point_contact_offsets) + bytes_of(point_contacts);
+  return b;
+}
+
+Model build_model(const geometry::Mesh& mesh, const Material& material) {
+  Model m;
+  m.material = material;
+  const std::size_t np = mesh.points.size();
+  auto& p = m.points;
+  p.x.resize(np);
+  p.y.resize(np);
+  p.z.resize(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    p.x[i] = mesh.points[i].x();
+    p.y[i] = mesh.points[i].y();
+    p.z[i] = mesh.points[i].z();
+  }
+  p.x0 = p.x;
+  p.y0 = p.y;
+  p.z0 = p.z;
+  for (auto* v : {&p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.mass}) v->assign(np, 0.0);
+  p.grain = mesh.point_grain;
+  p.boundary = mesh.point_boundary;
+
+  const std::size_t nz = mesh.zones.size();
+  auto& z = m.zones;
+  for (auto* v : {&z.n0, &z.n1, &z.n2, &z.n3}) v->resize(nz);
+  for (auto* v : {&z.sxx, &z.syy, &z.szz, &z.sxy, &z.syz, &z.szx}) v->assign(nz, 0.0);
+  z.volume0.resize(nz);
+  z.grain = mesh.zone_grain;
+  for (std::size_t i = 0; i < nz; ++i) {
+    const auto& t = mesh.zones[i];
+    z.n0[i] = t[0];
+    z.n1[i] = t[1];
+    z.n2[i] = t[2];
+    z.n3[i] = t[3];
+    z.volume0[i] = geometry::tetrahedron_volume(mesh.points[t[0]], mesh.points[t[1]],
+                                                mesh.points[t[2]], mesh.points[t[3]]);
+  }
+
+  m.grains.point_offsets = mesh.grain_point_offsets;
+  m.grains.zone_offsets = mesh.grain_zone_offsets;
+
+  auto& c = m.contacts;
+  const auto& cm = material.contact;
+  const std::size_t nc = mesh.pair_front.size();
+  c.a = mesh.pair_front;
+  c.b0 = mesh.pair_back;
+  c.b1.assign(nc, invalid_id);
+  c.b2.assign(nc, invalid_id);
+  c.w0.assign(nc, 1.0);
+  c.w1.assign(nc, 0.0);
+  c.w2.assign(nc, 0.0);
+  c.area = mesh.pair_area;
+  c.nx.resize(nc);
+  c.ny.resize(nc);
+  c.nz.resize(nc);
+  c.face.resize(nc);
+  for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
+    const Eigen::Vector3d& n = mesh.shared_face_normal[s];
+    for (std::uint32_t k = mesh.pair_offsets[s]; k < mesh.pair_offsets[s + 1]; ++k) {
+      c.nx[k] = n.x();
+      c.ny[k] = n.y();
+      c.nz[k] = n.z();
+      c.face[k] = mesh.shared_faces[s];
+    }
+  }
+  for (auto* v : {&c.sn, &c.tx, &c.ty, &c.tz}) v->assign(nc, 0.0);
+  c.tensile_strength.assign(nc, cm.tensile_strength);
+  c.cohesion.assign(nc, cm.cohesion);
+  c.tan_friction.assign(nc, std::tan(cm.friction));
+  c.tan_residual.assign(nc, std::tan(cm.residual_friction));
+  c.tensile_strength0 = c.tensile_strength;
+  c.cohesion0 = c.cohesion;
+  c.state.assign(nc, ContactState::intact);
+  c.failure_cycle.assign(nc, -1);
+  c.failure_time.assign(nc, std::nan(""));
+  m.rebuild_gather();
+  return m;
+}
+
+}  // namespace gbm::model

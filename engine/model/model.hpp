@@ -1,0 +1,109 @@
+#pragma once
+/// @file model.hpp
+/// The mechanical model in structure-of-arrays layout: grid points, zones, sub-contacts, grains.
+///
+/// DATA LAYOUT
+/// - Every per-item quantity is its own contiguous std::vector, indexed by a 32-bit id; all columns
+///   of a store have the same length (`consistent()` checks it).
+/// - Grid points of a grain are contiguous, and so are its zones (GrainStore offsets), so a pass
+/// over
+///   grains writes only its own grid points.
+/// - A sub-contact couples one grid point `a` on side A to up to three grid points b0..b2 on side B
+///   with weights w0..w2 (summing to 1; a bonded node-to-node pair has b0 = twin, w0 = 1 and
+///   b1 = b2 = invalid_id, w1 = w2 = 0). Its unit normal points from A to B.
+/// - Gather lists (CSR, fixed order) take sub-contact forces to grid points without atomics:
+///   point_contact_offsets[p] .. [p + 1] index point_contacts, each entry a sub-contact id times 4
+///   plus the slot (0 = side A, 1..3 = b0..b2).
+/// Units: SI (m, kg, s, Pa, N). Continuum stress tension-positive; contact normal stress sn
+/// compression-positive.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/material.hpp"
+
+namespace gbm::model {
+
+inline constexpr std::uint32_t invalid_id = std::numeric_limits<std::uint32_t>::max();
+
+/// State of a sub-contact.
+enum class ContactState : std::uint8_t {
+  intact = 0,          ///< bonded, with its tensile strength and cohesion
+  broken_tension = 1,  ///< a microcrack, broken in tension
+  broken_shear = 2,    ///< a microcrack, broken in shear
+  unbonded = 3,        ///< created by contact search: no tension, no cohesion, residual friction
+};
+
+struct GridPointStore {
+  std::vector<double> x, y, z;         ///< current position (m)
+  std::vector<double> x0, y0, z0;      ///< initial position (m)
+  std::vector<double> vx, vy, vz;      ///< velocity at t - dt/2 (m/s)
+  std::vector<double> fx, fy, fz;      ///< unbalanced force of the last cycle (N)
+  std::vector<double> mass;            ///< inertial mass (kg): real or scaled
+  std::vector<std::uint32_t> grain;    ///< owning grain
+  std::vector<std::uint8_t> boundary;  ///< bit (1 << geometry::Boundary) per boundary tag
+  std::size_t size() const { return x.size(); }
+};
+
+struct ZoneStore {
+  std::vector<std::uint32_t> n0, n1, n2, n3;         ///< grid points, positively oriented
+  std::vector<double> sxx, syy, szz, sxy, syz, szx;  ///< stress (Pa), tension positive
+  std::vector<double> volume0;                       ///< initial volume (m3)
+  std::vector<std::uint32_t> grain;
+  std::size_t size() const { return n0.size(); }
+};
+
+struct SubContactStore {
+  std::vector<std::uint32_t> a;           ///< grid point on side A
+  std::vector<std::uint32_t> b0, b1, b2;  ///< grid points on side B (invalid_id when unused)
+  std::vector<double> w0, w1, w2;         ///< weights on side B, summing to 1
+  std::vector<double> area;               ///< (m2)
+  std::vector<double> nx, ny, nz;         ///< unit normal from A to B
+  std::vector<double> sn;                 ///< normal stress (Pa), compression positive
+  std::vector<double> tx, ty, tz;         ///< shear stress vector in the contact plane (Pa)
+  std::vector<double> tensile_strength;   ///< current T (Pa)
+  std::vector<double> cohesion;           ///< current c (Pa)
+  std::vector<double> tan_friction;       ///< tan(phi), residual once broken
+  std::vector<double> tan_residual;       ///< tan(phi_r)
+  std::vector<double> tensile_strength0;  ///< initial T (Pa): the strength history starts here
+  std::vector<double> cohesion0;          ///< initial c (Pa)
+  std::vector<ContactState> state;
+  std::vector<std::int64_t> failure_cycle;  ///< cycle of failure, -1 while intact
+  std::vector<double> failure_time;         ///< model time of failure (s), NaN while intact
+  std::vector<std::uint32_t> face;          ///< tessellation face, invalid_id for search-made ones
+  std::size_t size() const { return a.size(); }
+};
+
+struct GrainStore {
+  std::vector<std::uint32_t> point_offsets;  ///< size grains + 1
+  std::vector<std::uint32_t> zone_offsets;   ///< size grains + 1
+  std::size_t size() const { return point_offsets.empty() ? 0 : point_offsets.size() - 1; }
+};
+
+struct Model {
+  GridPointStore points;
+  ZoneStore zones;
+  SubContactStore contacts;
+  GrainStore grains;
+  Material material;
+  std::vector<std::uint32_t> point_contact_offsets;  ///< size points + 1
+  std::vector<std::uint32_t> point_contacts;         ///< 4 * sub-contact + slot
+
+  /// True when every column of every store has its store's length and the CSR lists are valid.
+  bool consistent() const;
+  /// Rebuilds point_contact_offsets / point_contacts from the sub-contacts (ascending sub-contact
+  /// id per grid point, so the gather order is fixed).
+  void rebuild_gather();
+  /// Bytes held by the stores (for bandwidth estimates).
+  std::size_t bytes() const;
+};
+
+/// Builds the model of a zoned specimen: grid points and zones from the mesh, one bonded
+/// sub-contact per interface pair (side A = front grain, area = tributary area, normal = the face
+/// normal), strengths and friction from `material`. Velocities, forces and stresses start at zero;
+/// masses at zero (the solver sets them).
+Model build_model(const geometry::Mesh& mesh, const Material& material);
+
+}  // namespace gbm::model
