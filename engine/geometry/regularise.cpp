@@ -359,27 +359,31 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     return true;
   };
 
-  // The cluster of vertices joined to a or b by edges shorter than the length (at most 8).
-  auto short_cluster = [&](std::uint32_t a, std::uint32_t b) {
-    std::vector<std::uint32_t> cluster{a, b};
-    for (std::size_t k = 0; k < cluster.size() && cluster.size() < 8; ++k) {
-      const std::uint32_t v = cluster[k];
+  // Grows a cluster of vertices joined by short edges: the next vertex is the one joined to the
+  // cluster by the shortest edge shorter than the length; empty when there is none.
+  auto grow = [&](std::vector<std::uint32_t>& cluster) {
+    double best = length;
+    std::uint32_t next = 0xffffffffu;
+    for (const std::uint32_t v : cluster) {
       for (auto f : w.faces_of[v]) {
         const Loop& loop = w.loops[f];
         for (std::size_t i = 0; i < loop.size(); ++i) {
           if (loop[i] != v) continue;
           for (const std::uint32_t u :
                {loop[(i + 1) % loop.size()], loop[(i + loop.size() - 1) % loop.size()]}) {
-            if (cluster.size() < 8 &&
-                std::find(cluster.begin(), cluster.end(), u) == cluster.end() &&
-                (t.vertices[u] - t.vertices[v]).norm() < length) {
-              cluster.push_back(u);
+            if (std::find(cluster.begin(), cluster.end(), u) != cluster.end()) continue;
+            const double l = (t.vertices[u] - t.vertices[v]).norm();
+            if (l < best || (l == best && u < next)) {
+              best = l;
+              next = u;
             }
           }
         }
       }
     }
-    return cluster;
+    if (next == 0xffffffffu) return false;
+    cluster.push_back(next);
+    return true;
   };
 
   while (!queue.empty()) {
@@ -390,11 +394,28 @@ RegularisationResult regularise(Tessellation& t, double length, const std::vecto
     if ((t.vertices[a] - t.vertices[b]).norm() >= length) continue;
     if (!edge_exists(w, a, b)) continue;
     if (try_merge({a, b})) continue;
-    // A pair that cannot merge alone often sits in a cluster of short edges (a tiny face): merge
-    // the whole cluster into one vertex.
-    const auto cluster = short_cluster(a, b);
-    if (cluster.size() > 2 && try_merge(cluster)) continue;
-    ++result.rejected;
+    // A pair that cannot merge alone often sits in a cluster of short edges (a tiny face): grow the
+    // cluster one vertex at a time, nearest first, and merge it whole (at most 8 vertices).
+    std::vector<std::uint32_t> cluster{a, b};
+    while (cluster.size() < 8 && grow(cluster)) {
+      if (try_merge(cluster)) break;
+    }
+  }
+  // Short edges that are left.
+  {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> left;
+    for (std::size_t f = 0; f < faces; ++f) {
+      const Loop& loop = w.loops[f];
+      for (std::size_t k = 0; k < loop.size(); ++k) {
+        std::uint32_t p = loop[k];
+        std::uint32_t q = loop[(k + 1) % loop.size()];
+        if (p > q) std::swap(p, q);
+        if ((t.vertices[p] - t.vertices[q]).norm() < length) left.emplace_back(p, q);
+      }
+    }
+    std::sort(left.begin(), left.end());
+    result.rejected =
+        static_cast<std::size_t>(std::unique(left.begin(), left.end()) - left.begin());
   }
   if (result.collapsed == 0) return result;
 

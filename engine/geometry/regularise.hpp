@@ -11,8 +11,8 @@
 namespace gbm::geometry {
 
 struct RegularisationResult {
-  std::size_t collapsed = 0;  ///< edges collapsed
-  std::size_t rejected = 0;   ///< short edges kept because a collapse would break a grain
+  std::size_t collapsed = 0;  ///< vertices merged away (one per collapsed edge)
+  std::size_t rejected = 0;   ///< distinct edges still shorter than the length (no valid collapse)
 };
 
 /// Collapses edges shorter than `length`, shortest first. The merged vertex minimises the squared

@@ -162,20 +162,20 @@ EdgeFaceStats edge_face_stats(const Tessellation& t) {
   EdgeFaceStats s;
   s.shortest_edge = std::numeric_limits<double>::infinity();
   s.smallest_face = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
   for (std::size_t f = 0; f < t.face_count(); ++f) {
     const auto loop = t.face(f);
     for (std::size_t k = 0; k < loop.size(); ++k) {
-      const std::uint32_t a = loop[k];
-      const std::uint32_t b = loop[(k + 1) % loop.size()];
-      // Every edge is listed by at least two faces; count it from the face where a < b to avoid
-      // double counting in `edges` (each interior edge is still seen from several faces).
-      if (a < b) {
-        s.shortest_edge = std::min(s.shortest_edge, (t.vertices[a] - t.vertices[b]).norm());
-        ++s.edges;
-      }
+      std::uint32_t a = loop[k];
+      std::uint32_t b = loop[(k + 1) % loop.size()];
+      if (a > b) std::swap(a, b);
+      edges.emplace_back(a, b);
+      s.shortest_edge = std::min(s.shortest_edge, (t.vertices[a] - t.vertices[b]).norm());
     }
     s.smallest_face = std::min(s.smallest_face, face_area(t, f));
   }
+  std::sort(edges.begin(), edges.end());
+  s.edges = static_cast<std::size_t>(std::unique(edges.begin(), edges.end()) - edges.begin());
   if (t.face_count() == 0) s.shortest_edge = s.smallest_face = 0.0;
   return s;
 }

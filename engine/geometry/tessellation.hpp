@@ -124,7 +124,7 @@ MorphologyStats morphology_stats(const GrainGeometry& g, const MorphologySpec& t
 struct EdgeFaceStats {
   double shortest_edge = 0;  ///< (m)
   double smallest_face = 0;  ///< (m2)
-  std::size_t edges = 0;
+  std::size_t edges = 0;     ///< distinct edges
 };
 EdgeFaceStats edge_face_stats(const Tessellation& t);
 
