@@ -4,3 +4,4 @@ target_include_directories(gbm_core INTERFACE ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(geometry)
 add_subdirectory(model)
+add_subdirectory(solver)

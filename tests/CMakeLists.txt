@@ -11,12 +11,13 @@ add_executable(gbm_tests
   engine/geometry/test_zoning.cpp
   engine/geometry/test_neper_tess.cpp
   engine/model/test_model.cpp
+  engine/solver/test_solver.cpp
   io/test_units.cpp
   io/test_scene.cpp
   io/test_geometry_writer.cpp
   apps/test_tessellate_command.cpp
 )
-target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model Catch2::Catch2 HDF5::HDF5)
+target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_CLI="$<TARGET_FILE:gbm>")

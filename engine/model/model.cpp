@@ -173,6 +173,20 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
   c.state.assign(nc, ContactState::intact);
   c.failure_cycle.assign(nc, -1);
   c.failure_time.assign(nc, std::nan(""));
+  auto& cf = m.contact_faces;
+  cf.contact_offsets = mesh.pair_offsets;
+  cf.triangle_offsets.push_back(0);
+  for (const std::uint32_t f : mesh.shared_faces) {
+    for (std::uint32_t k = mesh.face_triangle_offsets[f]; k < mesh.face_triangle_offsets[f + 1]; ++k) {
+      cf.a0.push_back(mesh.front_triangles[k][0]);
+      cf.a1.push_back(mesh.front_triangles[k][1]);
+      cf.a2.push_back(mesh.front_triangles[k][2]);
+      cf.b0.push_back(mesh.back_triangles[k][0]);
+      cf.b1.push_back(mesh.back_triangles[k][1]);
+      cf.b2.push_back(mesh.back_triangles[k][2]);
+    }
+    cf.triangle_offsets.push_back(static_cast<std::uint32_t>(cf.a0.size()));
+  }
   m.rebuild_gather();
   return m;
 }

@@ -22,19 +22,15 @@
 #include <vector>
 
 #include "engine/geometry/zoning.hpp"
+#include "kernels/contact_law.hpp"
 #include "engine/model/material.hpp"
 
 namespace gbm::model {
 
 inline constexpr std::uint32_t invalid_id = std::numeric_limits<std::uint32_t>::max();
 
-/// State of a sub-contact.
-enum class ContactState : std::uint8_t {
-  intact = 0,          ///< bonded, with its tensile strength and cohesion
-  broken_tension = 1,  ///< a microcrack, broken in tension
-  broken_shear = 2,    ///< a microcrack, broken in shear
-  unbonded = 3,        ///< created by contact search: no tension, no cohesion, residual friction
-};
+/// State of a sub-contact (intact, broken_tension, broken_shear, unbonded): the contact law's.
+using ContactState = kernels::ContactState;
 
 struct GridPointStore {
   std::vector<double> x, y, z;         ///< current position (m)
@@ -76,6 +72,16 @@ struct SubContactStore {
   std::size_t size() const { return a.size(); }
 };
 
+/// The shared faces that carry bonded sub-contacts: their sub-contacts (contiguous) and their
+/// triangles on both sides, from which the solver takes each face's current normal.
+struct ContactFaceStore {
+  std::vector<std::uint32_t> contact_offsets;   ///< size faces + 1, into the sub-contacts
+  std::vector<std::uint32_t> triangle_offsets;  ///< size faces + 1, into the triangle columns
+  std::vector<std::uint32_t> a0, a1, a2;        ///< triangle corners on side A (CCW seen from A)
+  std::vector<std::uint32_t> b0, b1, b2;        ///< the same corners on side B
+  std::size_t size() const { return contact_offsets.empty() ? 0 : contact_offsets.size() - 1; }
+};
+
 struct GrainStore {
   std::vector<std::uint32_t> point_offsets;  ///< size grains + 1
   std::vector<std::uint32_t> zone_offsets;   ///< size grains + 1
@@ -86,6 +92,7 @@ struct Model {
   GridPointStore points;
   ZoneStore zones;
   SubContactStore contacts;
+  ContactFaceStore contact_faces;
   GrainStore grains;
   Material material;
   std::vector<std::uint32_t> point_contact_offsets;  ///< size points + 1

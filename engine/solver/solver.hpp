@@ -1,0 +1,113 @@
+#pragma once
+/// @file solver.hpp
+/// The explicit mechanical cycle of bonded deformable grains.
+///
+/// One cycle: [zones: strain, objective stress update, corner forces] and [sub-contacts: relative
+/// displacement, contact law, forces] run concurrently (they read positions and displacement
+/// increments only), then [grid points: gather zone and sub-contact forces in a fixed order, add
+/// boundary and body forces, local non-viscous damping, central differences, boundary conditions],
+/// then [monitors: unbalanced-force ratios, failures, checks]. Each stage is a parallel loop over
+/// independent items, so results are bit-for-bit the same for the serial executor and any thread
+/// count (reductions are summed over fixed blocks in a fixed order).
+///
+/// Quasi-static mode: dt = 1 and every grid point's mass is set from the stiffness it sees so that
+/// the unit step is stable (mass scaling). Dynamic mode: real lumped masses (rho V / 4 per zone
+/// corner) and dt = safety x the smallest critical step 2 sqrt(m / k).
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/geometry/tessellation.hpp"
+#include "engine/model/model.hpp"
+
+namespace gbm::solver {
+
+enum class Mode { quasi_static, dynamic };
+
+/// How one velocity component of the grid points on a tagged boundary is driven.
+enum class Drive : std::uint8_t { free = 0, fixed = 1, velocity = 2 };
+
+struct BoundaryCondition {
+  geometry::Boundary tag = geometry::Boundary::bottom;
+  int component = 2;  ///< 0 = x, 1 = y, 2 = z
+  Drive drive = Drive::fixed;
+  double velocity = 0.0;  ///< prescribed velocity (m per unit time; m/s in dynamic mode)
+};
+
+struct Settings {
+  Mode mode = Mode::quasi_static;
+  double damping = 0.8;  ///< local damping factor alpha, in [0, 1)
+  double safety = 0.5;   ///< dynamic: fraction of the critical step; quasi-static: mass margin
+  int threads = 0;       ///< worker threads; 0 = all hardware threads
+  bool serial = false;   ///< run the stage table on the calling thread (no flow graph)
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses
+  /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
+  /// zone edge in one step (a runaway).
+  double runaway_fraction = 0.25;
+};
+
+struct SolveResult {
+  long cycles = 0;  ///< cycles run by this call
+  bool converged = false;
+  double max_ratio = 0;   ///< largest unbalanced grid-point force / mean grid-point force (Eq. 9)
+  double mean_ratio = 0;  ///< mean unbalanced force / mean grid-point force
+};
+
+/// A sub-contact that failed.
+struct Failure {
+  std::uint32_t sub_contact = 0;
+  long cycle = 0;
+  double time = 0;
+  model::ContactState mode = model::ContactState::broken_tension;
+};
+
+/// Thrown when cycling meets a NaN, an inverted zone or a runaway; the message names the item, the
+/// cycle and the values.
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Solver {
+ public:
+  /// Validates material and settings (InputError naming the key, value, unit and range, before any
+  /// cycling), sets masses and the time step.
+  Solver(model::Model& model, const Settings& settings, std::vector<BoundaryCondition> conditions);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  /// Runs n cycles. @throws SolverError.
+  void cycle(long n = 1);
+  /// Cycles until the max ratio is below `ratio_target` (checked every 10 cycles) or `max_cycles`.
+  SolveResult solve(double ratio_target, long max_cycles);
+
+  double time_step() const;
+  double time() const;
+  long cycles() const;
+  double max_ratio() const;
+  double mean_ratio() const;
+  /// Kinetic energy with the inertial masses (J).
+  double kinetic_energy() const;
+  /// Elastic energy stored in zones and intact or compressed sub-contacts (J).
+  double strain_energy() const;
+  /// Sum of boundary reaction forces on grid points of `tag` (N): the force the boundary exerts.
+  Eigen::Vector3d boundary_force(geometry::Boundary tag) const;
+  /// Failures so far, in the order they happened (within a cycle, by sub-contact id).
+  const std::vector<Failure>& failures() const;
+  /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.
+  void set_velocity(geometry::Boundary tag, int component, double velocity);
+  /// The cycle's stage graph in DOT form.
+  std::string graph_dot() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gbm::solver

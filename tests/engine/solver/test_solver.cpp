@@ -1,0 +1,145 @@
+// Tests of engine/solver: stage graph, executors, thread determinism, run-time checks, validation.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/solver/solver.hpp"
+#include "engine/solver/step_graph.hpp"
+
+using namespace gbm;
+
+namespace {
+
+/// A small bonded Laguerre box, fan-zoned.
+model::Model small_model(int grains = 40) {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = grains;
+  spec.grains.morphology.iterations = 4;
+  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
+                            model::Material{});
+}
+
+std::vector<solver::BoundaryCondition> platens(double velocity) {
+  using geometry::Boundary;
+  using solver::Drive;
+  return {{Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
+          {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
+          {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, velocity}};
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("The cycle's stage graph runs zones and sub-contacts concurrently", "[solver][fast]") {
+  model::Model m = small_model();
+  solver::Solver s(m, solver::Settings{}, platens(-1e-9));
+  const std::string dot = s.graph_dot();
+  CHECK(dot.find("zones") != std::string::npos);
+  // zones (s0) and sub_contacts (s1) both lead to grid_points (s2), which leads to monitors (s3);
+  // there is no edge between zones and sub_contacts.
+  CHECK(dot.find("s0 -> s2") != std::string::npos);
+  CHECK(dot.find("s1 -> s2") != std::string::npos);
+  CHECK(dot.find("s2 -> s3") != std::string::npos);
+  CHECK(dot.find("s0 -> s1") == std::string::npos);
+}
+
+TEST_CASE("A step graph rejects concurrent stages that write the same data", "[solver][fast]") {
+  std::vector<solver::Stage> ok{{"a", [] {}, {"x"}, {"y"}, {}}, {"b", [] {}, {"y"}, {"z"}, {}}};
+  solver::StepGraph chain(ok);
+  REQUIRE(chain.edges().size() == 1);
+  CHECK(chain.edges()[0] == std::make_pair<std::size_t, std::size_t>(0, 1));
+  // Two stages writing the same data are ordered (an edge), never concurrent.
+  std::vector<solver::Stage> both{{"a", [] {}, {}, {"y"}, {}}, {"b", [] {}, {}, {"y"}, {}}};
+  solver::StepGraph ordered(both);
+  CHECK(ordered.edges().size() == 1);
+}
+
+TEST_CASE("Cycling is bit-identical for the serial executor, 1 thread and 2 threads",
+          "[solver][fast]") {
+  auto run = [](bool serial, int threads) {
+    model::Model m = small_model();
+    solver::Settings settings;
+    settings.serial = serial;
+    settings.threads = threads;
+    solver::Solver s(m, settings, platens(-2e-9));
+    s.cycle(300);
+    return m;
+  };
+  const model::Model serial = run(true, 1);
+  const model::Model one = run(false, 1);
+  const model::Model two = run(false, 2);
+  for (const model::Model* other : {&one, &two}) {
+    CHECK(same_bits(serial.points.x, other->points.x));
+    CHECK(same_bits(serial.points.z, other->points.z));
+    CHECK(same_bits(serial.points.vz, other->points.vz));
+    CHECK(same_bits(serial.zones.szz, other->zones.szz));
+    CHECK(same_bits(serial.contacts.sn, other->contacts.sn));
+    CHECK(same_bits(serial.contacts.tx, other->contacts.tx));
+  }
+  // The loading did something.
+  double largest = 0.0;
+  for (double v : serial.zones.szz) largest = std::max(largest, std::abs(v));
+  CHECK(largest > 0.0);
+}
+
+TEST_CASE("Compression between platens relaxes towards equilibrium", "[solver][fast]") {
+  model::Model m = small_model();
+  solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+  s.cycle(200);
+  s.set_velocity(geometry::Boundary::top, 2, 0.0);
+  const solver::SolveResult r = s.solve(1e-5, 20000);
+  INFO("max ratio " << r.max_ratio << " after " << r.cycles << " cycles");
+  CHECK(r.converged);
+  // Top and bottom reactions balance; the top pushes down on the specimen.
+  const Eigen::Vector3d top = s.boundary_force(geometry::Boundary::top);
+  const Eigen::Vector3d bottom = s.boundary_force(geometry::Boundary::bottom);
+  CHECK(top.z() < 0);
+  CHECK(top.z() == Approx(-bottom.z()).epsilon(1e-3));
+}
+
+TEST_CASE("Impossible parameters are rejected before cycling", "[solver][fast]") {
+  model::Model m = small_model(10);
+  m.material.grain.poisson = 0.5;
+  m.material.contact.normal_stiffness = -1;
+  solver::Settings settings;
+  settings.damping = 1.0;
+  try {
+    solver::Solver s(m, settings, {});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    std::vector<std::string> keys;
+    for (const auto& d : e.diagnostics()) keys.push_back(d.key);
+    CHECK(std::find(keys.begin(), keys.end(), "material.grain.poisson") != keys.end());
+    CHECK(std::find(keys.begin(), keys.end(), "material.contact.normal_stiffness") != keys.end());
+    CHECK(std::find(keys.begin(), keys.end(), "solver.damping") != keys.end());
+    for (const auto& d : e.diagnostics()) {
+      CHECK(!d.range.empty());
+      CHECK(!d.value.empty());
+    }
+  }
+}
+
+TEST_CASE("A runaway stops the run with an error naming the grid point and the cycle",
+          "[solver][fast]") {
+  model::Model m = small_model(10);
+  solver::Solver s(m, solver::Settings{}, platens(-1.0));  // 1 m per step: far beyond any zone
+  try {
+    s.cycle(5);
+    FAIL("no error");
+  } catch (const solver::SolverError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("cycle 1") != std::string::npos);
+    CHECK(what.find("grid point") != std::string::npos);
+  }
+}
