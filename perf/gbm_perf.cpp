@@ -2,6 +2,9 @@
 /// Benchmarks that print JSON. `gbm-perf tessellate`: Laguerre tessellation, regularisation and fan
 /// zoning of the default 5,300-grain cylinder; wall time (median of --repeat runs), peak memory,
 /// counts, throughput, and the machine's memory bandwidth from a triad loop for reference.
+/// `gbm-perf cycle`: mechanical cycles of the bonded default cylinder between platens, at 1 thread
+/// and at --threads N; cycles per second, ns per zone and per sub-contact, bytes moved per cycle
+/// and the fraction of the triad bandwidth roofline reached.
 
 #include <sys/resource.h>
 
@@ -16,6 +19,8 @@
 
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
 
 namespace {
@@ -50,19 +55,7 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"gbm-perf: benchmarks printing JSON"};
-  app.require_subcommand(1);
-  int grains = 5300;
-  int repeat = 3;
-  std::uint64_t seed = 1;
-  auto* tess = app.add_subcommand(
-      "tessellate", "tessellation + regularisation + fan zoning of the default cylinder");
-  tess->add_option("--grains", grains, "number of grains")->capture_default_str();
-  tess->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
-  tess->add_option("--seed", seed, "tessellation seed")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-
+int tessellate_benchmark(int grains, int repeat, std::uint64_t seed) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   scene.specimen.grains.seed = seed;
@@ -82,9 +75,9 @@ int main(int argc, char** argv) {
   }
   const double wall = median(total_s);
   const double bandwidth = triad_bandwidth();
-  std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) +
-                           mesh.zones.size() * 20 + mesh.pair_front.size() * 16 +
-                           mesh.front_triangles.size() * 24;
+  const std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) +
+                                 mesh.zones.size() * 20 + mesh.pair_front.size() * 16 +
+                                 mesh.front_triangles.size() * 24;
   std::cout << "{\n"
             << fmt::format(
                    "  \"benchmark\": \"tessellate\",\n  \"grains\": {},\n  \"faces\": {},\n",
@@ -98,6 +91,7 @@ int main(int argc, char** argv) {
             << fmt::format("  \"wall_s_min\": {:.4f},\n  \"wall_s_max\": {:.4f},\n",
                            *std::min_element(total_s.begin(), total_s.end()),
                            *std::max_element(total_s.begin(), total_s.end()))
+            << fmt::format("  \"geometry_threads\": {},\n", gbm::geometry::geometry_threads())
             << fmt::format("  \"grains_per_s\": {:.1f},\n  \"zones_per_s\": {:.1f},\n",
                            static_cast<double>(t.grain_count()) / wall,
                            static_cast<double>(mesh.zones.size()) / wall)
@@ -110,7 +104,96 @@ int main(int argc, char** argv) {
             << fmt::format("  \"mesh_bytes_per_s_over_bandwidth\": {:.3g},\n",
                            static_cast<double>(mesh_bytes) / wall / (bandwidth * 1e9))
             << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", peak_rss_mib())
-            << fmt::format("  \"targets\": {{\"wall_s_max\": 10, \"peak_rss_MiB_max\": 1024}}\n")
+            << "  \"targets\": {\"wall_s_max\": 10, \"peak_rss_MiB_max\": 1024}\n"
             << "}\n";
   return 0;
+}
+
+/// Cycles per second of the bonded specimen compressed between platens, median of `repeat` runs.
+double cycle_rate(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material,
+                  int threads, int cycles, int repeat, std::size_t* bytes) {
+  using gbm::geometry::Boundary;
+  using gbm::solver::Drive;
+  std::vector<double> rates;
+  for (int r = 0; r < std::max(repeat, 1); ++r) {
+    gbm::model::Model model = gbm::model::build_model(mesh, material);
+    gbm::solver::Settings settings;
+    settings.threads = threads;
+    gbm::solver::Solver solver(
+        model, settings,
+        {{Boundary::bottom, 2, Drive::fixed, 0.0}, {Boundary::top, 2, Drive::velocity, -1e-9}});
+    solver.cycle(20);  // warm-up
+    const auto start = std::chrono::steady_clock::now();
+    solver.cycle(cycles);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rates.push_back(cycles / s);
+    if (bytes) *bytes = solver.bytes_per_cycle();
+  }
+  return median(rates);
+}
+
+int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
+  std::size_t bytes = 0;
+  const double one = cycle_rate(mesh, scene.material, 1, cycles, repeat, &bytes);
+  const double many =
+      threads > 1 ? cycle_rate(mesh, scene.material, threads, cycles, repeat, nullptr) : one;
+  const double bandwidth = triad_bandwidth();
+  const double best = std::max(one, many);
+  const double achieved = static_cast<double>(bytes) * best / 1e9;
+  std::cout
+      << "{\n"
+      << "  \"benchmark\": \"cycle\",\n"
+      << fmt::format(
+             "  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n  \"grid_points\": "
+             "{},\n",
+             t.grain_count(), mesh.zones.size(), mesh.pair_front.size(), mesh.points.size())
+      << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"repeat\": {},\n", threads, cycles,
+                     repeat)
+      << fmt::format(
+             "  \"cycles_per_s_1\": {:.2f},\n  \"cycles_per_s\": {:.2f},\n  \"speedup\": {:.3f},\n",
+             one, many, many / one)
+      << fmt::format(
+             "  \"ns_per_zone\": {:.2f},\n  \"ns_per_sub_contact\": {:.2f},\n",
+             1e9 / (best * static_cast<double>(mesh.zones.size())),
+             1e9 / (best * static_cast<double>(std::max<std::size_t>(mesh.pair_front.size(), 1))))
+      << fmt::format("  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n",
+                     best * static_cast<double>(mesh.zones.size()),
+                     best * static_cast<double>(mesh.pair_front.size()))
+      << fmt::format("  \"bytes_per_cycle\": {},\n  \"achieved_GBps\": {:.3f},\n", bytes, achieved)
+      << fmt::format("  \"bandwidth_GBps\": {:.2f},\n  \"roofline_fraction\": {:.4f},\n", bandwidth,
+                     achieved / bandwidth)
+      << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", peak_rss_mib())
+      << "  \"targets\": {\"speedup_2_threads_min\": 1.8, \"roofline_fraction_min\": 0.3, "
+         "\"peak_rss_MiB_max\": 2048}\n"
+      << "}\n";
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"gbm-perf: benchmarks printing JSON"};
+  app.require_subcommand(1);
+  int grains = 5300;
+  int repeat = 3;
+  std::uint64_t seed = 1;
+  auto* tess = app.add_subcommand(
+      "tessellate", "tessellation + regularisation + fan zoning of the default cylinder");
+  tess->add_option("--grains", grains, "number of grains")->capture_default_str();
+  tess->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
+  tess->add_option("--seed", seed, "tessellation seed")->capture_default_str();
+  int threads = 2;
+  int cycles = 200;
+  auto* cyc = app.add_subcommand("cycle", "mechanical cycles of the bonded default cylinder");
+  cyc->add_option("--grains", grains, "number of grains")->capture_default_str();
+  cyc->add_option("--threads", threads, "threads of the second measurement (the first uses 1)")
+      ->capture_default_str();
+  cyc->add_option("--cycles", cycles, "timed cycles per run")->capture_default_str();
+  cyc->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (*tess) return tessellate_benchmark(grains, repeat, seed);
+  return cycle_benchmark(grains, threads, cycles, repeat);
 }

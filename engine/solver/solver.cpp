@@ -621,6 +621,30 @@ void Solver::set_velocity(geometry::Boundary tag, int component, double velocity
   }
 }
 
+std::size_t Solver::bytes_per_cycle() const {
+  const auto& im = *impl_;
+  const std::size_t np = im.m.points.size();
+  const std::size_t nz = im.m.zones.size();
+  const std::size_t nc = im.m.contacts.size();
+  const std::size_t nt = im.m.contact_faces.a0.size();
+  const std::size_t d = sizeof(double);
+  const std::size_t u = sizeof(std::uint32_t);
+  std::size_t bytes = 0;
+  // zones: positions and increments (6 per point), node ids, moduli, stress in and out, corner
+  // forces
+  bytes += np * 6 * d + nz * (4 * u + 2 * d + 12 * d + 12 * d + 1);
+  // face normals: both sides' triangle corners and the positions they read
+  bytes += nt * 6 * u + im.m.contact_faces.size() * 3 * d;
+  // sub-contacts: ids, weights, area, normal (in and out), stress and strength (in and out), forces
+  bytes += nc * (4 * u + 3 * d + d + 6 * d + 2 * 8 * d + 3 * d + 1 + 1);
+  // grid points: gather lists, forces read back, position/velocity/increment (in and out), masses,
+  // drives, unbalanced force
+  bytes += (np + 1) * u + im.point_corners.size() * u + 12 * nz * d;
+  bytes += (np + 1) * u + im.m.point_contacts.size() * u + 3 * nc * d;
+  bytes += np * (3 * 2 * d + 3 * 2 * d + 3 * d + 2 * d + 3 + 3 * d + 3 * d + 1);
+  return bytes;
+}
+
 double Solver::kinetic_energy() const {
   const auto& p = impl_->m.points;
   double e = 0.0;

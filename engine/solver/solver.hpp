@@ -102,6 +102,10 @@ class Solver {
   const std::vector<Failure>& failures() const;
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.
   void set_velocity(geometry::Boundary tag, int component, double velocity);
+  /// Compulsory memory traffic of one cycle (bytes): every array a stage reads counted once, every
+  /// array it writes once more (read-modify-write arrays twice); gathers through index lists count
+  /// the indices too. A lower bound on what a cycle moves between memory and the cores.
+  std::size_t bytes_per_cycle() const;
   /// The cycle's stage graph in DOT form.
   std::string graph_dot() const;
 
