@@ -16,6 +16,7 @@
 #include "engine/core/diagnostics.hpp"
 #include "engine/solver/step_graph.hpp"
 #include "kernels/contact_law.hpp"
+#include "kernels/grid_point.hpp"
 #include "kernels/tetrahedron.hpp"
 
 namespace gbm::solver {
@@ -319,20 +320,19 @@ void Solver::Impl::set_masses() {
   mass.assign(np, 0.0);
   inverse_mass.assign(np, 0.0);
   if (settings.mode == Mode::quasi_static) {
-    // dt = 1; a single spring-mass is stable for dt < 2 sqrt(m / k). m = k / (safety^2) x 1/4
-    // x 4...: m = k (dt / (2 safety))^2, so with safety 0.5 the unit step is at half the critical
-    // step of the grid point's own stiffness, which leaves room for the coupling between
-    // neighbours.
+    // dt = 1 and kernels::stable_mass (m = 2 k dt^2, stable for any assembly of zones and springs,
+    // see grid_point.hpp), scaled by (0.5 / safety)^2 so the default safety 0.5 is that rule.
     dt = 1.0;
-    for (std::size_t p = 0; p < np; ++p) {
-      mass[p] = stiffness[p] * std::pow(dt / (2.0 * settings.safety), 2);
-    }
+    const double scale = std::pow(0.5 / settings.safety, 2);
+    for (std::size_t p = 0; p < np; ++p) mass[p] = scale * kernels::stable_mass(stiffness[p], dt);
   } else {
+    // Real masses; dt = safety x the smallest critical step sqrt(m / k) of grid_point.hpp (which
+    // already allows for the coupling of a grid point to its neighbours).
     double critical = std::numeric_limits<double>::infinity();
     for (std::size_t p = 0; p < np; ++p) {
       mass[p] = real_mass[p];
       if (stiffness[p] > 0 && mass[p] > 0)
-        critical = std::min(critical, 2.0 * std::sqrt(mass[p] / stiffness[p]));
+        critical = std::min(critical, kernels::critical_time_step(mass[p], stiffness[p]));
     }
     dt = settings.safety * (std::isfinite(critical) ? critical : 1.0);
   }
@@ -643,6 +643,28 @@ std::size_t Solver::bytes_per_cycle() const {
   bytes += (np + 1) * u + im.m.point_contacts.size() * u + 3 * nc * d;
   bytes += np * (3 * 2 * d + 3 * 2 * d + 3 * d + 2 * d + 3 + 3 * d + 3 * d + 1);
   return bytes;
+}
+
+void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, double velocity) {
+  auto& im = *impl_;
+  std::vector<Diagnostic> d;
+  if (point >= im.m.points.size()) {
+    d.push_back(Diagnostic{"", 0, 0, "point", std::to_string(point), "",
+                           "< " + std::to_string(im.m.points.size()), "no such grid point"});
+  }
+  if (component < 0 || component > 2) {
+    d.push_back(Diagnostic{"", 0, 0, "component", std::to_string(component), "", "0, 1 or 2",
+                           "a drive acts on x (0), y (1) or z (2)"});
+  }
+  if (!std::isfinite(velocity)) {
+    d.push_back(Diagnostic{"", 0, 0, "velocity", number(velocity), "velocity (m/s)", "finite",
+                           "a prescribed velocity must be finite"});
+  }
+  if (!d.empty()) throw InputError(std::move(d));
+  auto& drives = component == 0 ? im.drive_x : component == 1 ? im.drive_y : im.drive_z;
+  auto& prescribed = component == 0 ? im.drive_vx : component == 1 ? im.drive_vy : im.drive_vz;
+  drives[point] = static_cast<std::uint8_t>(drive);
+  prescribed[point] = drive == Drive::velocity ? velocity : 0.0;
 }
 
 double Solver::kinetic_energy() const {

@@ -102,6 +102,13 @@ class Solver {
   const std::vector<Failure>& failures() const;
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.
   void set_velocity(geometry::Boundary tag, int component, double velocity);
+  /// Drives one velocity component of one grid point from the next cycle on, whatever its tags:
+  /// Drive::velocity prescribes `velocity`, Drive::fixed holds it (velocity 0), Drive::free
+  /// releases it. This is how a field that varies from point to point is imposed (a linear
+  /// displacement field, a rigid rotation). The reaction of a driven point is added to
+  /// boundary_force() of every tag it has, as for tagged drives; an untagged point's is not
+  /// reported. @throws InputError for a point or component out of range or a non-finite velocity.
+  void set_point_drive(std::uint32_t point, int component, Drive drive, double velocity = 0.0);
   /// Compulsory memory traffic of one cycle (bytes): every array a stage reads counted once, every
   /// array it writes once more (read-modify-write arrays twice); gathers through index lists count
   /// the indices too. A lower bound on what a cycle moves between memory and the cores.
