@@ -12,10 +12,11 @@
 namespace gbm::io {
 
 /// Writes DIR/geometry.h5 and DIR/geometry.xdmf (DIR is created if missing). `scene_text` and
-/// `build` are stored as root attributes. The file is written to a temporary name and renamed, so an
-/// interrupted run never leaves a half-written geometry.h5.
+/// `build` are stored as root attributes. The file is written to a temporary name and renamed, so
+/// an interrupted run never leaves a half-written geometry.h5.
 /// @throws std::runtime_error naming the path when writing fails.
-void write_geometry(const std::string& dir, const geometry::Tessellation& t, const geometry::Mesh& m,
-                    const std::string& scene_text, const std::string& build);
+void write_geometry(const std::string& dir, const geometry::Tessellation& t,
+                    const geometry::Mesh& m, const std::string& scene_text,
+                    const std::string& build);
 
 }  // namespace gbm::io

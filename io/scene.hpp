@@ -16,7 +16,7 @@
 namespace gbm::io {
 
 struct Scene {
-  std::string name = "default";     ///< [scene] name
+  std::string name = "default";      ///< [scene] name
   std::string source = "<default>";  ///< file the scene was read from
   std::string text;                  ///< the scene text as read (recorded in output files)
   geometry::SpecimenSpec specimen;

@@ -16,8 +16,11 @@ add_executable(gbm_tests
   io/test_scene.cpp
   io/test_geometry_writer.cpp
   apps/test_tessellate_command.cpp
+  kernels/test_tetrahedron.cpp
+  kernels/test_contact_law.cpp
+  kernels/test_grid_point.cpp
 )
-target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver Catch2::Catch2 HDF5::HDF5)
+target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_kernels Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_CLI="$<TARGET_FILE:gbm>")
