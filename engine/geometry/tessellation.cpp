@@ -340,6 +340,17 @@ bool key_position(const std::vector<std::int64_t>& key, const SeedSet& seeds,
   return true;
 }
 
+/// Stores each grain's face list (sorted ascending) as the tessellation's grain CSR.
+void set_grain_faces(Tessellation& t, std::vector<std::vector<std::uint32_t>>& grain_faces) {
+  t.grain_face_offsets.assign(1, 0);
+  t.grain_faces.clear();
+  for (auto& list : grain_faces) {
+    std::sort(list.begin(), list.end());
+    t.grain_faces.insert(t.grain_faces.end(), list.begin(), list.end());
+    t.grain_face_offsets.push_back(static_cast<std::uint32_t>(t.grain_faces.size()));
+  }
+}
+
 /// Turns clipped cells into a tessellation with shared vertices and faces.
 Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds,
                       const ConvexDomain& domain) {
@@ -445,12 +456,7 @@ Tessellation assemble(const std::vector<ConvexCell>& cells, const SeedSet& seeds
       grain_faces[g].push_back(face);
     }
   }
-  t.grain_face_offsets.push_back(0);
-  for (auto& list : grain_faces) {
-    std::sort(list.begin(), list.end());
-    t.grain_faces.insert(t.grain_faces.end(), list.begin(), list.end());
-    t.grain_face_offsets.push_back(static_cast<std::uint32_t>(t.grain_faces.size()));
-  }
+  set_grain_faces(t, grain_faces);
   return t;
 }
 
@@ -543,12 +549,7 @@ Tessellation explicit_polyhedra(const DomainSpec& spec) {
     if (normal.z() > 1.0 - 1e-9 && at_top) t.face_boundary[f] = Boundary::top;
     if (normal.z() < -1.0 + 1e-9 && at_bottom) t.face_boundary[f] = Boundary::bottom;
   }
-  t.grain_face_offsets.push_back(0);
-  for (auto& list : grain_faces) {
-    std::sort(list.begin(), list.end());
-    t.grain_faces.insert(t.grain_faces.end(), list.begin(), list.end());
-    t.grain_face_offsets.push_back(static_cast<std::uint32_t>(t.grain_faces.size()));
-  }
+  set_grain_faces(t, grain_faces);
   return t;
 }
 
