@@ -16,8 +16,11 @@ option(GBM_BUILD_PERF "Build the benchmarks in perf/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(GBM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # vptr is left out: oneTBB's flow graph destroys a task before a checked downcast of it
+  # (graph_task::destruct_and_deallocate), which the vptr check reports although nothing is read.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
