@@ -12,6 +12,7 @@ add_executable(gbm_tests
   engine/geometry/test_neper_tess.cpp
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
+  engine/solver/test_contact_search.cpp
   io/test_units.cpp
   io/test_scene.cpp
   io/test_geometry_writer.cpp
@@ -19,6 +20,7 @@ add_executable(gbm_tests
   kernels/test_tetrahedron.cpp
   kernels/test_contact_law.cpp
   kernels/test_grid_point.cpp
+  kernels/test_proximity.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_kernels Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
