@@ -21,6 +21,8 @@ add_executable(gbm_tests
   kernels/test_contact_law.cpp
   kernels/test_grid_point.cpp
   kernels/test_proximity.cpp
+  verification/test_elastic.cpp
+  verification/test_contact.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_kernels Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
