@@ -282,7 +282,8 @@ void Solver::Impl::setup() {
                     {"unbalanced_force", "zone_status", "contact_event"},
                     {"ratios", "failures"},
                     {}});
-  graph = std::make_unique<StepGraph>(std::move(stages));
+  // A flow graph runs its tasks in the arena it was built in: build it inside ours.
+  arena->execute([&] { graph = std::make_unique<StepGraph>(std::move(stages)); });
 }
 
 void Solver::Impl::set_masses() {
