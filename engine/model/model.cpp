@@ -177,7 +177,8 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
   cf.contact_offsets = mesh.pair_offsets;
   cf.triangle_offsets.push_back(0);
   for (const std::uint32_t f : mesh.shared_faces) {
-    for (std::uint32_t k = mesh.face_triangle_offsets[f]; k < mesh.face_triangle_offsets[f + 1]; ++k) {
+    for (std::uint32_t k = mesh.face_triangle_offsets[f]; k < mesh.face_triangle_offsets[f + 1];
+         ++k) {
       cf.a0.push_back(mesh.front_triangles[k][0]);
       cf.a1.push_back(mesh.front_triangles[k][1]);
       cf.a2.push_back(mesh.front_triangles[k][2]);

@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "engine/geometry/zoning.hpp"
-#include "kernels/contact_law.hpp"
 #include "engine/model/material.hpp"
+#include "kernels/contact_law.hpp"
 
 namespace gbm::model {
 
