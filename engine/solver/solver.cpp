@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/solver/contact_search.hpp"
 #include "engine/solver/step_graph.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/grid_point.hpp"
@@ -86,6 +87,8 @@ struct Solver::Impl {
   std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
 
   std::vector<Failure> failures;
+  std::unique_ptr<ContactSearch> search;
+  long searches = 0;
   std::unique_ptr<tbb::task_arena> arena;
   std::unique_ptr<StepGraph> graph;
 
@@ -113,6 +116,8 @@ struct Solver::Impl {
 
   void validate() const;
   void setup();
+  void size_contact_arrays();
+  void broad_phase_stage();
   void set_masses();
   void zone_stage();
   void contact_stage();
@@ -160,6 +165,13 @@ void Solver::Impl::validate() const {
         "dimensionless", "> 0 and <= 1", "the time-step safety factor must lie in (0, 1]");
   check(settings.threads >= 0, "solver.threads", settings.threads, "", ">= 0",
         "the thread count must not be negative");
+  if (settings.contact_search) {
+    check(settings.skin > 0 && std::isfinite(settings.skin), "solver.skin", settings.skin,
+          "length (m)", "> 0", "contact search needs a positive skin distance");
+    check(settings.contact_gap >= 0 && settings.contact_gap <= 2 * settings.skin,
+          "solver.contact_gap", settings.contact_gap, "length (m)", ">= 0 and <= 2 skin",
+          "the detection gap must lie in [0, 2 skin]");
+  }
   for (const auto& bc : conditions) {
     check(bc.component >= 0 && bc.component <= 2, "boundary.component", bc.component, "",
           "0, 1 or 2", "a boundary condition acts on x (0), y (1) or z (2)");
@@ -175,7 +187,6 @@ void Solver::Impl::validate() const {
 void Solver::Impl::setup() {
   const std::size_t np = m.points.size();
   const std::size_t nz = m.zones.size();
-  const std::size_t nc = m.contacts.size();
   bulk = kernels::bulk_modulus(m.material.grain.young, m.material.grain.poisson);
   shear = kernels::shear_modulus(m.material.grain.young, m.material.grain.poisson);
   contact_params = {m.material.contact.normal_stiffness, m.material.contact.shear_stiffness};
@@ -202,22 +213,7 @@ void Solver::Impl::setup() {
       point_corners[fill[nodes[k][z]]++] = static_cast<std::uint32_t>(4 * z + k);
   }
 
-  const std::size_t nf = m.contact_faces.size();
-  face_nx.assign(nf, 0.0);
-  face_ny.assign(nf, 0.0);
-  face_nz.assign(nf, 0.0);
-  contact_face.assign(nc, model::invalid_id);
-  for (std::size_t f = 0; f < nf; ++f) {
-    for (std::uint32_t k = m.contact_faces.contact_offsets[f];
-         k < m.contact_faces.contact_offsets[f + 1]; ++k) {
-      contact_face[k] = static_cast<std::uint32_t>(f);
-    }
-  }
-  contact_fx.assign(nc, 0.0);
-  contact_fy.assign(nc, 0.0);
-  contact_fz.assign(nc, 0.0);
-  contact_event.assign(nc, 0);
-  contact_block_event.assign(block_count(nc), 0);
+  size_contact_arrays();
 
   dux.assign(np, 0.0);
   duy.assign(np, 0.0);
@@ -262,6 +258,11 @@ void Solver::Impl::setup() {
       settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   arena = std::make_unique<tbb::task_arena>(threads);
   std::vector<Stage> stages;
+  stages.push_back({"broad_phase",
+                    [this] { broad_phase_stage(); },
+                    {"position"},
+                    {"contact_topology", "mass", "time_step"},
+                    [this] { return search && search->needed(m); }});
   stages.push_back({"zones",
                     [this] { zone_stage(); },
                     {"position", "displacement_increment"},
@@ -269,21 +270,50 @@ void Solver::Impl::setup() {
                     {}});
   stages.push_back({"sub_contacts",
                     [this] { contact_stage(); },
-                    {"position", "displacement_increment"},
+                    {"position", "displacement_increment", "contact_topology"},
                     {"contact_stress", "contact_force", "contact_event", "face_normal"},
                     {}});
   stages.push_back({"grid_points",
                     [this] { point_stage(); },
-                    {"corner_force", "contact_force"},
+                    {"corner_force", "contact_force", "contact_topology", "mass", "time_step"},
                     {"position", "velocity", "displacement_increment", "unbalanced_force"},
                     {}});
   stages.push_back({"monitors",
                     [this] { monitor_stage(); },
-                    {"unbalanced_force", "zone_status", "contact_event"},
+                    {"unbalanced_force", "zone_status", "contact_event", "time_step"},
                     {"ratios", "failures"},
                     {}});
   // A flow graph runs its tasks in the arena it was built in: build it inside ours.
   arena->execute([&] { graph = std::make_unique<StepGraph>(std::move(stages)); });
+}
+
+void Solver::Impl::size_contact_arrays() {
+  const std::size_t nc = m.contacts.size();
+  const std::size_t nf = m.contact_faces.size();
+  face_nx.assign(nf, 0.0);
+  face_ny.assign(nf, 0.0);
+  face_nz.assign(nf, 0.0);
+  contact_face.assign(nc, model::invalid_id);
+  for (std::size_t f = 0; f < nf; ++f) {
+    for (std::uint32_t k = m.contact_faces.contact_offsets[f];
+         k < m.contact_faces.contact_offsets[f + 1]; ++k) {
+      contact_face[k] = static_cast<std::uint32_t>(f);
+    }
+  }
+  contact_fx.assign(nc, 0.0);
+  contact_fy.assign(nc, 0.0);
+  contact_fz.assign(nc, 0.0);
+  contact_event.assign(nc, 0);
+  contact_block_event.assign(block_count(nc), 0);
+}
+
+void Solver::Impl::broad_phase_stage() {
+  const SearchResult r = search->search(m);
+  ++searches;
+  if (r.created > 0 || r.retired > 0) {
+    size_contact_arrays();
+    set_masses();
+  }
 }
 
 void Solver::Impl::set_masses() {
@@ -363,6 +393,7 @@ void Solver::Impl::contact_stage() {
   auto& p = m.points;
   auto& c = m.contacts;
   const auto& cf = m.contact_faces;
+  if (search) search->update_normals(m);
   // Current normal of every face from the mid-surface of its two sides.
   for_blocks(cf.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t f = begin; f < end; ++f) {
@@ -552,10 +583,19 @@ void Solver::Impl::monitor_stage() {
 // ---------------------------------------------------------------------------------------------
 
 Solver::Solver(model::Model& model, const Settings& settings,
-               std::vector<BoundaryCondition> conditions)
+               std::vector<BoundaryCondition> conditions, const geometry::Mesh* mesh)
     : impl_(std::make_unique<Impl>(model, settings, std::move(conditions))) {
   impl_->validate();
+  if (settings.contact_search) {
+    if (!mesh) {
+      throw InputError(Diagnostic{"", 0, 0, "solver.contact_search", "true", "", "needs the mesh",
+                                  "contact search needs the zoned mesh of the model"});
+    }
+    impl_->search = std::make_unique<ContactSearch>(model, *mesh, settings.skin,
+                                                    settings.contact_gap, Retirement::search_made);
+  }
   impl_->setup();
+  if (impl_->search) impl_->broad_phase_stage();
 }
 
 Solver::~Solver() = default;
@@ -594,6 +634,9 @@ double Solver::time() const {
 }
 long Solver::cycles() const {
   return impl_->cycle;
+}
+long Solver::contact_searches() const {
+  return impl_->searches;
 }
 double Solver::max_ratio() const {
   return impl_->max_ratio;

@@ -49,6 +49,14 @@ struct Settings {
   /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
   /// zone edge in one step (a runaway).
   double runaway_fraction = 0.25;
+  /// Contact search between grains that were not neighbours (needs the mesh): a broad-phase stage
+  /// runs before the sub-contact stage whenever a grid point has moved more than skin / 2 since the
+  /// last search, creating unbonded sub-contacts within `contact_gap` and retiring search-made ones
+  /// that opened by more than 2 skin. Masses (and the dynamic time step) are recomputed after a
+  /// search that changed the sub-contacts.
+  bool contact_search = false;
+  double skin = 0.0;         ///< (m), > 0 when contact_search is on
+  double contact_gap = 0.0;  ///< (m), in [0, 2 skin]
 };
 
 struct SolveResult {
@@ -77,7 +85,9 @@ class Solver {
  public:
   /// Validates material and settings (InputError naming the key, value, unit and range, before any
   /// cycling), sets masses and the time step.
-  Solver(model::Model& model, const Settings& settings, std::vector<BoundaryCondition> conditions);
+  /// `mesh` (the model's zoned mesh) is needed only when settings.contact_search is on.
+  Solver(model::Model& model, const Settings& settings, std::vector<BoundaryCondition> conditions,
+         const geometry::Mesh* mesh = nullptr);
   ~Solver();
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
@@ -98,6 +108,8 @@ class Solver {
   double strain_energy() const;
   /// Sum of boundary reaction forces on grid points of `tag` (N): the force the boundary exerts.
   Eigen::Vector3d boundary_force(geometry::Boundary tag) const;
+  /// Contact searches run so far (the broad-phase stage's activations, plus the first one).
+  long contact_searches() const;
   /// Failures so far, in the order they happened (within a cycle, by sub-contact id).
   const std::vector<Failure>& failures() const;
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <tuple>
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/geometry/tessellation.hpp"
@@ -46,11 +47,14 @@ TEST_CASE("The cycle's stage graph runs zones and sub-contacts concurrently", "[
   solver::Solver s(m, solver::Settings{}, platens(-1e-9));
   const std::string dot = s.graph_dot();
   CHECK(dot.find("zones") != std::string::npos);
-  // zones (s0) and sub_contacts (s1) both lead to grid_points (s2), which leads to monitors (s3);
-  // there is no edge between zones and sub_contacts.
+  // broad_phase (s0) leads to sub_contacts (s2); zones (s1) and sub_contacts (s2) both lead to
+  // grid_points (s3), which leads to monitors (s4); there is no edge between zones and
+  // sub_contacts, nor between the broad phase and zones.
   CHECK(dot.find("s0 -> s2") != std::string::npos);
-  CHECK(dot.find("s1 -> s2") != std::string::npos);
+  CHECK(dot.find("s1 -> s3") != std::string::npos);
   CHECK(dot.find("s2 -> s3") != std::string::npos);
+  CHECK(dot.find("s3 -> s4") != std::string::npos);
+  CHECK(dot.find("s1 -> s2") == std::string::npos);
   CHECK(dot.find("s0 -> s1") == std::string::npos);
 }
 
@@ -142,4 +146,77 @@ TEST_CASE("A runaway stops the run with an error naming the grid point and the c
     CHECK(what.find("cycle 1") != std::string::npos);
     CHECK(what.find("grid point") != std::string::npos);
   }
+}
+
+namespace {
+
+/// Two 2.5 mm cubes stacked in z with a gap of 0.05 mm between them, fan-zoned.
+geometry::Mesh separated_cubes() {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::polyhedra;
+  const double e = 0.0025;
+  const double gap = 0.00005;
+  for (int k = 0; k < 2; ++k) {
+    geometry::ConvexPolyhedronSpec cube;
+    const double z0 = k * (e + gap);
+    for (int c = 0; c < 8; ++c) {
+      cube.vertices.emplace_back((c & 1) * e, ((c >> 1) & 1) * e, z0 + ((c >> 2) & 1) * e);
+    }
+    spec.domain.polyhedra.push_back(cube);
+  }
+  return geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+}
+
+}  // namespace
+
+TEST_CASE("With contact search, grains that were apart come into contact and push back",
+          "[solver][fast]") {
+  const geometry::Mesh mesh = separated_cubes();
+  auto press = [&mesh](bool search) {
+    model::Model m = model::build_model(mesh, model::Material{});
+    REQUIRE(m.contacts.size() == 0);  // nothing shared: no bonded sub-contacts
+    solver::Settings settings;
+    settings.contact_search = search;
+    settings.skin = 2e-5;
+    settings.contact_gap = 1e-5;
+    using geometry::Boundary;
+    using solver::Drive;
+    solver::Solver s(m, settings,
+                     {{Boundary::bottom, 0, Drive::fixed, 0},
+                      {Boundary::bottom, 1, Drive::fixed, 0},
+                      {Boundary::bottom, 2, Drive::fixed, 0},
+                      {Boundary::top, 0, Drive::fixed, 0},
+                      {Boundary::top, 1, Drive::fixed, 0},
+                      {Boundary::top, 2, Drive::velocity, -1e-7}},
+                     &mesh);
+    s.cycle(600);  // the top moves down 0.06 mm: it closes the 0.05 mm gap
+    s.set_velocity(Boundary::top, 2, 0.0);
+    s.solve(1e-5, 20000);
+    return std::make_tuple(m.contacts.size(), s.boundary_force(Boundary::top).z(),
+                           s.boundary_force(Boundary::bottom).z(), s.contact_searches());
+  };
+  const auto [contacts, top, bottom, searches] = press(true);
+  INFO("contacts " << contacts << ", top " << top << " N, bottom " << bottom << " N, searches "
+                   << searches);
+  CHECK(searches > 1);
+  CHECK(contacts > 0);
+  // The overlap of about 0.01 mm is held by the unbonded contacts: the platens push on the
+  // specimen.
+  CHECK(top < -1.0);
+  CHECK(bottom == Approx(-top).epsilon(1e-3));
+  // Without contact search the cubes pass through each other: no force.
+  const auto [none, top_free, bottom_free, no_search] = press(false);
+  CHECK(none == 0);
+  CHECK(no_search == 0);
+  CHECK(std::abs(top_free) < 1e-6 * std::abs(top));
+}
+
+TEST_CASE("Contact search needs a mesh and a positive skin", "[solver][fast]") {
+  const geometry::Mesh mesh = separated_cubes();
+  model::Model m = model::build_model(mesh, model::Material{});
+  solver::Settings settings;
+  settings.contact_search = true;
+  CHECK_THROWS_AS(solver::Solver(m, settings, {}, &mesh), InputError);  // skin 0
+  settings.skin = 1e-5;
+  CHECK_THROWS_AS(solver::Solver(m, settings, {}, nullptr), InputError);
 }
