@@ -265,12 +265,7 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,
 
   if (spec.method == SeedMethod::poisson) {
     for (std::size_t i = 0; i < n; ++i) seeds.position.push_back(random_point(domain, random, 0.0));
-    if (report) {
-      report->iterations = 0;
-      std::size_t hidden = 0;
-      const auto cells = laguerre_cells(seeds, domain, &hidden);
-      report->hidden_seeds = hidden;
-    }
+    if (report) report->iterations = 0;  // hidden seeds are counted by tessellate()
     return seeds;
   }
 

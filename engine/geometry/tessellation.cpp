@@ -577,10 +577,8 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     }
     const ConvexDomain domain = make_convex_domain(spec.domain);
     const SeedSet seeds = generate_seeds(spec.grains, domain, &r);
-    std::size_t hidden = 0;
-    const auto cells = laguerre_cells(seeds, domain, &hidden);
-    t = assemble(cells, seeds, domain);
-    r.hidden_seeds = spec.grains.count - t.grain_count();
+    t = assemble(laguerre_cells(seeds, domain), seeds, domain);
+    r.hidden_seeds = spec.grains.count - t.grain_count();  // seeds with no cell in the domain
     t.domain = spec.domain;
     t.domain_planes = domain.planes;
     t.domain_volume = domain.volume;
