@@ -117,6 +117,13 @@ struct Solver::Impl {
   void validate() const;
   void setup();
   void size_contact_arrays();
+  /// The drive and prescribed-velocity columns of one component (0 = x, 1 = y, 2 = z).
+  std::vector<std::uint8_t>& drive_of(int component) {
+    return component == 0 ? drive_x : component == 1 ? drive_y : drive_z;
+  }
+  std::vector<double>& velocity_of(int component) {
+    return component == 0 ? drive_vx : component == 1 ? drive_vy : drive_vz;
+  }
   void broad_phase_stage();
   void set_masses();
   void zone_stage();
@@ -226,8 +233,8 @@ void Solver::Impl::setup() {
   drive_vz.assign(np, 0.0);
   for (const auto& bc : conditions) {
     const std::uint8_t bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(bc.tag));
-    auto& drive = bc.component == 0 ? drive_x : bc.component == 1 ? drive_y : drive_z;
-    auto& velocity = bc.component == 0 ? drive_vx : bc.component == 1 ? drive_vy : drive_vz;
+    auto& drive = drive_of(bc.component);
+    auto& velocity = velocity_of(bc.component);
     for (std::size_t p = 0; p < np; ++p) {
       if (m.points.boundary[p] & bit) {
         drive[p] = static_cast<std::uint8_t>(bc.drive);
@@ -657,8 +664,8 @@ Eigen::Vector3d Solver::boundary_force(geometry::Boundary tag) const {
 void Solver::set_velocity(geometry::Boundary tag, int component, double velocity) {
   auto& im = *impl_;
   const std::uint8_t bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(tag));
-  auto& drive = component == 0 ? im.drive_x : component == 1 ? im.drive_y : im.drive_z;
-  auto& prescribed = component == 0 ? im.drive_vx : component == 1 ? im.drive_vy : im.drive_vz;
+  auto& drive = im.drive_of(component);
+  auto& prescribed = im.velocity_of(component);
   for (std::size_t p = 0; p < im.m.points.size(); ++p) {
     if ((im.m.points.boundary[p] & bit) && drive[p] == static_cast<std::uint8_t>(Drive::velocity))
       prescribed[p] = velocity;
@@ -705,8 +712,8 @@ void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, do
                            "a prescribed velocity must be finite"});
   }
   if (!d.empty()) throw InputError(std::move(d));
-  auto& drives = component == 0 ? im.drive_x : component == 1 ? im.drive_y : im.drive_z;
-  auto& prescribed = component == 0 ? im.drive_vx : component == 1 ? im.drive_vy : im.drive_vz;
+  auto& drives = im.drive_of(component);
+  auto& prescribed = im.velocity_of(component);
   drives[point] = static_cast<std::uint8_t>(drive);
   prescribed[point] = drive == Drive::velocity ? velocity : 0.0;
 }
