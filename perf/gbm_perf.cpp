@@ -109,28 +109,35 @@ int tessellate_benchmark(int grains, int repeat, std::uint64_t seed) {
   return 0;
 }
 
-/// Cycles per second of the bonded specimen compressed between platens, median of `repeat` runs.
-double cycle_rate(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material,
-                  int threads, int cycles, int repeat, std::size_t* bytes) {
+/// One timed run: cycles per second of the bonded specimen compressed between platens, and the
+/// time per cycle of each stage.
+struct CycleRun {
+  double rate = 0;
+  std::size_t bytes = 0;
+  std::vector<gbm::solver::StageTime> stages;
+};
+
+CycleRun cycle_run(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material,
+                   int threads, int cycles) {
   using gbm::geometry::Boundary;
   using gbm::solver::Drive;
-  std::vector<double> rates;
-  for (int r = 0; r < std::max(repeat, 1); ++r) {
-    gbm::model::Model model = gbm::model::build_model(mesh, material);
-    gbm::solver::Settings settings;
-    settings.threads = threads;
-    gbm::solver::Solver solver(
-        model, settings,
-        {{Boundary::bottom, 2, Drive::fixed, 0.0}, {Boundary::top, 2, Drive::velocity, -1e-9}});
-    solver.cycle(20);  // warm-up
-    const auto start = std::chrono::steady_clock::now();
-    solver.cycle(cycles);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    rates.push_back(cycles / s);
-    if (bytes) *bytes = solver.bytes_per_cycle();
+  gbm::model::Model model = gbm::model::build_model(mesh, material);
+  gbm::solver::Settings settings;
+  settings.threads = threads;
+  gbm::solver::Solver solver(
+      model, settings,
+      {{Boundary::bottom, 2, Drive::fixed, 0.0}, {Boundary::top, 2, Drive::velocity, -1e-9}});
+  solver.cycle(20);  // warm-up
+  const auto warm = solver.stage_times();
+  const auto start = std::chrono::steady_clock::now();
+  solver.cycle(cycles);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CycleRun run{cycles / s, solver.bytes_per_cycle(), solver.stage_times()};
+  for (std::size_t i = 0; i < run.stages.size(); ++i) {
+    run.stages[i].seconds -= warm[i].seconds;
+    run.stages[i].runs -= warm[i].runs;
   }
-  return median(rates);
+  return run;
 }
 
 int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
@@ -138,10 +145,31 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
   const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
+  // Runs at 1 and at N threads alternate, so both see the same machine noise; medians reported.
+  std::vector<double> ones, manys;
+  std::vector<std::vector<double>> stage_ms(2);  // per stage: ms per cycle at N threads, per run
+  std::vector<std::string> stage_names;
   std::size_t bytes = 0;
-  const double one = cycle_rate(mesh, scene.material, 1, cycles, repeat, &bytes);
-  const double many =
-      threads > 1 ? cycle_rate(mesh, scene.material, threads, cycles, repeat, nullptr) : one;
+  for (int r = 0; r < std::max(repeat, 1); ++r) {
+    const CycleRun a = cycle_run(mesh, scene.material, 1, cycles);
+    ones.push_back(a.rate);
+    bytes = a.bytes;
+    const CycleRun b = threads > 1 ? cycle_run(mesh, scene.material, threads, cycles) : a;
+    manys.push_back(b.rate);
+    stage_names.clear();
+    stage_ms.resize(b.stages.size());
+    for (std::size_t i = 0; i < b.stages.size(); ++i) {
+      stage_names.push_back(b.stages[i].name);
+      stage_ms[i].push_back(1e3 * b.stages[i].seconds / cycles);
+    }
+  }
+  const double one = median(ones);
+  const double many = median(manys);
+  std::string stages = "{";
+  for (std::size_t i = 0; i < stage_names.size(); ++i) {
+    stages += fmt::format("{}\"{}\": {:.3f}", i ? ", " : "", stage_names[i], median(stage_ms[i]));
+  }
+  stages += "}";
   const double bandwidth = triad_bandwidth();
   const double best = std::max(one, many);
   const double achieved = static_cast<double>(bytes) * best / 1e9;
@@ -164,6 +192,7 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
       << fmt::format("  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n",
                      best * static_cast<double>(mesh.zones.size()),
                      best * static_cast<double>(mesh.pair_front.size()))
+      << fmt::format("  \"stage_ms_per_cycle\": {},\n", stages)
       << fmt::format("  \"bytes_per_cycle\": {},\n  \"achieved_GBps\": {:.3f},\n", bytes, achieved)
       << fmt::format("  \"bandwidth_GBps\": {:.2f},\n  \"roofline_fraction\": {:.4f},\n", bandwidth,
                      achieved / bandwidth)

@@ -657,6 +657,13 @@ const std::vector<Failure>& Solver::failures() const {
 std::string Solver::graph_dot() const {
   return impl_->graph->dot();
 }
+std::vector<StageTime> Solver::stage_times() const {
+  const StepGraph& g = *impl_->graph;
+  std::vector<StageTime> out;
+  for (std::size_t i = 0; i < g.stages().size(); ++i)
+    out.push_back({g.stages()[i].name, g.stage_seconds()[i], g.stage_runs()[i]});
+  return out;
+}
 Eigen::Vector3d Solver::boundary_force(geometry::Boundary tag) const {
   return impl_->reaction[static_cast<std::size_t>(tag)];
 }

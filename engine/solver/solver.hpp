@@ -74,6 +74,13 @@ struct Failure {
   model::ContactState mode = model::ContactState::broken_tension;
 };
 
+/// Time spent in one stage of the cycle.
+struct StageTime {
+  std::string name;
+  double seconds = 0;  ///< wall time in the stage's work (s)
+  long runs = 0;       ///< cycles in which it ran
+};
+
 /// Thrown when cycling meets a NaN, an inverted zone or a runaway; the message names the item, the
 /// cycle and the values.
 class SolverError : public std::runtime_error {
@@ -127,6 +134,9 @@ class Solver {
   std::size_t bytes_per_cycle() const;
   /// The cycle's stage graph in DOT form.
   std::string graph_dot() const;
+  /// Wall time spent in each stage so far (where a cycle's time goes). Zones and sub-contacts run
+  /// concurrently, so their times overlap.
+  std::vector<StageTime> stage_times() const;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 #include "engine/solver/step_graph.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 #include <mutex>
 #include <sstream>
@@ -74,14 +75,15 @@ StepGraph::StepGraph(std::vector<Stage> stages) : stages_(std::move(stages)) {
       }
     }
   }
+  seconds_.assign(n, 0.0);
+  runs_.assign(n, 0);
   flow_ = std::make_unique<Flow>();
   for (std::size_t i = 0; i < n; ++i) {
-    Stage* stage = &stages_[i];
     Flow* flow = flow_.get();
     flow_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-        flow_->graph, [stage, flow](const tbb::flow::continue_msg&) {
+        flow_->graph, [this, i, flow](const tbb::flow::continue_msg&) {
           try {
-            if (!stage->active || stage->active()) stage->run();
+            run_stage(i);
           } catch (...) {
             std::lock_guard<std::mutex> lock(flow->error_mutex);
             if (!flow->error) flow->error = std::current_exception();
@@ -101,10 +103,17 @@ StepGraph::StepGraph(std::vector<Stage> stages) : stages_(std::move(stages)) {
 
 StepGraph::~StepGraph() = default;
 
+void StepGraph::run_stage(std::size_t i) {
+  Stage& stage = stages_[i];
+  if (stage.active && !stage.active()) return;
+  const auto start = std::chrono::steady_clock::now();
+  stage.run();
+  seconds_[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ++runs_[i];
+}
+
 void StepGraph::run_serial() {
-  for (auto& stage : stages_) {
-    if (!stage.active || stage.active()) stage.run();
-  }
+  for (std::size_t i = 0; i < stages_.size(); ++i) run_stage(i);
 }
 
 void StepGraph::run_graph() {

@@ -8,6 +8,7 @@
 /// write the same data are rejected when the graph is built. The same table drives a serial
 /// executor (table order) and a oneTBB flow graph (one continue_node per stage), and prints as DOT.
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,6 +43,11 @@ class StepGraph {
   /// Edges as pairs (from, to) of stage indices.
   const std::vector<std::pair<std::size_t, std::size_t>>& edges() const { return edges_; }
   const std::vector<Stage>& stages() const { return stages_; }
+  /// Wall time (s) spent in each stage's work so far, in table order. Concurrent stages overlap,
+  /// so the sum can exceed the elapsed time; skipped stages add nothing.
+  const std::vector<double>& stage_seconds() const { return seconds_; }
+  /// Times each stage ran (skipped ones excluded), in table order.
+  const std::vector<long>& stage_runs() const { return runs_; }
   /// The graph in Graphviz DOT form.
   std::string dot() const;
 
@@ -49,7 +55,10 @@ class StepGraph {
   struct Flow;
   std::vector<Stage> stages_;
   std::vector<std::pair<std::size_t, std::size_t>> edges_;
+  std::vector<double> seconds_;  // written only by the stage's own node, read after a cycle
+  std::vector<long> runs_;
   std::unique_ptr<Flow> flow_;
+  void run_stage(std::size_t i);
 };
 
 }  // namespace gbm::solver

@@ -69,6 +69,26 @@ TEST_CASE("A step graph rejects concurrent stages that write the same data", "[s
   CHECK(ordered.edges().size() == 1);
 }
 
+TEST_CASE("A step graph counts the runs and time of each stage, skipping inactive ones",
+          "[solver][fast]") {
+  bool on = false;
+  long work = 0;
+  std::vector<solver::Stage> stages{
+      {"always", [&work] { ++work; }, {}, {"x"}, {}},
+      {"sometimes", [&work] { work += 100; }, {"x"}, {"y"}, [&on] { return on; }}};
+  solver::StepGraph g(stages);
+  g.run_serial();
+  g.run_graph();
+  on = true;
+  g.run_graph();
+  CHECK(work == 103);
+  REQUIRE(g.stage_runs().size() == 2);
+  CHECK(g.stage_runs()[0] == 3);
+  CHECK(g.stage_runs()[1] == 1);
+  CHECK(g.stage_seconds()[0] >= 0.0);
+  CHECK(g.stage_seconds()[1] >= 0.0);
+}
+
 TEST_CASE("Cycling is bit-identical for the serial executor, 1 thread and 2 threads",
           "[solver][fast]") {
   auto run = [](bool serial, int threads) {
