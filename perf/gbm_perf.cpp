@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -109,62 +111,83 @@ int tessellate_benchmark(int grains, int repeat, std::uint64_t seed) {
   return 0;
 }
 
-/// One timed run: cycles per second of the bonded specimen compressed between platens, and the
-/// time per cycle of each stage.
-struct CycleRun {
-  double rate = 0;
-  std::size_t bytes = 0;
-  std::vector<gbm::solver::StageTime> stages;
-};
+/// A bonded specimen compressed between platens, cycling at a given thread count.
+struct CycleCase {
+  gbm::model::Model model;
+  std::unique_ptr<gbm::solver::Solver> solver;
+  double seconds = 0;  // timed so far
+  long cycles = 0;
+  std::vector<gbm::solver::StageTime> warm;  // stage times at the end of the warm-up
 
-CycleRun cycle_run(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material,
-                   int threads, int cycles) {
-  using gbm::geometry::Boundary;
-  using gbm::solver::Drive;
-  gbm::model::Model model = gbm::model::build_model(mesh, material);
-  gbm::solver::Settings settings;
-  settings.threads = threads;
-  gbm::solver::Solver solver(
-      model, settings,
-      {{Boundary::bottom, 2, Drive::fixed, 0.0}, {Boundary::top, 2, Drive::velocity, -1e-9}});
-  solver.cycle(20);  // warm-up
-  const auto warm = solver.stage_times();
-  const auto start = std::chrono::steady_clock::now();
-  solver.cycle(cycles);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  CycleRun run{cycles / s, solver.bytes_per_cycle(), solver.stage_times()};
-  for (std::size_t i = 0; i < run.stages.size(); ++i) {
-    run.stages[i].seconds -= warm[i].seconds;
-    run.stages[i].runs -= warm[i].runs;
+  CycleCase(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material, int threads)
+      : model(gbm::model::build_model(mesh, material)) {
+    using gbm::geometry::Boundary;
+    using gbm::solver::Drive;
+    gbm::solver::Settings settings;
+    settings.threads = threads;
+    solver = std::make_unique<gbm::solver::Solver>(
+        model, settings,
+        std::vector<gbm::solver::BoundaryCondition>{{Boundary::bottom, 2, Drive::fixed, 0.0},
+                                                    {Boundary::top, 2, Drive::velocity, -1e-9}});
+    solver->cycle(20);  // warm-up
+    warm = solver->stage_times();
   }
-  return run;
-}
+  void run(int n) {
+    const auto start = std::chrono::steady_clock::now();
+    solver->cycle(n);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cycles += n;
+  }
+  double rate() const { return static_cast<double>(cycles) / seconds; }
+  /// Median-free: wall time per timed cycle of each stage (ms).
+  std::vector<double> stage_ms() const {
+    std::vector<double> ms;
+    const auto now = solver->stage_times();
+    for (std::size_t i = 0; i < now.size(); ++i)
+      ms.push_back(1e3 * (now[i].seconds - warm[i].seconds) / static_cast<double>(cycles));
+    return ms;
+  }
+};
 
 int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
   const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
-  // Runs at 1 and at N threads alternate, so both see the same machine noise; medians reported.
+  // Two solvers live side by side, one at 1 thread and one at N; each run times them in
+  // alternating chunks of 10 cycles, so both see the same machine noise (these machines are
+  // noisy) and the speed-up is a ratio measured within one run.
+  constexpr int chunk = 10;
   std::vector<double> ones, manys;
-  std::vector<std::vector<double>> stage_ms(2);  // per stage: ms per cycle at N threads, per run
+  std::vector<std::vector<double>> stage_ms;
   std::vector<std::string> stage_names;
   std::size_t bytes = 0;
+  double model_rss = 0;
   for (int r = 0; r < std::max(repeat, 1); ++r) {
-    const CycleRun a = cycle_run(mesh, scene.material, 1, cycles);
-    ones.push_back(a.rate);
-    bytes = a.bytes;
-    const CycleRun b = threads > 1 ? cycle_run(mesh, scene.material, threads, cycles) : a;
-    manys.push_back(b.rate);
+    CycleCase one(mesh, scene.material, 1);
+    bytes = one.solver->bytes_per_cycle();
+    model_rss = std::max(model_rss, peak_rss_mib());  // mesh + one model, before the second
+    CycleCase many(mesh, scene.material, std::max(threads, 1));
+    for (int done = 0; done < cycles; done += chunk) {
+      const int n = std::min(chunk, cycles - done);
+      one.run(n);
+      many.run(n);
+    }
+    ones.push_back(one.rate());
+    manys.push_back(many.rate());
+    const auto times = many.solver->stage_times();
+    const auto ms = many.stage_ms();
+    stage_ms.resize(ms.size());
     stage_names.clear();
-    stage_ms.resize(b.stages.size());
-    for (std::size_t i = 0; i < b.stages.size(); ++i) {
-      stage_names.push_back(b.stages[i].name);
-      stage_ms[i].push_back(1e3 * b.stages[i].seconds / cycles);
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      stage_names.push_back(times[i].name);
+      stage_ms[i].push_back(ms[i]);
     }
   }
   const double one = median(ones);
   const double many = median(manys);
+  std::vector<double> speedups;
+  for (std::size_t i = 0; i < ones.size(); ++i) speedups.push_back(manys[i] / ones[i]);
   std::string stages = "{";
   for (std::size_t i = 0; i < stage_names.size(); ++i) {
     stages += fmt::format("{}\"{}\": {:.3f}", i ? ", " : "", stage_names[i], median(stage_ms[i]));
@@ -184,7 +207,10 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
                      repeat)
       << fmt::format(
              "  \"cycles_per_s_1\": {:.2f},\n  \"cycles_per_s\": {:.2f},\n  \"speedup\": {:.3f},\n",
-             one, many, many / one)
+             one, many, median(speedups))
+      << fmt::format("  \"speedup_min\": {:.3f},\n  \"speedup_max\": {:.3f},\n",
+                     *std::min_element(speedups.begin(), speedups.end()),
+                     *std::max_element(speedups.begin(), speedups.end()))
       << fmt::format(
              "  \"ns_per_zone\": {:.2f},\n  \"ns_per_sub_contact\": {:.2f},\n",
              1e9 / (best * static_cast<double>(mesh.zones.size())),
@@ -196,7 +222,8 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
       << fmt::format("  \"bytes_per_cycle\": {},\n  \"achieved_GBps\": {:.3f},\n", bytes, achieved)
       << fmt::format("  \"bandwidth_GBps\": {:.2f},\n  \"roofline_fraction\": {:.4f},\n", bandwidth,
                      achieved / bandwidth)
-      << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", peak_rss_mib())
+      << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", model_rss)
+      << fmt::format("  \"peak_rss_two_models_MiB\": {:.1f},\n", peak_rss_mib())
       << "  \"targets\": {\"speedup_2_threads_min\": 1.8, \"roofline_fraction_min\": 0.3, "
          "\"peak_rss_MiB_max\": 2048}\n"
       << "}\n";

@@ -75,8 +75,10 @@ struct Solver::Impl {
   std::vector<double> face_nx, face_ny, face_nz;
   std::vector<std::uint32_t> contact_face;
   std::vector<double> contact_fx, contact_fy, contact_fz;
+  std::vector<double> contact_magnitude;  // |force| of each sub-contact, for the applied force
   std::vector<std::uint8_t> contact_event;
   std::vector<std::uint8_t> contact_block_event;
+  std::vector<double> point_contact_weight;  // signed weight of each gather entry of the model
 
   // Grid-point stage
   std::vector<double> dux, duy, duz;
@@ -312,6 +314,18 @@ void Solver::Impl::size_contact_arrays() {
   contact_fz.assign(nc, 0.0);
   contact_event.assign(nc, 0);
   contact_block_event.assign(block_count(nc), 0);
+  contact_magnitude.assign(nc, 0.0);
+  // The signed weight of every gather entry: -1 on side A, w0..w2 on side B.
+  const auto& c = m.contacts;
+  point_contact_weight.resize(m.point_contacts.size());
+  for (std::size_t k = 0; k < m.point_contacts.size(); ++k) {
+    const std::uint32_t contact = m.point_contacts[k] / 4;
+    const std::uint32_t slot = m.point_contacts[k] % 4;
+    point_contact_weight[k] = slot == 0   ? -1.0
+                              : slot == 1 ? c.w0[contact]
+                              : slot == 2 ? c.w1[contact]
+                                          : c.w2[contact];
+  }
 }
 
 void Solver::Impl::broad_phase_stage() {
@@ -449,10 +463,12 @@ void Solver::Impl::contact_stage() {
       c.tx[i] = s.ts.x();
       c.ty[i] = s.ts.y();
       c.tz[i] = s.ts.z();
-      c.tensile_strength[i] = s.tensile_strength;
-      c.cohesion[i] = s.cohesion;
-      c.tan_friction[i] = s.tan_friction;
-      c.state[i] = s.state;
+      if (event != kernels::ContactEvent::none) {  // strengths change only when a bond breaks
+        c.tensile_strength[i] = s.tensile_strength;
+        c.cohesion[i] = s.cohesion;
+        c.tan_friction[i] = s.tan_friction;
+        c.state[i] = s.state;
+      }
       c.nx[i] = normal.x();
       c.ny[i] = normal.y();
       c.nz[i] = normal.z();
@@ -460,6 +476,7 @@ void Solver::Impl::contact_stage() {
       contact_fx[i] = force.x();
       contact_fy[i] = force.y();
       contact_fz[i] = force.z();
+      contact_magnitude[i] = force.norm();
       contact_event[i] = static_cast<std::uint8_t>(event);
       any |= contact_event[i];
     }
@@ -469,7 +486,6 @@ void Solver::Impl::contact_stage() {
 
 void Solver::Impl::point_stage() {
   auto& p = m.points;
-  const auto& c = m.contacts;
   const double alpha = settings.damping;
   const Eigen::Vector3d gravity = settings.gravity;
   for_blocks(p.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
@@ -484,17 +500,12 @@ void Solver::Impl::point_stage() {
         applied += f.norm();
       }
       for (std::uint32_t k = m.point_contact_offsets[i]; k < m.point_contact_offsets[i + 1]; ++k) {
-        const std::uint32_t entry = m.point_contacts[k];
-        const std::uint32_t contact = entry / 4;
-        const std::uint32_t slot = entry % 4;
-        const double weight = slot == 0   ? -1.0
-                              : slot == 1 ? c.w0[contact]
-                              : slot == 2 ? c.w1[contact]
-                                          : c.w2[contact];
+        const std::uint32_t contact = m.point_contacts[k] / 4;
+        const double weight = point_contact_weight[k];
         const Eigen::Vector3d f =
             weight * Eigen::Vector3d(contact_fx[contact], contact_fy[contact], contact_fz[contact]);
         force += f;
-        applied += f.norm();
+        applied += std::abs(weight) * contact_magnitude[contact];
       }
       const std::uint8_t drives[3] = {drive_x[i], drive_y[i], drive_z[i]};
       const double prescribed[3] = {drive_vx[i], drive_vy[i], drive_vz[i]};
@@ -693,12 +704,13 @@ std::size_t Solver::bytes_per_cycle() const {
   bytes += np * 6 * d + nz * (4 * u + 2 * d + 12 * d + 12 * d + 1);
   // face normals: both sides' triangle corners and the positions they read
   bytes += nt * 6 * u + im.m.contact_faces.size() * 3 * d;
-  // sub-contacts: ids, weights, area, normal (in and out), stress and strength (in and out), forces
-  bytes += nc * (4 * u + 3 * d + d + 6 * d + 2 * 8 * d + 3 * d + 1 + 1);
+  // sub-contacts: ids, weights, area, normal (in and out), stress (in and out) and strengths (in;
+  // written only when a bond breaks), force and its magnitude, state and event
+  bytes += nc * (4 * u + 3 * d + d + 6 * d + (8 + 4) * d + 4 * d + 1 + 1);
   // grid points: gather lists, forces read back, position/velocity/increment (in and out), masses,
   // drives, unbalanced force
   bytes += (np + 1) * u + im.point_corners.size() * u + 12 * nz * d;
-  bytes += (np + 1) * u + im.m.point_contacts.size() * u + 3 * nc * d;
+  bytes += (np + 1) * u + im.m.point_contacts.size() * (u + d) + 4 * nc * d;
   bytes += np * (3 * 2 * d + 3 * 2 * d + 3 * d + 2 * d + 3 + 3 * d + 3 * d + 1);
   return bytes;
 }
