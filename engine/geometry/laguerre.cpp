@@ -255,6 +255,46 @@ std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain&
   return cells;
 }
 
+namespace {
+
+/// Spreads the low 21 bits of v so that they occupy every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+void order_along_curve(SeedSet& seeds, const ConvexDomain& domain) {
+  const std::size_t n = seeds.position.size();
+  const Eigen::Vector3d extent = (domain.hi - domain.lo).cwiseMax(1e-300);
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d u = (seeds.position[i] - domain.lo).cwiseQuotient(extent);
+    std::uint64_t key = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double c = std::clamp(u[d], 0.0, 1.0) * double((1u << 21) - 1);
+      key |= spread_bits(static_cast<std::uint64_t>(c)) << d;
+    }
+    keys[i] = {key, i};
+  }
+  std::stable_sort(keys.begin(), keys.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  SeedSet sorted;
+  sorted.position.reserve(n);
+  sorted.radius.reserve(n);
+  for (const auto& [key, i] : keys) {
+    sorted.position.push_back(seeds.position[i]);
+    sorted.radius.push_back(seeds.radius[i]);
+  }
+  seeds = std::move(sorted);
+}
+
 SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,
                        TessellationReport* report) {
   const std::size_t n = static_cast<std::size_t>(spec.count);

@@ -47,6 +47,11 @@ void for_blocks(std::size_t n, const std::function<void(std::size_t, std::size_t
 std::vector<ConvexCell> laguerre_cells(const SeedSet& seeds, const ConvexDomain& domain,
                                        std::size_t* hidden = nullptr);
 
+/// Renumbers the seeds along a Morton (Z-order) curve through the domain's bounding box, so that
+/// neighbouring grains get nearby ids and their grid points, zones and sub-contacts sit near each
+/// other in memory (DESIGN section 5). The geometry is unchanged; ties keep the input order.
+void order_along_curve(SeedSet& seeds, const ConvexDomain& domain);
+
 /// Seeds for spec.grains: Poisson (uniform random, zero weights) or Laguerre optimised towards the
 /// morphology targets. Fills report->iterations and report->hidden_seeds.
 SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,

@@ -576,7 +576,8 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
                                   ">= 1", "a specimen needs at least one grain"});
     }
     const ConvexDomain domain = make_convex_domain(spec.domain);
-    const SeedSet seeds = generate_seeds(spec.grains, domain, &r);
+    SeedSet seeds = generate_seeds(spec.grains, domain, &r);
+    order_along_curve(seeds, domain);
     t = assemble(laguerre_cells(seeds, domain), seeds, domain);
     r.hidden_seeds = spec.grains.count - t.grain_count();  // seeds with no cell in the domain
     t.domain = spec.domain;

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -113,4 +114,45 @@ TEST_CASE("Tessellation is byte-identical at 1 and 2 threads", "[geometry][fast]
   CHECK(one.grain_faces == two.grain_faces);
   CHECK(std::memcmp(one.seeds.data(), two.seeds.data(),
                     one.seeds.size() * sizeof(Eigen::Vector3d)) == 0);
+}
+
+TEST_CASE("Seeds ordered along a Morton curve keep their geometry and give neighbours near ids",
+          "[geometry][fast]") {
+  DomainSpec spec;
+  spec.kind = DomainKind::box;
+  spec.box_size = Eigen::Vector3d(0.01, 0.01, 0.01);
+  const ConvexDomain domain = make_convex_domain(spec);
+  const SeedSet original = random_seeds(domain, 400, 11, 0.0002);
+  SeedSet ordered = original;
+  order_along_curve(ordered, domain);
+  REQUIRE(ordered.position.size() == original.position.size());
+  // A permutation: every seed is still there, with its own weight.
+  std::vector<bool> used(original.position.size(), false);
+  for (std::size_t i = 0; i < ordered.position.size(); ++i) {
+    bool found = false;
+    for (std::size_t j = 0; j < original.position.size() && !found; ++j) {
+      if (!used[j] && ordered.position[i] == original.position[j] &&
+          ordered.radius[i] == original.radius[j]) {
+        used[j] = found = true;
+      }
+    }
+    CHECK(found);
+  }
+  // Face neighbours: the median id gap falls well below that of the random numbering (about n / 3).
+  auto median_gap = [&](const SeedSet& s) {
+    const auto cells = laguerre_cells(s, domain);
+    std::vector<double> gaps;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      for (std::int64_t label : cells[i].face_label) {
+        if (label > static_cast<std::int64_t>(i)) gaps.push_back(static_cast<double>(label - i));
+      }
+    }
+    std::sort(gaps.begin(), gaps.end());
+    return gaps[gaps.size() / 2];
+  };
+  const double random_gap = median_gap(original);
+  const double curve_gap = median_gap(ordered);
+  INFO("median neighbour id gap: random " << random_gap << ", curve " << curve_gap);
+  CHECK(random_gap > 80.0);
+  CHECK(curve_gap < 0.25 * random_gap);
 }
