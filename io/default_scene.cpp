@@ -51,6 +51,21 @@ tensile_strength = "7.6 MPa"
 cohesion = "31.2 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
+
+# The mechanical cycle (docs/solver.md): quasi-static with mass scaling, local damping 0.8; all
+# cores; no body force; contact search between grains that were not neighbours off (on an intact
+# specimen it would add unbonded edge and vertex contacts, see docs/solver.md).
+[solver]
+mode = "quasi-static"
+damping = 0.8
+safety = 0.5
+threads = 0
+serial = false
+gravity = [0, 0, 0]
+runaway_fraction = 0.25
+contact_search = false
+skin = "0.1 mm"
+contact_gap = "0.05 mm"
 )toml";
 }
 

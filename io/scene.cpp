@@ -162,12 +162,13 @@ class SceneReader {
       throw InputError(std::move(d));
     }
 
-    check_keys(root, "", {"scene", "specimen", "grains", "zoning", "material"});
+    check_keys(root, "", {"scene", "specimen", "grains", "zoning", "material", "solver"});
     if (const toml::table* t = section(root, "", "scene")) read_scene(*t, scene);
     if (const toml::table* t = section(root, "", "specimen")) read_specimen(*t, scene);
     if (const toml::table* t = section(root, "", "grains")) read_grains(*t, scene);
     if (const toml::table* t = section(root, "", "zoning")) read_zoning(*t, scene);
     if (const toml::table* t = section(root, "", "material")) read_material(*t, scene);
+    if (const toml::table* t = section(root, "", "solver")) read_solver(*t, scene);
     check_combinations(root, scene);
 
     if (!problems_.empty()) {
@@ -395,6 +396,19 @@ class SceneReader {
     }
     report({&node->source(), child_path(path, key), written(*node), "", "",
             fmt::format("expected a string, got {}", type_name(*node))});
+    return false;
+  }
+
+  bool read_boolean(const toml::table& table, std::string_view path, std::string_view key,
+                    bool& out) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return false;
+    if (const auto* b = node->as_boolean()) {
+      out = b->get();
+      return true;
+    }
+    report({&node->source(), child_path(path, key), written(*node), "", "true or false",
+            fmt::format("expected a boolean (true or false), got {}", type_name(*node))});
     return false;
   }
 
@@ -739,6 +753,72 @@ class SceneReader {
           *c, path, "residual_friction",
           {dimensions::angle, {.lower = 0.0}, ">= 0 and <= friction"}, contact.residual_friction);
       residual_valid_ = residual_ok || !residual_given;
+    }
+  }
+
+  void read_solver(const toml::table& t, Scene& scene) {
+    constexpr std::string_view path = "solver";
+    check_keys(t, path,
+               {"mode", "damping", "safety", "threads", "serial", "gravity", "runaway_fraction",
+                "contact_search", "skin", "contact_gap"});
+    solver::Settings& s = scene.solver;
+    if (const auto mode = read_choice(t, path, "mode", {"quasi-static", "dynamic"})) {
+      constexpr std::array modes{solver::Mode::quasi_static, solver::Mode::dynamic};
+      s.mode = modes[*mode];
+    }
+    read_quantity(t, path, "damping",
+                  {dimensions::dimensionless,
+                   {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
+                   ">= 0 and < 1"},
+                  s.damping);
+    read_quantity(t, path, "safety",
+                  {dimensions::dimensionless,
+                   {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                   "> 0 and <= 1"},
+                  s.safety);
+    std::int64_t threads = 0;
+    if (read_integer(t, path, "threads", {0, 1024, ">= 0 and <= 1024 (0 = all cores)"}, threads)) {
+      s.threads = static_cast<int>(threads);
+    }
+    read_boolean(t, path, "serial", s.serial);
+    if (const toml::node* node = t.get("gravity")) {
+      const std::string full = child_path(path, "gravity");
+      const toml::array* array = node->as_array();
+      if (array == nullptr || array->size() != 3) {
+        report({&node->source(), full, written(*node), "acceleration (m/s2)",
+                "an array of 3 accelerations",
+                "expected [gx, gy, gz], for example [0, 0, \"-9.81 m/s2\"]"});
+      } else {
+        const QuantityRule rule{dimensions::acceleration,
+                                {.lower = -1e6, .upper = 1e6},
+                                ">= -1e6 and <= 1e6 m/s2 per component"};
+        for (std::size_t i = 0; i < 3; ++i) {
+          double value = 0.0;
+          if (to_quantity(*array->get(i), element_path(full, i), rule, value))
+            s.gravity[static_cast<Eigen::Index>(i)] = value;
+        }
+      }
+    }
+    read_quantity(t, path, "runaway_fraction",
+                  {dimensions::dimensionless,
+                   {.lower = 0.0, .lower_inclusive = false, .upper = 10.0},
+                   "> 0 and <= 10"},
+                  s.runaway_fraction);
+    read_boolean(t, path, "contact_search", s.contact_search);
+    const bool skin_ok = read_quantity(t, path, "skin",
+                                       {dimensions::length,
+                                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                                        "> 0 and <= 1 m"},
+                                       s.skin);
+    const bool gap_ok =
+        read_quantity(t, path, "contact_gap",
+                      {dimensions::length, {.lower = 0.0}, ">= 0 and <= 2 skin"}, s.contact_gap);
+    const bool skin_valid = skin_ok || !t.contains("skin");
+    if (gap_ok && skin_valid && s.contact_gap > 2.0 * s.skin) {
+      const toml::node* node = t.get("contact_gap");
+      report({&node->source(), child_path(path, "contact_gap"), written(*node), "length (m)",
+              fmt::format(">= 0 and <= 2 skin = {}", display(2.0 * s.skin, dimensions::length)),
+              "the detection gap must not exceed twice the skin distance"});
     }
   }
 

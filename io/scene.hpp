@@ -12,6 +12,7 @@
 
 #include "engine/geometry/specimen.hpp"
 #include "engine/model/material.hpp"
+#include "engine/solver/settings.hpp"
 
 namespace gbm::io {
 
@@ -21,6 +22,7 @@ struct Scene {
   std::string text;                  ///< the scene text as read (recorded in output files)
   geometry::SpecimenSpec specimen;
   model::Material material;
+  solver::Settings solver;  ///< [solver]
 };
 
 /// The built-in default scene: Yunnan sandstone (paper Table 2), 50 mm x 100 mm cylinder,

@@ -358,7 +358,7 @@ struct NamedDimension {
   std::string_view name;
 };
 
-constexpr std::array<NamedDimension, 15> named_dimensions{{
+constexpr std::array<NamedDimension, 16> named_dimensions{{
     {dimensions::dimensionless, "", "dimensionless"},
     {dimensions::length, "m", "length (m)"},
     {dimensions::mass, "kg", "mass (kg)"},
@@ -374,6 +374,7 @@ constexpr std::array<NamedDimension, 15> named_dimensions{{
     {dimensions::density, "kg/m3", "density (kg/m3)"},
     {dimensions::rate, "1/s", "rate (1/s)"},
     {dimensions::velocity, "m/s", "velocity (m/s)"},
+    {dimensions::acceleration, "m/s2", "acceleration (m/s2)"},
 }};
 
 }  // namespace

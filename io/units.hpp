@@ -58,6 +58,7 @@ inline constexpr Dimension stiffness{0, 1, -2, 0};            ///< N/m
 inline constexpr Dimension density{-3, 1, 0, 0};              ///< kg/m3
 inline constexpr Dimension rate{0, 0, -1, 0};                 ///< 1/s
 inline constexpr Dimension velocity{1, 0, -1, 0};             ///< m/s
+inline constexpr Dimension acceleration{1, 0, -2, 0};         ///< m/s2
 }  // namespace dimensions
 
 /// Result of parsing a quantity or a unit expression: a value in SI and its dimension, or an error.

@@ -119,16 +119,19 @@ struct CycleCase {
   long cycles = 0;
   std::vector<gbm::solver::StageTime> warm;  // stage times at the end of the warm-up
 
-  CycleCase(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material, int threads)
+  CycleCase(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material, int threads,
+            bool contact_search)
       : model(gbm::model::build_model(mesh, material)) {
     using gbm::geometry::Boundary;
     using gbm::solver::Drive;
     gbm::solver::Settings settings;
     settings.threads = threads;
+    settings.contact_search = contact_search;
     solver = std::make_unique<gbm::solver::Solver>(
         model, settings,
         std::vector<gbm::solver::BoundaryCondition>{{Boundary::bottom, 2, Drive::fixed, 0.0},
-                                                    {Boundary::top, 2, Drive::velocity, -1e-9}});
+                                                    {Boundary::top, 2, Drive::velocity, -1e-9}},
+        &mesh);
     solver->cycle(20);  // warm-up
     warm = solver->stage_times();
   }
@@ -149,7 +152,7 @@ struct CycleCase {
   }
 };
 
-int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
+int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
@@ -163,16 +166,18 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
   std::vector<std::string> stage_names;
   std::size_t bytes = 0;
   double model_rss = 0;
+  std::size_t model_contacts = 0;  // sub-contacts in the model at the end (with search-made ones)
   for (int r = 0; r < std::max(repeat, 1); ++r) {
-    CycleCase one(mesh, scene.material, 1);
+    CycleCase one(mesh, scene.material, 1, contact_search);
     bytes = one.solver->bytes_per_cycle();
     model_rss = std::max(model_rss, peak_rss_mib());  // mesh + one model, before the second
-    CycleCase many(mesh, scene.material, std::max(threads, 1));
+    CycleCase many(mesh, scene.material, std::max(threads, 1), contact_search);
     for (int done = 0; done < cycles; done += chunk) {
       const int n = std::min(chunk, cycles - done);
       one.run(n);
       many.run(n);
     }
+    model_contacts = many.model.contacts.size();
     ones.push_back(one.rate());
     manys.push_back(many.rate());
     const auto times = many.solver->stage_times();
@@ -203,6 +208,8 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat) {
              "  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n  \"grid_points\": "
              "{},\n",
              t.grain_count(), mesh.zones.size(), mesh.pair_front.size(), mesh.points.size())
+      << fmt::format("  \"contact_search\": {},\n  \"sub_contacts_in_model\": {},\n",
+                     contact_search, model_contacts)
       << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"repeat\": {},\n", threads, cycles,
                      repeat)
       << fmt::format(
@@ -249,7 +256,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cyc->add_option("--cycles", cycles, "timed cycles per run")->capture_default_str();
   cyc->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
+  bool contact_search = false;
+  cyc->add_flag("--contact-search", contact_search,
+                "with contact search between grains that were not neighbours");
   CLI11_PARSE(app, argc, argv);
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
-  return cycle_benchmark(grains, threads, cycles, repeat);
+  return cycle_benchmark(grains, threads, cycles, repeat, contact_search);
 }

@@ -172,6 +172,11 @@ void Solver::Impl::validate() const {
         "dimensionless", ">= 0 and < 1", "local damping must lie in [0, 1)");
   check(settings.safety > 0 && settings.safety <= 1, "solver.safety", settings.safety,
         "dimensionless", "> 0 and <= 1", "the time-step safety factor must lie in (0, 1]");
+  check(settings.runaway_fraction > 0 && std::isfinite(settings.runaway_fraction),
+        "solver.runaway_fraction", settings.runaway_fraction, "dimensionless", "> 0",
+        "the runaway limit must be a positive fraction of the shortest zone edge");
+  check(settings.gravity.allFinite(), "solver.gravity", settings.gravity.norm(),
+        "acceleration (m/s2)", "finite", "gravity must be finite");
   check(settings.threads >= 0, "solver.threads", settings.threads, "", ">= 0",
         "the thread count must not be negative");
   if (settings.contact_search) {

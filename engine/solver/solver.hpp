@@ -24,10 +24,9 @@
 
 #include "engine/geometry/tessellation.hpp"
 #include "engine/model/model.hpp"
+#include "engine/solver/settings.hpp"
 
 namespace gbm::solver {
-
-enum class Mode { quasi_static, dynamic };
 
 /// How one velocity component of the grid points on a tagged boundary is driven.
 enum class Drive : std::uint8_t { free = 0, fixed = 1, velocity = 2 };
@@ -37,26 +36,6 @@ struct BoundaryCondition {
   int component = 2;  ///< 0 = x, 1 = y, 2 = z
   Drive drive = Drive::fixed;
   double velocity = 0.0;  ///< prescribed velocity (m per unit time; m/s in dynamic mode)
-};
-
-struct Settings {
-  Mode mode = Mode::quasi_static;
-  double damping = 0.8;  ///< local damping factor alpha, in [0, 1)
-  double safety = 0.5;   ///< dynamic: fraction of the critical step; quasi-static: mass margin
-  int threads = 0;       ///< worker threads; 0 = all hardware threads
-  bool serial = false;   ///< run the stage table on the calling thread (no flow graph)
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses
-  /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
-  /// zone edge in one step (a runaway).
-  double runaway_fraction = 0.25;
-  /// Contact search between grains that were not neighbours (needs the mesh): a broad-phase stage
-  /// runs before the sub-contact stage whenever a grid point has moved more than skin / 2 since the
-  /// last search, creating unbonded sub-contacts within `contact_gap` and retiring search-made ones
-  /// that opened by more than 2 skin. Masses (and the dynamic time step) are recomputed after a
-  /// search that changed the sub-contacts.
-  bool contact_search = false;
-  double skin = 0.0;         ///< (m), > 0 when contact_search is on
-  double contact_gap = 0.0;  ///< (m), in [0, 2 skin]
 };
 
 struct SolveResult {

@@ -123,6 +123,91 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(contact.friction == Approx(material_defaults.contact.friction));
   CHECK(contact.residual_friction == Approx(6.0 * degree));
   CHECK(contact.residual_friction == Approx(material_defaults.contact.residual_friction));
+
+  // [solver] equals the Settings defaults.
+  const gbm::solver::Settings solver_defaults;
+  const auto& solver = scene.solver;
+  CHECK(solver.mode == gbm::solver::Mode::quasi_static);
+  CHECK(solver.damping == solver_defaults.damping);
+  CHECK(solver.safety == solver_defaults.safety);
+  CHECK(solver.threads == solver_defaults.threads);
+  CHECK(solver.serial == solver_defaults.serial);
+  CHECK(solver.gravity == solver_defaults.gravity);
+  CHECK(solver.runaway_fraction == solver_defaults.runaway_fraction);
+  CHECK(solver.contact_search == solver_defaults.contact_search);
+  CHECK(solver.skin == Approx(solver_defaults.skin));
+  CHECK(solver.contact_gap == Approx(solver_defaults.contact_gap));
+}
+
+TEST_CASE("the [solver] section maps into the solver settings", "[io][fast]") {
+  const Scene scene = parse_scene(
+      "[solver]\nmode = \"dynamic\"\ndamping = 0\nsafety = 0.8\nthreads = 2\nserial = true\n"
+      "gravity = [0, \"0.5 m/s2\", -9.81]\nrunaway_fraction = 0.1\ncontact_search = true\n"
+      "skin = \"0.2 mm\"\ncontact_gap = \"0.3 mm\"\n",
+      "solver.toml");
+  const auto& s = scene.solver;
+  CHECK(s.mode == gbm::solver::Mode::dynamic);
+  CHECK(s.damping == 0.0);
+  CHECK(s.safety == Approx(0.8));
+  CHECK(s.threads == 2);
+  CHECK(s.serial);
+  CHECK(s.gravity.x() == 0.0);
+  CHECK(s.gravity.y() == Approx(0.5));
+  CHECK(s.gravity.z() == Approx(-9.81));
+  CHECK(s.runaway_fraction == Approx(0.1));
+  CHECK(s.contact_search);
+  CHECK(s.skin == Approx(2e-4));
+  CHECK(s.contact_gap == Approx(3e-4));
+}
+
+TEST_CASE("impossible [solver] values are rejected with key, value, unit and range", "[io][fast]") {
+  SECTION("damping of 1") {
+    const auto d = problem_of("[solver]\ndamping = 1.0\n");
+    check_problem(d, "solver.damping", 2, false);
+    CHECK(d.range == ">= 0 and < 1");
+  }
+  SECTION("negative damping") {
+    check_problem(problem_of("[solver]\ndamping = -0.1\n"), "solver.damping", 2, false);
+  }
+  SECTION("zero safety") {
+    check_problem(problem_of("[solver]\nsafety = 0\n"), "solver.safety", 2, false);
+  }
+  SECTION("unknown mode") {
+    const auto d = problem_of("[solver]\nmode = \"static\"\n");
+    check_problem(d, "solver.mode", 2, false);
+    CHECK(d.range.find("quasi-static") != std::string::npos);
+  }
+  SECTION("negative threads") {
+    check_problem(problem_of("[solver]\nthreads = -1\n"), "solver.threads", 2, false);
+  }
+  SECTION("threads as a float") {
+    check_problem(problem_of("[solver]\nthreads = 2.0\n"), "solver.threads", 2, false);
+  }
+  SECTION("contact_search not a boolean") {
+    check_problem(problem_of("[solver]\ncontact_search = \"yes\"\n"), "solver.contact_search", 2,
+                  false);
+  }
+  SECTION("zero skin") {
+    const auto d = problem_of("[solver]\nskin = 0\n");
+    check_problem(d, "solver.skin", 2);
+    CHECK(d.unit == "length (m)");
+  }
+  SECTION("gap above twice the skin") {
+    const auto d = problem_of("[solver]\nskin = \"0.1 mm\"\ncontact_gap = \"0.3 mm\"\n");
+    check_problem(d, "solver.contact_gap", 3);
+    CHECK(d.range.find("2 skin") != std::string::npos);
+  }
+  SECTION("gravity of the wrong dimension") {
+    const auto d = problem_of("[solver]\ngravity = [0, 0, \"9.81 m/s\"]\n");
+    check_problem(d, "solver.gravity[2]", 2);
+    CHECK(d.unit == "acceleration (m/s2)");
+  }
+  SECTION("gravity with two components") {
+    check_problem(problem_of("[solver]\ngravity = [0, -9.81]\n"), "solver.gravity", 2);
+  }
+  SECTION("an unknown key") {
+    check_problem(problem_of("[solver]\nsteps = 10\n"), "solver.steps", 2, false, false);
+  }
 }
 
 TEST_CASE("an empty scene takes every default", "[io][fast]") {
@@ -300,8 +385,8 @@ TEST_CASE("structural problems are diagnosed", "[io][fast]") {
                               Catch::Contains("facets"));
   }
   SECTION("unknown section") {
-    const auto d = problem_of("[scene]\nname = \"x\"\n\n[solver]\nsteps = 3\n");
-    check_problem(d, "solver", 4, false, false, false);
+    const auto d = problem_of("[scene]\nname = \"x\"\n\n[loading]\nsteps = 3\n");
+    check_problem(d, "loading", 4, false, false, false);
     CHECK_THAT(d.message, Catch::Contains("unknown section") && Catch::Contains("specimen"));
   }
   SECTION("unknown key at the top level") {
@@ -384,7 +469,7 @@ count = 5300.5
 poisson = 0.5
 [material.contact]
 friction = "27 mm"
-[solver]
+[loading]
 steps = 1
 )";
   try {
@@ -395,7 +480,7 @@ steps = 1
     REQUIRE(problems.size() == 7);
     const std::vector<std::string> keys = {
         "specimen.diameter",      "specimen.facets",           "specimen.colour", "grains.count",
-        "material.grain.poisson", "material.contact.friction", "solver"};
+        "material.grain.poisson", "material.contact.friction", "loading"};
     const std::vector<int> lines = {2, 3, 4, 6, 8, 10, 11};
     for (std::size_t i = 0; i < problems.size(); ++i) {
       CHECK(problems[i].key == keys[i]);

@@ -1,0 +1,32 @@
+#pragma once
+/// @file settings.hpp
+/// Settings of the mechanical cycle, as a plain struct (SI units). Filled from a scene's [solver]
+/// section by io/scene, or directly by code; validated by the Solver before any cycling.
+
+#include <Eigen/Core>
+
+namespace gbm::solver {
+
+enum class Mode { quasi_static, dynamic };
+
+struct Settings {
+  Mode mode = Mode::quasi_static;
+  double damping = 0.8;  ///< local damping factor alpha, in [0, 1)
+  double safety = 0.5;   ///< dynamic: fraction of the critical step; quasi-static: mass margin
+  int threads = 0;       ///< worker threads; 0 = all hardware threads
+  bool serial = false;   ///< run the stage table on the calling thread (no flow graph)
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses
+  /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
+  /// zone edge in one step (a runaway).
+  double runaway_fraction = 0.25;
+  /// Contact search between grains that were not neighbours (needs the mesh): a broad-phase stage
+  /// runs before the sub-contact stage whenever a grid point has moved more than skin / 2 since the
+  /// last search, creating unbonded sub-contacts within `contact_gap` and retiring search-made ones
+  /// that opened by more than 2 skin. Masses (and the dynamic time step) are recomputed after a
+  /// search that changed the sub-contacts.
+  bool contact_search = false;
+  double skin = 1.0e-4;         ///< (m), > 0 when contact_search is on; 0.1 mm
+  double contact_gap = 5.0e-5;  ///< (m), in [0, 2 skin]; 0.05 mm
+};
+
+}  // namespace gbm::solver
