@@ -236,7 +236,12 @@ TEST_CASE("Contact search needs a mesh and a positive skin", "[solver][fast]") {
   model::Model m = model::build_model(mesh, model::Material{});
   solver::Settings settings;
   settings.contact_search = true;
-  CHECK_THROWS_AS(solver::Solver(m, settings, {}, &mesh), InputError);  // skin 0
+  settings.skin = 0.0;
+  CHECK_THROWS_AS(solver::Solver(m, settings, {}, &mesh), InputError);
   settings.skin = 1e-5;
+  settings.contact_gap = 3e-5;  // more than 2 skin
+  CHECK_THROWS_AS(solver::Solver(m, settings, {}, &mesh), InputError);
+  settings.contact_gap = 1e-5;
   CHECK_THROWS_AS(solver::Solver(m, settings, {}, nullptr), InputError);
+  CHECK_NOTHROW(solver::Solver(m, settings, {}, &mesh));
 }
