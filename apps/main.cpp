@@ -1,5 +1,5 @@
 /// @file main.cpp
-/// The gbm command line: `gbm tessellate`, `gbm scene`, `gbm info`.
+/// The gbm command line: `gbm tessellate`, `gbm run`, `gbm scene`, `gbm info`.
 
 #include <cstdio>
 #include <exception>
@@ -8,8 +8,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/run_command.hpp"
 #include "apps/tessellate_command.hpp"
 #include "engine/core/diagnostics.hpp"
+#include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
 
 namespace {
@@ -44,6 +46,18 @@ int main(int argc, char** argv) {
   scene->add_flag("--default", print_default, "print the built-in default scene");
   scene->add_option("file", check_path, "scene file to validate");
 
+  std::string run_scene_path;
+  std::string run_out = "out/run";
+  int run_threads = -1;
+  bool quiet = false;
+  auto* run =
+      app.add_subcommand("run", "run the scene's laboratory test ([protocol]: ucs, brazilian)");
+  run->add_option("scene", run_scene_path, "scene file (TOML); the built-in default when omitted");
+  run->add_option("--out", run_out, "run folder: results.h5, series.csv, XDMF, summary.json")
+      ->capture_default_str();
+  run->add_option("--threads", run_threads, "worker threads (overrides [solver] threads)");
+  run->add_flag("--quiet", quiet, "no progress lines on stderr");
+
   auto* info = app.add_subcommand("info", "print the version and build");
 
   CLI11_PARSE(app, argc, argv);
@@ -52,6 +66,9 @@ int main(int argc, char** argv) {
       const auto s = scene_from(scene_path);
       std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build)
                 << std::flush;
+    } else if (*run) {
+      const auto s = scene_from(run_scene_path);
+      std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet) << std::flush;
     } else if (*scene) {
       if (print_default || check_path.empty()) {
         std::cout << gbm::io::default_scene_text();
@@ -65,6 +82,9 @@ int main(int argc, char** argv) {
   } catch (const gbm::InputError& e) {
     std::cerr << "gbm: invalid input:\n" << e.what() << "\n";
     return 2;
+  } catch (const gbm::solver::SolverError& e) {
+    std::cerr << "gbm: the run stopped: " << e.what() << "\n";
+    return 4;
   } catch (const gbm::GeometryError& e) {
     std::cerr << "gbm: geometry error: " << e.what() << "\n";
     return 3;

@@ -4,6 +4,7 @@ add_library(gbm_io
   scene.cpp
   default_scene.cpp
   geometry_writer.cpp
+  results.cpp
 )
 target_include_directories(gbm_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gbm_io PUBLIC gbm_core gbm_geometry gbm_model

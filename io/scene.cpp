@@ -162,13 +162,15 @@ class SceneReader {
       throw InputError(std::move(d));
     }
 
-    check_keys(root, "", {"scene", "specimen", "grains", "zoning", "material", "solver"});
+    check_keys(root, "",
+               {"scene", "specimen", "grains", "zoning", "material", "solver", "protocol"});
     if (const toml::table* t = section(root, "", "scene")) read_scene(*t, scene);
     if (const toml::table* t = section(root, "", "specimen")) read_specimen(*t, scene);
     if (const toml::table* t = section(root, "", "grains")) read_grains(*t, scene);
     if (const toml::table* t = section(root, "", "zoning")) read_zoning(*t, scene);
     if (const toml::table* t = section(root, "", "material")) read_material(*t, scene);
     if (const toml::table* t = section(root, "", "solver")) read_solver(*t, scene);
+    if (const toml::table* t = section(root, "", "protocol")) read_protocol(*t, scene);
     check_combinations(root, scene);
 
     if (!problems_.empty()) {
@@ -819,6 +821,106 @@ class SceneReader {
       report({&node->source(), child_path(path, "contact_gap"), written(*node), "length (m)",
               fmt::format(">= 0 and <= 2 skin = {}", display(2.0 * s.skin, dimensions::length)),
               "the detection gap must not exceed twice the skin distance"});
+    }
+  }
+
+  void read_protocol(const toml::table& t, Scene& scene) {
+    constexpr std::string_view path = "protocol";
+    if (const auto kind = read_choice(t, path, "kind", {"ucs", "brazilian"})) {
+      scene.protocol = *kind == 0 ? Scene::Protocol::ucs : Scene::Protocol::brazilian;
+    }
+    const bool ucs = scene.protocol == Scene::Protocol::ucs;
+    if (ucs) {
+      check_keys(
+          t, path,
+          {"kind", "strain_rate", "displacement_per_cycle", "platen_friction", "stop_fraction",
+           "strain_limit", "record_interval", "max_cycles", "snapshots", "gauge_end_offset"});
+    } else {
+      check_keys(
+          t, path,
+          {"kind", "strain_rate", "displacement_per_cycle", "platen_friction", "stop_fraction",
+           "strain_limit", "record_interval", "max_cycles", "contact_half_angle"});
+    }
+    double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
+    bool friction = false;
+    std::int64_t interval = 0, max_cycles = 0;
+    const bool has_rate = read_quantity(
+        t, path, "strain_rate",
+        {dimensions::rate,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+         "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"},
+        strain_rate);
+    const bool has_displacement =
+        read_quantity(t, path, "displacement_per_cycle",
+                      {dimensions::length,
+                       {.lower = 0.0, .lower_inclusive = false, .upper = 1e-3},
+                       "> 0 and <= 1 mm"},
+                      displacement);
+    if (t.contains("strain_rate") && t.contains("displacement_per_cycle")) {
+      const toml::node* node = t.get("displacement_per_cycle");
+      report({&node->source(), child_path(path, "displacement_per_cycle"), written(*node), "", "",
+              "give either strain_rate or displacement_per_cycle, not both"});
+    }
+    const bool has_friction = read_boolean(t, path, "platen_friction", friction);
+    const bool has_stop = read_quantity(
+        t, path, "stop_fraction",
+        {dimensions::dimensionless,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1"},
+        stop);
+    const bool has_limit = read_quantity(
+        t, path, "strain_limit",
+        {dimensions::dimensionless,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1"},
+        limit);
+    const bool has_interval =
+        read_integer(t, path, "record_interval", {1, 1000000, ">= 1 and <= 1000000"}, interval);
+    const bool has_max =
+        read_integer(t, path, "max_cycles", {1, 1000000000000, ">= 1 and <= 1e12"}, max_cycles);
+    auto apply = [&](auto& spec) {
+      if (has_rate) spec.strain_rate = strain_rate;
+      if (has_displacement) spec.displacement_per_cycle = displacement;
+      if (has_friction) spec.platen_friction = friction;
+      if (has_stop) spec.stop_fraction = stop;
+      if (has_limit) spec.strain_limit = limit;
+      if (has_interval) spec.record_interval = static_cast<long>(interval);
+      if (has_max) spec.max_cycles = static_cast<long>(max_cycles);
+    };
+    if (ucs) {
+      apply(scene.ucs);
+      read_quantity(t, path, "gauge_end_offset",
+                    {dimensions::length,
+                     {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                     "> 0 and <= 1 m"},
+                    scene.ucs.gauges.end_offset);
+      if (const toml::node* node = t.get("snapshots")) {
+        const std::string full = child_path(path, "snapshots");
+        const toml::array* array = node->as_array();
+        if (array == nullptr) {
+          report({&node->source(), full, written(*node), "", "an array of fractions in (0, 1]",
+                  "expected an array such as [0.5, 1.0]"});
+        } else {
+          std::vector<double> fractions;
+          const QuantityRule rule{dimensions::dimensionless,
+                                  {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                                  "> 0 and <= 1 (fractions of the peak)"};
+          bool ok = true;
+          for (std::size_t i = 0; i < array->size(); ++i) {
+            double f = 0;
+            ok = to_quantity(*array->get(i), element_path(full, i), rule, f) && ok;
+            fractions.push_back(f);
+          }
+          if (ok) scene.ucs.snapshot_fractions = fractions;
+        }
+      }
+    } else {
+      apply(scene.brazilian);
+      read_quantity(t, path, "contact_half_angle",
+                    {dimensions::angle,
+                     {.lower = 0.0, .lower_inclusive = false, .upper = 30.0 * degree},
+                     "> 0 and <= 30 deg"},
+                    scene.brazilian.contact_half_angle);
     }
   }
 

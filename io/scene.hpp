@@ -12,6 +12,8 @@
 
 #include "engine/geometry/specimen.hpp"
 #include "engine/model/material.hpp"
+#include "engine/protocols/brazilian.hpp"
+#include "engine/protocols/ucs.hpp"
 #include "engine/solver/settings.hpp"
 
 namespace gbm::io {
@@ -23,6 +25,10 @@ struct Scene {
   geometry::SpecimenSpec specimen;
   model::Material material;
   solver::Settings solver;  ///< [solver]
+  /// [protocol] kind: the laboratory test `gbm run` performs.
+  enum class Protocol { ucs, brazilian } protocol = Protocol::ucs;
+  protocols::UcsSpec ucs;              ///< [protocol] keys when kind = "ucs"
+  protocols::BrazilianSpec brazilian;  ///< [protocol] keys when kind = "brazilian"
 };
 
 /// The built-in default scene: Yunnan sandstone (paper Table 2), 50 mm x 100 mm cylinder,

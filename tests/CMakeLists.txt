@@ -13,9 +13,15 @@ add_executable(gbm_tests
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
   engine/solver/test_contact_search.cpp
+  engine/monitor/test_gauges.cpp
+  engine/monitor/test_cracks.cpp
+  engine/monitor/test_derived.cpp
+  engine/protocols/test_ucs.cpp
+  engine/protocols/test_brazilian.cpp
   io/test_units.cpp
   io/test_scene.cpp
   io/test_geometry_writer.cpp
+  io/test_results.cpp
   apps/test_tessellate_command.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_contact_law.cpp
@@ -24,9 +30,11 @@ add_executable(gbm_tests
   verification/test_elastic.cpp
   verification/test_contact.cpp
 )
-target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_kernels Catch2::Catch2 HDF5::HDF5)
+target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor
+                      gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GBM_SCENES="${PROJECT_SOURCE_DIR}/apps/scenes"
   GBM_CLI="$<TARGET_FILE:gbm>")
 add_dependencies(gbm_tests gbm)
 catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)

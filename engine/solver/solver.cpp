@@ -85,6 +85,7 @@ struct Solver::Impl {
   std::vector<double> inverse_mass, real_mass;
   std::vector<std::uint8_t> drive_x, drive_y, drive_z;
   std::vector<double> drive_vx, drive_vy, drive_vz;
+  std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
   std::vector<PointBlock> point_blocks;
   std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
 
@@ -236,6 +237,9 @@ void Solver::Impl::setup() {
   drive_y.assign(np, 0);
   drive_z.assign(np, 0);
   drive_vx.assign(np, 0.0);
+  reaction_x.assign(np, 0.0);
+  reaction_y.assign(np, 0.0);
+  reaction_z.assign(np, 0.0);
   drive_vy.assign(np, 0.0);
   drive_vz.assign(np, 0.0);
   for (const auto& bc : conditions) {
@@ -518,6 +522,7 @@ void Solver::Impl::point_stage() {
       double* v[3] = {&p.vx[i], &p.vy[i], &p.vz[i]};
       double* du[3] = {&dux[i], &duy[i], &duz[i]};
       double* unbalanced[3] = {&p.fx[i], &p.fy[i], &p.fz[i]};
+      double* held[3] = {&reaction_x[i], &reaction_y[i], &reaction_z[i]};
       for (int d = 0; d < 3; ++d) {
         const double f = force[d];
         if (drives[d] == static_cast<std::uint8_t>(Drive::free)) {
@@ -526,6 +531,7 @@ void Solver::Impl::point_stage() {
         } else {
           // The boundary holds the grid point: it supplies -f (the reaction).
           *unbalanced[d] = 0.0;
+          *held[d] = -f;
           *v[d] = prescribed[d];
           for (int tag = 1; tag < geometry::boundary_count; ++tag) {
             if (p.boundary[i] & (1u << tag)) block.reaction[tag][d] -= f;
@@ -673,6 +679,19 @@ const std::vector<Failure>& Solver::failures() const {
 std::string Solver::graph_dot() const {
   return impl_->graph->dot();
 }
+Eigen::Vector3d Solver::reaction(std::span<const std::uint32_t> points) const {
+  const auto& im = *impl_;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const std::uint32_t i : points) {
+    if (i >= im.m.points.size()) {
+      throw InputError(Diagnostic{"", 0, 0, "point", std::to_string(i), "",
+                                  "< " + std::to_string(im.m.points.size()), "no such grid point"});
+    }
+    sum += Eigen::Vector3d(im.reaction_x[i], im.reaction_y[i], im.reaction_z[i]);
+  }
+  return sum;
+}
+
 std::vector<StageTime> Solver::stage_times() const {
   const StepGraph& g = *impl_->graph;
   std::vector<StageTime> out;
@@ -740,6 +759,10 @@ void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, do
   auto& prescribed = im.velocity_of(component);
   drives[point] = static_cast<std::uint8_t>(drive);
   prescribed[point] = drive == Drive::velocity ? velocity : 0.0;
+  if (drive == Drive::free) {
+    auto& held = component == 0 ? im.reaction_x : component == 1 ? im.reaction_y : im.reaction_z;
+    held[point] = 0.0;
+  }
 }
 
 double Solver::kinetic_energy() const {

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -94,6 +95,10 @@ class Solver {
   double strain_energy() const;
   /// Sum of boundary reaction forces on grid points of `tag` (N): the force the boundary exerts.
   Eigen::Vector3d boundary_force(geometry::Boundary tag) const;
+  /// Sum of the reactions on the driven components of `points` in the last cycle (N): the force
+  /// the drives exert on them (a platen made of a set of grid points). Free components add 0.
+  /// @throws InputError for a point out of range.
+  Eigen::Vector3d reaction(std::span<const std::uint32_t> points) const;
   /// Contact searches run so far (the broad-phase stage's activations, plus the first one).
   long contact_searches() const;
   /// Failures so far, in the order they happened (within a cycle, by sub-contact id).

@@ -245,3 +245,27 @@ TEST_CASE("Contact search needs a mesh and a positive skin", "[solver][fast]") {
   CHECK_THROWS_AS(solver::Solver(m, settings, {}, nullptr), InputError);
   CHECK_NOTHROW(solver::Solver(m, settings, {}, &mesh));
 }
+
+TEST_CASE("The reaction of a set of driven grid points sums their boundary forces",
+          "[solver][fast]") {
+  model::Model m = small_model();
+  solver::Solver s(m, solver::Settings{}, platens(-2e-9));
+  s.cycle(200);
+  std::vector<std::uint32_t> top, bottom, all;
+  const std::uint8_t top_bit = 1u << static_cast<unsigned>(geometry::Boundary::top);
+  const std::uint8_t bottom_bit = 1u << static_cast<unsigned>(geometry::Boundary::bottom);
+  for (std::uint32_t i = 0; i < m.points.size(); ++i) {
+    if (m.points.boundary[i] & top_bit) top.push_back(i);
+    if (m.points.boundary[i] & bottom_bit) bottom.push_back(i);
+    all.push_back(i);
+  }
+  const Eigen::Vector3d t = s.reaction(top);
+  const Eigen::Vector3d expected = s.boundary_force(geometry::Boundary::top);
+  REQUIRE(expected.z() < 0);  // the platen pushes the specimen down
+  CHECK((t - expected).norm() <= 1e-9 * expected.norm());
+  // Free points add nothing: the sum over all points is that of both platens.
+  const Eigen::Vector3d both = s.reaction(top) + s.reaction(bottom);
+  CHECK((s.reaction(all) - both).norm() <= 1e-9 * expected.norm());
+  const std::vector<std::uint32_t> bad{static_cast<std::uint32_t>(m.points.size())};
+  CHECK_THROWS_AS(s.reaction(bad), InputError);
+}

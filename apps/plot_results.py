@@ -1,0 +1,702 @@
+#!/usr/bin/python3
+"""Plot the results of a gbm laboratory test run.
+
+Usage:
+    /usr/bin/python3 apps/plot_results.py RUN_DIR [--out DIR]
+
+Reads RUN_DIR/results.h5 (layout in io/results.hpp, format "gbm-results-1") and writes PNG
+figures into DIR (default RUN_DIR), printing the path of every file written, one per line.
+
+- protocol "ucs":       stress_strain.png, cracks.png, specimen.png
+- protocol "brazilian": load_displacement.png, cracks.png, specimen.png
+- any other protocol:   series.png (every column against the record index), cracks.png and
+                        specimen.png
+
+Copes with runs that stopped early (few records), an empty or missing /cracks, missing snapshots
+(the specimen outline is then left out) and NaN values. Exits with code 2 and a message on stderr
+when results.h5 is missing, unreadable or not of format "gbm-results-1".
+
+Needs numpy, h5py and matplotlib (Debian: python3-numpy, python3-h5py, python3-matplotlib).
+"""
+
+import argparse
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from mpl_toolkits.mplot3d import Axes3D  # noqa: E402,F401  (registers the 3d projection)
+
+import h5py  # noqa: E402
+
+FORMAT = "gbm-results-1"
+DPI = 150
+TENSION, SHEAR = 1, 2
+COLOUR_TENSION = "tab:red"
+COLOUR_SHEAR = "tab:blue"
+COLOUR_TOTAL = "black"
+COLOUR_DAMAGE = "tab:purple"
+MAX_OUTLINE_POINTS = 4000
+
+plt.rcParams.update({
+    "font.size": 10,
+    "axes.titlesize": 11,
+    "axes.labelsize": 10,
+    "legend.fontsize": 9,
+    "axes.grid": True,
+    "grid.alpha": 0.35,
+})
+
+
+class ResultsError(Exception):
+    """A results file that cannot be plotted (exit code 2)."""
+
+
+# ----------------------------------------------------------------------------------- reading
+
+
+def _text(value):
+    """An HDF5 string attribute (bytes, numpy bytes or str, maybe a 1-element array) as str."""
+    if value is None:
+        return ""
+    if isinstance(value, np.ndarray):
+        if value.size == 0:
+            return ""
+        value = value.reshape(-1)[0]
+    if isinstance(value, (bytes, np.bytes_)):
+        return bytes(value).split(b"\0", 1)[0].decode("utf-8", errors="replace")
+    return str(value)
+
+
+def _attr(obj, name, default=""):
+    return _text(obj.attrs[name]) if name in obj.attrs else default
+
+
+class Run:
+    """The contents of a results.h5 that the figures need."""
+
+    def __init__(self):
+        self.path = ""
+        self.protocol = ""
+        self.scene_name = ""
+        self.series = {}  # name -> 1-D float64 array, all of length n
+        self.units = {}  # name -> unit string
+        self.order = []
+        self.cracks = {}  # name -> 1-D array, all of equal length
+        self.snapshot_name = ""
+        self.snapshot_label = ""
+        self.points = None  # (n, 3) float64, m, of the last snapshot, or None
+
+    @property
+    def records(self):
+        return len(next(iter(self.series.values()))) if self.series else 0
+
+    def has(self, name):
+        return name in self.series and self.series[name].size > 0
+
+    def col(self, name):
+        """A series column as float64 (all NaN when the column is missing)."""
+        if name in self.series:
+            return self.series[name]
+        return np.full(self.records, np.nan)
+
+    @property
+    def crack_count(self):
+        return len(self.cracks["mode"]) if "mode" in self.cracks else 0
+
+
+def _scene_name(scene_text):
+    if not scene_text:
+        return ""
+    try:
+        import tomllib
+
+        name = tomllib.loads(scene_text).get("scene", {}).get("name", "")
+        if isinstance(name, str):
+            return name
+    except Exception:  # not TOML, or a Python without tomllib: fall back to a regex
+        pass
+    m = re.search(r"^\s*\[scene\][^\[]*?^\s*name\s*=\s*[\"']([^\"']*)[\"']", scene_text,
+                  re.MULTILINE | re.DOTALL)
+    return m.group(1) if m else ""
+
+
+def _snapshot_key(item):
+    name, group = item
+    cycle = group.attrs.get("cycle", None)
+    time = group.attrs.get("time", None)
+    try:
+        cycle = float(np.asarray(cycle).reshape(-1)[0])
+    except Exception:
+        cycle = -math.inf
+    try:
+        time = float(np.asarray(time).reshape(-1)[0])
+    except Exception:
+        time = -math.inf
+    if not math.isfinite(cycle):
+        cycle = -math.inf
+    if not math.isfinite(time):
+        time = -math.inf
+    return (cycle, time, name)
+
+
+def load_run(run_dir):
+    path = os.path.join(run_dir, "results.h5")
+    if not os.path.isdir(run_dir):
+        raise ResultsError(f"run folder not found: {run_dir}")
+    if not os.path.isfile(path):
+        raise ResultsError(f"results file not found: {path}")
+    run = Run()
+    run.path = path
+    try:
+        try:
+            # Without HDF5's file lock, so a run that is still writing can be plotted.
+            f = h5py.File(path, "r", locking=False)
+        except (TypeError, ValueError):  # h5py or HDF5 too old for the locking option
+            f = h5py.File(path, "r")
+    except OSError as e:
+        raise ResultsError(f"cannot open {path} as HDF5: {e}") from e
+    with f:
+        fmt = _attr(f, "format", None)
+        if fmt is None:
+            raise ResultsError(f"{path}: no 'format' attribute (expected \"{FORMAT}\")")
+        if fmt != FORMAT:
+            raise ResultsError(f"{path}: format is \"{fmt}\", expected \"{FORMAT}\"")
+        run.protocol = _attr(f, "protocol").strip().lower()
+        run.scene_name = _scene_name(_attr(f, "scene"))
+
+        # /series
+        if "series" in f and isinstance(f["series"], h5py.Group):
+            g = f["series"]
+            order = [s.strip() for s in _attr(g, "order").split(",") if s.strip()]
+            names = [n for n in order if n in g] + sorted(n for n in g if n not in order)
+            cols = {}
+            for n in names:
+                d = g[n]
+                if not isinstance(d, h5py.Dataset):
+                    continue
+                try:
+                    a = np.asarray(d[()], dtype=np.float64).reshape(-1)
+                except (TypeError, ValueError):
+                    continue
+                cols[n] = a
+                run.units[n] = _attr(d, "unit")
+            if cols:
+                # The columns should have equal length; if a kill left one longer, cut to the
+                # shortest so records line up.
+                n = min(len(a) for a in cols.values())
+                run.series = {k: v[:n] for k, v in cols.items()}
+                run.order = [k for k in names if k in cols]
+
+        # /cracks
+        if "cracks" in f and isinstance(f["cracks"], h5py.Group):
+            g = f["cracks"]
+            cols = {}
+            for n in ("mode", "x", "y", "z", "axial_strain", "time", "cycle"):
+                if n in g and isinstance(g[n], h5py.Dataset):
+                    cols[n] = np.asarray(g[n][()]).reshape(-1)
+            if "mode" in cols:
+                n = min(len(a) for a in cols.values())
+                run.cracks = {k: v[:n] for k, v in cols.items()}
+
+        # /snapshots: the last one (largest cycle, then time) that has points
+        if "snapshots" in f and isinstance(f["snapshots"], h5py.Group):
+            snaps = [(n, g) for n, g in f["snapshots"].items()
+                     if isinstance(g, h5py.Group) and "points" in g]
+            for name, g in sorted(snaps, key=_snapshot_key, reverse=True):
+                try:
+                    p = np.asarray(g["points"][()], dtype=np.float64)
+                except (TypeError, ValueError):
+                    continue
+                if p.ndim == 2 and p.shape[1] == 3 and p.shape[0] > 0:
+                    p = p[np.all(np.isfinite(p), axis=1)]
+                    if len(p):
+                        run.points = p
+                        run.snapshot_name = name
+                        run.snapshot_label = _attr(g, "label")
+                        break
+    return run
+
+
+# ----------------------------------------------------------------------------------- helpers
+
+
+def _finite_max(a):
+    """(index, value) of the largest finite entry, or (None, nan)."""
+    a = np.asarray(a, dtype=np.float64)
+    ok = np.isfinite(a)
+    if not ok.any():
+        return None, math.nan
+    i = int(np.nanargmax(np.where(ok, a, -np.inf)))
+    return i, float(a[i])
+
+
+def _last_finite(a, default=math.nan):
+    a = np.asarray(a, dtype=np.float64)
+    ok = np.flatnonzero(np.isfinite(a))
+    return float(a[ok[-1]]) if ok.size else default
+
+
+def _strain_scale(*arrays):
+    """(factor, axis label suffix) for strain: per cent for large strains, 1e-3 otherwise."""
+    m = 0.0
+    for a in arrays:
+        a = np.asarray(a, dtype=np.float64)
+        a = a[np.isfinite(a)]
+        if a.size:
+            m = max(m, float(np.max(np.abs(a))))
+    if m >= 0.02:
+        return 100.0, "%"
+    return 1e3, r"$\times 10^{-3}$"
+
+
+def _fmt(v):
+    """A value with 3 significant digits, or one decimal from 10 upwards (62.0, 7.89, 0.27)."""
+    return f"{v:.1f}" if abs(v) >= 10 else f"{v:.3g}"
+
+
+def _plot(ax, x, y, **kw):
+    """Plots the records where both x and y are finite, so a NaN record leaves no gap."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    ok = np.isfinite(x) & np.isfinite(y)
+    return ax.plot(x[ok], y[ok], **kw)
+
+
+def _annotate_peak(ax, x, y, text):
+    """A text box just above the peak, on the side of the plot with more room."""
+    lo, hi = ax.get_xlim()
+    right = (x - lo) > 0.5 * (hi - lo)
+    ax.annotate(text, xy=(x, y), xytext=(-18 if right else 18, 16), textcoords="offset points",
+                ha="right" if right else "left", va="bottom", fontsize=10, multialignment="left",
+                bbox=dict(boxstyle="round", fc="lightyellow", ec="0.5"),
+                arrowprops=dict(arrowstyle="->", color="0.3", lw=0.9))
+
+
+def _legend_below(ax, handles=None, ncol=2):
+    kw = dict(loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=ncol, framealpha=0.9)
+    if handles is not None:
+        kw["handles"] = handles
+        kw["labels"] = [h.get_label() for h in handles]
+    ax.legend(**kw)
+
+
+def _line_style(n):
+    """Markers on short series so a run with a handful of records still shows its points."""
+    return {"marker": "o", "markersize": 3.5} if n <= 25 else {}
+
+
+def _title(run, what):
+    proto = {"ucs": "UCS", "brazilian": "Brazilian"}.get(run.protocol, run.protocol or "test")
+    scene = run.scene_name or os.path.basename(os.path.dirname(os.path.abspath(run.path)))
+    return f"{scene} \u2014 {proto}: {what}"
+
+
+def _note(ax, text, x=0.5, y=0.5, **kw):
+    opts = dict(transform=ax.transAxes, ha="center", va="center", fontsize=10, color="0.35",
+                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+    opts.update(kw)
+    ax.text(x, y, text, **opts)
+
+
+def _save(fig, out_dir, name, written):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    written.append(path)
+
+
+def _records_note(run):
+    n = run.records
+    return f"{n} record{'s' if n != 1 else ''}"
+
+
+def _peak_index(run):
+    """The record of the peak load: axial stress (UCS), load (Brazilian)."""
+    for name in ("axial_stress", "load", "platen_stress", "tensile_stress"):
+        if run.has(name):
+            i, _ = _finite_max(run.col(name))
+            if i is not None:
+                return i
+    return None
+
+
+def _displacement_mm(run):
+    """Platen displacement in mm, sign flipped when it is recorded as negative (downwards)."""
+    d = run.col("platen_displacement") * 1e3
+    fin = d[np.isfinite(d)]
+    flipped = bool(fin.size and np.median(fin) < 0)
+    return (-d if flipped else d), flipped
+
+
+# ----------------------------------------------------------------------------------- figures
+
+
+def plot_stress_strain(run, out_dir, written):
+    n = run.records
+    stress = run.col("axial_stress") / 1e6
+    ea, el, ev = run.col("axial_strain"), run.col("lateral_strain"), run.col("volumetric_strain")
+    if not run.has("volumetric_strain") and run.has("axial_strain") and run.has("lateral_strain"):
+        ev = ea + 2.0 * el
+    k, unit = _strain_scale(ea, el, ev)
+    style = _line_style(n)
+
+    fig, ax = plt.subplots(figsize=(8, 5.6), layout="constrained")
+    ax.axvline(0.0, color="0.3", lw=0.8)
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    _plot(ax, ea * k, stress, color="tab:red", lw=1.8, label=r"axial strain $\varepsilon_a$",
+          **style)
+    _plot(ax, el * k, stress, color="tab:blue", lw=1.8,
+          label=r"lateral strain $\varepsilon_l$ (extension < 0)", **style)
+    _plot(ax, ev * k, stress, color="tab:green", lw=1.8,
+          label=r"volumetric strain $\varepsilon_v = \varepsilon_a + 2\varepsilon_l$"
+          " (compaction > 0)", **style)
+    if run.has("platen_stress"):
+        _plot(ax, ea * k, run.col("platen_stress") / 1e6, color="0.45", lw=0.9, ls="--",
+              label=r"platen stress (force / area) vs $\varepsilon_a$")
+
+    i, peak = _finite_max(stress)
+    if i is not None and peak <= 0:
+        _note(ax, "no compressive stress yet", y=0.7)
+    elif i is not None and math.isfinite(ea[i]):
+        x, y = ea[i] * k, peak
+        ax.plot([x], [y], marker="*", ms=14, color="gold", mec="k", zorder=5, ls="none")
+        for arr, c in ((el, "tab:blue"), (ev, "tab:green")):
+            if math.isfinite(arr[i]):
+                ax.plot([arr[i] * k], [y], marker="o", ms=5, color=c, mec="k", zorder=5)
+        ax.axhline(y, color="0.5", lw=0.8, ls=":")
+        ymax = max(peak, float(np.nanmax(run.col("platen_stress") / 1e6))
+                   if run.has("platen_stress") and np.isfinite(run.col("platen_stress")).any()
+                   else peak)
+        if peak > 0:
+            ax.set_ylim(min(0.0, float(np.nanmin(stress))), ymax * 1.25)
+        if i == int(np.flatnonzero(np.isfinite(stress))[-1]) and run.records > 1:
+            text = f"highest stress so far = {_fmt(peak)} MPa\n(run ended before the peak)"
+        else:
+            text = f"UCS = {_fmt(peak)} MPa"
+        text += "\n" + rf"at $\varepsilon_a$ = {ea[i] * k:.3g} {unit}"
+        _annotate_peak(ax, x, y, text)
+    elif n == 0 or not np.isfinite(stress).any():
+        _note(ax, "no axial stress recorded" if n else "no records")
+
+    ax.set_xlabel(f"strain ({unit})")
+    ax.set_ylabel("axial stress (MPa, compression positive)")
+    ax.set_title(_title(run, "stress\u2013strain") + f"  ({_records_note(run)})")
+    if n:
+        _legend_below(ax)
+    _save(fig, out_dir, "stress_strain.png", written)
+
+
+def plot_load_displacement(run, out_dir, written):
+    n = run.records
+    d, flipped = _displacement_mm(run)
+    load = run.col("load") / 1e3
+    style = _line_style(n)
+
+    fig, ax = plt.subplots(figsize=(8, 5.6), layout="constrained")
+    _plot(ax, d, load, color="tab:red", lw=1.8, label="platen load $P$", **style)
+    i, peak = _finite_max(load)
+    if i is not None and peak <= 0:
+        _note(ax, "no load yet", y=0.7)
+    elif i is not None and math.isfinite(d[i]):
+        _, st = _finite_max(run.col("tensile_stress"))
+        ax.plot([d[i]], [peak], marker="*", ms=14, color="gold", mec="k", zorder=5, ls="none",
+                label="peak")
+        ax.axhline(peak, color="0.5", lw=0.8, ls=":")
+        if peak > 0:
+            ax.set_ylim(min(0.0, float(np.nanmin(load))), peak * 1.32)
+        last = i == int(np.flatnonzero(np.isfinite(load))[-1]) and run.records > 1
+        text = (f"highest load so far = {_fmt(peak)} kN (run ended before the peak)" if last
+                else f"peak load $P$ = {_fmt(peak)} kN") + f", at {d[i]:.3g} mm"
+        if math.isfinite(st):
+            text += f"\ntensile strength $\\sigma_t = 2P/(\\pi D t)$ = {_fmt(st / 1e6)} MPa"
+        _annotate_peak(ax, d[i], peak, text)
+        # Right axis: the tensile stress, when it is proportional to the load as it should be.
+        ts, ld = run.col("tensile_stress"), run.col("load")
+        ok = np.isfinite(ts) & np.isfinite(ld) & (np.abs(ld) > 0)
+        if ok.any():
+            ratio = ts[ok] / ld[ok]  # Pa per N
+            r = float(np.median(ratio))
+            if r > 0 and np.allclose(ratio, r, rtol=1e-3):
+                f = r * 1e3 / 1e6  # MPa per kN
+                sec = ax.secondary_yaxis("right", functions=(lambda v: v * f, lambda v: v / f))
+                sec.set_ylabel(r"tensile stress $2P/(\pi D t)$ (MPa)")
+    elif n == 0 or not np.isfinite(load).any():
+        _note(ax, "no load recorded" if n else "no records")
+
+    ax.set_xlabel("platen displacement (mm)" + (", magnitude" if flipped else ""))
+    ax.set_ylabel("load $P$ (kN)")
+    ax.set_title(_title(run, "load\u2013displacement") + f"  ({_records_note(run)})")
+    if n:
+        _legend_below(ax)
+    _save(fig, out_dir, "load_displacement.png", written)
+
+
+def plot_series_generic(run, out_dir, written):
+    """Every column against the record index, for protocols this script does not know."""
+    names = [c for c in run.order if c not in ("cycle",)] or ["(none)"]
+    cols = 2
+    rows = max(1, math.ceil(len(names) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(10, 2.4 * rows + 0.6), layout="constrained",
+                             squeeze=False)
+    x = run.col("cycle") if run.has("cycle") else np.arange(run.records, dtype=float)
+    for ax, name in zip(axes.flat, names):
+        if name in run.series:
+            ax.plot(x, run.series[name], lw=1.2, **_line_style(run.records))
+            u = run.units.get(name, "")
+            ax.set_ylabel(f"{name} ({u})" if u else name)
+        else:
+            _note(ax, "no records")
+        ax.set_xlabel("cycle" if run.has("cycle") else "record")
+    for ax in list(axes.flat)[len(names):]:
+        ax.set_visible(False)
+    fig.suptitle(_title(run, "time series"))
+    _save(fig, out_dir, "series.png", written)
+
+
+def plot_cracks(run, out_dir, written):
+    n = run.records
+    if run.protocol == "ucs" or (run.protocol != "brazilian" and run.has("axial_strain")):
+        raw = run.col("axial_strain")
+        k, unit = _strain_scale(raw)
+        x = raw * k
+        xlabel = f"axial strain ({unit})"
+        xunit, peak_what = f" {unit}", "peak stress"
+    else:
+        x, flipped = _displacement_mm(run)
+        xlabel = "platen displacement (mm)" + (", magnitude" if flipped else "")
+        xunit, peak_what = " mm", "peak load"
+
+    tens, shear = run.col("cracks_tensile"), run.col("cracks_shear")
+    have_series = run.has("cracks_tensile") or run.has("cracks_shear")
+    if have_series:
+        tot = np.where(np.isfinite(tens), tens, 0.0) + np.where(np.isfinite(shear), shear, 0.0)
+        tot[~(np.isfinite(tens) | np.isfinite(shear))] = np.nan
+    else:
+        tot = np.full(n, np.nan)
+    final = _last_finite(tot, 0.0)
+    damage = tot / final if final > 0 else np.where(np.isfinite(tot), 0.0, np.nan)
+    style = _line_style(n)
+
+    fig, ax = plt.subplots(figsize=(8, 5.2), layout="constrained")
+    _plot(ax, x, tot, color=COLOUR_TOTAL, lw=2.2, label="total", **style)
+    _plot(ax, x, tens, color=COLOUR_TENSION, lw=1.5, label="tensile", **style)
+    _plot(ax, x, shear, color=COLOUR_SHEAR, lw=1.5, label="shear", **style)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("cumulative number of cracks (broken sub-contacts)")
+    ax.set_ylim(bottom=0, top=max(1.0, final) * 1.08)
+
+    ax2 = ax.twinx()
+    ax2.grid(False)
+    _plot(ax2, x, damage, color=COLOUR_DAMAGE, lw=1.4, ls=":",
+          label="damage $D$ (right axis; total rescaled)", **style)
+    ax2.set_ylim(0, 1.08)
+    ax2.set_ylabel("damage $D$ = cracks so far / cracks at the end", color=COLOUR_DAMAGE)
+    ax2.tick_params(axis="y", colors=COLOUR_DAMAGE)
+
+    handles = ax.get_lines() + ax2.get_lines()
+    i = _peak_index(run)
+    if i is not None and math.isfinite(x[i]):
+        ax.axvline(x[i], color="0.35", lw=1.0, ls="--")
+        if i == int(np.flatnonzero(np.isfinite(x))[-1]) and n > 1:
+            peak_what = peak_what.replace("peak", "highest") + " so far"
+        handles = handles + [Line2D([], [], color="0.35", lw=1.0, ls="--",
+                                    label=f"{peak_what}, at {x[i]:.3g}{xunit}")]
+    ax.legend(handles=handles, labels=[h.get_label() for h in handles], loc="upper left",
+              framealpha=0.9)
+    if n == 0:
+        _note(ax, "no records")
+    elif not have_series:
+        _note(ax, "no crack counts in the series")
+    elif final <= 0:
+        _note(ax, "no cracks", y=0.35)
+    counts = ""
+    if have_series and math.isfinite(final):
+        counts = (f"  (end: {_last_finite(tens, 0):.0f} tensile, "
+                  f"{_last_finite(shear, 0):.0f} shear)")
+    ax.set_title(_title(run, "cracking") + counts)
+    _save(fig, out_dir, "cracks.png", written)
+
+
+def _circle(centre, axis, radius, u, v, m=97):
+    t = np.linspace(0.0, 2.0 * np.pi, m)
+    return centre[None, :] + radius * (np.cos(t)[:, None] * u[None, :]
+                                       + np.sin(t)[:, None] * v[None, :])
+
+
+def plot_specimen(run, out_dir, written):
+    c = run.cracks
+    mm = 1e3
+    fig = plt.figure(figsize=(7, 8.5))
+    ax = fig.add_subplot(projection="3d")
+    extent = []  # point sets (mm) that define the axis ranges
+
+    # Cylinder axis: z for UCS; for a Brazilian disc the thinnest direction of the specimen.
+    pts = run.points * mm if run.points is not None else None
+    axis_dir = 2
+    if pts is not None and run.protocol == "brazilian":
+        axis_dir = int(np.argmin(np.ptp(pts, axis=0)))
+    # View: z (the loading axis) vertical; a disc is seen obliquely from the side of its face.
+    elev, azim = 14.0, -55.0
+    if axis_dir == 1:
+        elev, azim = 12.0, -74.0
+    elif axis_dir == 0:
+        elev, azim = 12.0, -16.0
+    ax.set_proj_type("ortho")
+    ax.view_init(elev=elev, azim=azim)
+    eye = np.array([math.cos(math.radians(elev)) * math.cos(math.radians(azim)),
+                    math.cos(math.radians(elev)) * math.sin(math.radians(azim)),
+                    math.sin(math.radians(elev))])
+    if pts is not None:
+        ranges = np.ptp(pts, axis=0)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        extent.append(np.vstack([lo, hi]))
+        # Faint subsample of the points near the outer surface.
+        others = [d for d in range(3) if d != axis_dir]
+        centre = 0.5 * (lo + hi)
+        r = np.hypot(pts[:, others[0]] - centre[others[0]], pts[:, others[1]] - centre[others[1]])
+        rmax = float(r.max()) if r.size else 0.0
+        surf = pts[(r >= 0.85 * rmax)
+                   | (pts[:, axis_dir] <= lo[axis_dir] + 0.02 * ranges[axis_dir])
+                   | (pts[:, axis_dir] >= hi[axis_dir] - 0.02 * ranges[axis_dir])]
+        if len(surf) > MAX_OUTLINE_POINTS:
+            rng = np.random.default_rng(0)
+            surf = surf[rng.choice(len(surf), MAX_OUTLINE_POINTS, replace=False)]
+        ax.scatter(surf[:, 0], surf[:, 1], surf[:, 2], s=1.0, c="0.6", alpha=0.12,
+                   depthshade=False, linewidths=0)
+        # Wire outline of the circumscribing cylinder: both end circles and the two generators
+        # on its silhouette as seen from the view direction.
+        if rmax > 0:
+            u = np.zeros(3)
+            v = np.zeros(3)
+            u[others[0]] = 1.0
+            v[others[1]] = 1.0
+            for h in (lo[axis_dir], hi[axis_dir]):
+                cc = centre.copy()
+                cc[axis_dir] = h
+                ring = _circle(cc, axis_dir, rmax, u, v)
+                ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="0.4", lw=1.0)
+            t0 = math.atan2(-float(eye @ u), float(eye @ v))
+            for t in (t0, t0 + math.pi):
+                p0 = centre + rmax * (math.cos(t) * u + math.sin(t) * v)
+                p1 = p0.copy()
+                p0[axis_dir], p1[axis_dir] = lo[axis_dir], hi[axis_dir]
+                ax.plot(*zip(p0, p1), color="0.4", lw=1.0)
+
+    n_t = n_s = 0
+    handles = []
+    if "mode" in c and all(k in c for k in ("x", "y", "z")) and len(c["mode"]):
+        xyz = np.column_stack([c["x"], c["y"], c["z"]]).astype(np.float64) * mm
+        mode = np.asarray(c["mode"]).astype(np.int64)
+        ok = np.all(np.isfinite(xyz), axis=1)
+        xyz, mode = xyz[ok], mode[ok]
+        for m, colour, name in ((TENSION, COLOUR_TENSION, "tension"),
+                                (SHEAR, COLOUR_SHEAR, "shear")):
+            sel = xyz[mode == m]
+            if m == TENSION:
+                n_t = len(sel)
+            else:
+                n_s = len(sel)
+            size = 6 if len(xyz) < 3000 else 3
+            if len(sel):
+                ax.scatter(sel[:, 0], sel[:, 1], sel[:, 2], s=size, c=colour, alpha=0.75,
+                           depthshade=True, linewidths=0)
+            handles.append(Line2D([], [], ls="none", marker="o", ms=6, color=colour,
+                                  label=f"{name}: {len(sel):,}"))
+        other = int(np.sum((mode != TENSION) & (mode != SHEAR)))
+        if other:
+            sel = xyz[(mode != TENSION) & (mode != SHEAR)]
+            ax.scatter(sel[:, 0], sel[:, 1], sel[:, 2], s=6, c="tab:orange", linewidths=0)
+            handles.append(Line2D([], [], ls="none", marker="o", ms=6, color="tab:orange",
+                                  label=f"other mode: {other:,}"))
+        if len(xyz):
+            extent.append(xyz)
+    if pts is not None:
+        handles.append(Line2D([], [], color="0.45", lw=0.9,
+                              label="specimen outline"
+                              + (f" ({run.snapshot_label})" if run.snapshot_label else "")))
+
+    # Equal aspect from the data ranges.
+    if extent:
+        allp = np.vstack(extent)
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        span = hi - lo
+        pad = max(float(span.max()) * 0.02, 1e-6)
+        span = np.maximum(span, max(float(span.max()) * 0.05, 1e-3))
+        mid = 0.5 * (lo + hi)
+        lims = [(mid[d] - span[d] / 2 - pad, mid[d] + span[d] / 2 + pad) for d in range(3)]
+        ax.set_xlim(*lims[0])
+        ax.set_ylim(*lims[1])
+        ax.set_zlim(*lims[2])
+        ax.set_box_aspect([lims[d][1] - lims[d][0] for d in range(3)], zoom=1.1)
+    else:
+        ax.set_box_aspect((1, 1, 1))
+
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
+    total = n_t + n_s
+    if handles:
+        fig.legend(handles=handles, loc="lower center", ncol=len(handles), framealpha=0.9,
+                   fontsize=9, title=f"crack centres ({total:,})" if "mode" in c else None)
+    notes = []
+    if total == 0:
+        notes.append("no cracks recorded")
+    if pts is None:
+        notes.append("no snapshot: outline not drawn")
+    if notes:
+        # In the middle of an empty plot; in a corner when it would hide cracks.
+        x, y, ha = (0.5, 0.5, "center") if total == 0 else (0.02, 0.10, "left")
+        fig.text(x, y, "\n".join(notes), ha=ha, va="center", fontsize=10, color="0.35",
+                 bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+    fig.suptitle(_title(run, "crack centres by mode"), y=0.97)
+    fig.subplots_adjust(left=0.0, right=0.94, bottom=0.07, top=0.97)
+    _save(fig, out_dir, "specimen.png", written)
+
+
+# ----------------------------------------------------------------------------------- main
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="Plot the results.h5 of a gbm run folder.")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="run folder holding results.h5")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="folder for the PNG files (default: RUN_DIR)")
+    args = p.parse_args(argv)
+    try:
+        run = load_run(args.run_dir)
+    except ResultsError as e:
+        print(f"plot_results: error: {e}", file=sys.stderr)
+        return 2
+    out = args.out or args.run_dir
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        print(f"plot_results: error: cannot create output folder {out}: {e}", file=sys.stderr)
+        return 2
+
+    written = []
+    if run.protocol == "ucs":
+        plot_stress_strain(run, out, written)
+    elif run.protocol == "brazilian":
+        plot_load_displacement(run, out, written)
+    else:
+        print(f"plot_results: warning: protocol \"{run.protocol}\" unknown; "
+              "plotting the raw series", file=sys.stderr)
+        plot_series_generic(run, out, written)
+    plot_cracks(run, out, written)
+    plot_specimen(run, out, written)
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sys.exit(main())

@@ -1,0 +1,196 @@
+/// @file run_command.cpp
+/// `gbm run`: a laboratory test from a scene, written as it runs.
+
+#include "apps/run_command.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/protocols/brazilian.hpp"
+#include "engine/protocols/ucs.hpp"
+#include "io/results.hpp"
+
+namespace gbm::apps {
+
+namespace {
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+/// Streams a protocol's output into the run folder.
+class FolderObserver : public protocols::Observer {
+ public:
+  FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress, std::size_t stress)
+      : w_(w), m_(m), progress_(progress), stress_column_(stress) {}
+
+  void record(std::span<const double> row) override {
+    w_.append(row);
+    ++records_;
+    if (progress_ && records_ % 20 == 0) {
+      std::cerr << fmt::format("gbm run: cycle {:.0f}, stress {:.3f} MPa, cracks {:.0f}\n", row[0],
+                               row[stress_column_] * 1e-6,
+                               row[row.size() - 3] + row[row.size() - 2]);
+    }
+  }
+
+  void cracks(std::span<const monitor::Crack> fresh) override {
+    io::CrackRows rows;
+    for (const auto& c : fresh) {
+      rows.sub_contact.push_back(c.sub_contact);
+      rows.cycle.push_back(c.cycle);
+      rows.time.push_back(c.time);
+      rows.mode.push_back(static_cast<std::uint8_t>(c.mode));
+      rows.x.push_back(c.position[0]);
+      rows.y.push_back(c.position[1]);
+      rows.z.push_back(c.position[2]);
+      rows.nx.push_back(c.normal[0]);
+      rows.ny.push_back(c.normal[1]);
+      rows.nz.push_back(c.normal[2]);
+      rows.area.push_back(c.area);
+      rows.axial_strain.push_back(c.axial_strain);
+    }
+    w_.append_cracks(rows);
+  }
+
+  void snapshot(const protocols::Snapshot& s, std::span<const monitor::Crack> catalogue) override {
+    std::vector<double> vertices;
+    std::vector<std::uint8_t> modes;
+    std::vector<double> times;
+    for (std::size_t i = 0; i < s.cracks && i < catalogue.size(); ++i) {
+      const auto v = monitor::crack_triangle(catalogue[i]);
+      vertices.insert(vertices.end(), v.begin(), v.end());
+      modes.push_back(static_cast<std::uint8_t>(catalogue[i].mode));
+      times.push_back(catalogue[i].time);
+    }
+    io::SnapshotView view;
+    view.name = s.name;
+    view.label = s.label;
+    view.cycle = s.cycle;
+    view.time = s.time;
+    view.x = s.x;
+    view.y = s.y;
+    view.z = s.z;
+    view.ux = s.ux;
+    view.uy = s.uy;
+    view.uz = s.uz;
+    view.n0 = m_.zones.n0;
+    view.n1 = m_.zones.n1;
+    view.n2 = m_.zones.n2;
+    view.n3 = m_.zones.n3;
+    view.zone_grain = m_.zones.grain;
+    view.sxx = s.sxx;
+    view.syy = s.syy;
+    view.szz = s.szz;
+    view.sxy = s.sxy;
+    view.syz = s.syz;
+    view.szx = s.szx;
+    view.crack_vertices = vertices;
+    view.crack_mode = modes;
+    view.crack_time = times;
+    w_.write_snapshot(view);
+  }
+
+ private:
+  io::ResultsWriter& w_;
+  const model::Model& m_;
+  bool progress_;
+  std::size_t stress_column_;
+  std::size_t records_ = 0;
+};
+
+std::vector<io::SeriesColumn> columns_of(
+    const std::vector<std::pair<std::string, std::string>>& c) {
+  std::vector<io::SeriesColumn> out;
+  for (const auto& [name, unit] : c) out.push_back({name, unit});
+  return out;
+}
+
+}  // namespace
+
+std::string run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& build,
+                      int threads, bool progress) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  solver::Settings settings = scene.solver;
+  if (threads >= 0) settings.threads = threads;
+  const auto built = clock::now();
+
+  const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
+  const auto columns = ucs ? protocols::ucs_columns() : protocols::brazilian_columns();
+  std::size_t stress_column = 0;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].first == (ucs ? "axial_stress" : "tensile_stress")) stress_column = i;
+  }
+  io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build,
+                           ucs ? "ucs" : "brazilian");
+  FolderObserver observer(writer, m, progress, stress_column);
+  std::vector<std::pair<std::string, io::SummaryValue>> summary;
+  summary.emplace_back("scene", scene.name);
+  summary.emplace_back("protocol", std::string(ucs ? "ucs" : "brazilian"));
+  summary.emplace_back("build", build);
+  summary.emplace_back("grains", static_cast<std::int64_t>(t.grain_count()));
+  summary.emplace_back("zones", static_cast<std::int64_t>(m.zones.size()));
+  summary.emplace_back("grid_points", static_cast<std::int64_t>(m.points.size()));
+  summary.emplace_back("sub_contacts", static_cast<std::int64_t>(m.contacts.size()));
+  if (ucs) {
+    const protocols::UcsResult r = protocols::run_ucs(m, &mesh, settings, scene.ucs, observer);
+    const auto& p = r.properties;
+    summary.emplace_back("ucs_MPa", p.peak * 1e-6);
+    summary.emplace_back("E_GPa", p.young_secant * 1e-9);
+    summary.emplace_back("E_tangent_GPa", p.young_tangent * 1e-9);
+    summary.emplace_back("poisson", p.poisson);
+    summary.emplace_back("strain_at_peak", p.strain_at_peak);
+    summary.emplace_back("platen_ucs_MPa", r.platen.peak * 1e-6);
+    summary.emplace_back("platen_E_GPa", r.platen.young_secant * 1e-9);
+    summary.emplace_back("platen_strain_at_peak", r.platen.strain_at_peak);
+    summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
+    summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
+    summary.emplace_back("cracks_tensile_pre_peak",
+                         static_cast<std::int64_t>(r.cracks_tensile_pre_peak));
+    summary.emplace_back("cracks_shear_pre_peak",
+                         static_cast<std::int64_t>(r.cracks_shear_pre_peak));
+    summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    summary.emplace_back("stop_reason", r.stop_reason);
+    summary.emplace_back("properties_valid", p.valid);
+  } else {
+    const protocols::BrazilianResult r =
+        protocols::run_brazilian(m, &mesh, settings, scene.brazilian, observer);
+    summary.emplace_back("bts_MPa", r.tensile_strength * 1e-6);
+    summary.emplace_back("peak_load_kN", r.peak_load * 1e-3);
+    summary.emplace_back("closure_at_peak_mm", r.closure_at_peak * 1e3);
+    summary.emplace_back("diameter_mm", r.diameter * 1e3);
+    summary.emplace_back("thickness_mm", r.thickness * 1e3);
+    summary.emplace_back("strip_points", static_cast<std::int64_t>(r.strip_points));
+    summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
+    summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
+    summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    summary.emplace_back("stop_reason", r.stop_reason);
+  }
+  writer.close();
+  const auto end = clock::now();
+  summary.emplace_back("build_s", std::chrono::duration<double>(built - start).count());
+  summary.emplace_back("wall_s", std::chrono::duration<double>(end - start).count());
+  summary.emplace_back("peak_rss_MiB", peak_rss_mib());
+  io::write_summary(out_dir, summary);
+  std::ifstream in(std::filesystem::path(out_dir) / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace gbm::apps

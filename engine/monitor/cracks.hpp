@@ -1,0 +1,56 @@
+#pragma once
+/// @file cracks.hpp
+/// The crack catalogue: every broken sub-contact with its cycle, time, mode, position, normal and
+/// area, in the order of failure; counts of tensile and shear cracks; the damage of the paper's
+/// Eq. 3, D = cracks so far / cracks at the end.
+///
+/// A crack's position is the mid-point of its sub-contact's two sides (A's grid point and B's
+/// weighted point) when the catalogue picks it up, at the first update after the failure. Units:
+/// SI.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/model/model.hpp"
+
+namespace gbm::monitor {
+
+struct Crack {
+  std::uint32_t sub_contact = 0;
+  std::int64_t cycle = 0;
+  double time = 0;
+  model::ContactState mode = model::ContactState::broken_tension;
+  std::array<double, 3> position{};  ///< (m)
+  std::array<double, 3> normal{};    ///< unit normal, A to B
+  double area = 0;                   ///< (m2)
+  double axial_strain = 0;           ///< the test's strain when it was catalogued
+};
+
+class CrackCatalogue {
+ public:
+  /// Adds the sub-contacts that failed since the last update, ordered by failure cycle, then id.
+  /// @return the number added.
+  std::size_t update(const model::Model& m, double axial_strain);
+  const std::vector<Crack>& cracks() const { return cracks_; }
+  std::size_t tensile() const { return tensile_; }
+  std::size_t shear() const { return shear_; }
+  std::size_t size() const { return cracks_.size(); }
+
+ private:
+  std::vector<Crack> cracks_;
+  std::vector<std::uint8_t> seen_;
+  std::size_t tensile_ = 0;
+  std::size_t shear_ = 0;
+};
+
+/// Damage D (Eq. 3) after each of `counts` (cumulative crack counts), relative to the last one:
+/// D_i = counts_i / counts_last; all zero when no crack formed.
+std::vector<double> damage(std::span<const double> counts);
+
+/// Three vertices (m) of an equilateral triangle of the crack's area in its plane, centred on its
+/// position: how a crack is drawn.
+std::array<double, 9> crack_triangle(const Crack& c);
+
+}  // namespace gbm::monitor

@@ -1,0 +1,85 @@
+/// @file derived.cpp
+/// Peak, moduli and Poisson's ratio from a compression series.
+
+#include "engine/monitor/derived.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace gbm::monitor {
+
+namespace {
+
+/// Linear interpolation of `y` at the first record (before `end`) where stress reaches `level`.
+std::optional<double> at_level(std::span<const double> stress, std::span<const double> y,
+                               double level, std::size_t end) {
+  for (std::size_t i = 1; i <= end && i < stress.size(); ++i) {
+    if (stress[i] >= level && stress[i - 1] < level) {
+      const double t = (level - stress[i - 1]) / (stress[i] - stress[i - 1]);
+      return y[i - 1] + t * (y[i] - y[i - 1]);
+    }
+  }
+  if (!stress.empty() && stress[0] >= level) return y[0];
+  return std::nullopt;
+}
+
+}  // namespace
+
+CompressionProperties compression_properties(std::span<const double> stress,
+                                             std::span<const double> axial,
+                                             std::span<const double> lateral) {
+  CompressionProperties r;
+  const std::size_t n = std::min({stress.size(), axial.size(), lateral.size()});
+  if (n < 2) return r;
+  stress = stress.first(n);
+  axial = axial.first(n);
+  lateral = lateral.first(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::isfinite(stress[i]) && stress[i] > r.peak) {
+      r.peak = stress[i];
+      r.peak_index = i;
+    }
+  }
+  r.strain_at_peak = axial[r.peak_index];
+  if (!(r.peak > 0)) return r;
+  const auto a20 = at_level(stress, axial, 0.2 * r.peak, r.peak_index);
+  const auto a50 = at_level(stress, axial, 0.5 * r.peak, r.peak_index);
+  const auto l20 = at_level(stress, lateral, 0.2 * r.peak, r.peak_index);
+  const auto l50 = at_level(stress, lateral, 0.5 * r.peak, r.peak_index);
+  if (!a20 || !a50 || !(*a50 > *a20)) return r;
+  r.young_secant = 0.3 * r.peak / (*a50 - *a20);
+  r.poisson = -(*l50 - *l20) / (*a50 - *a20);
+  // Tangent: least squares over [0.4, 0.6] peak before the peak.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i <= r.peak_index; ++i) {
+    if (stress[i] >= 0.4 * r.peak && stress[i] <= 0.6 * r.peak) {
+      sx += axial[i];
+      sy += stress[i];
+      sxx += axial[i] * axial[i];
+      sxy += axial[i] * stress[i];
+      ++count;
+    }
+  }
+  const double c = static_cast<double>(count);
+  const double denominator = c * sxx - sx * sx;
+  if (count >= 3 && denominator > 0) {
+    r.young_tangent = (c * sxy - sx * sy) / denominator;
+  } else {
+    const auto a40 = at_level(stress, axial, 0.4 * r.peak, r.peak_index);
+    const auto a60 = at_level(stress, axial, 0.6 * r.peak, r.peak_index);
+    if (a40 && a60 && *a60 > *a40) r.young_tangent = 0.2 * r.peak / (*a60 - *a40);
+  }
+  r.valid = true;
+  return r;
+}
+
+bool past_peak(std::span<const double> stress, double fraction) {
+  if (stress.empty()) return false;
+  double peak = 0;
+  for (const double s : stress) peak = std::max(peak, s);
+  return peak > 0 && stress.back() < fraction * peak;
+}
+
+}  // namespace gbm::monitor

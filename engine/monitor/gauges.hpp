@@ -1,0 +1,71 @@
+#pragma once
+/// @file gauges.hpp
+/// The paper's measurement system (section 3.1; DESIGN section 9) on a specimen whose axis is z:
+/// virtual extensometers made of grid-point pairs, and the mean stress of a central region.
+///
+/// CONVENTIONS (rock mechanics): strains and stresses are compression-positive here.
+/// - Axial strain of a pair: -(dz - dz0) / dz0 with dz the z-distance of its two points; the
+///   specimen value is the mean over the axial pairs.
+/// - Lateral strain of a pair: -(d - d0) / d0 with d the horizontal distance of its two points
+///   (lateral expansion is negative); the specimen value is the mean over the lateral pairs.
+/// - Volumetric strain: axial + 2 lateral (compaction positive).
+/// - Axial stress of the region: -(sum V szz) / (sum V) over the zones of its grains (initial
+///   volumes V; szz tension-positive in the model).
+/// Units: SI (m, Pa). Reads the model only; never writes it.
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/model/model.hpp"
+
+namespace gbm::monitor {
+
+/// Two grid points whose distance is measured, with their initial distance.
+struct GaugePair {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  double length0 = 0;  ///< initial z-distance (axial) or horizontal distance (lateral) (m)
+};
+
+/// Where the gauges sit, as fractions of the specimen.
+struct GaugeSpec {
+  /// Axial pairs sit this far from the top and bottom ends (m); the paper's 10 mm. Clamped to a
+  /// quarter of the height for short specimens.
+  double end_offset = 0.010;
+  int axial_pairs = 2;    ///< on the surface, at equally spaced angles from 0
+  int lateral_pairs = 3;  ///< diametrically opposite, at mid-height, equally spaced over 180 deg
+  /// The stress region: grains whose centroid lies within this fraction of the radius from the
+  /// axis and this fraction of the half-height from mid-height.
+  double region_radius_fraction = 0.5;
+  double region_height_fraction = 0.5;
+};
+
+/// Gauges and stress region of one specimen.
+struct Gauges {
+  std::vector<GaugePair> axial;
+  std::vector<GaugePair> lateral;
+  std::vector<std::uint32_t> region_zones;  ///< zones of the central grains
+  double region_volume = 0;                 ///< their initial volume (m3)
+  double radius = 0;                        ///< specimen radius from the points' extent (m)
+  double height = 0;                        ///< z extent (m)
+  double z_min = 0;                         ///< lowest z (m)
+  double cross_section = 0;                 ///< pi radius^2 (m2)
+};
+
+/// Places gauges on the model's initial positions: each gauge point is the grid point nearest its
+/// target on the specimen surface (points tagged lateral when there are any).
+/// @throws std::invalid_argument when the model has no points, a pair would use one point twice,
+///   or the region holds no zone.
+Gauges place_gauges(const model::Model& m, const GaugeSpec& spec = {});
+
+/// Strains and stress now (compression-positive; see the header).
+struct GaugeReading {
+  double axial_strain = 0;
+  double lateral_strain = 0;
+  double volumetric_strain = 0;
+  double axial_stress = 0;  ///< Pa
+};
+
+GaugeReading read_gauges(const model::Model& m, const Gauges& g);
+
+}  // namespace gbm::monitor

@@ -1,0 +1,192 @@
+/// @file brazilian.cpp
+/// Brazilian test of a disc between loading strips.
+
+#include "engine/protocols/brazilian.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <span>
+
+#include <fmt/format.h>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/monitor/cracks.hpp"
+#include "engine/solver/solver.hpp"
+
+namespace gbm::protocols {
+
+namespace {
+
+enum Column : std::size_t {
+  c_cycle,
+  c_time,
+  c_closure,
+  c_load,
+  c_stress,
+  c_tensile,
+  c_shear,
+  c_ratio,
+  c_count
+};
+
+void validate(const BrazilianSpec& s) {
+  std::vector<Diagnostic> d;
+  auto check = [&d](bool ok, const std::string& key, double value, const std::string& unit,
+                    const std::string& range, const std::string& message) {
+    if (!ok)
+      d.push_back(Diagnostic{"", 0, 0, key, fmt::format("{:g}", value), unit, range, message});
+  };
+  if (!(s.displacement_per_cycle > 0)) {
+    check(s.strain_rate > 0 && s.strain_rate < 1e-2, "protocol.strain_rate", s.strain_rate,
+          "rate (1/s)", "> 0 and < 0.01", "the loading rate must be positive and small");
+  }
+  check(s.displacement_per_cycle >= 0 && std::isfinite(s.displacement_per_cycle),
+        "protocol.displacement_per_cycle", s.displacement_per_cycle, "length (m)", ">= 0",
+        "the platen displacement per cycle must not be negative");
+  const double deg = 180.0 / std::numbers::pi;
+  check(s.contact_half_angle > 0 && s.contact_half_angle <= std::numbers::pi / 6,
+        "protocol.contact_half_angle", s.contact_half_angle * deg, "deg", "> 0 and <= 30 deg",
+        "the loading strips cover a small arc");
+  check(s.stop_fraction > 0 && s.stop_fraction < 1, "protocol.stop_fraction", s.stop_fraction,
+        "dimensionless", "> 0 and < 1", "the test stops below this fraction of the peak");
+  check(s.strain_limit > 0 && s.strain_limit < 1, "protocol.strain_limit", s.strain_limit,
+        "dimensionless", "> 0 and < 1", "the closure limit over the diameter must lie in (0, 1)");
+  check(s.record_interval >= 1, "protocol.record_interval", static_cast<double>(s.record_interval),
+        "cycles", ">= 1", "records are at least one cycle apart");
+  check(s.max_cycles >= 1, "protocol.max_cycles", static_cast<double>(s.max_cycles), "cycles",
+        ">= 1", "the test needs at least one cycle");
+  if (!d.empty()) throw InputError(std::move(d));
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> brazilian_columns() {
+  return {{"cycle", ""},
+          {"time", "s"},
+          {"platen_displacement", "m"},
+          {"load", "N"},
+          {"tensile_stress", "Pa"},
+          {"cracks_tensile", ""},
+          {"cracks_shear", ""},
+          {"max_ratio", ""}};
+}
+
+BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
+                              const solver::Settings& settings, const BrazilianSpec& spec,
+                              Observer& observer) {
+  validate(spec);
+  using solver::Drive;
+  const auto& p = m.points;
+  BrazilianResult r;
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  double y_lo = x_lo, y_hi = -x_lo, z_lo = x_lo, z_hi = -x_lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    x_lo = std::min(x_lo, p.x0[i]);
+    x_hi = std::max(x_hi, p.x0[i]);
+    y_lo = std::min(y_lo, p.y0[i]);
+    y_hi = std::max(y_hi, p.y0[i]);
+    z_lo = std::min(z_lo, p.z0[i]);
+    z_hi = std::max(z_hi, p.z0[i]);
+  }
+  r.diameter = 0.5 * ((x_hi - x_lo) + (y_hi - y_lo));
+  r.thickness = z_hi - z_lo;
+  const double cx = 0.5 * (x_lo + x_hi);
+  const double cy = 0.5 * (y_lo + y_hi);
+  // Strips: surface points within the contact arc about +x and -x.
+  const std::uint8_t lateral = 1u << static_cast<unsigned>(geometry::Boundary::lateral);
+  std::vector<std::uint32_t> right, left;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.boundary[i] & lateral)) continue;
+    const double dx = p.x0[i] - cx;
+    const double dy = p.y0[i] - cy;
+    if (std::atan2(std::abs(dy), std::abs(dx)) > spec.contact_half_angle) continue;
+    (dx > 0 ? right : left).push_back(static_cast<std::uint32_t>(i));
+  }
+  r.strip_points = std::min(right.size(), left.size());
+  if (right.empty() || left.empty()) {
+    throw InputError(
+        Diagnostic{"", 0, 0, "protocol.contact_half_angle",
+                   fmt::format("{:g}", spec.contact_half_angle * 180 / std::numbers::pi), "deg",
+                   "wide enough to hold surface grid points",
+                   "no surface grid point lies under a loading strip; widen the arc"});
+  }
+  const double closure_per_time =
+      spec.displacement_per_cycle > 0 ? spec.displacement_per_cycle : spec.strain_rate * r.diameter;
+  solver::Solver solver(m, settings, {}, mesh);
+  double speed = closure_per_time;
+  if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic)
+    speed = spec.displacement_per_cycle / solver.time_step();
+  for (const auto* strip : {&right, &left}) {
+    const double v = strip == &right ? -0.5 * speed : 0.5 * speed;
+    for (const std::uint32_t i : *strip) {
+      solver.set_point_drive(i, 0, Drive::velocity, v);
+      if (spec.platen_friction) {
+        solver.set_point_drive(i, 1, Drive::fixed);
+        solver.set_point_drive(i, 2, Drive::fixed);
+      }
+    }
+  }
+
+  r.series.assign(c_count, {});
+  monitor::CrackCatalogue catalogue;
+  SnapshotLadder ladder({1.0});
+  std::vector<double> row(c_count, 0.0);
+  const double strength_factor = 2.0 / (std::numbers::pi * r.diameter * r.thickness);
+  for (;;) {
+    const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
+    solver.cycle(n);
+    const std::size_t before = catalogue.size();
+    const double closure = speed * solver.time();
+    catalogue.update(m, closure / r.diameter);
+    // The right strip pushes in -x (its reaction is negative), the left in +x.
+    const double load = 0.5 * (solver.reaction(left).x() - solver.reaction(right).x());
+    row[c_cycle] = static_cast<double>(solver.cycles());
+    row[c_time] = solver.time();
+    row[c_closure] = closure;
+    row[c_load] = load;
+    row[c_stress] = strength_factor * load;
+    row[c_tensile] = static_cast<double>(catalogue.tensile());
+    row[c_shear] = static_cast<double>(catalogue.shear());
+    row[c_ratio] = solver.max_ratio();
+    for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
+    if (catalogue.size() > before) observer.cracks(std::span(catalogue.cracks()).subspan(before));
+    observer.record(row);
+    if (load > r.peak_load) {
+      r.peak_load = load;
+      r.closure_at_peak = closure;
+      ladder.offer(m, solver.cycles(), solver.time(), row[c_stress], catalogue.size());
+    }
+    if (r.peak_load > 0 && load < spec.stop_fraction * r.peak_load) {
+      r.stop_reason = "post-peak";
+      break;
+    }
+    if (closure >= spec.strain_limit * r.diameter) {
+      r.stop_reason = "strain limit";
+      break;
+    }
+    if (solver.cycles() >= spec.max_cycles) {
+      r.stop_reason = "cycle limit";
+      break;
+    }
+  }
+  r.tensile_strength = strength_factor * r.peak_load;
+  r.cycles = solver.cycles();
+  r.time = solver.time();
+  r.cracks_tensile = catalogue.tensile();
+  r.cracks_shear = catalogue.shear();
+  if (const Snapshot* s = ladder.nearest(1.0)) {
+    Snapshot copy = *s;
+    copy.name = "peak";
+    copy.label = "peak load";
+    observer.snapshot(copy, catalogue.cracks());
+  }
+  Snapshot end = Snapshot::take(m, solver.cycles(), solver.time(), row[c_stress], catalogue.size());
+  end.name = "end";
+  end.label = "end of the test (" + r.stop_reason + ")";
+  observer.snapshot(end, catalogue.cracks());
+  return r;
+}
+
+}  // namespace gbm::protocols

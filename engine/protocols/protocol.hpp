@@ -1,0 +1,76 @@
+#pragma once
+/// @file protocol.hpp
+/// What the laboratory protocols share: the observer that receives records, cracks and snapshots as
+/// they are made (the app writes them to disk at once), the snapshot itself, and the ladder that
+/// keeps the snapshots a test needs at fractions of a peak it does not know in advance.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/model/model.hpp"
+#include "engine/monitor/cracks.hpp"
+
+namespace gbm::protocols {
+
+/// The state of the specimen at one moment: positions, displacements, zone stress, cracks so far.
+struct Snapshot {
+  std::string name;   ///< e.g. "peak"
+  std::string label;  ///< e.g. "100 % of peak"
+  std::int64_t cycle = 0;
+  double time = 0;
+  double stress = 0;  ///< the test's stress measure then (Pa)
+  std::vector<double> x, y, z, ux, uy, uz;
+  std::vector<double> sxx, syy, szz, sxy, syz, szx;
+  std::size_t cracks = 0;  ///< the first `cracks` entries of the catalogue existed then
+
+  /// Copies the model's state now.
+  static Snapshot take(const model::Model& m, std::int64_t cycle, double time, double stress,
+                       std::size_t cracks);
+  std::size_t bytes() const;
+};
+
+/// Receives a protocol's output as it is produced. Default implementations ignore it.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  /// One record, values in the order of the protocol's columns().
+  virtual void record(std::span<const double> row) {}
+  /// Cracks catalogued since the last call, in order.
+  virtual void cracks(std::span<const monitor::Crack> fresh) {}
+  /// A snapshot the test decided to keep, with the whole catalogue (the snapshot shows the first
+  /// s.cracks entries).
+  virtual void snapshot(const Snapshot& s, std::span<const monitor::Crack> catalogue) {}
+};
+
+/// Keeps snapshots on the rising branch of a test so that, once the peak is known, the ones nearest
+/// given fractions of it are at hand. A rung is taken at a new running maximum at least `spacing`
+/// x max above the last rung; rungs below min(fractions) x max - spacing x max can never be
+/// needed again and are dropped. The peak snapshot is replaced at every new maximum.
+class SnapshotLadder {
+ public:
+  SnapshotLadder(std::vector<double> fractions, double spacing = 0.05);
+  /// Offers the state at a record with stress `stress`; copies the model only when needed.
+  void offer(const model::Model& m, std::int64_t cycle, double time, double stress,
+             std::size_t cracks);
+  /// The kept snapshot nearest fraction f of the peak (pre-peak), or nullptr. f = 1 is the peak.
+  const Snapshot* nearest(double fraction) const;
+  double peak() const { return max_; }
+  std::size_t bytes() const;
+
+ private:
+  std::vector<double> fractions_;
+  double spacing_;
+  double max_ = 0;
+  std::vector<Snapshot> rungs_;
+  Snapshot peak_;
+  bool have_peak_ = false;
+};
+
+/// A percentage label, e.g. "50 % of peak".
+std::string fraction_label(double fraction);
+/// A snapshot name, e.g. "peak" for 1, "pre_peak_50" for 0.5.
+std::string fraction_name(double fraction);
+
+}  // namespace gbm::protocols

@@ -1,0 +1,188 @@
+/// @file ucs.cpp
+/// Uniaxial compression between platens.
+
+#include "engine/protocols/ucs.hpp"
+
+#include <cmath>
+#include <span>
+
+#include <fmt/format.h>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/solver/solver.hpp"
+
+namespace gbm::protocols {
+
+namespace {
+
+enum Column : std::size_t {
+  c_cycle,
+  c_time,
+  c_closure,
+  c_platen_strain,
+  c_axial,
+  c_lateral,
+  c_volumetric,
+  c_stress,
+  c_platen_stress,
+  c_tensile,
+  c_shear,
+  c_ratio,
+  c_count
+};
+
+void validate(const UcsSpec& s) {
+  std::vector<Diagnostic> d;
+  auto check = [&d](bool ok, const std::string& key, double value, const std::string& unit,
+                    const std::string& range, const std::string& message) {
+    if (!ok)
+      d.push_back(Diagnostic{"", 0, 0, key, fmt::format("{:g}", value), unit, range, message});
+  };
+  if (!(s.displacement_per_cycle > 0)) {
+    check(s.strain_rate > 0 && s.strain_rate < 1e-2, "protocol.strain_rate", s.strain_rate,
+          "rate (1/s)", "> 0 and < 0.01", "the loading rate must be positive and small");
+  }
+  check(s.displacement_per_cycle >= 0 && std::isfinite(s.displacement_per_cycle),
+        "protocol.displacement_per_cycle", s.displacement_per_cycle, "length (m)", ">= 0",
+        "the platen displacement per cycle must not be negative");
+  check(s.stop_fraction > 0 && s.stop_fraction < 1, "protocol.stop_fraction", s.stop_fraction,
+        "dimensionless", "> 0 and < 1", "the test stops below this fraction of the peak");
+  check(s.strain_limit > 0 && s.strain_limit < 1, "protocol.strain_limit", s.strain_limit,
+        "dimensionless", "> 0 and < 1", "the strain limit must lie in (0, 1)");
+  check(s.record_interval >= 1, "protocol.record_interval", static_cast<double>(s.record_interval),
+        "cycles", ">= 1", "records are at least one cycle apart");
+  check(s.max_cycles >= 1, "protocol.max_cycles", static_cast<double>(s.max_cycles), "cycles",
+        ">= 1", "the test needs at least one cycle");
+  for (const double f : s.snapshot_fractions) {
+    check(f > 0 && f <= 1, "protocol.snapshots", f, "dimensionless", "> 0 and <= 1",
+          "snapshots are taken at fractions of the peak");
+  }
+  if (!d.empty()) throw InputError(std::move(d));
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> ucs_columns() {
+  return {{"cycle", ""},
+          {"time", "s"},
+          {"platen_displacement", "m"},
+          {"platen_strain", ""},
+          {"axial_strain", ""},
+          {"lateral_strain", ""},
+          {"volumetric_strain", ""},
+          {"axial_stress", "Pa"},
+          {"platen_stress", "Pa"},
+          {"cracks_tensile", ""},
+          {"cracks_shear", ""},
+          {"max_ratio", ""}};
+}
+
+UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                  const UcsSpec& spec, Observer& observer) {
+  validate(spec);
+  using geometry::Boundary;
+  using solver::Drive;
+  const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);
+  const double closure_per_time = spec.displacement_per_cycle > 0
+                                      ? spec.displacement_per_cycle  // dt = 1 in quasi-static mode
+                                      : spec.strain_rate * gauges.height;
+  const double v = 0.5 * closure_per_time;
+  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, 2, Drive::velocity, -v},
+                                                    {Boundary::bottom, 2, Drive::velocity, v}};
+  if (spec.platen_friction) {
+    for (const Boundary b : {Boundary::top, Boundary::bottom}) {
+      conditions.push_back({b, 0, Drive::fixed, 0.0});
+      conditions.push_back({b, 1, Drive::fixed, 0.0});
+    }
+  }
+  solver::Solver solver(m, settings, conditions, mesh);
+  // In dynamic mode the rate is per second; a displacement per cycle becomes a velocity.
+  if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic) {
+    const double vd = 0.5 * spec.displacement_per_cycle / solver.time_step();
+    solver.set_velocity(Boundary::top, 2, -vd);
+    solver.set_velocity(Boundary::bottom, 2, vd);
+  }
+  const double platen_speed =
+      spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic
+          ? spec.displacement_per_cycle / solver.time_step()
+          : closure_per_time;
+
+  UcsResult r;
+  r.series.assign(c_count, {});
+  monitor::CrackCatalogue catalogue;
+  SnapshotLadder ladder(spec.snapshot_fractions);
+  std::vector<double> row(c_count, 0.0);
+  double peak = 0;
+  bool peak_passed = false;
+  for (;;) {
+    const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
+    solver.cycle(n);
+    const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
+    const std::size_t before = catalogue.size();
+    catalogue.update(m, g.axial_strain);
+    const double closure = platen_speed * solver.time();
+    const double top = solver.boundary_force(Boundary::top).z();
+    const double bottom = solver.boundary_force(Boundary::bottom).z();
+    row[c_cycle] = static_cast<double>(solver.cycles());
+    row[c_time] = solver.time();
+    row[c_closure] = closure;
+    row[c_platen_strain] = closure / gauges.height;
+    row[c_axial] = g.axial_strain;
+    row[c_lateral] = g.lateral_strain;
+    row[c_volumetric] = g.volumetric_strain;
+    row[c_stress] = g.axial_stress;
+    row[c_platen_stress] = 0.5 * (bottom - top) / gauges.cross_section;
+    row[c_tensile] = static_cast<double>(catalogue.tensile());
+    row[c_shear] = static_cast<double>(catalogue.shear());
+    row[c_ratio] = solver.max_ratio();
+    for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
+    if (catalogue.size() > before) {
+      observer.cracks(std::span(catalogue.cracks()).subspan(before));
+    }
+    observer.record(row);
+    if (g.axial_stress > peak) {
+      peak = g.axial_stress;
+      r.cracks_tensile_pre_peak = catalogue.tensile();
+      r.cracks_shear_pre_peak = catalogue.shear();
+    }
+    if (!peak_passed)
+      ladder.offer(m, solver.cycles(), solver.time(), g.axial_stress, catalogue.size());
+    if (peak > 0 && g.axial_stress < spec.stop_fraction * peak) {
+      peak_passed = true;
+      r.stop_reason = "post-peak";
+      break;
+    }
+    if (row[c_platen_strain] >= spec.strain_limit) {
+      r.stop_reason = "strain limit";
+      break;
+    }
+    if (solver.cycles() >= spec.max_cycles) {
+      r.stop_reason = "cycle limit";
+      break;
+    }
+  }
+  r.cycles = solver.cycles();
+  r.time = solver.time();
+  r.cracks_tensile = catalogue.tensile();
+  r.cracks_shear = catalogue.shear();
+  r.properties =
+      monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
+  r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
+                                             r.series[c_lateral]);
+  for (const double f : spec.snapshot_fractions) {
+    if (const Snapshot* s = ladder.nearest(f)) {
+      Snapshot copy = *s;
+      copy.name = fraction_name(f);
+      copy.label = fraction_label(f) + (f < 1 ? ", pre-peak" : "");
+      observer.snapshot(copy, catalogue.cracks());
+    }
+  }
+  Snapshot end = Snapshot::take(m, solver.cycles(), solver.time(), r.series[c_stress].back(),
+                                catalogue.size());
+  end.name = "end";
+  end.label = "end of the test (" + r.stop_reason + ")";
+  observer.snapshot(end, catalogue.cracks());
+  return r;
+}
+
+}  // namespace gbm::protocols

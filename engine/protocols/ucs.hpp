@@ -1,0 +1,73 @@
+#pragma once
+/// @file ucs.hpp
+/// Uniaxial compression between two platens (DESIGN section 10). The specimen's axis is z.
+/// - The platens are the grid points tagged top and bottom. They move towards each other at a
+///   constant rate, each at half of it: v = rate x height / 2. Without platen friction (the
+///   default) only their z velocity is prescribed. With friction their x and y are held too.
+/// - Every `record_interval` cycles the protocol records:
+///   - the cycle and time;
+///   - the platen displacement (the closure of the platens) and the platen strain (closure /
+///     height);
+///   - the gauge strains (axial, lateral, volumetric) and the stress of the central region;
+///   - the platen stress (the mean of the two platen forces over the initial cross-section);
+///   - the crack counts and the equilibrium ratio.
+///   Everything is compression-positive.
+/// - It stops when the region stress has fallen below `stop_fraction` of its peak, at the strain
+///   limit (platen strain), or at `max_cycles`.
+/// - Snapshots are taken at the pre-peak records nearest each fraction of the peak (default 0.5
+///   and 1), through a SnapshotLadder, and at the end.
+/// Units: SI; in quasi-static mode time is in cycles (dt = 1), so a rate is per cycle.
+
+#include <string>
+#include <vector>
+
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/monitor/derived.hpp"
+#include "engine/monitor/gauges.hpp"
+#include "engine/protocols/protocol.hpp"
+#include "engine/solver/settings.hpp"
+
+namespace gbm::protocols {
+
+struct UcsSpec {
+  /// Platen strain rate (1/s; per cycle in quasi-static mode). Used unless
+  /// displacement_per_cycle > 0.
+  double strain_rate = 1e-7;
+  /// Closure of the platens per cycle (m); overrides strain_rate when > 0.
+  double displacement_per_cycle = 0;
+  bool platen_friction = false;
+  double stop_fraction = 0.7;  ///< stop once the stress is below this fraction of its peak
+  double strain_limit = 0.02;  ///< stop at this platen strain
+  long record_interval = 50;   ///< cycles between records
+  long max_cycles = 5'000'000;
+  std::vector<double> snapshot_fractions = {0.5, 1.0};  ///< of peak, pre-peak; the end is added
+  monitor::GaugeSpec gauges;
+};
+
+struct UcsResult {
+  monitor::CompressionProperties properties;  ///< from the region stress and gauge strains
+  monitor::CompressionProperties platen;      ///< from the platen stress and platen strain
+  long cycles = 0;
+  double time = 0;
+  std::size_t cracks_tensile = 0;
+  std::size_t cracks_shear = 0;
+  std::size_t cracks_tensile_pre_peak = 0;
+  std::size_t cracks_shear_pre_peak = 0;
+  std::string stop_reason;  ///< "post-peak", "strain limit" or "cycle limit"
+  /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
+  /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
+  /// cracks_shear, max_ratio.
+  std::vector<std::vector<double>> series;
+};
+
+/// Column names and units of the UCS records.
+std::vector<std::pair<std::string, std::string>> ucs_columns();
+
+/// Runs the test on `m` (its zoned mesh is needed when settings.contact_search is on).
+/// @throws InputError for impossible spec values (non-positive rate, stop fraction outside (0, 1),
+///   ...), before any cycling; solver::SolverError when cycling fails.
+UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                  const UcsSpec& spec, Observer& observer);
+
+}  // namespace gbm::protocols

@@ -1,0 +1,60 @@
+// Tests of engine/monitor/derived: peak, moduli and Poisson's ratio of known curves.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/monitor/derived.hpp"
+
+using namespace gbm;
+
+TEST_CASE("A linear curve with a peak gives its modulus, Poisson's ratio and peak",
+          "[monitor][fast]") {
+  // Linear to 50 MPa at E = 12 GPa, nu = 0.25, then softening.
+  const double E = 12e9, nu = 0.25;
+  std::vector<double> stress, axial, lateral;
+  for (int i = 0; i <= 100; ++i) {
+    const double s = 0.5e6 * i;
+    stress.push_back(s);
+    axial.push_back(s / E);
+    lateral.push_back(-nu * s / E);
+  }
+  for (int i = 1; i <= 20; ++i) {
+    stress.push_back(50e6 - 1.5e6 * i);
+    axial.push_back(axial.back() + 1e-5);
+    lateral.push_back(lateral.back() - 1e-5);
+  }
+  const auto p = monitor::compression_properties(stress, axial, lateral);
+  REQUIRE(p.valid);
+  CHECK(p.peak == 50e6);
+  CHECK(p.peak_index == 100);
+  CHECK(p.strain_at_peak == Approx(50e6 / E));
+  CHECK(p.young_secant == Approx(E).epsilon(1e-9));
+  CHECK(p.young_tangent == Approx(E).epsilon(1e-9));
+  CHECK(p.poisson == Approx(nu).epsilon(1e-9));
+  CHECK(monitor::past_peak(stress, 0.7));
+  CHECK_FALSE(monitor::past_peak(stress, 0.2));
+}
+
+TEST_CASE("A stiffening curve gives a tangent above its secant", "[monitor][fast]") {
+  // Crack closure: stress = k strain^2 has tangent 2x the secant slope locally.
+  std::vector<double> stress, axial, lateral;
+  for (int i = 0; i <= 200; ++i) {
+    const double e = 1e-5 * i;
+    axial.push_back(e);
+    stress.push_back(1e15 * e * e);
+    lateral.push_back(-0.2 * e);
+  }
+  const auto p = monitor::compression_properties(stress, axial, lateral);
+  REQUIRE(p.valid);
+  CHECK(p.young_tangent > p.young_secant);
+  CHECK(p.poisson == Approx(0.2).epsilon(1e-9));
+}
+
+TEST_CASE("A series too short for the moduli is not valid", "[monitor][fast]") {
+  const std::vector<double> one{1.0};
+  CHECK_FALSE(monitor::compression_properties(one, one, one).valid);
+  const std::vector<double> falling{5, 4, 3}, strain{0, 1e-4, 2e-4};
+  CHECK_FALSE(monitor::compression_properties(falling, strain, strain).valid);
+}

@@ -1,0 +1,126 @@
+// Tests of engine/protocols/ucs: the small UCS specimen of apps/scenes/ucs-small.toml.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/protocols/ucs.hpp"
+#include "io/scene.hpp"
+
+using namespace gbm;
+
+namespace {
+
+struct Recorder : protocols::Observer {
+  std::vector<std::vector<double>> rows;
+  std::size_t crack_count = 0;
+  std::vector<std::string> snapshots;
+  void record(std::span<const double> row) override { rows.emplace_back(row.begin(), row.end()); }
+  void cracks(std::span<const monitor::Crack> fresh) override { crack_count += fresh.size(); }
+  void snapshot(const protocols::Snapshot& s, std::span<const monitor::Crack>) override {
+    snapshots.push_back(s.name);
+  }
+};
+
+/// Linear interpolation of `y` where `x` first reaches `level`.
+double at(const std::vector<double>& x, const std::vector<double>& y, double level) {
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (x[i] >= level && x[i - 1] < level)
+      return y[i - 1] + (level - x[i - 1]) / (x[i] - x[i - 1]) * (y[i] - y[i - 1]);
+  }
+  return y.back();
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A small UCS test has the elastic modulus of its grains and contacts, a clear peak and "
+    "tensile cracking before it",
+    "[protocols][slow]") {
+  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  Recorder rec;
+  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, scene.solver, scene.ucs, rec);
+  const auto& p = r.properties;
+  INFO("UCS " << p.peak * 1e-6 << " MPa, E " << p.young_secant * 1e-9 << " GPa, nu " << p.poisson
+              << ", cycles " << r.cycles << ", cracks " << r.cracks_tensile << " / "
+              << r.cracks_shear);
+  REQUIRE(p.valid);
+
+  // Elastic slope: grains and contacts in series over one grain per interface,
+  // 1 / E_est = 1 / E + 1 / (Kn d) with d the mean equivalent diameter. The spacing of interfaces
+  // along a line lies between the mean chord (about 2 d / 3) and d, which moves E_est by 4 %;
+  // lateral coupling and the grains' shapes add a few per cent: 10 %.
+  const double d = std::cbrt(6.0 * t.domain_volume / (std::numbers::pi * t.grain_count()));
+  const double E = scene.material.grain.young;
+  const double kn = scene.material.contact.normal_stiffness;
+  const double estimate = 1.0 / (1.0 / E + 1.0 / (kn * d));
+  CHECK(p.young_secant == Approx(estimate).epsilon(0.10));
+  CHECK(p.poisson > 0.0);
+  CHECK(p.poisson < 0.5);
+
+  // A clear peak: the test stopped on the post-peak branch.
+  CHECK(r.stop_reason == "post-peak");
+  const auto& stress = r.series[7];
+  CHECK(stress.back() < 0.75 * p.peak);
+  CHECK(p.peak > 10e6);
+
+  // Cracks grow with strain, tensile ones dominate before the peak.
+  const auto& axial = r.series[4];
+  const auto& tensile = r.series[9];
+  const auto& shear = r.series[10];
+  const double half = at(stress, axial, 0.5 * p.peak);
+  const double cracks_half = at(axial, tensile, half) + at(axial, shear, half);
+  const double cracks_peak = tensile[p.peak_index] + shear[p.peak_index];
+  const double cracks_end = tensile.back() + shear.back();
+  CHECK(cracks_peak > cracks_half);
+  CHECK(cracks_end > cracks_peak);
+  for (std::size_t i = 1; i < tensile.size(); ++i) {
+    CHECK(tensile[i] >= tensile[i - 1]);
+    CHECK(shear[i] >= shear[i - 1]);
+  }
+  CHECK(r.cracks_tensile_pre_peak > r.cracks_shear_pre_peak);
+
+  // Gauges against the platens in the elastic range: strain at 50 % of peak within 5 %.
+  const auto& platen_strain = r.series[3];
+  const double gauge_half = at(stress, axial, 0.5 * p.peak);
+  const double platen_half = at(r.series[8], platen_strain, 0.5 * p.peak);
+  CHECK(gauge_half == Approx(platen_half).epsilon(0.05));
+
+  // What the observer saw.
+  CHECK(rec.rows.size() == stress.size());
+  CHECK(rec.crack_count == r.cracks_tensile + r.cracks_shear);
+  CHECK(rec.snapshots == std::vector<std::string>{"pre_peak_50", "peak", "end"});
+}
+
+TEST_CASE("Impossible UCS settings are rejected before cycling", "[protocols][fast]") {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::cylinder;
+  spec.domain.diameter = 0.01;
+  spec.domain.height = 0.02;
+  spec.grains.count = 30;
+  spec.grains.morphology.iterations = 2;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  model::Model m = model::build_model(mesh, model::Material{});
+  protocols::Observer none;
+  protocols::UcsSpec bad;
+  bad.strain_rate = -1e-7;
+  CHECK_THROWS_AS(protocols::run_ucs(m, &mesh, solver::Settings{}, bad, none), InputError);
+  bad = {};
+  bad.stop_fraction = 1.2;
+  CHECK_THROWS_AS(protocols::run_ucs(m, &mesh, solver::Settings{}, bad, none), InputError);
+  bad = {};
+  bad.snapshot_fractions = {0.0};
+  CHECK_THROWS_AS(protocols::run_ucs(m, &mesh, solver::Settings{}, bad, none), InputError);
+  // Nothing cycled: the model is untouched.
+  CHECK(m.points.x == m.points.x0);
+}
