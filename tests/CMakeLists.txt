@@ -23,6 +23,7 @@ add_executable(gbm_tests
   io/test_geometry_writer.cpp
   io/test_results.cpp
   apps/test_tessellate_command.cpp
+  apps/test_run_command.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_contact_law.cpp
   kernels/test_grid_point.cpp
@@ -38,3 +39,7 @@ target_compile_definitions(gbm_tests PRIVATE
   GBM_CLI="$<TARGET_FILE:gbm>")
 add_dependencies(gbm_tests gbm)
 catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
+
+# The plot script, on synthetic run folders (Debian's python3-matplotlib and python3-h5py).
+add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian and interrupted runs"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_plot_results.py)

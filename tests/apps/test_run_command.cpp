@@ -1,0 +1,84 @@
+// Tests of `gbm run`, run as a separate process on a tiny scene written to a temporary folder.
+
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/apps/cli_helpers.hpp"
+
+namespace {
+
+using namespace gbm::test;
+
+const char* tiny_ucs = R"toml(
+[scene]
+name = "tiny-ucs"
+
+[specimen]
+shape = "cylinder"
+diameter = "8 mm"
+height = "16 mm"
+facets = 24
+
+[grains]
+count = 40
+seed = 2
+
+[grains.morphology]
+iterations = 4
+
+[protocol]
+kind = "ucs"
+strain_rate = "1e-6 1/s"
+record_interval = 40
+)toml";
+
+/// Data lines of a CSV file (without the header).
+std::size_t csv_rows(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) n += line.empty() ? 0 : 1;
+  return n == 0 ? 0 : n - 1;
+}
+
+}  // namespace
+
+TEST_CASE("gbm run performs a UCS test and writes the whole run folder", "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  const fs::path out = dir.path / "run";
+  write_file(scene, tiny_ucs);
+  const Run r = run_cli("run " + quoted(scene) + " --out " + quoted(out) + " --quiet", dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* file : {"results.h5", "series.csv", "summary.json", "snapshot_peak.xdmf",
+                           "snapshot_pre_peak_50.xdmf", "snapshot_end.xdmf"}) {
+    INFO(file);
+    CHECK(fs::exists(out / file));
+  }
+  const std::string summary = read_file(out / "summary.json");
+  CHECK(summary == r.out);  // printed and written alike
+  for (const char* key : {"ucs_MPa", "E_GPa", "poisson", "strain_at_peak", "cracks_tensile",
+                          "cracks_shear", "cycles", "wall_s"}) {
+    INFO(key);
+    CHECK(std::isfinite(json_number(summary, key)));
+  }
+  CHECK(json_number(summary, "ucs_MPa") > 1.0);
+  CHECK(json_number(summary, "E_GPa") > 1.0);
+  // One CSV row per record of 40 cycles (the last record may be shorter).
+  const double cycles = json_number(summary, "cycles");
+  CHECK(static_cast<double>(csv_rows(out / "series.csv")) == std::ceil(cycles / 40.0));
+  CHECK(summary.find("\"stop_reason\": \"post-peak\"") != std::string::npos);
+}
+
+TEST_CASE("gbm run rejects an impossible protocol before cycling", "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "bad.toml";
+  write_file(scene, std::string(tiny_ucs) + "stop_fraction = 1.5\n");
+  const Run r = run_cli("run " + quoted(scene) + " --out " + quoted(dir.path / "run"), dir);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("protocol.stop_fraction") != std::string::npos);
+  CHECK(r.err.find("> 0 and < 1") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path / "run" / "results.h5"));
+}
