@@ -548,6 +548,9 @@ def plot_specimen(run, out_dir, written):
         elev, azim = 12.0, -74.0
     elif axis_dir == 0:
         elev, azim = 12.0, -16.0
+    if run.protocol == "brazilian" and axis_dir == 2:
+        # A disc with its axis along z, loaded along x: look down the axis, where the split shows.
+        elev, azim = 80.0, -90.0
     ax.set_proj_type("ortho")
     ax.view_init(elev=elev, azim=azim)
     eye = np.array([math.cos(math.radians(elev)) * math.cos(math.radians(azim)),
@@ -641,6 +644,9 @@ def plot_specimen(run, out_dir, written):
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.set_zlabel("z (mm)")
+    if run.protocol == "brazilian" and axis_dir == 2:
+        ax.set_zticks([])  # seen down the axis: the thickness has no useful scale
+        ax.set_zlabel("")
     total = n_t + n_s
     if handles:
         fig.legend(handles=handles, loc="lower center", ncol=len(handles), framealpha=0.9,
