@@ -1,5 +1,5 @@
 /// @file main.cpp
-/// The gbm command line: `gbm tessellate`, `gbm run`, `gbm scene`, `gbm info`.
+/// The gbm command line: `gbm tessellate`, `gbm run`, `gbm calibrate`, `gbm scene`, `gbm info`.
 
 #include <cstdio>
 #include <exception>
@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/calibrate_command.hpp"
 #include "apps/run_command.hpp"
 #include "apps/tessellate_command.hpp"
 #include "engine/core/diagnostics.hpp"
@@ -58,6 +59,29 @@ int main(int argc, char** argv) {
   run->add_option("--threads", run_threads, "worker threads (overrides [solver] threads)");
   run->add_flag("--quiet", quiet, "no progress lines on stderr");
 
+  std::string cal_ucs = "apps/scenes/ucs-small.toml";
+  std::string cal_bz = "apps/scenes/brazilian-small.toml";
+  std::string cal_out = "out/calibration";
+  int cal_rounds = 3;
+  int cal_threads = -1;
+  gbm::protocols::CalibrationTargets targets;
+  double target_e_gpa = targets.young * 1e-9, target_ucs_mpa = targets.ucs * 1e-6,
+         target_bts_mpa = targets.bts * 1e-6;
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "search grain and contact parameters for target E, UCS and Brazilian strength");
+  calibrate->add_option("--ucs-scene", cal_ucs, "UCS scene (its material is the start)")
+      ->capture_default_str();
+  calibrate->add_option("--brazilian-scene", cal_bz, "Brazilian scene")->capture_default_str();
+  calibrate->add_option("--out", cal_out, "folder for calibration.csv and material.toml")
+      ->capture_default_str();
+  calibrate->add_option("--rounds", cal_rounds, "rounds of the three searches")
+      ->capture_default_str();
+  calibrate->add_option("--E", target_e_gpa, "target Young's modulus (GPa)")->capture_default_str();
+  calibrate->add_option("--ucs", target_ucs_mpa, "target UCS (MPa)")->capture_default_str();
+  calibrate->add_option("--bts", target_bts_mpa, "target Brazilian strength (MPa)")
+      ->capture_default_str();
+  calibrate->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
+
   auto* info = app.add_subcommand("info", "print the version and build");
 
   CLI11_PARSE(app, argc, argv);
@@ -69,6 +93,14 @@ int main(int argc, char** argv) {
     } else if (*run) {
       const auto s = scene_from(run_scene_path);
       std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet) << std::flush;
+    } else if (*calibrate) {
+      targets.young = target_e_gpa * 1e9;
+      targets.ucs = target_ucs_mpa * 1e6;
+      targets.bts = target_bts_mpa * 1e6;
+      std::cout << gbm::apps::run_calibrate(gbm::io::load_scene(cal_ucs),
+                                            gbm::io::load_scene(cal_bz), targets, cal_rounds,
+                                            cal_out, cal_threads)
+                << std::flush;
     } else if (*scene) {
       if (print_default || check_path.empty()) {
         std::cout << gbm::io::default_scene_text();

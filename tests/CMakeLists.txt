@@ -18,6 +18,7 @@ add_executable(gbm_tests
   engine/monitor/test_derived.cpp
   engine/protocols/test_ucs.cpp
   engine/protocols/test_brazilian.cpp
+  engine/protocols/test_calibration.cpp
   io/test_units.cpp
   io/test_scene.cpp
   io/test_geometry_writer.cpp
