@@ -145,7 +145,9 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
   };
   for (round = 1; round <= spec.rounds; ++round) {
     // 1. Stiffness, in one step (E is linear in a common stiffness factor).
-    const CalibrationStep first = run_ucs_with(result.material, "stiffness");
+    // After a round's check, its UCS run is this material's: no need to run it again.
+    const CalibrationStep first =
+        round > 1 ? result.last : run_ucs_with(result.material, "stiffness");
     if (first.young > 0)
       result.material = scaled_stiffness(result.material, targets.young / first.young);
     // 2. UCS: a common factor on T and c. UCS is close to proportional to it.

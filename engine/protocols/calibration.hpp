@@ -10,7 +10,8 @@
 /// 2. UCS: a common factor s on the tensile strength T and the cohesion c, found by a bracketed
 ///    secant search (secant_search) on the UCS.
 /// 3. Brazilian strength: a factor on T alone, by the same search on the Brazilian strength.
-/// Rounds repeat until one evaluation meets every tolerance, or `rounds` is reached.
+/// Rounds repeat until one evaluation meets every tolerance, or `rounds` is reached. A later round
+/// starts from the previous round's check instead of running the same UCS again.
 /// Poisson's ratio is reported, not searched (it follows Kn / Ks and the grain nu).
 
 #include <functional>
