@@ -3,7 +3,7 @@
 namespace gbm::io {
 
 std::string_view default_scene_text() {
-  return R"toml(# Default scene: Yunnan sandstone, the paper's Table 2.
+  return R"toml(# Default scene: Yunnan sandstone (the paper's specimen), calibrated to its Table 1.
 # Copy this file as a template; every key is optional and takes the value shown here when omitted.
 # Quantities are SI numbers (m, Pa, rad, ...) or strings with units ("50 mm", "27 deg").
 # The format is documented in docs/scenes.md.
@@ -37,18 +37,21 @@ iterations = 40
 [zoning]
 mode = "fan"
 
+# Material calibrated to the paper's Table 1 on the default specimens (docs/protocols.md): E 12.29
+# GPa, Poisson 0.254, UCS 51.9 MPa, Brazilian strength 3.26 MPa. The paper's own Table 2 values
+# were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
 # Grain material: linear elastic.
 [material.grain]
-young = "12 GPa"
+young = "13.4409 GPa"
 poisson = 0.27
 density = "2188 kg/m3"
 
 # Sub-contacts between grains: springs per unit area, tension cut-off, Coulomb slip with cohesion.
 [material.contact]
-normal_stiffness = "40 GPa/mm"
-shear_stiffness = "20 GPa/mm"
-tensile_strength = "7.6 MPa"
-cohesion = "31.2 MPa"
+normal_stiffness = "44.803 GPa/mm"
+shear_stiffness = "22.4015 GPa/mm"
+tensile_strength = "3.8285 MPa"
+cohesion = "19.96 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
 

@@ -1,22 +1,25 @@
 #pragma once
 /// @file material.hpp
 /// Material parameters in SI units, as plain structs. Filled and validated by `io/scene`.
+/// The defaults are the Yunnan-sandstone material calibrated to the paper's Table 1 on the default
+/// specimens (docs/protocols.md, "Calibration"); table2_material() gives the paper's own
+/// micro-parameters (its Table 2), where the calibration started.
 
 namespace gbm::model {
 
 /// Linear-elastic grain material.
 struct GrainMaterial {
-  double young = 12.0e9;    ///< Young's modulus E (Pa)
-  double poisson = 0.27;    ///< Poisson's ratio nu (-), in (-1, 0.5)
-  double density = 2188.0;  ///< density (kg/m3)
+  double young = 13.4409e9;  ///< Young's modulus E (Pa)
+  double poisson = 0.27;     ///< Poisson's ratio nu (-), in (-1, 0.5)
+  double density = 2188.0;   ///< density (kg/m3)
 };
 
 /// Sub-contact (grain interface) material: springs with a Coulomb slip law and tension cut-off.
 struct ContactMaterial {
-  double normal_stiffness = 40.0e12;               ///< Kn (Pa/m); 40 GPa/mm
-  double shear_stiffness = 20.0e12;                ///< Ks (Pa/m)
-  double tensile_strength = 7.6e6;                 ///< T (Pa)
-  double cohesion = 31.2e6;                        ///< c (Pa)
+  double normal_stiffness = 44.803e12;             ///< Kn (Pa/m); 44.803 GPa/mm
+  double shear_stiffness = 22.4015e12;             ///< Ks (Pa/m)
+  double tensile_strength = 3.8285e6;              ///< T (Pa)
+  double cohesion = 19.96e6;                       ///< c (Pa)
   double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
   double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg
 };
@@ -25,5 +28,17 @@ struct Material {
   GrainMaterial grain;
   ContactMaterial contact;
 };
+
+/// The paper's Table 2 micro-parameters: grain E 12 GPa, nu 0.27; Kn 40 GPa/mm, Ks 20 GPa/mm;
+/// T 7.6 MPa, c 31.2 MPa, phi 27 deg, phi_r 6 deg.
+inline Material table2_material() {
+  Material m;
+  m.grain.young = 12.0e9;
+  m.contact.normal_stiffness = 40.0e12;
+  m.contact.shear_stiffness = 20.0e12;
+  m.contact.tensile_strength = 7.6e6;
+  m.contact.cohesion = 31.2e6;
+  return m;
+}
 
 }  // namespace gbm::model

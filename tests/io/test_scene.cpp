@@ -109,16 +109,16 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
 
   const gbm::model::Material material_defaults;
   const auto& grain = scene.material.grain;
-  CHECK(grain.young == Approx(12e9));
+  CHECK(grain.young == Approx(13.4409e9));
   CHECK(grain.young == Approx(material_defaults.grain.young));
   CHECK(grain.poisson == Approx(0.27));
   CHECK(grain.density == Approx(2188.0));
   const auto& contact = scene.material.contact;
-  CHECK(contact.normal_stiffness == Approx(40e12));
+  CHECK(contact.normal_stiffness == Approx(44.803e12));
   CHECK(contact.normal_stiffness == Approx(material_defaults.contact.normal_stiffness));
-  CHECK(contact.shear_stiffness == Approx(20e12));
-  CHECK(contact.tensile_strength == Approx(7.6e6));
-  CHECK(contact.cohesion == Approx(31.2e6));
+  CHECK(contact.shear_stiffness == Approx(22.4015e12));
+  CHECK(contact.tensile_strength == Approx(3.8285e6));
+  CHECK(contact.cohesion == Approx(19.96e6));
   CHECK(contact.friction == Approx(27.0 * degree));
   CHECK(contact.friction == Approx(material_defaults.contact.friction));
   CHECK(contact.residual_friction == Approx(6.0 * degree));

@@ -60,7 +60,7 @@ TEST_CASE("Calibration on the small specimens moves E, UCS and Brazilian strengt
   spec.rounds = 3;
   protocols::CalibrationTargets targets;  // the paper's Table 1
   std::vector<protocols::CalibrationStep> steps;
-  const auto r = protocols::calibrate(model::Material{}, spec, targets,
+  const auto r = protocols::calibrate(model::table2_material(), spec, targets,
                                       [&steps](const auto& s) { steps.push_back(s); });
   INFO("E " << r.last.young * 1e-9 << " GPa, UCS " << r.last.ucs * 1e-6 << " MPa, BTS "
             << r.last.bts * 1e-6 << " MPa after " << r.evaluations << " runs");
