@@ -33,30 +33,12 @@ enum Column : std::size_t {
 
 void validate(const BrazilianSpec& s) {
   std::vector<Diagnostic> d;
-  auto check = [&d](bool ok, const std::string& key, double value, const std::string& unit,
-                    const std::string& range, const std::string& message) {
-    if (!ok)
-      d.push_back(Diagnostic{"", 0, 0, key, fmt::format("{:g}", value), unit, range, message});
-  };
-  if (!(s.displacement_per_cycle > 0)) {
-    check(s.strain_rate > 0 && s.strain_rate < 1e-2, "protocol.strain_rate", s.strain_rate,
-          "rate (1/s)", "> 0 and < 0.01", "the loading rate must be positive and small");
-  }
-  check(s.displacement_per_cycle >= 0 && std::isfinite(s.displacement_per_cycle),
-        "protocol.displacement_per_cycle", s.displacement_per_cycle, "length (m)", ">= 0",
-        "the platen displacement per cycle must not be negative");
+  check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
+                s.record_interval, s.max_cycles);
   const double deg = 180.0 / std::numbers::pi;
-  check(s.contact_half_angle > 0 && s.contact_half_angle <= std::numbers::pi / 6,
-        "protocol.contact_half_angle", s.contact_half_angle * deg, "deg", "> 0 and <= 30 deg",
-        "the loading strips cover a small arc");
-  check(s.stop_fraction > 0 && s.stop_fraction < 1, "protocol.stop_fraction", s.stop_fraction,
-        "dimensionless", "> 0 and < 1", "the test stops below this fraction of the peak");
-  check(s.strain_limit > 0 && s.strain_limit < 1, "protocol.strain_limit", s.strain_limit,
-        "dimensionless", "> 0 and < 1", "the closure limit over the diameter must lie in (0, 1)");
-  check(s.record_interval >= 1, "protocol.record_interval", static_cast<double>(s.record_interval),
-        "cycles", ">= 1", "records are at least one cycle apart");
-  check(s.max_cycles >= 1, "protocol.max_cycles", static_cast<double>(s.max_cycles), "cycles",
-        ">= 1", "the test needs at least one cycle");
+  check_value(d, s.contact_half_angle > 0 && s.contact_half_angle <= std::numbers::pi / 6,
+              "protocol.contact_half_angle", s.contact_half_angle * deg, "deg", "> 0 and <= 30 deg",
+              "the loading strips cover a small arc");
   if (!d.empty()) throw InputError(std::move(d));
 }
 

@@ -75,8 +75,7 @@ void validate(const CalibrationTargets& t, const CalibrationSpec& s) {
   std::vector<Diagnostic> d;
   auto check = [&d](bool ok, const std::string& key, double value, const std::string& unit,
                     const std::string& range, const std::string& message) {
-    if (!ok)
-      d.push_back(Diagnostic{"", 0, 0, key, fmt::format("{:g}", value), unit, range, message});
+    check_value(d, ok, key, value, unit, range, message);
   };
   check(t.young > 0, "calibrate.young", t.young, "pressure (Pa)", "> 0",
         "the target E must be positive");

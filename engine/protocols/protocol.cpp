@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 namespace gbm::protocols {
 
 Snapshot Snapshot::take(const model::Model& m, std::int64_t cycle, double time, double stress,
@@ -80,6 +82,32 @@ std::size_t SnapshotLadder::bytes() const {
   std::size_t b = have_peak_ ? peak_.bytes() : 0;
   for (const auto& s : rungs_) b += s.bytes();
   return b;
+}
+
+void check_value(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
+                 const std::string& unit, const std::string& range, const std::string& message) {
+  if (!ok) d.push_back(Diagnostic{"", 0, 0, key, fmt::format("{:g}", value), unit, range, message});
+}
+
+void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displacement_per_cycle,
+                   double stop_fraction, double strain_limit, long record_interval,
+                   long max_cycles) {
+  if (!(displacement_per_cycle > 0)) {
+    check_value(d, strain_rate > 0 && strain_rate < 1e-2, "protocol.strain_rate", strain_rate,
+                "rate (1/s)", "> 0 and < 0.01", "the loading rate must be positive and small");
+  }
+  check_value(d, displacement_per_cycle >= 0 && std::isfinite(displacement_per_cycle),
+              "protocol.displacement_per_cycle", displacement_per_cycle, "length (m)", ">= 0",
+              "the platen displacement per cycle must not be negative");
+  check_value(d, stop_fraction > 0 && stop_fraction < 1, "protocol.stop_fraction", stop_fraction,
+              "dimensionless", "> 0 and < 1", "the test stops below this fraction of the peak");
+  check_value(d, strain_limit > 0 && strain_limit < 1, "protocol.strain_limit", strain_limit,
+              "dimensionless", "> 0 and < 1", "the strain limit must lie in (0, 1)");
+  check_value(d, record_interval >= 1, "protocol.record_interval",
+              static_cast<double>(record_interval), "cycles", ">= 1",
+              "records are at least one cycle apart");
+  check_value(d, max_cycles >= 1, "protocol.max_cycles", static_cast<double>(max_cycles), "cycles",
+              ">= 1", "the test needs at least one cycle");
 }
 
 std::string fraction_label(double fraction) {

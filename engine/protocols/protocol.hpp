@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/diagnostics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/cracks.hpp"
 
@@ -67,6 +68,16 @@ class SnapshotLadder {
   Snapshot peak_;
   bool have_peak_ = false;
 };
+
+/// Adds a Diagnostic for `key` (value printed with %g) unless `ok`.
+void check_value(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
+                 const std::string& unit, const std::string& range, const std::string& message);
+
+/// The checks every loading protocol shares: the rate (strain rate, unless a displacement per cycle
+/// > 0 is given), the stop fraction, the strain limit, the record interval and the cycle cap.
+void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displacement_per_cycle,
+                   double stop_fraction, double strain_limit, long record_interval,
+                   long max_cycles);
 
 /// A percentage label, e.g. "50 % of peak".
 std::string fraction_label(double fraction);
