@@ -22,27 +22,23 @@
 #include "engine/geometry/zoning.hpp"
 #include "io/geometry_writer.hpp"
 
+#include "tests/io/h5_test_helpers.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using gbm::test::parse_dims;
+using gbm::test::read_string_attribute;
+using gbm::test::read_text;
+using gbm::test::xml_attribute;
+
+/// A fresh temporary folder for this file's tests.
+struct TempDir : gbm::test::TempDir {
+  TempDir() : gbm::test::TempDir("gbm_writer_") {}
+};
 using gbm::geometry::Boundary;
 using gbm::geometry::Mesh;
 using gbm::geometry::Tessellation;
-
-/// A fresh directory under the system temporary directory, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path =
-        fs::temp_directory_path() / ("gbm_writer_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 /// A fan zoning written for this test: per grain, one point at the vertex mean plus one point per
 /// tessellation vertex of the grain; one zone per triangle of the fan of each face from its first
@@ -146,19 +142,6 @@ struct Read {
   std::size_t type_size = 0;
   bool is_signed = false;
 };
-
-std::string read_string_attribute(hid_t object, const char* name) {
-  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-  REQUIRE(attr >= 0);
-  const hid_t type = H5Aget_type(attr);
-  REQUIRE(H5Tget_class(type) == H5T_STRING);
-  REQUIRE(H5Tis_variable_str(type) == 0);
-  std::string text(H5Tget_size(type), '\0');
-  REQUIRE(H5Aread(attr, type, text.data()) >= 0);
-  H5Tclose(type);
-  H5Aclose(attr);
-  return std::string(text.c_str());
-}
 
 Read read_dataset(hid_t file, const std::string& path) {
   INFO("dataset " << path);
@@ -268,29 +251,6 @@ std::map<std::string, Read> read_layout(const fs::path& h5) {
   out["@build"].unit = read_string_attribute(file, "build");
   H5Fclose(file);
   return out;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The value of attribute `name` in the inside of an XML tag ("" when absent).
-std::string xml_attribute(const std::string& tag, const std::string& name) {
-  const std::string key = " " + name + "=\"";
-  const auto at = tag.find(key);
-  if (at == std::string::npos) return "";
-  const auto first = at + key.size();
-  return tag.substr(first, tag.find('"', first) - first);
-}
-
-std::vector<hsize_t> parse_dims(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<hsize_t> dims;
-  for (hsize_t d; in >> d;) dims.push_back(d);
-  return dims;
 }
 
 /// Minimal XDMF check: tags balance, the root is Xdmf, and every `geometry.h5:/path` reference

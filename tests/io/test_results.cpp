@@ -26,36 +26,25 @@
 
 #include "io/results.hpp"
 
+#include "tests/io/h5_test_helpers.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using gbm::test::parse_dims;
+using gbm::test::read_string_attribute;
+using gbm::test::read_text;
+using gbm::test::xml_attribute;
+
+/// A fresh temporary folder for this file's tests.
+struct TempDir : gbm::test::TempDir {
+  TempDir() : gbm::test::TempDir("gbm_results_") {}
+};
 using gbm::io::CrackRows;
 using gbm::io::ResultsWriter;
 using gbm::io::SeriesColumn;
 using gbm::io::SnapshotView;
 using gbm::io::SummaryValue;
-
-/// A fresh directory under the system temporary directory, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path =
-        fs::temp_directory_path() / ("gbm_results_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -63,19 +52,6 @@ std::vector<std::string> split(const std::string& text, char sep) {
   std::istringstream in(text);
   while (std::getline(in, item, sep)) out.push_back(item);
   return out;
-}
-
-std::string read_string_attribute(hid_t object, const char* name) {
-  INFO("attribute " << name);
-  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-  REQUIRE(attr >= 0);
-  const hid_t type = H5Aget_type(attr);
-  REQUIRE(H5Tget_class(type) == H5T_STRING);
-  std::string text(H5Tget_size(type), '\0');
-  REQUIRE(H5Aread(attr, type, text.data()) >= 0);
-  H5Tclose(type);
-  H5Aclose(attr);
-  return std::string(text.c_str());
 }
 
 template <typename T>
@@ -390,22 +366,6 @@ TEST_CASE("results: crack batches are appended in order", "[io][results][fast]")
   }
   CHECK(read_int64(file, "/cracks/cycle") == expected.cycle);
   H5Fclose(file);
-}
-
-/// The value of attribute `name` in the inside of an XML tag ("" when absent).
-std::string xml_attribute(const std::string& tag, const std::string& name) {
-  const std::string key = " " + name + "=\"";
-  const auto at = tag.find(key);
-  if (at == std::string::npos) return "";
-  const auto first = at + key.size();
-  return tag.substr(first, tag.find('"', first) - first);
-}
-
-std::vector<hsize_t> parse_dims(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<hsize_t> dims;
-  for (hsize_t d; in >> d;) dims.push_back(d);
-  return dims;
 }
 
 std::vector<hsize_t> dataset_dims(hid_t file, const std::string& path) {
