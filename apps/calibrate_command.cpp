@@ -32,52 +32,87 @@ std::string material_fragment(const model::Material& m, const std::string& comme
   return s;
 }
 
-std::string run_calibrate(const io::Scene& ucs_scene, const io::Scene& brazilian_scene,
+namespace {
+
+std::string stage_json(const std::string& name, const protocols::CalibrationResult& r,
+                       int evaluations, const std::string& fragment_path) {
+  return fmt::format(
+      "{{\"stage\": \"{}\", \"met\": {}, \"evaluations\": {}, \"rounds\": {}, "
+      "\"E_GPa\": {:.6g}, \"poisson\": {:.6g}, \"ucs_MPa\": {:.6g}, \"bts_MPa\": {:.6g}, "
+      "\"material\": \"{}\"}}",
+      name, r.met ? "true" : "false", evaluations, r.rounds, r.last.young * 1e-9, r.last.poisson,
+      r.last.ucs * 1e-6, r.last.bts * 1e-6, fragment_path);
+}
+
+}  // namespace
+
+std::string run_calibrate(const std::vector<CalibrationStage>& stages,
                           const protocols::CalibrationTargets& targets, int rounds,
                           const std::string& out_dir, int threads) {
   namespace fs = std::filesystem;
   std::vector<Diagnostic> d;
-  if (ucs_scene.protocol != io::Scene::Protocol::ucs) {
-    d.push_back(Diagnostic{ucs_scene.source, 0, 0, "protocol.kind", "\"brazilian\"", "", "\"ucs\"",
-                           "--ucs-scene must be a UCS scene"});
+  if (stages.empty()) {
+    d.push_back(Diagnostic{"", 0, 0, "calibrate.stages", "0", "", ">= 1",
+                           "the calibration needs at least one stage"});
   }
-  if (brazilian_scene.protocol != io::Scene::Protocol::brazilian) {
-    d.push_back(Diagnostic{brazilian_scene.source, 0, 0, "protocol.kind", "\"ucs\"", "",
-                           "\"brazilian\"", "--brazilian-scene must be a Brazilian scene"});
+  // Every scene is checked before the first run.
+  for (const CalibrationStage& st : stages) {
+    if (st.ucs.protocol != io::Scene::Protocol::ucs) {
+      d.push_back(Diagnostic{st.ucs.source, 0, 0, "protocol.kind", "\"brazilian\"", "",
+                             "\"ucs\"",
+                             "the UCS scene of the \"" + st.name + "\" stage must be a UCS scene"});
+    }
+    if (st.brazilian.protocol != io::Scene::Protocol::brazilian) {
+      d.push_back(Diagnostic{st.brazilian.source, 0, 0, "protocol.kind", "\"ucs\"", "",
+                             "\"brazilian\"",
+                             "the Brazilian scene of the \"" + st.name +
+                                 "\" stage must be a Brazilian scene"});
+    }
   }
   if (!d.empty()) throw InputError(std::move(d));
   fs::create_directories(out_dir);
   const fs::path log_path = fs::path(out_dir) / "calibration.csv";
   std::ofstream log(log_path);
   if (!log) throw std::runtime_error("cannot write " + log_path.string());
-  log << "evaluation,round,stage,grain_young_Pa,kn_Pa_per_m,ks_Pa_per_m,tensile_strength_Pa,"
-         "cohesion_Pa,E_Pa,poisson,ucs_Pa,bts_Pa,cycles\n";
+  log << "evaluation,specimens,round,stage,grain_young_Pa,kn_Pa_per_m,ks_Pa_per_m,"
+         "tensile_strength_Pa,cohesion_Pa,E_Pa,poisson,ucs_Pa,bts_Pa,cycles\n";
   int evaluation = 0;
-  auto on_step = [&](const protocols::CalibrationStep& s) {
-    const auto& m = s.material;
-    log << fmt::format(
-        "{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
-        ++evaluation, s.round, s.stage, m.grain.young, m.contact.normal_stiffness,
-        m.contact.shear_stiffness, m.contact.tensile_strength, m.contact.cohesion, s.young,
-        s.poisson, s.ucs, s.bts, s.cycles);
-    log.flush();
-  };
-  protocols::CalibrationSpec spec;
-  spec.ucs_specimen = ucs_scene.specimen;
-  spec.brazilian_specimen = brazilian_scene.specimen;
-  spec.ucs = ucs_scene.ucs;
-  spec.brazilian = brazilian_scene.brazilian;
-  spec.settings = ucs_scene.solver;
-  if (threads >= 0) spec.settings.threads = threads;
-  spec.rounds = rounds;
-  const protocols::CalibrationResult r =
-      protocols::calibrate(ucs_scene.material, spec, targets, on_step);
-  const std::string fragment = material_fragment(
-      r.material,
-      fmt::format("gbm calibrate on \"{}\" and \"{}\": E {:.4g} GPa, nu {:.3f}, "
-                  "UCS {:.4g} MPa, BTS {:.4g} MPa ({})",
-                  ucs_scene.name, brazilian_scene.name, r.last.young * 1e-9, r.last.poisson,
-                  r.last.ucs * 1e-6, r.last.bts * 1e-6, r.met ? "targets met" : "targets NOT met"));
+  model::Material material = stages.front().ucs.material;
+  protocols::CalibrationResult r;
+  std::string fragment, stages_json;
+  for (const CalibrationStage& st : stages) {
+    auto on_step = [&](const protocols::CalibrationStep& s) {
+      const auto& m = s.material;
+      log << fmt::format(
+          "{},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
+          ++evaluation, st.name, s.round, s.stage, m.grain.young, m.contact.normal_stiffness,
+          m.contact.shear_stiffness, m.contact.tensile_strength, m.contact.cohesion, s.young,
+          s.poisson, s.ucs, s.bts, s.cycles);
+      log.flush();
+    };
+    protocols::CalibrationSpec spec;
+    spec.ucs_specimen = st.ucs.specimen;
+    spec.brazilian_specimen = st.brazilian.specimen;
+    spec.ucs = st.ucs.ucs;
+    spec.brazilian = st.brazilian.brazilian;
+    spec.settings = st.ucs.solver;
+    if (threads >= 0) spec.settings.threads = threads;
+    spec.rounds = rounds;
+    r = protocols::calibrate(material, spec, targets, on_step);
+    material = r.material;
+    fragment = material_fragment(
+        r.material,
+        fmt::format("gbm calibrate, stage \"{}\" on \"{}\" and \"{}\": E {:.4g} GPa, nu {:.3f}, "
+                    "UCS {:.4g} MPa, BTS {:.4g} MPa ({})",
+                    st.name, st.ucs.name, st.brazilian.name, r.last.young * 1e-9, r.last.poisson,
+                    r.last.ucs * 1e-6, r.last.bts * 1e-6,
+                    r.met ? "targets met" : "targets NOT met"));
+    // Written at once, so that an interrupted calibration keeps every finished stage.
+    const fs::path stage_path = fs::path(out_dir) / ("material-" + st.name + ".toml");
+    std::ofstream(stage_path) << fragment;
+    if (!stages_json.empty()) stages_json += ",\n";
+    stages_json += "    " + stage_json(st.name, r, r.evaluations, stage_path.string());
+  }
   const fs::path fragment_path = fs::path(out_dir) / "material.toml";
   std::ofstream(fragment_path) << fragment;
   return fmt::format(
@@ -85,12 +120,12 @@ std::string run_calibrate(const io::Scene& ucs_scene, const io::Scene& brazilian
       "  \"ucs_MPa\": {:.6g},\n  \"bts_MPa\": {:.6g},\n  \"grain_young_GPa\": {:.6g},\n"
       "  \"normal_stiffness_GPa_per_mm\": {:.6g},\n  \"shear_stiffness_GPa_per_mm\": {:.6g},\n"
       "  \"tensile_strength_MPa\": {:.6g},\n  \"cohesion_MPa\": {:.6g},\n  \"material\": "
-      "\"{}\"\n}}\n",
-      r.met ? "true" : "false", r.evaluations, r.last.young * 1e-9, r.last.poisson,
+      "\"{}\",\n  \"stages\": [\n{}\n  ]\n}}\n",
+      r.met ? "true" : "false", evaluation, r.last.young * 1e-9, r.last.poisson,
       r.last.ucs * 1e-6, r.last.bts * 1e-6, r.material.grain.young * 1e-9,
       r.material.contact.normal_stiffness * 1e-12, r.material.contact.shear_stiffness * 1e-12,
       r.material.contact.tensile_strength * 1e-6, r.material.contact.cohesion * 1e-6,
-      fragment_path.string());
+      fragment_path.string(), stages_json);
 }
 
 }  // namespace gbm::apps

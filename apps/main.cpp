@@ -5,6 +5,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -61,6 +62,9 @@ int main(int argc, char** argv) {
 
   std::string cal_ucs = "apps/scenes/ucs-small.toml";
   std::string cal_bz = "apps/scenes/brazilian-small.toml";
+  std::string cal_full_ucs = "apps/scenes/ucs.toml";
+  std::string cal_full_bz = "apps/scenes/brazilian.toml";
+  bool cal_no_full = false;
   std::string cal_out = "out/calibration";
   int cal_rounds = 3;
   int cal_threads = -1;
@@ -69,9 +73,17 @@ int main(int argc, char** argv) {
          target_bts_mpa = targets.bts * 1e-6;
   auto* calibrate = app.add_subcommand(
       "calibrate", "search grain and contact parameters for target E, UCS and Brazilian strength");
-  calibrate->add_option("--ucs-scene", cal_ucs, "UCS scene (its material is the start)")
+  calibrate->add_option("--ucs-scene", cal_ucs, "small UCS scene (its material is the start)")
       ->capture_default_str();
-  calibrate->add_option("--brazilian-scene", cal_bz, "Brazilian scene")->capture_default_str();
+  calibrate->add_option("--brazilian-scene", cal_bz, "small Brazilian scene")
+      ->capture_default_str();
+  calibrate
+      ->add_option("--full-ucs-scene", cal_full_ucs,
+                   "UCS scene of the last stage, from the small stage's material")
+      ->capture_default_str();
+  calibrate->add_option("--full-brazilian-scene", cal_full_bz, "Brazilian scene of the last stage")
+      ->capture_default_str();
+  calibrate->add_flag("--no-full", cal_no_full, "the small stage only");
   calibrate->add_option("--out", cal_out, "folder for calibration.csv and material.toml")
       ->capture_default_str();
   calibrate->add_option("--rounds", cal_rounds, "rounds of the three searches")
@@ -97,9 +109,13 @@ int main(int argc, char** argv) {
       targets.young = target_e_gpa * 1e9;
       targets.ucs = target_ucs_mpa * 1e6;
       targets.bts = target_bts_mpa * 1e6;
-      std::cout << gbm::apps::run_calibrate(gbm::io::load_scene(cal_ucs),
-                                            gbm::io::load_scene(cal_bz), targets, cal_rounds,
-                                            cal_out, cal_threads)
+      std::vector<gbm::apps::CalibrationStage> stages;
+      stages.push_back({"small", gbm::io::load_scene(cal_ucs), gbm::io::load_scene(cal_bz)});
+      if (!cal_no_full) {
+        stages.push_back(
+            {"full", gbm::io::load_scene(cal_full_ucs), gbm::io::load_scene(cal_full_bz)});
+      }
+      std::cout << gbm::apps::run_calibrate(stages, targets, cal_rounds, cal_out, cal_threads)
                 << std::flush;
     } else if (*scene) {
       if (print_default || check_path.empty()) {

@@ -25,6 +25,7 @@ add_executable(gbm_tests
   io/test_results.cpp
   apps/test_tessellate_command.cpp
   apps/test_run_command.cpp
+  apps/test_calibrate_command.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_contact_law.cpp
   kernels/test_grid_point.cpp

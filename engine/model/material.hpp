@@ -12,6 +12,7 @@ struct GrainMaterial {
   double young = 13.4409e9;  ///< Young's modulus E (Pa)
   double poisson = 0.27;     ///< Poisson's ratio nu (-), in (-1, 0.5)
   double density = 2188.0;   ///< density (kg/m3)
+  bool operator==(const GrainMaterial&) const = default;
 };
 
 /// Sub-contact (grain interface) material: springs with a Coulomb slip law and tension cut-off.
@@ -22,11 +23,13 @@ struct ContactMaterial {
   double cohesion = 19.96e6;                       ///< c (Pa)
   double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
   double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg
+  bool operator==(const ContactMaterial&) const = default;
 };
 
 struct Material {
   GrainMaterial grain;
   ContactMaterial contact;
+  bool operator==(const Material&) const = default;
 };
 
 /// The paper's Table 2 micro-parameters: grain E 12 GPa, nu 0.27; Kn 40 GPa/mm, Ks 20 GPa/mm;

@@ -118,12 +118,17 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
     if (log) log(step);
     return step;
   };
+  // The last Brazilian run: a check of the material the Brazilian search ended on reuses it (the
+  // runs are deterministic), which saves one Brazilian run per round.
+  CalibrationStep last_bts;
   auto run_bts_with = [&](const model::Material& mat, const std::string& stage) {
+    if (stage == "check" && last_bts.bts > 0 && last_bts.material == mat) return last_bts;
     model::Model m = model::build_model(bz_mesh, mat);
     const BrazilianResult b = run_brazilian(m, &bz_mesh, spec.settings, spec.brazilian, quiet);
     CalibrationStep step{stage, round, mat, 0.0, 0.0, 0.0, b.tensile_strength, b.cycles};
     ++result.evaluations;
     if (log) log(step);
+    last_bts = step;
     return step;
   };
   auto scaled_stiffness = [](model::Material m, double a) {
@@ -142,11 +147,18 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
            std::abs(s.ucs / targets.ucs - 1) <= targets.ucs_tolerance &&
            std::abs(s.bts / targets.bts - 1) <= targets.bts_tolerance;
   };
-  for (round = 1; round <= spec.rounds; ++round) {
-    // 1. Stiffness, in one step (E is linear in a common stiffness factor).
-    // After a round's check, its UCS run is this material's: no need to run it again.
-    const CalibrationStep first =
-        round > 1 ? result.last : run_ucs_with(result.material, "stiffness");
+  // The start: every property of the starting material. A material that already meets the targets
+  // (a stage on the full specimen after one on small specimens, say) costs these two runs only.
+  {
+    CalibrationStep start = run_ucs_with(result.material, "start");
+    start.bts = run_bts_with(result.material, "start").bts;
+    result.last = start;
+    result.met = within(start);
+  }
+  for (round = 1; round <= spec.rounds && !result.met; ++round) {
+    // 1. Stiffness, in one step (E is linear in a common stiffness factor), from the UCS run of
+    // the last check: this material's, so it need not run again.
+    const CalibrationStep first = result.last;
     if (first.young > 0)
       result.material = scaled_stiffness(result.material, targets.young / first.young);
     // 2. UCS: a common factor on T and c. UCS is close to proportional to it.
@@ -171,7 +183,7 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
     check.bts = run_bts_with(result.material, "check").bts;
     result.last = check;
     result.met = within(check);
-    if (result.met) break;
+    result.rounds = round;
   }
   return result;
 }

@@ -3,15 +3,22 @@
 /// Calibration of the grain and sub-contact parameters to laboratory properties (E, UCS,
 /// Brazilian strength), by runs of the UCS and Brazilian protocols on given specimens.
 ///
-/// THE SEARCH, per round (each step keeps what the others found):
+/// THE SEARCH. It starts with a check of the starting material (one UCS and one Brazilian run,
+/// stage "start", round 0) and stops there if every property is within its tolerance: this is what
+/// makes a last stage on the full specimens, started from a calibration on small ones, cheap when
+/// the small specimens already transfer. Otherwise, per round (each step keeps what the others
+/// found):
 /// 1. Stiffness: E of a UCS run scales linearly with a common factor on the grain modulus and the
-///    contact stiffnesses Kn, Ks (the elastic response is linear and the masses are scaled), so one
-///    run gives the factor E_target / E.
+///    contact stiffnesses Kn, Ks (the elastic response is linear and the masses are scaled), so the
+///    last check's UCS run gives the factor E_target / E.
 /// 2. UCS: a common factor s on the tensile strength T and the cohesion c, found by a bracketed
 ///    secant search (secant_search) on the UCS.
-/// 3. Brazilian strength: a factor on T alone, by the same search on the Brazilian strength.
-/// Rounds repeat until one evaluation meets every tolerance, or `rounds` is reached. A later round
-/// starts from the previous round's check instead of running the same UCS again.
+/// 3. Brazilian strength: a factor on T alone, by the same search on the Brazilian strength (no
+///    search when the first run is within half the tolerance).
+/// 4. Check: one UCS and one Brazilian run of the round's material (stage "check"); the Brazilian
+///    run is not repeated when the search of step 3 ended on this material (runs are
+///    deterministic).
+/// Rounds repeat until a check meets every tolerance, or `rounds` is reached.
 /// Poisson's ratio is reported, not searched (it follows Kn / Ks and the grain nu).
 
 #include <functional>
@@ -63,8 +70,8 @@ struct CalibrationSpec {
 
 /// One evaluation of the search, as logged.
 struct CalibrationStep {
-  std::string stage;  ///< "stiffness", "ucs", "bts" or "check"
-  int round = 0;
+  std::string stage;  ///< "start", "ucs", "bts" or "check"
+  int round = 0;      ///< 0 for the start
   model::Material material;
   double young = 0, poisson = 0, ucs = 0, bts = 0;  ///< measured (Pa); 0 when not run
   long cycles = 0;
@@ -72,8 +79,9 @@ struct CalibrationStep {
 
 struct CalibrationResult {
   model::Material material;
-  CalibrationStep last;  ///< the final check, with every property measured
+  CalibrationStep last;  ///< the final check (or the start), with every property measured
   bool met = false;      ///< E, UCS and BTS within their tolerances at the final check
+  int rounds = 0;        ///< rounds of searching run (0: the start already met the targets)
   int evaluations = 0;
 };
 

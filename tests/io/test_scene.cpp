@@ -647,3 +647,26 @@ TEST_CASE("load_scene reads a file and names a missing one", "[io][fast]") {
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("Every scene shipped in apps/scenes is valid", "[io][fast]") {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(GBM_SCENES)) {
+    if (entry.path().extension() != ".toml") continue;
+    INFO(entry.path().string());
+    CHECK_NOTHROW(gbm::io::load_scene(entry.path().string()));
+    ++n;
+  }
+  CHECK(n >= 5);
+  // The calibration's start is the paper's Table 2, exactly.
+  const Scene t2 = gbm::io::load_scene(GBM_SCENES "/ucs-small-table2.toml");
+  const gbm::model::Material table2 = gbm::model::table2_material();
+  CHECK(t2.material.grain.young == Approx(table2.grain.young).epsilon(1e-12));
+  CHECK(t2.material.contact.normal_stiffness ==
+        Approx(table2.contact.normal_stiffness).epsilon(1e-12));
+  CHECK(t2.material.contact.shear_stiffness ==
+        Approx(table2.contact.shear_stiffness).epsilon(1e-12));
+  CHECK(t2.material.contact.tensile_strength ==
+        Approx(table2.contact.tensile_strength).epsilon(1e-12));
+  CHECK(t2.material.contact.cohesion == Approx(table2.contact.cohesion).epsilon(1e-12));
+  CHECK(t2.material.contact.friction == Approx(table2.contact.friction).epsilon(1e-12));
+}

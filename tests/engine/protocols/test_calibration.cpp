@@ -69,9 +69,19 @@ TEST_CASE("Calibration on the small specimens moves E, UCS and Brazilian strengt
   CHECK(r.last.ucs == Approx(targets.ucs).epsilon(targets.ucs_tolerance));
   CHECK(r.last.bts == Approx(targets.bts).epsilon(targets.bts_tolerance));
   CHECK(static_cast<int>(steps.size()) == r.evaluations);
-  CHECK(steps.front().stage == "stiffness");
+  CHECK(steps.front().stage == "start");
+  CHECK(steps.front().round == 0);
+  CHECK(r.rounds >= 1);
   // The grain modulus rose above 12 GPa: grains and contacts in series are softer than the grains.
   CHECK(r.material.grain.young > 12e9);
+  // Started from its own result, the calibration stops after the start's two runs: a last stage on
+  // the full specimen costs no more when the small one's material already meets the targets.
+  const auto again = protocols::calibrate(r.material, spec, targets);
+  CHECK(again.met);
+  CHECK(again.evaluations == 2);
+  CHECK(again.rounds == 0);
+  CHECK(again.last.ucs == r.last.ucs);  // the same runs: the results are deterministic
+  CHECK(again.last.bts == r.last.bts);
 }
 
 TEST_CASE("Impossible calibration targets are rejected", "[protocols][fast]") {

@@ -1,0 +1,162 @@
+// Tests of `gbm calibrate`, run as a separate process on tiny scenes written to a temporary
+// folder: the two stages (small specimens first, the full ones last), the log, the fragments.
+
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "tests/apps/cli_helpers.hpp"
+
+namespace {
+
+using namespace gbm::test;
+
+const char* tiny_ucs = R"toml(
+[scene]
+name = "tiny-ucs"
+
+[specimen]
+shape = "cylinder"
+diameter = "8 mm"
+height = "16 mm"
+facets = 24
+
+[grains]
+count = 40
+seed = 2
+
+[grains.morphology]
+iterations = 4
+
+[protocol]
+kind = "ucs"
+strain_rate = "1e-6 1/s"
+record_interval = 40
+)toml";
+
+const char* tiny_disc = R"toml(
+[scene]
+name = "tiny-disc"
+
+[specimen]
+shape = "cylinder"
+diameter = "10 mm"
+height = "5 mm"
+facets = 32
+
+[grains]
+count = 40
+seed = 3
+
+[grains.morphology]
+iterations = 4
+
+[protocol]
+kind = "brazilian"
+strain_rate = "1e-6 1/s"
+record_interval = 40
+)toml";
+
+std::vector<std::string> lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
+
+/// Field `k` (from 0) of a CSV line.
+std::string field(const std::string& line, int k) {
+  std::size_t from = 0;
+  for (int i = 0; i < k; ++i) from = line.find(',', from) + 1;
+  return line.substr(from, line.find(',', from) - from);
+}
+
+}  // namespace
+
+TEST_CASE("gbm calibrate runs the small stage, then the full one from its material",
+          "[apps][fast]") {
+  TempDir dir;
+  const fs::path ucs = dir.path / "ucs.toml";
+  const fs::path disc = dir.path / "disc.toml";
+  write_file(ucs, tiny_ucs);
+  write_file(disc, tiny_disc);
+  // The targets are what the starting material gives on these specimens, so each stage's start
+  // meets them and the calibration costs the two start runs per stage.
+  const Run u = run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  REQUIRE(u.code == 0);
+  const Run b =
+      run_cli("run " + quoted(disc) + " --out " + quoted(dir.path / "b") + " --quiet", dir);
+  REQUIRE(b.code == 0);
+  const double e = json_number(u.out, "E_GPa"), peak = json_number(u.out, "ucs_MPa"),
+               bts = json_number(b.out, "bts_MPa");
+  REQUIRE(e > 0);
+  REQUIRE(peak > 0);
+  REQUIRE(bts > 0);
+  const fs::path out = dir.path / "cal";
+  const std::string args = "calibrate --ucs-scene " + quoted(ucs) + " --brazilian-scene " +
+                           quoted(disc) + " --full-ucs-scene " + quoted(ucs) +
+                           " --full-brazilian-scene " + quoted(disc) + " --E " +
+                           std::to_string(e) + " --ucs " + std::to_string(peak) + " --bts " +
+                           std::to_string(bts) + " --out " + quoted(out);
+  const Run c = run_cli(args, dir);
+  INFO(c.err);
+  REQUIRE(c.code == 0);
+  CHECK(c.out.find(json_key("met") + "true") != std::string::npos);
+  CHECK(json_number(c.out, "evaluations") == 4.0);
+  CHECK(json_number(c.out, "ucs_MPa") == Approx(peak).epsilon(1e-4));
+  CHECK(json_number(c.out, "bts_MPa") == Approx(bts).epsilon(1e-4));
+  // The log: one line per run, the small stage's two start runs, then the full stage's.
+  const auto log = lines(out / "calibration.csv");
+  REQUIRE(log.size() == 5);
+  CHECK(field(log[0], 1) == "specimens");
+  CHECK(field(log[0], 3) == "stage");
+  const std::vector<std::string> specimens{"small", "small", "full", "full"};
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    INFO(log[i]);
+    CHECK(field(log[i], 0) == std::to_string(i));
+    CHECK(field(log[i], 1) == specimens[i - 1]);
+    CHECK(field(log[i], 2) == "0");
+    CHECK(field(log[i], 3) == "start");
+  }
+  // A fragment per stage and the final one; appended to a scene, it is a valid material.
+  for (const char* f : {"material-small.toml", "material-full.toml", "material.toml"}) {
+    INFO(f);
+    CHECK(fs::exists(out / f));
+  }
+  const std::string fragment = read_file(out / "material.toml");
+  CHECK(fragment.find("stage \"full\"") != std::string::npos);
+  CHECK(fragment.find("targets met") != std::string::npos);
+  const fs::path with = dir.path / "with-material.toml";
+  write_file(with, std::string(tiny_ucs) + "\n" + fragment);
+  const Run v = run_cli("scene " + quoted(with), dir);
+  INFO(v.err);
+  CHECK(v.code == 0);
+}
+
+TEST_CASE("gbm calibrate checks every stage's scenes before the first run", "[apps][fast]") {
+  TempDir dir;
+  const fs::path ucs = dir.path / "ucs.toml";
+  const fs::path disc = dir.path / "disc.toml";
+  write_file(ucs, tiny_ucs);
+  write_file(disc, tiny_disc);
+  const fs::path out = dir.path / "cal";
+  // The full stage's UCS scene is a Brazilian one.
+  const Run c = run_cli("calibrate --ucs-scene " + quoted(ucs) + " --brazilian-scene " +
+                            quoted(disc) + " --full-ucs-scene " + quoted(disc) +
+                            " --full-brazilian-scene " + quoted(disc) + " --out " + quoted(out),
+                        dir);
+  CHECK(c.code == 2);
+  CHECK(c.err.find("protocol.kind") != std::string::npos);
+  CHECK(c.err.find("\"full\" stage") != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "calibration.csv"));  // nothing ran
+  // An impossible target is an input error too, before any run.
+  const Run t = run_cli("calibrate --no-full --ucs-scene " + quoted(ucs) + " --brazilian-scene " +
+                            quoted(disc) + " --bts 80 --out " + quoted(out),
+                        dir);
+  CHECK(t.code == 2);
+  CHECK(t.err.find("calibrate.bts") != std::string::npos);
+}
