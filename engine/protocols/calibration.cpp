@@ -108,7 +108,12 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
   result.material = start;
   Observer quiet;
   int round = 0;
+  // The last UCS and Brazilian runs: a check of a material that was just run reuses the run (the
+  // runs are deterministic). The Brazilian search usually ends on the round's material, and when
+  // it needs no search the UCS search did too: each saves a run per round.
+  CalibrationStep last_ucs, last_bts;
   auto run_ucs_with = [&](const model::Material& mat, const std::string& stage) {
+    if (stage == "check" && last_ucs.ucs > 0 && last_ucs.material == mat) return last_ucs;
     model::Model m = model::build_model(ucs_mesh, mat);
     const UcsResult u = run_ucs(m, &ucs_mesh, spec.settings, spec.ucs, quiet);
     CalibrationStep step{
@@ -116,11 +121,9 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
         0.0,   u.cycles};
     ++result.evaluations;
     if (log) log(step);
+    last_ucs = step;
     return step;
   };
-  // The last Brazilian run: a check of the material the Brazilian search ended on reuses it (the
-  // runs are deterministic), which saves one Brazilian run per round.
-  CalibrationStep last_bts;
   auto run_bts_with = [&](const model::Material& mat, const std::string& stage) {
     if (stage == "check" && last_bts.bts > 0 && last_bts.material == mat) return last_bts;
     model::Model m = model::build_model(bz_mesh, mat);

@@ -15,9 +15,9 @@
 ///    secant search (secant_search) on the UCS.
 /// 3. Brazilian strength: a factor on T alone, by the same search on the Brazilian strength (no
 ///    search when the first run is within half the tolerance).
-/// 4. Check: one UCS and one Brazilian run of the round's material (stage "check"); the Brazilian
-///    run is not repeated when the search of step 3 ended on this material (runs are
-///    deterministic).
+/// 4. Check: one UCS and one Brazilian run of the round's material (stage "check"). A run of this
+///    very material in steps 2 or 3 is reused instead of repeated (runs are deterministic): the
+///    Brazilian search usually ends on it, and the UCS search did when step 3 needed no search.
 /// Rounds repeat until a check meets every tolerance, or `rounds` is reached.
 /// Poisson's ratio is reported, not searched (it follows Kn / Ks and the grain nu).
 

@@ -69,6 +69,14 @@ TEST_CASE("Calibration on the small specimens moves E, UCS and Brazilian strengt
   CHECK(r.last.ucs == Approx(targets.ucs).epsilon(targets.ucs_tolerance));
   CHECK(r.last.bts == Approx(targets.bts).epsilon(targets.bts_tolerance));
   CHECK(static_cast<int>(steps.size()) == r.evaluations);
+  // No run is repeated: a check of a material just run reuses that run.
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    for (std::size_t j = i + 1; j < steps.size(); ++j) {
+      const bool both_ucs = steps[i].ucs > 0 && steps[j].ucs > 0;
+      const bool both_bts = steps[i].bts > 0 && steps[j].bts > 0;
+      if (both_ucs || both_bts) CHECK_FALSE(steps[i].material == steps[j].material);
+    }
+  }
   CHECK(steps.front().stage == "start");
   CHECK(steps.front().round == 0);
   CHECK(r.rounds >= 1);
