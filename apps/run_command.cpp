@@ -3,11 +3,14 @@
 
 #include "apps/run_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
+#include <variant>
 
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -29,13 +32,32 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-/// Streams a protocol's output into the run folder.
+/// Adds the time of its scope to a total (seconds).
+class ScopeTimer {
+ public:
+  explicit ScopeTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  ScopeTimer(const ScopeTimer&) = delete;
+  ScopeTimer& operator=(const ScopeTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// Streams a protocol's output into the run folder, and times it.
 class FolderObserver : public protocols::Observer {
  public:
   FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress, std::size_t stress)
       : w_(w), m_(m), progress_(progress), stress_column_(stress) {}
 
+  /// Seconds spent writing records, cracks and snapshots.
+  double output_seconds() const { return output_s_; }
+
   void record(std::span<const double> row) override {
+    const ScopeTimer timer(output_s_);
     w_.append(row);
     ++records_;
     if (progress_ && records_ % 20 == 0) {
@@ -46,6 +68,7 @@ class FolderObserver : public protocols::Observer {
   }
 
   void cracks(std::span<const monitor::Crack> fresh) override {
+    const ScopeTimer timer(output_s_);
     io::CrackRows rows;
     for (const auto& c : fresh) {
       rows.sub_contact.push_back(c.sub_contact);
@@ -65,6 +88,7 @@ class FolderObserver : public protocols::Observer {
   }
 
   void snapshot(const protocols::Snapshot& s, std::span<const monitor::Crack> catalogue) override {
+    const ScopeTimer timer(output_s_);
     std::vector<double> vertices;
     std::vector<std::uint8_t> modes;
     std::vector<double> times;
@@ -108,6 +132,7 @@ class FolderObserver : public protocols::Observer {
   bool progress_;
   std::size_t stress_column_;
   std::size_t records_ = 0;
+  double output_s_ = 0;
 };
 
 std::vector<io::SeriesColumn> columns_of(
@@ -183,8 +208,23 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   }
   writer.close();
   const auto end = clock::now();
-  summary.emplace_back("build_s", std::chrono::duration<double>(built - start).count());
-  summary.emplace_back("wall_s", std::chrono::duration<double>(end - start).count());
+  // Where the time goes: building the specimen, writing the output, and the rest (cycling, the
+  // measurement and the protocol's own bookkeeping).
+  const double build_s = std::chrono::duration<double>(built - start).count();
+  const double wall_s = std::chrono::duration<double>(end - start).count();
+  const double cycle_s = std::max(0.0, wall_s - build_s - observer.output_seconds());
+  std::int64_t cycles = 0;
+  for (const auto& [key, value] : summary) {
+    if (key == "cycles") cycles = std::get<std::int64_t>(value);
+  }
+  summary.emplace_back("build_s", build_s);
+  summary.emplace_back("output_s", observer.output_seconds());
+  summary.emplace_back("cycle_s", cycle_s);
+  summary.emplace_back("cycles_per_s", cycle_s > 0 ? static_cast<double>(cycles) / cycle_s : 0.0);
+  summary.emplace_back("threads", static_cast<std::int64_t>(
+                                      settings.threads > 0 ? settings.threads
+                                                           : std::thread::hardware_concurrency()));
+  summary.emplace_back("wall_s", wall_s);
   summary.emplace_back("peak_rss_MiB", peak_rss_mib());
   io::write_summary(out_dir, summary);
   std::ifstream in(std::filesystem::path(out_dir) / "summary.json");

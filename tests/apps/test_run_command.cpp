@@ -64,6 +64,17 @@ TEST_CASE("gbm run performs a UCS test and writes the whole run folder", "[apps]
     INFO(key);
     CHECK(std::isfinite(json_number(summary, key)));
   }
+  // Where the time went: building, output and cycling add up to the wall time (each printed to 6
+  // significant digits).
+  const double build_s = json_number(summary, "build_s"), output_s = json_number(summary, "output_s"),
+               cycle_s = json_number(summary, "cycle_s");
+  CHECK(build_s > 0);
+  CHECK(output_s > 0);
+  CHECK(cycle_s > 0);
+  CHECK(build_s + output_s + cycle_s == Approx(json_number(summary, "wall_s")).epsilon(2e-5));
+  CHECK(json_number(summary, "cycles_per_s") ==
+        Approx(json_number(summary, "cycles") / cycle_s).epsilon(2e-5));
+  CHECK(json_number(summary, "peak_rss_MiB") > 1.0);
   CHECK(json_number(summary, "ucs_MPa") > 1.0);
   CHECK(json_number(summary, "E_GPa") > 1.0);
   // One CSV row per record of 40 cycles (the last record may be shorter).
