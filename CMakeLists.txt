@@ -31,14 +31,6 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
-# The git description of the source tree, recorded in output files.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GBM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GBM_GIT_DESCRIBE)
-  set(GBM_GIT_DESCRIBE "unknown")
-endif()
-
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)

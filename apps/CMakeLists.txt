@@ -2,4 +2,12 @@
 add_executable(gbm main.cpp tessellate_command.cpp run_command.cpp calibrate_command.cpp)
 target_include_directories(gbm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gbm PRIVATE gbm_io gbm_geometry gbm_protocols CLI11::CLI11 fmt::fmt)
-target_compile_definitions(gbm PRIVATE GBM_BUILD="${PROJECT_VERSION}-${GBM_GIT_DESCRIBE}")
+# The build it ran with, recorded in output files: the git description of the source tree, taken
+# at every build (not only at configure time), in build_id.hpp.
+add_custom_target(gbm_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/build_id.hpp
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_id.hpp
+  COMMENT "Recording the build's git description")
+add_dependencies(gbm gbm_build_id)
+target_include_directories(gbm PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

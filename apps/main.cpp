@@ -12,6 +12,7 @@
 #include "apps/calibrate_command.hpp"
 #include "apps/run_command.hpp"
 #include "apps/tessellate_command.hpp"
+#include "build_id.hpp"  // GBM_BUILD, generated at build time
 #include "engine/core/diagnostics.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
