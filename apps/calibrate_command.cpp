@@ -58,15 +58,13 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
   // Every scene is checked before the first run.
   for (const CalibrationStage& st : stages) {
     if (st.ucs.protocol != io::Scene::Protocol::ucs) {
-      d.push_back(Diagnostic{st.ucs.source, 0, 0, "protocol.kind", "\"brazilian\"", "",
-                             "\"ucs\"",
+      d.push_back(Diagnostic{st.ucs.source, 0, 0, "protocol.kind", "\"brazilian\"", "", "\"ucs\"",
                              "the UCS scene of the \"" + st.name + "\" stage must be a UCS scene"});
     }
     if (st.brazilian.protocol != io::Scene::Protocol::brazilian) {
-      d.push_back(Diagnostic{st.brazilian.source, 0, 0, "protocol.kind", "\"ucs\"", "",
-                             "\"brazilian\"",
-                             "the Brazilian scene of the \"" + st.name +
-                                 "\" stage must be a Brazilian scene"});
+      d.push_back(Diagnostic{
+          st.brazilian.source, 0, 0, "protocol.kind", "\"ucs\"", "", "\"brazilian\"",
+          "the Brazilian scene of the \"" + st.name + "\" stage must be a Brazilian scene"});
     }
   }
   if (!d.empty()) throw InputError(std::move(d));
@@ -121,11 +119,10 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
       "  \"normal_stiffness_GPa_per_mm\": {:.6g},\n  \"shear_stiffness_GPa_per_mm\": {:.6g},\n"
       "  \"tensile_strength_MPa\": {:.6g},\n  \"cohesion_MPa\": {:.6g},\n  \"material\": "
       "\"{}\",\n  \"stages\": [\n{}\n  ]\n}}\n",
-      r.met ? "true" : "false", evaluation, r.last.young * 1e-9, r.last.poisson,
-      r.last.ucs * 1e-6, r.last.bts * 1e-6, r.material.grain.young * 1e-9,
-      r.material.contact.normal_stiffness * 1e-12, r.material.contact.shear_stiffness * 1e-12,
-      r.material.contact.tensile_strength * 1e-6, r.material.contact.cohesion * 1e-6,
-      fragment_path.string(), stages_json);
+      r.met ? "true" : "false", evaluation, r.last.young * 1e-9, r.last.poisson, r.last.ucs * 1e-6,
+      r.last.bts * 1e-6, r.material.grain.young * 1e-9, r.material.contact.normal_stiffness * 1e-12,
+      r.material.contact.shear_stiffness * 1e-12, r.material.contact.tensile_strength * 1e-6,
+      r.material.contact.cohesion * 1e-6, fragment_path.string(), stages_json);
 }
 
 }  // namespace gbm::apps

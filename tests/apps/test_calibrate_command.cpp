@@ -86,7 +86,8 @@ TEST_CASE("gbm calibrate runs the small stage, then the full one from its materi
   write_file(disc, tiny_disc);
   // The targets are what the starting material gives on these specimens, so each stage's start
   // meets them and the calibration costs the two start runs per stage.
-  const Run u = run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  const Run u =
+      run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
   REQUIRE(u.code == 0);
   const Run b =
       run_cli("run " + quoted(disc) + " --out " + quoted(dir.path / "b") + " --quiet", dir);
@@ -99,9 +100,9 @@ TEST_CASE("gbm calibrate runs the small stage, then the full one from its materi
   const fs::path out = dir.path / "cal";
   const std::string args = "calibrate --ucs-scene " + quoted(ucs) + " --brazilian-scene " +
                            quoted(disc) + " --full-ucs-scene " + quoted(ucs) +
-                           " --full-brazilian-scene " + quoted(disc) + " --E " +
-                           std::to_string(e) + " --ucs " + std::to_string(peak) + " --bts " +
-                           std::to_string(bts) + " --out " + quoted(out);
+                           " --full-brazilian-scene " + quoted(disc) + " --E " + std::to_string(e) +
+                           " --ucs " + std::to_string(peak) + " --bts " + std::to_string(bts) +
+                           " --out " + quoted(out);
   const Run c = run_cli(args, dir);
   INFO(c.err);
   REQUIRE(c.code == 0);

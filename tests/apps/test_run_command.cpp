@@ -66,7 +66,8 @@ TEST_CASE("gbm run performs a UCS test and writes the whole run folder", "[apps]
   }
   // Where the time went: building, output and cycling add up to the wall time (each printed to 6
   // significant digits).
-  const double build_s = json_number(summary, "build_s"), output_s = json_number(summary, "output_s"),
+  const double build_s = json_number(summary, "build_s"),
+               output_s = json_number(summary, "output_s"),
                cycle_s = json_number(summary, "cycle_s");
   CHECK(build_s > 0);
   CHECK(output_s > 0);

@@ -44,9 +44,10 @@ TEST_CASE("The secant search solves monotonic equations and logs every evaluatio
   CHECK(done.evaluations == 1);
 }
 
-TEST_CASE("Calibration on the small specimens moves E, UCS and Brazilian strength to their "
-          "targets",
-          "[protocols][slow]") {
+TEST_CASE(
+    "Calibration on the small specimens moves E, UCS and Brazilian strength to their "
+    "targets",
+    "[protocols][slow]") {
   // The small scenes of apps/scenes (150-grain cylinder, 100-grain disc), as `gbm calibrate` uses
   // by default. A disc much smaller than that fails under its strips, where T hardly matters.
   const io::Scene ucs = io::load_scene(GBM_SCENES "/ucs-small.toml");
