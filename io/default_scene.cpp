@@ -37,21 +37,22 @@ iterations = 40
 [zoning]
 mode = "fan"
 
-# Material calibrated to the paper's Table 1 on the default specimens (docs/protocols.md): E 12.29
-# GPa, Poisson 0.254, UCS 51.9 MPa, Brazilian strength 3.26 MPa. The paper's own Table 2 values
-# were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
+# Material calibrated to the paper's Table 1 by gbm calibrate, on small specimens and then on the
+# default ones (docs/protocols.md): E 12.03 GPa, Poisson 0.253, UCS 51.0 MPa (52.3 MPa at the
+# calibration's 2e-7 per cycle), Brazilian strength 3.60 MPa. The paper's own Table 2 values were:
+# grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
 # Grain material: linear elastic.
 [material.grain]
-young = "13.4409 GPa"
+young = "13.1597 GPa"
 poisson = 0.27
 density = "2188 kg/m3"
 
 # Sub-contacts between grains: springs per unit area, tension cut-off, Coulomb slip with cohesion.
 [material.contact]
-normal_stiffness = "44.803 GPa/mm"
-shear_stiffness = "22.4015 GPa/mm"
-tensile_strength = "3.8285 MPa"
-cohesion = "19.96 MPa"
+normal_stiffness = "43.8655 GPa/mm"
+shear_stiffness = "21.9328 GPa/mm"
+tensile_strength = "4.31291 MPa"
+cohesion = "19.5507 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
 
@@ -69,6 +70,20 @@ runaway_fraction = 0.25
 contact_search = false
 skin = "0.1 mm"
 contact_gap = "0.05 mm"
+
+# The laboratory test that `gbm run` runs (docs/protocols.md): uniaxial compression between
+# frictionless platens at 1e-7 platen strain per cycle (the rate study on this specimen in
+# docs/protocols.md), stopped below 70 % of the peak or at 2 % strain; a record every 100 cycles;
+# snapshots at 50 % and 100 % of the peak and at the end; the axial gauges 10 mm from the ends.
+[protocol]
+kind = "ucs"
+strain_rate = "1e-7 1/s"
+platen_friction = false
+stop_fraction = 0.7
+strain_limit = 0.02
+record_interval = 100
+snapshots = [0.5, 1.0]
+gauge_end_offset = "10 mm"
 )toml";
 }
 

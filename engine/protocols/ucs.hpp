@@ -39,7 +39,7 @@ struct UcsSpec {
   bool platen_friction = false;
   double stop_fraction = 0.7;  ///< stop once the stress is below this fraction of its peak
   double strain_limit = 0.02;  ///< stop at this platen strain
-  long record_interval = 50;   ///< cycles between records
+  long record_interval = 100;  ///< cycles between records
   long max_cycles = 5'000'000;
   std::vector<double> snapshot_fractions = {0.5, 1.0};  ///< of peak, pre-peak; the end is added
   monitor::GaugeSpec gauges;

@@ -109,16 +109,16 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
 
   const gbm::model::Material material_defaults;
   const auto& grain = scene.material.grain;
-  CHECK(grain.young == Approx(13.4409e9));
+  CHECK(grain.young == Approx(13.1597e9));
   CHECK(grain.young == Approx(material_defaults.grain.young));
   CHECK(grain.poisson == Approx(0.27));
   CHECK(grain.density == Approx(2188.0));
   const auto& contact = scene.material.contact;
-  CHECK(contact.normal_stiffness == Approx(44.803e12));
+  CHECK(contact.normal_stiffness == Approx(43.8655e12));
   CHECK(contact.normal_stiffness == Approx(material_defaults.contact.normal_stiffness));
-  CHECK(contact.shear_stiffness == Approx(22.4015e12));
-  CHECK(contact.tensile_strength == Approx(3.8285e6));
-  CHECK(contact.cohesion == Approx(19.96e6));
+  CHECK(contact.shear_stiffness == Approx(21.9328e12));
+  CHECK(contact.tensile_strength == Approx(4.31291e6));
+  CHECK(contact.cohesion == Approx(19.5507e6));
   CHECK(contact.friction == Approx(27.0 * degree));
   CHECK(contact.friction == Approx(material_defaults.contact.friction));
   CHECK(contact.residual_friction == Approx(6.0 * degree));
@@ -137,6 +137,40 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(solver.contact_search == solver_defaults.contact_search);
   CHECK(solver.skin == Approx(solver_defaults.skin));
   CHECK(solver.contact_gap == Approx(solver_defaults.contact_gap));
+
+  // [protocol] equals the UcsSpec defaults.
+  const gbm::protocols::UcsSpec ucs_defaults;
+  CHECK(scene.protocol == Scene::Protocol::ucs);
+  CHECK(scene.ucs.strain_rate == Approx(1e-7));
+  CHECK(scene.ucs.strain_rate == Approx(ucs_defaults.strain_rate));
+  CHECK(scene.ucs.displacement_per_cycle == ucs_defaults.displacement_per_cycle);
+  CHECK(scene.ucs.platen_friction == ucs_defaults.platen_friction);
+  CHECK(scene.ucs.stop_fraction == Approx(ucs_defaults.stop_fraction));
+  CHECK(scene.ucs.strain_limit == Approx(ucs_defaults.strain_limit));
+  CHECK(scene.ucs.record_interval == ucs_defaults.record_interval);
+  CHECK(scene.ucs.max_cycles == ucs_defaults.max_cycles);
+  CHECK(scene.ucs.snapshot_fractions == ucs_defaults.snapshot_fractions);
+  CHECK(scene.ucs.gauges.end_offset == Approx(ucs_defaults.gauges.end_offset));
+}
+
+TEST_CASE("apps/scenes/ucs.toml is the built-in default scene's test", "[io][fast]") {
+  // The example scene states its values; they must be the defaults it claims to be.
+  const Scene d = gbm::io::default_scene();
+  const Scene u = gbm::io::load_scene(GBM_SCENES "/ucs.toml");
+  CHECK(u.specimen.domain.diameter == d.specimen.domain.diameter);
+  CHECK(u.specimen.domain.height == d.specimen.domain.height);
+  CHECK(u.specimen.domain.facets == d.specimen.domain.facets);
+  CHECK(u.specimen.grains.count == d.specimen.grains.count);
+  CHECK(u.specimen.grains.seed == d.specimen.grains.seed);
+  CHECK(u.material == d.material);
+  CHECK(u.protocol == d.protocol);
+  CHECK(u.ucs.strain_rate == d.ucs.strain_rate);
+  CHECK(u.ucs.platen_friction == d.ucs.platen_friction);
+  CHECK(u.ucs.stop_fraction == d.ucs.stop_fraction);
+  CHECK(u.ucs.strain_limit == d.ucs.strain_limit);
+  CHECK(u.ucs.record_interval == d.ucs.record_interval);
+  CHECK(u.ucs.snapshot_fractions == d.ucs.snapshot_fractions);
+  CHECK(u.ucs.gauges.end_offset == d.ucs.gauges.end_offset);
 }
 
 TEST_CASE("the [solver] section maps into the solver settings", "[io][fast]") {
