@@ -91,4 +91,28 @@ inline double json_number(const std::string& json, const std::string& key) {
   return std::strtod(json.c_str() + at + pattern.size(), nullptr);
 }
 
+/// A 40-grain UCS scene that runs in seconds, for the tests of `gbm run` and `gbm calibrate`.
+inline const char* tiny_ucs = R"toml(
+[scene]
+name = "tiny-ucs"
+
+[specimen]
+shape = "cylinder"
+diameter = "8 mm"
+height = "16 mm"
+facets = 24
+
+[grains]
+count = 40
+seed = 2
+
+[grains.morphology]
+iterations = 4
+
+[protocol]
+kind = "ucs"
+strain_rate = "1e-6 1/s"
+record_interval = 40
+)toml";
+
 }  // namespace gbm::test

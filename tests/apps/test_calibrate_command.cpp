@@ -12,29 +12,6 @@ namespace {
 
 using namespace gbm::test;
 
-const char* tiny_ucs = R"toml(
-[scene]
-name = "tiny-ucs"
-
-[specimen]
-shape = "cylinder"
-diameter = "8 mm"
-height = "16 mm"
-facets = 24
-
-[grains]
-count = 40
-seed = 2
-
-[grains.morphology]
-iterations = 4
-
-[protocol]
-kind = "ucs"
-strain_rate = "1e-6 1/s"
-record_interval = 40
-)toml";
-
 const char* tiny_disc = R"toml(
 [scene]
 name = "tiny-disc"
