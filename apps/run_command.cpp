@@ -10,7 +10,6 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <variant>
 
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -172,6 +171,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   summary.emplace_back("zones", static_cast<std::int64_t>(m.zones.size()));
   summary.emplace_back("grid_points", static_cast<std::int64_t>(m.points.size()));
   summary.emplace_back("sub_contacts", static_cast<std::int64_t>(m.contacts.size()));
+  long cycles = 0;
   if (ucs) {
     const protocols::UcsResult r = protocols::run_ucs(m, &mesh, settings, scene.ucs, observer);
     const auto& p = r.properties;
@@ -190,6 +190,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("cracks_shear_pre_peak",
                          static_cast<std::int64_t>(r.cracks_shear_pre_peak));
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
     summary.emplace_back("properties_valid", p.valid);
   } else {
@@ -204,6 +205,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
     summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
   }
   writer.close();
@@ -213,10 +215,6 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   const double build_s = std::chrono::duration<double>(built - start).count();
   const double wall_s = std::chrono::duration<double>(end - start).count();
   const double cycle_s = std::max(0.0, wall_s - build_s - observer.output_seconds());
-  std::int64_t cycles = 0;
-  for (const auto& [key, value] : summary) {
-    if (key == "cycles") cycles = std::get<std::int64_t>(value);
-  }
   summary.emplace_back("build_s", build_s);
   summary.emplace_back("output_s", observer.output_seconds());
   summary.emplace_back("cycle_s", cycle_s);
