@@ -15,6 +15,31 @@ option(GBM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(GBM_BUILD_PERF "Build the benchmarks in perf/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+# Results must not depend on how the compiler schedules arithmetic: no contraction of a * b + c
+# into fused multiply-adds (so a vectorised loop and its scalar remainder round alike, whatever
+# the split), no errno from math functions and no floating-point traps (so sqrt, divisions and
+# comparisons vectorise; nothing reads errno or enables traps). None of these changes a value.
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math)
+
+# Code for this machine's instruction set (AVX2 / AVX-512 where present), which vectorises the zone
+# and sub-contact passes. On by default for a local Release build; turn it off for a portable
+# package. A native and a portable build differ in the last bits (Eigen uses fused multiply-adds
+# in the tessellation under AVX); each is bit-identical at any thread count.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(GBM_NATIVE_DEFAULT ON)
+else()
+  set(GBM_NATIVE_DEFAULT OFF)
+endif()
+option(GBM_NATIVE "Compile for the host's instruction set (-march=native)" ${GBM_NATIVE_DEFAULT})
+if(GBM_NATIVE)
+  add_compile_options(-march=native)
+  # GCC 12 reports its own AVX-512 intrinsics (_mm512_undefined_pd, as Eigen uses them) as "may be
+  # used uninitialized" (GCC bug 105593, fixed in GCC 13); the portable and sanitizer builds keep
+  # the warning for our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
 if(GBM_SANITIZE)
   # vptr is left out: oneTBB's flow graph destroys a task before a checked downcast of it
   # (graph_task::destruct_and_deallocate), which the vptr check reports although nothing is read.

@@ -80,6 +80,15 @@ inline void integrate_component(double& x, double& v, double f, double inv_mass,
   x += v * dt;
 }
 
+/// Central-difference update of one component that also returns the increment du = v dt (m), the
+/// displacement of the step that the next zone and sub-contact passes read.
+inline void integrate_component(double& x, double& v, double& du, double f, double inv_mass,
+                                double dt, double alpha) noexcept {
+  v += damped_force(f, v, alpha) * dt * inv_mass;
+  du = v * dt;
+  x += du;
+}
+
 /// Scaled grid-point mass (kg) for which the step dt is stable: mass_scaling_factor k dt^2.
 /// @param[in] stiffness_sum nodal stiffness k_i, summed over its zones and sub-contacts (N/m)
 /// @param[in] dt time step (s); 1 for quasi-static runs

@@ -9,11 +9,14 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -24,6 +27,9 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
+#include "kernels/contact_pass.hpp"
+#include "kernels/point_pass.hpp"
+#include "kernels/zone_pass.hpp"
 
 namespace {
 
@@ -33,18 +39,60 @@ double peak_rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-/// Sustained memory bandwidth (GB/s) of a[i] = b[i] + s c[i] over arrays much larger than caches;
-/// counts 3 x 8 bytes per element (no write-allocate), best of 5.
-double triad_bandwidth() {
-  const std::size_t n = 1u << 24;  // 3 x 128 MiB
-  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+/// STREAM triad a[i] = b[i] + s c[i] with `threads` threads (std::thread, one static slice each),
+/// over arrays of 2^log2_elements doubles, far larger than the caches. Each thread first touches
+/// the pages of its own slice, as STREAM does, so they sit near the core that uses them. 24 bytes
+/// per element count as moved (no write-allocate, STREAM's convention); the best of `repeat` timed
+/// passes is kept, each timed from a common start to the last thread's end.
+/// @return sustained bandwidth (GB/s)
+double triad_bandwidth(int threads, int log2_elements = 26, int repeat = 10) {
+  const std::size_t n = std::size_t{1} << log2_elements;
+  const int t = std::max(threads, 1);
+  std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
+  auto slice = [&](int k) {
+    return std::pair<std::size_t, std::size_t>(n * k / t, n * (k + 1) / t);
+  };
+  // One pass of `work` on every slice, concurrently; returns its wall time.
+  auto parallel = [&](auto&& work) {
+    std::atomic<int> ready{0};
+    std::atomic<bool> go{false};
+    std::vector<std::thread> pool;
+    std::vector<double> end(t, 0.0);
+    const auto origin = std::chrono::steady_clock::now();
+    for (int k = 0; k < t; ++k) {
+      pool.emplace_back([&, k] {
+        ready.fetch_add(1);
+        while (!go.load(std::memory_order_acquire)) {
+        }
+        const auto [begin, stop] = slice(k);
+        work(begin, stop);
+        end[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+      });
+    }
+    while (ready.load() < t) {
+    }
+    const double start =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+    go.store(true, std::memory_order_release);
+    for (auto& th : pool) th.join();
+    return *std::max_element(end.begin(), end.end()) - start;
+  };
+  parallel([&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      a[i] = 0.0;
+      b[i] = 1.0;
+      c[i] = 2.0;
+    }
+  });
   double best = 0.0;
-  for (int rep = 0; rep < 5; ++rep) {
-    const auto start = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / s / 1e9);
+  for (int rep = 0; rep < repeat; ++rep) {
+    const double seconds = parallel([&](std::size_t begin, std::size_t end) {
+      double* __restrict pa = a.get();
+      const double* __restrict pb = b.get();
+      const double* __restrict pc = c.get();
+      for (std::size_t i = begin; i < end; ++i) pa[i] = pb[i] + 3.0 * pc[i];
+    });
+    best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / seconds / 1e9);
   }
   if (a[n / 2] != 7.0) std::fprintf(stderr, "triad check failed\n");
   return best;
@@ -76,7 +124,7 @@ int tessellate_benchmark(int grains, int repeat, std::uint64_t seed) {
     total_s.push_back(std::chrono::duration<double>(end - start).count());
   }
   const double wall = median(total_s);
-  const double bandwidth = triad_bandwidth();
+  const double bandwidth = triad_bandwidth(1);
   const std::size_t mesh_bytes = mesh.points.size() * (sizeof(Eigen::Vector3d) + 5) +
                                  mesh.zones.size() * 20 + mesh.pair_front.size() * 16 +
                                  mesh.front_triangles.size() * 24;
@@ -152,24 +200,27 @@ struct CycleCase {
   }
 };
 
-int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search) {
+int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search,
+                    int chunk) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
   const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
   // Two solvers live side by side, one at 1 thread and one at N; each run times them in
-  // alternating chunks of 10 cycles, so both see the same machine noise (these machines are
-  // noisy) and the speed-up is a ratio measured within one run.
-  constexpr int chunk = 10;
+  // alternating chunks of `chunk` cycles, so both see the same machine noise (these machines are
+  // noisy) and the speed-up is a ratio measured within one run. The last cycle of every chunk
+  // measures (ratios, reactions), as a protocol's record does.
   std::vector<double> ones, manys;
-  std::vector<std::vector<double>> stage_ms;
+  std::vector<std::vector<double>> stage_ms, stage_ms_1;
   std::vector<std::string> stage_names;
-  std::size_t bytes = 0;
+  std::vector<long> stage_runs;
+  std::size_t bytes_plain = 0, bytes_measured = 0;
   double model_rss = 0;
   std::size_t model_contacts = 0;  // sub-contacts in the model at the end (with search-made ones)
   for (int r = 0; r < std::max(repeat, 1); ++r) {
     CycleCase one(mesh, scene.material, 1, contact_search);
-    bytes = one.solver->bytes_per_cycle();
+    bytes_plain = one.solver->bytes_per_cycle(false);
+    bytes_measured = one.solver->bytes_per_cycle(true);
     model_rss = std::max(model_rss, peak_rss_mib());  // mesh + one model, before the second
     CycleCase many(mesh, scene.material, std::max(threads, 1), contact_search);
     for (int done = 0; done < cycles; done += chunk) {
@@ -182,25 +233,44 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
     manys.push_back(many.rate());
     const auto times = many.solver->stage_times();
     const auto ms = many.stage_ms();
+    const auto ms1 = one.stage_ms();
     stage_ms.resize(ms.size());
+    stage_ms_1.resize(ms.size());
     stage_names.clear();
+    stage_runs.clear();
     for (std::size_t i = 0; i < ms.size(); ++i) {
       stage_names.push_back(times[i].name);
+      stage_runs.push_back(times[i].runs - many.warm[i].runs);
       stage_ms[i].push_back(ms[i]);
+      stage_ms_1[i].push_back(ms1[i]);
     }
   }
   const double one = median(ones);
   const double many = median(manys);
   std::vector<double> speedups;
   for (std::size_t i = 0; i < ones.size(); ++i) speedups.push_back(manys[i] / ones[i]);
-  std::string stages = "{";
-  for (std::size_t i = 0; i < stage_names.size(); ++i) {
-    stages += fmt::format("{}\"{}\": {:.3f}", i ? ", " : "", stage_names[i], median(stage_ms[i]));
-  }
-  stages += "}";
-  const double bandwidth = triad_bandwidth();
-  const double best = std::max(one, many);
-  const double achieved = static_cast<double>(bytes) * best / 1e9;
+  auto stage_json = [&](const std::vector<std::vector<double>>& values) {
+    std::string out = "{";
+    for (std::size_t i = 0; i < stage_names.size(); ++i)
+      out += fmt::format("{}\"{}\": {:.4f}", i ? ", " : "", stage_names[i], median(values[i]));
+    return out + "}";
+  };
+  std::string runs = "{";
+  for (std::size_t i = 0; i < stage_names.size(); ++i)
+    runs += fmt::format("{}\"{}\": {}", i ? ", " : "", stage_names[i], stage_runs[i]);
+  runs += "}";
+  // Traffic of the average cycle of a chunk: one that measures, the rest plain.
+  const double bytes =
+      (static_cast<double>(bytes_plain) * (chunk - 1) + static_cast<double>(bytes_measured)) /
+      chunk;
+  const int n_threads = std::max(threads, 1);
+  const double bandwidth_1 = triad_bandwidth(1);
+  const double bandwidth_n = n_threads == 1 ? bandwidth_1 : triad_bandwidth(n_threads);
+  const double achieved_1 = bytes * one / 1e9;
+  const double achieved_n = bytes * many / 1e9;
+  const double zones = static_cast<double>(mesh.zones.size());
+  const double contacts = static_cast<double>(std::max<std::size_t>(mesh.pair_front.size(), 1));
+  const double points = static_cast<double>(mesh.points.size());
   std::cout
       << "{\n"
       << "  \"benchmark\": \"cycle\",\n"
@@ -210,30 +280,212 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
              t.grain_count(), mesh.zones.size(), mesh.pair_front.size(), mesh.points.size())
       << fmt::format("  \"contact_search\": {},\n  \"sub_contacts_in_model\": {},\n",
                      contact_search, model_contacts)
-      << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"repeat\": {},\n", threads, cycles,
-                     repeat)
+      << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"chunk\": {},\n  \"repeat\": {},\n",
+                     n_threads, cycles, chunk, repeat)
       << fmt::format(
              "  \"cycles_per_s_1\": {:.2f},\n  \"cycles_per_s\": {:.2f},\n  \"speedup\": {:.3f},\n",
              one, many, median(speedups))
       << fmt::format("  \"speedup_min\": {:.3f},\n  \"speedup_max\": {:.3f},\n",
                      *std::min_element(speedups.begin(), speedups.end()),
                      *std::max_element(speedups.begin(), speedups.end()))
+      << fmt::format("  \"ns_per_zone_1\": {:.2f},\n  \"ns_per_zone\": {:.2f},\n",
+                     1e9 / (one * zones), 1e9 / (many * zones))
+      << fmt::format("  \"ns_per_sub_contact_1\": {:.2f},\n  \"ns_per_sub_contact\": {:.2f},\n",
+                     1e9 / (one * contacts), 1e9 / (many * contacts))
       << fmt::format(
-             "  \"ns_per_zone\": {:.2f},\n  \"ns_per_sub_contact\": {:.2f},\n",
-             1e9 / (best * static_cast<double>(mesh.zones.size())),
-             1e9 / (best * static_cast<double>(std::max<std::size_t>(mesh.pair_front.size(), 1))))
-      << fmt::format("  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n",
-                     best * static_cast<double>(mesh.zones.size()),
-                     best * static_cast<double>(mesh.pair_front.size()))
-      << fmt::format("  \"stage_ms_per_cycle\": {},\n", stages)
-      << fmt::format("  \"bytes_per_cycle\": {},\n  \"achieved_GBps\": {:.3f},\n", bytes, achieved)
-      << fmt::format("  \"bandwidth_GBps\": {:.2f},\n  \"roofline_fraction\": {:.4f},\n", bandwidth,
-                     achieved / bandwidth)
+             "  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n  "
+             "\"grid_points_per_s\": {:.4g},\n",
+             many * zones, many * contacts, many * points)
+      << fmt::format("  \"stage_ms_per_cycle\": {},\n", stage_json(stage_ms))
+      << fmt::format("  \"stage_ms_per_cycle_1\": {},\n", stage_json(stage_ms_1))
+      << fmt::format("  \"stage_runs\": {},\n", runs)
+      << fmt::format(
+             "  \"bytes_per_cycle\": {:.0f},\n  \"bytes_per_plain_cycle\": {},\n  "
+             "\"bytes_per_measured_cycle\": {},\n",
+             bytes, bytes_plain, bytes_measured)
+      << fmt::format("  \"achieved_GBps_1\": {:.3f},\n  \"achieved_GBps\": {:.3f},\n", achieved_1,
+                     achieved_n)
+      << fmt::format("  \"triad_GBps_1\": {:.2f},\n  \"triad_GBps\": {:.2f},\n", bandwidth_1,
+                     bandwidth_n)
+      << fmt::format("  \"roofline_fraction_1\": {:.4f},\n  \"roofline_fraction\": {:.4f},\n",
+                     achieved_1 / bandwidth_1, achieved_n / bandwidth_n)
       << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", model_rss)
       << fmt::format("  \"peak_rss_two_models_MiB\": {:.1f},\n", peak_rss_mib())
-      << "  \"targets\": {\"speedup_2_threads_min\": 1.8, \"roofline_fraction_min\": 0.3, "
+      << "  \"targets\": {\"speedup_2_threads_min\": 1.9, \"roofline_fraction_min\": 0.5, "
          "\"peak_rss_MiB_max\": 2048}\n"
       << "}\n";
+  return 0;
+}
+
+int triad_benchmark(int threads, int log2_elements, int repeat) {
+  std::cout << "{\n  \"benchmark\": \"triad\",\n"
+            << fmt::format("  \"elements\": {},\n  \"array_MiB\": {},\n",
+                           std::size_t{1} << log2_elements,
+                           (std::size_t{8} << log2_elements) >> 20);
+  for (int t = 1; t <= threads; ++t) {
+    std::cout << fmt::format("  \"triad_GBps_{}\": {:.2f}{}\n", t,
+                             triad_bandwidth(t, log2_elements, repeat), t < threads ? "," : "");
+  }
+  std::cout << "}\n";
+  return 0;
+}
+
+/// Each pass of the cycle alone, on one thread, over the whole bonded default model (the kernels
+/// the solver wires into stages, with the solver's scratch columns built here): ns per item, items
+/// per second. The increments are a small random field, so every item does its full arithmetic.
+int kernels_benchmark(int grains, int repeat) {
+  namespace k = gbm::kernels;
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+  const std::size_t np = m.points.size(), nz = m.zones.size(), nc = m.contacts.size();
+  std::vector<double> dux(np), duy(np), duz(np), zfx(np), zfy(np), zfz(np), zap(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    dux[i] = 1e-12 * static_cast<double>(i % 7);
+    duy[i] = -1e-12 * static_cast<double>(i % 5);
+    duz[i] = 1e-12 * static_cast<double>(i % 3);
+  }
+  std::vector<std::uint8_t> status(nz), event(nc);
+  const double bulk = gbm::kernels::bulk_modulus(m.material.grain.young, m.material.grain.poisson);
+  const double shear =
+      gbm::kernels::shear_modulus(m.material.grain.young, m.material.grain.poisson);
+  std::vector<double> grain_bulk(m.grains.size(), bulk), grain_shear(m.grains.size(), shear);
+  std::vector<double> cfx(nc), cfy(nc), cfz(nc), cmag(nc);
+  auto& p = m.points;
+  auto& z = m.zones;
+  auto& c = m.contacts;
+  auto& cf = m.contact_faces;
+  const k::ZonePassView zv{p.x,
+                           p.y,
+                           p.z,
+                           dux,
+                           duy,
+                           duz,
+                           z.n0,
+                           z.n1,
+                           z.n2,
+                           z.n3,
+                           z.grain,
+                           z.sxx,
+                           z.syy,
+                           z.szz,
+                           z.sxy,
+                           z.syz,
+                           z.szx,
+                           status,
+                           m.grains.zone_offsets,
+                           m.grains.point_offsets,
+                           grain_bulk,
+                           grain_shear,
+                           zfx,
+                           zfy,
+                           zfz,
+                           zap};
+  const k::ContactColumns cc{
+      c.area,     c.sn,           c.tx,           c.ty,    c.tz, c.tensile_strength,
+      c.cohesion, c.tan_friction, c.tan_residual, c.state, cfx,  cfy,
+      cfz,        cmag,           event};
+  const k::FaceContactView fv{
+      p.x,
+      p.y,
+      p.z,
+      dux,
+      duy,
+      duz,
+      cf.contact_offsets,
+      cf.triangle_offsets,
+      cf.a0,
+      cf.a1,
+      cf.a2,
+      cf.b0,
+      cf.b1,
+      cf.b2,
+      cf.nx,
+      cf.ny,
+      cf.nz,
+      c.a,
+      c.b0,
+      cc,
+      {m.material.contact.normal_stiffness, m.material.contact.shear_stiffness}};
+  std::vector<double> inverse_mass(np, 1e-3), real_mass(np, 0.0), zero(np, 0.0), react(np, 0.0);
+  std::vector<double> weight(m.point_contacts.size(), 1.0);
+  std::vector<std::uint8_t> free(np, 0);
+  std::vector<double> px = p.x, py = p.y, pz = p.z, vx(np), vy(np), vz(np), ux(np), uy(np), uz(np),
+                      fx(np), fy(np), fz(np);
+  k::PointPassView pv;
+  pv.x = px;
+  pv.y = py;
+  pv.z = pz;
+  pv.vx = vx;
+  pv.vy = vy;
+  pv.vz = vz;
+  pv.dux = ux;
+  pv.duy = uy;
+  pv.duz = uz;
+  pv.fx = fx;
+  pv.fy = fy;
+  pv.fz = fz;
+  pv.zone_fx = zfx;
+  pv.zone_fy = zfy;
+  pv.zone_fz = zfz;
+  pv.zone_applied = zap;
+  pv.contact_offsets = m.point_contact_offsets;
+  pv.contact_entries = m.point_contacts;
+  pv.entry_weight = weight;
+  pv.twin_contacts = nc;
+  pv.contact_fx = cfx;
+  pv.contact_fy = cfy;
+  pv.contact_fz = cfz;
+  pv.contact_magnitude = cmag;
+  pv.inverse_mass = inverse_mass;
+  pv.real_mass = real_mass;
+  pv.drive_x = free;
+  pv.drive_y = free;
+  pv.drive_z = free;
+  pv.drive_vx = zero;
+  pv.drive_vy = zero;
+  pv.drive_vz = zero;
+  pv.reaction_x = react;
+  pv.reaction_y = react;
+  pv.reaction_z = react;
+  pv.boundary = p.boundary;
+  pv.runaway_step = 1.0;
+  auto time_of = [&](auto&& pass) {
+    std::vector<double> seconds;
+    for (int r = 0; r < std::max(repeat, 1); ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      pass();
+      seconds.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return median(seconds);
+  };
+  const std::size_t ng = m.grains.size(), nf = cf.size();
+  const double zone_s = time_of([&] { k::zone_pass<false>(zv, 0, ng); });
+  const double zone_m_s = time_of([&] { k::zone_pass<true>(zv, 0, ng); });
+  const double face_s = time_of([&] { k::face_contact_pass<false>(fv, 0, nf); });
+  const double face_m_s = time_of([&] { k::face_contact_pass<true>(fv, 0, nf); });
+  const double point_s = time_of([&] { k::point_pass<false>(pv, 0, np); });
+  const double point_m_s = time_of([&] { k::point_pass<true>(pv, 0, np); });
+  const double ns = 1e9;
+  std::cout << "{\n  \"benchmark\": \"kernels\",\n"
+            << fmt::format("  \"zones\": {},\n  \"sub_contacts\": {},\n  \"grid_points\": {},\n",
+                           nz, nc, np)
+            << fmt::format("  \"repeat\": {},\n", repeat)
+            << fmt::format("  \"zone_pass_ns_per_zone\": {:.2f},\n", ns * zone_s / nz)
+            << fmt::format("  \"zone_pass_measure_ns_per_zone\": {:.2f},\n", ns * zone_m_s / nz)
+            << fmt::format("  \"face_contact_pass_ns_per_sub_contact\": {:.2f},\n",
+                           ns * face_s / nc)
+            << fmt::format("  \"face_contact_pass_measure_ns_per_sub_contact\": {:.2f},\n",
+                           ns * face_m_s / nc)
+            << fmt::format("  \"point_pass_ns_per_grid_point\": {:.2f},\n", ns * point_s / np)
+            << fmt::format("  \"point_pass_measure_ns_per_grid_point\": {:.2f},\n",
+                           ns * point_m_s / np)
+            << fmt::format("  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n",
+                           nz / zone_s, nc / face_s)
+            << fmt::format("  \"grid_points_per_s\": {:.4g}\n", np / point_s) << "}\n";
   return 0;
 }
 
@@ -259,7 +511,24 @@ int main(int argc, char** argv) {
   bool contact_search = false;
   cyc->add_flag("--contact-search", contact_search,
                 "with contact search between grains that were not neighbours");
+  int chunk = 10;
+  cyc->add_option("--chunk", chunk, "cycles per timed chunk; the last of each measures")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  auto* triad = app.add_subcommand("triad", "STREAM triad bandwidth at 1..N threads");
+  int log2_elements = 26;
+  triad->add_option("--threads", threads, "largest thread count")->capture_default_str();
+  triad->add_option("--log2-elements", log2_elements, "array length 2^k doubles")
+      ->capture_default_str();
+  int triad_repeat = 10;
+  triad->add_option("--repeat", triad_repeat, "timed passes; the best is kept")
+      ->capture_default_str();
+  auto* kern = app.add_subcommand("kernels", "each pass of the cycle alone, one thread");
+  kern->add_option("--grains", grains, "number of grains")->capture_default_str();
+  kern->add_option("--repeat", repeat, "passes; the median is reported")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (*kern) return kernels_benchmark(grains, repeat);
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
-  return cycle_benchmark(grains, threads, cycles, repeat, contact_search);
+  if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
+  return cycle_benchmark(grains, threads, cycles, repeat, contact_search, chunk);
 }

@@ -3,6 +3,7 @@
 
 #include "engine/model/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gbm::model {
@@ -40,6 +41,8 @@ bool Model::consistent() const {
                    c.failure_time, c.face)) {
     return false;
   }
+  const auto& cf = contact_faces;
+  if (!same_length(cf.size(), cf.nx, cf.ny, cf.nz)) return false;
   if (grains.zone_offsets.size() != grains.point_offsets.size()) return false;
   if (point_contact_offsets.size() != np + 1 ||
       point_contact_offsets.back() != point_contacts.size())
@@ -76,6 +79,18 @@ void Model::rebuild_gather() {
   });
 }
 
+std::array<double, 3> Model::contact_normal(std::size_t i) const {
+  const auto& offsets = contact_faces.contact_offsets;
+  if (contacts.face[i] != invalid_id && !offsets.empty() && i < offsets.back()) {
+    // The face whose range holds i: the last offset <= i.
+    const auto f = static_cast<std::size_t>(
+        std::upper_bound(offsets.begin(), offsets.end(), static_cast<std::uint32_t>(i)) -
+        offsets.begin() - 1);
+    return {contact_faces.nx[f], contact_faces.ny[f], contact_faces.nz[f]};
+  }
+  return {contacts.nx[i], contacts.ny[i], contacts.nz[i]};
+}
+
 std::size_t Model::bytes() const {
   std::size_t b = 0;
   const auto& p = points;
@@ -97,6 +112,11 @@ std::size_t Model::bytes() const {
   for (const auto* v : {&c.a, &c.b0, &c.b1, &c.b2, &c.face}) b += bytes_of(*v);
   b += bytes_of(c.state) + bytes_of(c.failure_cycle);
   b += bytes_of(point_contact_offsets) + bytes_of(point_contacts);
+  const auto& cf = contact_faces;
+  for (const auto* v :
+       {&cf.contact_offsets, &cf.triangle_offsets, &cf.a0, &cf.a1, &cf.a2, &cf.b0, &cf.b1, &cf.b2})
+    b += bytes_of(*v);
+  for (const auto* v : {&cf.nx, &cf.ny, &cf.nz}) b += bytes_of(*v);
   return b;
 }
 
@@ -187,6 +207,15 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
       cf.b2.push_back(mesh.back_triangles[k][2]);
     }
     cf.triangle_offsets.push_back(static_cast<std::uint32_t>(cf.a0.size()));
+  }
+  cf.nx.resize(cf.size());
+  cf.ny.resize(cf.size());
+  cf.nz.resize(cf.size());
+  for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
+    const Eigen::Vector3d& n = mesh.shared_face_normal[s];
+    cf.nx[s] = n.x();
+    cf.ny[s] = n.y();
+    cf.nz[s] = n.z();
   }
   m.rebuild_gather();
   return m;

@@ -17,6 +17,7 @@
 /// Units: SI (m, kg, s, Pa, N). Continuum stress tension-positive; contact normal stress sn
 /// compression-positive.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -56,7 +57,10 @@ struct SubContactStore {
   std::vector<std::uint32_t> b0, b1, b2;  ///< grid points on side B (invalid_id when unused)
   std::vector<double> w0, w1, w2;         ///< weights on side B, summing to 1
   std::vector<double> area;               ///< (m2)
-  std::vector<double> nx, ny, nz;         ///< unit normal from A to B
+  /// Unit normal from A to B: for a sub-contact of a shared face (face != invalid_id) the face's
+  /// normal when the model was built (the current one is ContactFaceStore::nx..nz, see
+  /// Model::contact_normal); for a search-made one the current normal.
+  std::vector<double> nx, ny, nz;
   std::vector<double> sn;                 ///< normal stress (Pa), compression positive
   std::vector<double> tx, ty, tz;         ///< shear stress vector in the contact plane (Pa)
   std::vector<double> tensile_strength;   ///< current T (Pa)
@@ -72,13 +76,18 @@ struct SubContactStore {
   std::size_t size() const { return a.size(); }
 };
 
-/// The shared faces that carry bonded sub-contacts: their sub-contacts (contiguous) and their
-/// triangles on both sides, from which the solver takes each face's current normal.
+/// The shared faces that carry bonded sub-contacts: their sub-contacts (contiguous; the faces'
+/// sub-contacts are the first contact_offsets.back() of the store, each a twin pair: b0 = the
+/// twin, w0 = 1, no b1, b2) and their triangles on both sides, from which the solver takes each
+/// face's current normal.
 struct ContactFaceStore {
   std::vector<std::uint32_t> contact_offsets;   ///< size faces + 1, into the sub-contacts
   std::vector<std::uint32_t> triangle_offsets;  ///< size faces + 1, into the triangle columns
   std::vector<std::uint32_t> a0, a1, a2;        ///< triangle corners on side A (CCW seen from A)
   std::vector<std::uint32_t> b0, b1, b2;        ///< the same corners on side B
+  /// Current unit normal of each face, from A to B (the mid-surface of its two sides), set by the
+  /// solver every cycle; the build normal before the first cycle.
+  std::vector<double> nx, ny, nz;
   std::size_t size() const { return contact_offsets.empty() ? 0 : contact_offsets.size() - 1; }
 };
 
@@ -105,6 +114,8 @@ struct Model {
   void rebuild_gather();
   /// Bytes held by the stores (for bandwidth estimates).
   std::size_t bytes() const;
+  /// Current unit normal of sub-contact i: its face's for a face's sub-contact, its own otherwise.
+  std::array<double, 3> contact_normal(std::size_t i) const;
 };
 
 /// Builds the model of a zoned specimen: grid points and zones from the mesh, one bonded

@@ -34,7 +34,7 @@ std::size_t CrackCatalogue::update(const model::Model& m, double axial_strain) {
       b += c.w2[i] * Eigen::Vector3d(p.x[c.b2[i]], p.y[c.b2[i]], p.z[c.b2[i]]);
     const Eigen::Vector3d mid = 0.5 * (b + Eigen::Vector3d(p.x[c.a[i]], p.y[c.a[i]], p.z[c.a[i]]));
     k.position = {mid.x(), mid.y(), mid.z()};
-    k.normal = {c.nx[i], c.ny[i], c.nz[i]};
+    k.normal = m.contact_normal(i);
     k.area = c.area[i];
     k.axial_strain = axial_strain;
     fresh.push_back(k);

@@ -201,6 +201,18 @@ bool ContactSearch::needed(const model::Model& m) const {
   return false;
 }
 
+double ContactSearch::largest_displacement(const model::Model& m) const {
+  const auto& p = m.points;
+  double largest2 = 0.0;
+  for (std::size_t i = 0; i < std::min(p.size(), last_x_.size()); ++i) {
+    const double dx = p.x[i] - last_x_[i];
+    const double dy = p.y[i] - last_y_[i];
+    const double dz = p.z[i] - last_z_[i];
+    largest2 = std::max(largest2, dx * dx + dy * dy + dz * dz);
+  }
+  return std::sqrt(largest2);
+}
+
 // ------------------------------------------------------------------------------------------------
 // Search
 
@@ -268,7 +280,8 @@ void ContactSearch::retire(model::Model& m, SearchResult& result) {
     Eigen::Vector3d target = c.w0[i] * position(p, c.b0[i]);
     if (c.b1[i] != model::invalid_id) target += c.w1[i] * position(p, c.b1[i]);
     if (c.b2[i] != model::invalid_id) target += c.w2[i] * position(p, c.b2[i]);
-    const Eigen::Vector3d normal(c.nx[i], c.ny[i], c.nz[i]);
+    const std::array<double, 3> n = m.contact_normal(i);
+    const Eigen::Vector3d normal(n[0], n[1], n[2]);
     if ((target - position(p, c.a[i])).dot(normal) > limit) {
       keep[i] = 0;
       ++removed;

@@ -124,6 +124,8 @@ class ContactSearch {
   /// True when some grid point moved more than skin / 2 since the last search (or construction),
   /// or when the model's number of grid points differs from the one searched.
   bool needed(const model::Model& m) const;
+  /// The largest distance (m) any grid point has moved since the last search (or construction).
+  double largest_displacement(const model::Model& m) const;
 
   /// Retires far-open sub-contacts, makes new unbonded ones, rebuilds the gather lists when
   /// anything changed and takes the current positions as the reference of needed() (see the

@@ -1,5 +1,6 @@
 /// @file solver.cpp
-/// The mechanical cycle: stages, executors, mass scaling, ratios and run-time checks.
+/// The mechanical cycle: stages over the kernels' passes, executors, mass scaling, ratios and
+/// run-time checks.
 
 #include "engine/solver/solver.hpp"
 
@@ -17,15 +18,22 @@
 #include "engine/solver/contact_search.hpp"
 #include "engine/solver/step_graph.hpp"
 #include "kernels/contact_law.hpp"
+#include "kernels/contact_pass.hpp"
 #include "kernels/grid_point.hpp"
+#include "kernels/point_pass.hpp"
 #include "kernels/tetrahedron.hpp"
+#include "kernels/zone_pass.hpp"
 
 namespace gbm::solver {
 
 namespace {
 
-/// Items per block: parallel loops and reductions work on these fixed blocks, so results do not
-/// depend on the number of threads.
+static_assert(geometry::boundary_count <= kernels::boundary_tags,
+              "every boundary tag needs a bit of the grid points' boundary byte");
+static_assert(model::invalid_id == kernels::no_point, "unused grid points share one marker");
+
+/// Items per block: parallel loops and reductions work on fixed blocks of about this many items,
+/// so results do not depend on the number of threads.
 constexpr std::size_t block_size = 2048;
 
 std::size_t block_count(std::size_t n) {
@@ -39,15 +47,19 @@ std::string number(double v) {
   return s.str();
 }
 
-/// Per-block results of the grid-point stage.
-struct PointBlock {
-  double max_unbalanced = 0;
-  double sum_unbalanced = 0;
-  double sum_applied = 0;
-  std::uint32_t bad_point = model::invalid_id;  ///< first grid point with a NaN or a runaway
-  std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
-  PointBlock() { reaction.fill(Eigen::Vector3d::Zero()); }
-};
+/// Block boundaries over items 0..n of a CSR list: consecutive groups (grains, faces) are taken
+/// until a block holds at least block_size of the counted items (zones, sub-contacts), so a block
+/// never splits a group. Returns the first group of every block and n at the end.
+std::vector<std::uint32_t> group_blocks(const std::vector<std::uint32_t>& offsets) {
+  std::vector<std::uint32_t> blocks{0};
+  const std::size_t groups = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t g = 0; g < groups; ++g) {
+    if (offsets[g + 1] - offsets[blocks.back()] >= block_size)
+      blocks.push_back(static_cast<std::uint32_t>(g + 1));
+  }
+  if (blocks.back() != groups) blocks.push_back(static_cast<std::uint32_t>(groups));
+  return blocks;
+}
 
 }  // namespace
 
@@ -63,22 +75,25 @@ struct Solver::Impl {
   double runaway_step = 0.0;
   double bulk = 0.0, shear = 0.0;
   kernels::ContactLawParams contact_params{};
+  /// True on the cycle that measures: ratios, unbalanced forces, reactions (the last cycle of each
+  /// cycle(n) call).
+  bool measure = true;
 
   // Zone stage
-  std::vector<double> zone_bulk, zone_shear;
-  std::vector<double> corner_fx, corner_fy, corner_fz;
+  std::vector<double> grain_bulk, grain_shear;
+  std::vector<std::uint32_t> zone_blocks;  // first grain of every block, then the grain count
+  std::vector<double> zone_fx, zone_fy, zone_fz, zone_applied;  // per grid point
   std::vector<std::uint8_t> zone_status;
   std::vector<std::uint8_t> zone_block_bad;
-  std::vector<std::uint32_t> point_corner_offsets, point_corners;
 
   // Sub-contact stage
-  std::vector<double> face_nx, face_ny, face_nz;
-  std::vector<std::uint32_t> contact_face;
+  std::size_t twin_contacts = 0;           // sub-contacts of the faces: [0, twin_contacts)
+  std::vector<std::uint32_t> face_blocks;  // first face of every block, then the face count
   std::vector<double> contact_fx, contact_fy, contact_fz;
   std::vector<double> contact_magnitude;  // |force| of each sub-contact, for the applied force
   std::vector<std::uint8_t> contact_event;
-  std::vector<std::uint8_t> contact_block_event;
-  std::vector<double> point_contact_weight;  // signed weight of each gather entry of the model
+  std::vector<std::uint8_t> contact_block_event;  // face blocks, then blocks of general ones
+  std::vector<double> point_contact_weight;       // signed weight of each gather entry
 
   // Grid-point stage
   std::vector<double> dux, duy, duz;
@@ -86,12 +101,15 @@ struct Solver::Impl {
   std::vector<std::uint8_t> drive_x, drive_y, drive_z;
   std::vector<double> drive_vx, drive_vy, drive_vz;
   std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
-  std::vector<PointBlock> point_blocks;
+  std::vector<kernels::PointSummary> point_blocks;
   std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
 
   std::vector<Failure> failures;
   std::unique_ptr<ContactSearch> search;
   long searches = 0;
+  /// Upper bound on how far any grid point has moved since the last search (m): the sum of the
+  /// largest step of every cycle, reset by an exact measurement when it passes skin / 2.
+  double moved_bound = 0.0;
   std::unique_ptr<tbb::task_arena> arena;
   std::unique_ptr<StepGraph> graph;
 
@@ -100,21 +118,25 @@ struct Solver::Impl {
     reaction.fill(Eigen::Vector3d::Zero());
   }
 
-  /// Runs body(begin, end) over fixed blocks of [0, n), in parallel unless serial.
+  /// Runs body(b) for b in [0, blocks), in parallel unless serial.
   template <class Body>
-  void for_blocks(std::size_t n, const Body& body) const {
-    const std::size_t blocks = block_count(n);
+  void for_each_block(std::size_t blocks, const Body& body) const {
     if (settings.serial) {
-      for (std::size_t b = 0; b < blocks; ++b)
-        body(b, b * block_size, std::min(n, (b + 1) * block_size));
+      for (std::size_t b = 0; b < blocks; ++b) body(b);
       return;
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t b = r.begin(); b < r.end(); ++b) {
-                          body(b, b * block_size, std::min(n, (b + 1) * block_size));
-                        }
+                        for (std::size_t b = r.begin(); b < r.end(); ++b) body(b);
                       });
+  }
+  /// Runs body(b, begin, end) over fixed blocks of [first, n).
+  template <class Body>
+  void for_blocks(std::size_t first, std::size_t n, const Body& body) const {
+    const std::size_t count = n > first ? n - first : 0;
+    for_each_block(block_count(count), [&](std::size_t b) {
+      body(b, first + b * block_size, first + std::min(count, (b + 1) * block_size));
+    });
   }
 
   void validate() const;
@@ -127,12 +149,19 @@ struct Solver::Impl {
   std::vector<double>& velocity_of(int component) {
     return component == 0 ? drive_vx : component == 1 ? drive_vy : drive_vz;
   }
+  bool broad_phase_due();
   void broad_phase_stage();
   void set_masses();
+  kernels::ZonePassView zone_view();
+  kernels::ContactColumns contact_columns(std::size_t begin, std::size_t end);
+  kernels::FaceContactView face_view();
+  kernels::PointContactView general_view();
+  kernels::PointPassView point_view();
   void zone_stage();
   void contact_stage();
   void point_stage();
-  void monitor_stage();
+  void check_stage();
+  void ratio_stage();
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -202,31 +231,38 @@ void Solver::Impl::validate() const {
 void Solver::Impl::setup() {
   const std::size_t np = m.points.size();
   const std::size_t nz = m.zones.size();
+  const std::size_t ng = m.grains.size();
   bulk = kernels::bulk_modulus(m.material.grain.young, m.material.grain.poisson);
   shear = kernels::shear_modulus(m.material.grain.young, m.material.grain.poisson);
   contact_params = {m.material.contact.normal_stiffness, m.material.contact.shear_stiffness};
-  zone_bulk.assign(nz, bulk);
-  zone_shear.assign(nz, shear);
-  corner_fx.assign(4 * nz, 0.0);
-  corner_fy.assign(4 * nz, 0.0);
-  corner_fz.assign(4 * nz, 0.0);
+  grain_bulk.assign(ng, bulk);
+  grain_shear.assign(ng, shear);
+  zone_fx.assign(np, 0.0);
+  zone_fy.assign(np, 0.0);
+  zone_fz.assign(np, 0.0);
+  zone_applied.assign(np, 0.0);
   zone_status.assign(nz, 0);
-  zone_block_bad.assign(block_count(nz), 0);
-
-  // Grid point -> zone corners, ascending (the fixed gather order).
-  point_corner_offsets.assign(np + 1, 0);
-  const std::uint32_t* nodes[4] = {m.zones.n0.data(), m.zones.n1.data(), m.zones.n2.data(),
-                                   m.zones.n3.data()};
-  for (std::size_t z = 0; z < nz; ++z) {
-    for (int k = 0; k < 4; ++k) ++point_corner_offsets[nodes[k][z] + 1];
+  // The zone pass sums corner forces into the grid points of its own grains: blocks are whole
+  // grains, and a zone's grid points must be its grain's.
+  for (std::size_t g = 0; g < ng; ++g) {
+    for (std::uint32_t z = m.grains.zone_offsets[g]; z < m.grains.zone_offsets[g + 1]; ++z) {
+      for (const std::uint32_t p : {m.zones.n0[z], m.zones.n1[z], m.zones.n2[z], m.zones.n3[z]}) {
+        if (p < m.grains.point_offsets[g] || p >= m.grains.point_offsets[g + 1]) {
+          throw InputError(Diagnostic{
+              "", 0, 0, "model.zones", std::to_string(z), "", "grid points of the zone's grain",
+              "zone " + std::to_string(z) + " of grain " + std::to_string(g) + " uses grid point " +
+                  std::to_string(p) + " of another grain"});
+        }
+      }
+    }
   }
-  for (std::size_t p = 0; p < np; ++p) point_corner_offsets[p + 1] += point_corner_offsets[p];
-  point_corners.assign(point_corner_offsets.back(), 0);
-  std::vector<std::uint32_t> fill(point_corner_offsets.begin(), point_corner_offsets.end() - 1);
-  for (std::size_t z = 0; z < nz; ++z) {
-    for (int k = 0; k < 4; ++k)
-      point_corners[fill[nodes[k][z]]++] = static_cast<std::uint32_t>(4 * z + k);
+  if (ng == 0 || m.grains.zone_offsets.back() != nz || m.grains.point_offsets.back() != np) {
+    throw InputError(Diagnostic{"", 0, 0, "model.grains", std::to_string(ng), "",
+                                "offsets covering every zone and grid point",
+                                "the grains' zone and grid-point ranges must cover the model"});
   }
+  zone_blocks = group_blocks(m.grains.zone_offsets);
+  zone_block_bad.assign(zone_blocks.size() - 1, 0);
 
   size_contact_arrays();
 
@@ -237,11 +273,11 @@ void Solver::Impl::setup() {
   drive_y.assign(np, 0);
   drive_z.assign(np, 0);
   drive_vx.assign(np, 0.0);
+  drive_vy.assign(np, 0.0);
+  drive_vz.assign(np, 0.0);
   reaction_x.assign(np, 0.0);
   reaction_y.assign(np, 0.0);
   reaction_z.assign(np, 0.0);
-  drive_vy.assign(np, 0.0);
-  drive_vz.assign(np, 0.0);
   for (const auto& bc : conditions) {
     const std::uint8_t bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(bc.tag));
     auto& drive = drive_of(bc.component);
@@ -253,7 +289,7 @@ void Solver::Impl::setup() {
       }
     }
   }
-  point_blocks.assign(block_count(np), PointBlock{});
+  point_blocks.assign(block_count(np), kernels::PointSummary{});
 
   // Runaway: no grid point may move more than a fraction of the shortest zone edge in one step.
   double shortest = std::numeric_limits<double>::infinity();
@@ -275,57 +311,72 @@ void Solver::Impl::setup() {
   const int threads =
       settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   arena = std::make_unique<tbb::task_arena>(threads);
+  // Only the stages the scene needs: no broad phase without contact search; the ratios only on
+  // the cycles that measure.
   std::vector<Stage> stages;
-  stages.push_back({"broad_phase",
-                    [this] { broad_phase_stage(); },
-                    {"position"},
-                    {"contact_topology", "mass", "time_step"},
-                    [this] { return search && search->needed(m); }});
+  if (search) {
+    stages.push_back({"broad_phase",
+                      [this] { broad_phase_stage(); },
+                      {"position"},
+                      {"contact_topology", "mass", "time_step"},
+                      [this] { return broad_phase_due(); }});
+  }
   stages.push_back({"zones",
                     [this] { zone_stage(); },
                     {"position", "displacement_increment"},
-                    {"zone_stress", "corner_force", "zone_status"},
+                    {"zone_stress", "zone_force", "zone_status"},
                     {}});
   stages.push_back({"sub_contacts",
                     [this] { contact_stage(); },
                     {"position", "displacement_increment", "contact_topology"},
                     {"contact_stress", "contact_force", "contact_event", "face_normal"},
                     {}});
-  stages.push_back({"grid_points",
-                    [this] { point_stage(); },
-                    {"corner_force", "contact_force", "contact_topology", "mass", "time_step"},
-                    {"position", "velocity", "displacement_increment", "unbalanced_force"},
+  stages.push_back(
+      {"grid_points",
+       [this] { point_stage(); },
+       {"zone_force", "contact_force", "contact_topology", "mass", "time_step"},
+       {"position", "velocity", "displacement_increment", "unbalanced_force", "point_summary"},
+       {}});
+  stages.push_back({"checks",
+                    [this] { check_stage(); },
+                    {"point_summary", "zone_status", "contact_event", "time_step"},
+                    {"failures", "clock"},
                     {}});
-  stages.push_back({"monitors",
-                    [this] { monitor_stage(); },
-                    {"unbalanced_force", "zone_status", "contact_event", "time_step"},
-                    {"ratios", "failures"},
-                    {}});
+  stages.push_back({"ratios",
+                    [this] { ratio_stage(); },
+                    {"point_summary"},
+                    {"ratios", "reactions"},
+                    [this] { return measure; }});
   // A flow graph runs its tasks in the arena it was built in: build it inside ours.
   arena->execute([&] { graph = std::make_unique<StepGraph>(std::move(stages)); });
 }
 
 void Solver::Impl::size_contact_arrays() {
-  const std::size_t nc = m.contacts.size();
-  const std::size_t nf = m.contact_faces.size();
-  face_nx.assign(nf, 0.0);
-  face_ny.assign(nf, 0.0);
-  face_nz.assign(nf, 0.0);
-  contact_face.assign(nc, model::invalid_id);
-  for (std::size_t f = 0; f < nf; ++f) {
-    for (std::uint32_t k = m.contact_faces.contact_offsets[f];
-         k < m.contact_faces.contact_offsets[f + 1]; ++k) {
-      contact_face[k] = static_cast<std::uint32_t>(f);
-    }
+  const auto& c = m.contacts;
+  const auto& cf = m.contact_faces;
+  const std::size_t nc = c.size();
+  // The faces' sub-contacts come first and are twin pairs; search-made ones follow.
+  twin_contacts = cf.contact_offsets.empty() ? 0 : cf.contact_offsets.back();
+  bool twins = twin_contacts <= nc && cf.nx.size() == cf.size();
+  for (std::size_t i = 0; twins && i < nc; ++i) {
+    const bool face = c.face[i] != model::invalid_id;
+    twins = i < twin_contacts ? face && c.w0[i] == 1.0 && c.b1[i] == model::invalid_id &&
+                                    c.b2[i] == model::invalid_id
+                              : !face;
   }
+  if (!twins) {
+    throw InputError(Diagnostic{"", 0, 0, "model.contacts", std::to_string(nc), "",
+                                "the faces' twin pairs first, then search-made sub-contacts",
+                                "the sub-contact store does not have the layout of build_model"});
+  }
+  face_blocks = group_blocks(cf.contact_offsets);
   contact_fx.assign(nc, 0.0);
   contact_fy.assign(nc, 0.0);
   contact_fz.assign(nc, 0.0);
   contact_event.assign(nc, 0);
-  contact_block_event.assign(block_count(nc), 0);
+  contact_block_event.assign(face_blocks.size() - 1 + block_count(nc - twin_contacts), 0);
   contact_magnitude.assign(nc, 0.0);
   // The signed weight of every gather entry: -1 on side A, w0..w2 on side B.
-  const auto& c = m.contacts;
   point_contact_weight.resize(m.point_contacts.size());
   for (std::size_t k = 0; k < m.point_contacts.size(); ++k) {
     const std::uint32_t contact = m.point_contacts[k] / 4;
@@ -337,9 +388,20 @@ void Solver::Impl::size_contact_arrays() {
   }
 }
 
+bool Solver::Impl::broad_phase_due() {
+  if (!search) return false;
+  const double half_skin = 0.5 * search->skin();
+  if (moved_bound <= half_skin) return false;
+  // The bound passed skin / 2: measure exactly; search only if some point really moved that far.
+  if (search->needed(m)) return true;
+  moved_bound = search->largest_displacement(m);
+  return false;
+}
+
 void Solver::Impl::broad_phase_stage() {
   const SearchResult r = search->search(m);
   ++searches;
+  moved_bound = 0.0;
   if (r.created > 0 || r.retired > 0) {
     size_contact_arrays();
     set_masses();
@@ -401,185 +463,209 @@ void Solver::Impl::set_masses() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Stages
+// Stages: each wires a kernel pass over its blocks
 // ---------------------------------------------------------------------------------------------
 
-void Solver::Impl::zone_stage() {
+kernels::ZonePassView Solver::Impl::zone_view() {
   auto& z = m.zones;
   auto& p = m.points;
-  const kernels::ZoneView view{p.x,       p.y,       p.z,       dux,        duy,       duz,
-                               z.n0,      z.n1,      z.n2,      z.n3,       zone_bulk, zone_shear,
-                               z.sxx,     z.syy,     z.szz,     z.sxy,      z.syz,     z.szx,
-                               corner_fx, corner_fy, corner_fz, zone_status};
-  for_blocks(z.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
-    kernels::zone_pass(view, begin, end);
-    std::uint8_t bad = 0;
-    for (std::size_t i = begin; i < end; ++i) bad |= zone_status[i];
-    zone_block_bad[b] = bad;
+  return {p.x,
+          p.y,
+          p.z,
+          dux,
+          duy,
+          duz,
+          z.n0,
+          z.n1,
+          z.n2,
+          z.n3,
+          z.grain,
+          z.sxx,
+          z.syy,
+          z.szz,
+          z.sxy,
+          z.syz,
+          z.szx,
+          zone_status,
+          m.grains.zone_offsets,
+          m.grains.point_offsets,
+          grain_bulk,
+          grain_shear,
+          zone_fx,
+          zone_fy,
+          zone_fz,
+          zone_applied};
+}
+
+kernels::ContactColumns Solver::Impl::contact_columns(std::size_t begin, std::size_t end) {
+  auto& c = m.contacts;
+  const std::size_t n = end - begin;
+  auto part = [&](auto& column) { return std::span(column).subspan(begin, n); };
+  return {part(c.area),         part(c.sn),
+          part(c.tx),           part(c.ty),
+          part(c.tz),           part(c.tensile_strength),
+          part(c.cohesion),     part(c.tan_friction),
+          part(c.tan_residual), part(c.state),
+          part(contact_fx),     part(contact_fy),
+          part(contact_fz),     part(contact_magnitude),
+          part(contact_event)};
+}
+
+kernels::FaceContactView Solver::Impl::face_view() {
+  auto& p = m.points;
+  auto& c = m.contacts;
+  auto& cf = m.contact_faces;
+  return {p.x,
+          p.y,
+          p.z,
+          dux,
+          duy,
+          duz,
+          cf.contact_offsets,
+          cf.triangle_offsets,
+          cf.a0,
+          cf.a1,
+          cf.a2,
+          cf.b0,
+          cf.b1,
+          cf.b2,
+          cf.nx,
+          cf.ny,
+          cf.nz,
+          std::span(c.a).first(twin_contacts),
+          std::span(c.b0).first(twin_contacts),
+          contact_columns(0, twin_contacts),
+          contact_params};
+}
+
+kernels::PointContactView Solver::Impl::general_view() {
+  auto& c = m.contacts;
+  const std::size_t n = c.size() - twin_contacts;
+  auto part = [&](auto& column) { return std::span(column).subspan(twin_contacts, n); };
+  return {dux,           duy,
+          duz,           part(c.a),
+          part(c.b0),    part(c.b1),
+          part(c.b2),    part(c.w0),
+          part(c.w1),    part(c.w2),
+          part(c.nx),    part(c.ny),
+          part(c.nz),    contact_columns(twin_contacts, c.size()),
+          contact_params};
+}
+
+kernels::PointPassView Solver::Impl::point_view() {
+  auto& p = m.points;
+  kernels::PointPassView v;
+  v.x = p.x;
+  v.y = p.y;
+  v.z = p.z;
+  v.vx = p.vx;
+  v.vy = p.vy;
+  v.vz = p.vz;
+  v.dux = dux;
+  v.duy = duy;
+  v.duz = duz;
+  v.fx = p.fx;
+  v.fy = p.fy;
+  v.fz = p.fz;
+  v.zone_fx = zone_fx;
+  v.zone_fy = zone_fy;
+  v.zone_fz = zone_fz;
+  v.zone_applied = zone_applied;
+  v.contact_offsets = m.point_contact_offsets;
+  v.contact_entries = m.point_contacts;
+  v.entry_weight = point_contact_weight;
+  v.twin_contacts = twin_contacts;
+  v.contact_fx = contact_fx;
+  v.contact_fy = contact_fy;
+  v.contact_fz = contact_fz;
+  v.contact_magnitude = contact_magnitude;
+  v.inverse_mass = inverse_mass;
+  v.real_mass = real_mass;
+  v.drive_x = drive_x;
+  v.drive_y = drive_y;
+  v.drive_z = drive_z;
+  v.drive_vx = drive_vx;
+  v.drive_vy = drive_vy;
+  v.drive_vz = drive_vz;
+  v.reaction_x = reaction_x;
+  v.reaction_y = reaction_y;
+  v.reaction_z = reaction_z;
+  v.boundary = p.boundary;
+  v.gravity_x = settings.gravity.x();
+  v.gravity_y = settings.gravity.y();
+  v.gravity_z = settings.gravity.z();
+  v.dt = dt;
+  v.alpha = settings.damping;
+  v.runaway_step = runaway_step;
+  return v;
+}
+
+void Solver::Impl::zone_stage() {
+  const kernels::ZonePassView view = zone_view();
+  const bool with_norms = measure;
+  for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
+    zone_block_bad[b] = with_norms
+                            ? kernels::zone_pass<true>(view, zone_blocks[b], zone_blocks[b + 1])
+                            : kernels::zone_pass<false>(view, zone_blocks[b], zone_blocks[b + 1]);
   });
 }
 
 void Solver::Impl::contact_stage() {
-  auto& p = m.points;
-  auto& c = m.contacts;
-  const auto& cf = m.contact_faces;
-  if (search) search->update_normals(m);
-  // Current normal of every face from the mid-surface of its two sides.
-  for_blocks(cf.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t f = begin; f < end; ++f) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (std::uint32_t k = cf.triangle_offsets[f]; k < cf.triangle_offsets[f + 1]; ++k) {
-        auto mid = [&](std::uint32_t a, std::uint32_t b) {
-          return Eigen::Vector3d(0.5 * (p.x[a] + p.x[b]), 0.5 * (p.y[a] + p.y[b]),
-                                 0.5 * (p.z[a] + p.z[b]));
-        };
-        const Eigen::Vector3d q0 = mid(cf.a0[k], cf.b0[k]);
-        const Eigen::Vector3d q1 = mid(cf.a1[k], cf.b1[k]);
-        const Eigen::Vector3d q2 = mid(cf.a2[k], cf.b2[k]);
-        sum += (q1 - q0).cross(q2 - q0);
-      }
-      const double norm = sum.norm();
-      if (norm > 0) sum /= norm;
-      face_nx[f] = sum.x();
-      face_ny[f] = sum.y();
-      face_nz[f] = sum.z();
-    }
-  });
-  for_blocks(c.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
-    std::uint8_t any = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3d normal_old(c.nx[i], c.ny[i], c.nz[i]);
-      const std::uint32_t f = contact_face[i];
-      const Eigen::Vector3d normal =
-          f != model::invalid_id ? Eigen::Vector3d(face_nx[f], face_ny[f], face_nz[f]) : normal_old;
-      Eigen::Vector3d du = c.w0[i] * Eigen::Vector3d(dux[c.b0[i]], duy[c.b0[i]], duz[c.b0[i]]);
-      if (c.b1[i] != model::invalid_id)
-        du += c.w1[i] * Eigen::Vector3d(dux[c.b1[i]], duy[c.b1[i]], duz[c.b1[i]]);
-      if (c.b2[i] != model::invalid_id)
-        du += c.w2[i] * Eigen::Vector3d(dux[c.b2[i]], duy[c.b2[i]], duz[c.b2[i]]);
-      du -= Eigen::Vector3d(dux[c.a[i]], duy[c.a[i]], duz[c.a[i]]);
-      kernels::ContactStress s;
-      s.sn = c.sn[i];
-      s.ts = Eigen::Vector3d(c.tx[i], c.ty[i], c.tz[i]);
-      s.tensile_strength = c.tensile_strength[i];
-      s.cohesion = c.cohesion[i];
-      s.tan_friction = c.tan_friction[i];
-      s.tan_residual_friction = c.tan_residual[i];
-      s.state = c.state[i];
-      const kernels::ContactEvent event =
-          kernels::contact_update(contact_params, normal_old, normal, du, s);
-      c.sn[i] = s.sn;
-      c.tx[i] = s.ts.x();
-      c.ty[i] = s.ts.y();
-      c.tz[i] = s.ts.z();
-      if (event != kernels::ContactEvent::none) {  // strengths change only when a bond breaks
-        c.tensile_strength[i] = s.tensile_strength;
-        c.cohesion[i] = s.cohesion;
-        c.tan_friction[i] = s.tan_friction;
-        c.state[i] = s.state;
-      }
-      c.nx[i] = normal.x();
-      c.ny[i] = normal.y();
-      c.nz[i] = normal.z();
-      const Eigen::Vector3d force = kernels::contact_traction(s, normal) * c.area[i];
-      contact_fx[i] = force.x();
-      contact_fy[i] = force.y();
-      contact_fz[i] = force.z();
-      contact_magnitude[i] = force.norm();
-      contact_event[i] = static_cast<std::uint8_t>(event);
-      any |= contact_event[i];
-    }
-    contact_block_event[b] = any;
-  });
+  const std::size_t face_block_count = face_blocks.size() - 1;
+  const bool with_norms = measure;
+  if (twin_contacts > 0) {
+    const kernels::FaceContactView view = face_view();
+    for_each_block(face_block_count, [&](std::size_t b) {
+      contact_block_event[b] =
+          with_norms ? kernels::face_contact_pass<true>(view, face_blocks[b], face_blocks[b + 1])
+                     : kernels::face_contact_pass<false>(view, face_blocks[b], face_blocks[b + 1]);
+    });
+  }
+  if (m.contacts.size() > twin_contacts) {
+    if (search) search->update_normals(m);
+    const kernels::PointContactView view = general_view();
+    // Ranges of the general view are relative to its first sub-contact.
+    for_blocks(0, m.contacts.size() - twin_contacts,
+               [&](std::size_t b, std::size_t begin, std::size_t end) {
+                 contact_block_event[face_block_count + b] =
+                     with_norms ? kernels::point_contact_pass<true>(view, begin, end)
+                                : kernels::point_contact_pass<false>(view, begin, end);
+               });
+  }
 }
 
 void Solver::Impl::point_stage() {
-  auto& p = m.points;
-  const double alpha = settings.damping;
-  const Eigen::Vector3d gravity = settings.gravity;
-  for_blocks(p.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
-    PointBlock block;
-    for (std::size_t i = begin; i < end; ++i) {
-      Eigen::Vector3d force = gravity * real_mass[i];
-      double applied = force.norm();
-      for (std::uint32_t k = point_corner_offsets[i]; k < point_corner_offsets[i + 1]; ++k) {
-        const std::uint32_t corner = point_corners[k];
-        const Eigen::Vector3d f(corner_fx[corner], corner_fy[corner], corner_fz[corner]);
-        force += f;
-        applied += f.norm();
-      }
-      for (std::uint32_t k = m.point_contact_offsets[i]; k < m.point_contact_offsets[i + 1]; ++k) {
-        const std::uint32_t contact = m.point_contacts[k] / 4;
-        const double weight = point_contact_weight[k];
-        const Eigen::Vector3d f =
-            weight * Eigen::Vector3d(contact_fx[contact], contact_fy[contact], contact_fz[contact]);
-        force += f;
-        applied += std::abs(weight) * contact_magnitude[contact];
-      }
-      const std::uint8_t drives[3] = {drive_x[i], drive_y[i], drive_z[i]};
-      const double prescribed[3] = {drive_vx[i], drive_vy[i], drive_vz[i]};
-      double* x[3] = {&p.x[i], &p.y[i], &p.z[i]};
-      double* v[3] = {&p.vx[i], &p.vy[i], &p.vz[i]};
-      double* du[3] = {&dux[i], &duy[i], &duz[i]};
-      double* unbalanced[3] = {&p.fx[i], &p.fy[i], &p.fz[i]};
-      double* held[3] = {&reaction_x[i], &reaction_y[i], &reaction_z[i]};
-      for (int d = 0; d < 3; ++d) {
-        const double f = force[d];
-        if (drives[d] == static_cast<std::uint8_t>(Drive::free)) {
-          *unbalanced[d] = f;
-          *v[d] += (f - alpha * std::abs(f) * ((*v[d] > 0) - (*v[d] < 0))) * dt * inverse_mass[i];
-        } else {
-          // The boundary holds the grid point: it supplies -f (the reaction).
-          *unbalanced[d] = 0.0;
-          *held[d] = -f;
-          *v[d] = prescribed[d];
-          for (int tag = 1; tag < geometry::boundary_count; ++tag) {
-            if (p.boundary[i] & (1u << tag)) block.reaction[tag][d] -= f;
-          }
-        }
-        *du[d] = *v[d] * dt;
-        *x[d] += *du[d];
-      }
-      const double magnitude = std::sqrt(p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i]);
-      block.max_unbalanced = std::max(block.max_unbalanced, magnitude);
-      block.sum_unbalanced += magnitude;
-      block.sum_applied += applied;
-      const double step = std::sqrt(dux[i] * dux[i] + duy[i] * duy[i] + duz[i] * duz[i]);
-      if (block.bad_point == model::invalid_id &&
-          (!std::isfinite(magnitude) || !std::isfinite(step) || step > runaway_step)) {
-        block.bad_point = static_cast<std::uint32_t>(i);
-      }
-    }
-    point_blocks[b] = block;
+  const kernels::PointPassView view = point_view();
+  const bool sums = measure;
+  for_blocks(0, m.points.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
+    point_blocks[b] = sums ? kernels::point_pass<true>(view, begin, end)
+                           : kernels::point_pass<false>(view, begin, end);
   });
 }
 
-void Solver::Impl::monitor_stage() {
+void Solver::Impl::check_stage() {
   ++cycle;
   time += dt;
-  double max_unbalanced = 0.0;
-  double sum_unbalanced = 0.0;
-  double sum_applied = 0.0;
-  reaction.fill(Eigen::Vector3d::Zero());
+  double largest_step = 0.0;
   for (const auto& block : point_blocks) {
     if (block.bad_point != model::invalid_id) {
       const std::uint32_t i = block.bad_point;
       const auto& p = m.points;
       throw SolverError("cycle " + std::to_string(cycle) + ": grid point " + std::to_string(i) +
                         " (grain " + std::to_string(p.grain[i]) + ") has force (" +
-                        number(p.fx[i]) + ", " + number(p.fy[i]) + ", " + number(p.fz[i]) +
-                        ") N and step (" + number(dux[i]) + ", " + number(duy[i]) + ", " +
-                        number(duz[i]) + ") m: a NaN or a runaway (step limit " +
-                        number(runaway_step) + " m)");
+                        number(block.bad_force[0]) + ", " + number(block.bad_force[1]) + ", " +
+                        number(block.bad_force[2]) + ") N and step (" + number(dux[i]) + ", " +
+                        number(duy[i]) + ", " + number(duz[i]) +
+                        ") m: a NaN or a runaway (step limit " + number(runaway_step) + " m)");
     }
-    max_unbalanced = std::max(max_unbalanced, block.max_unbalanced);
-    sum_unbalanced += block.sum_unbalanced;
-    sum_applied += block.sum_applied;
-    for (int t = 0; t < geometry::boundary_count; ++t) reaction[t] += block.reaction[t];
+    largest_step = std::max(largest_step, block.max_step);
   }
+  moved_bound += largest_step;
   for (std::size_t b = 0; b < zone_block_bad.size(); ++b) {
     if (!zone_block_bad[b]) continue;
-    for (std::size_t z = b * block_size; z < std::min(m.zones.size(), (b + 1) * block_size); ++z) {
+    const std::size_t first = m.grains.zone_offsets[zone_blocks[b]];
+    const std::size_t last = m.grains.zone_offsets[zone_blocks[b + 1]];
+    for (std::size_t z = first; z < last; ++z) {
       if (zone_status[z]) {
         throw SolverError("cycle " + std::to_string(cycle) + ": zone " + std::to_string(z) +
                           " of grain " + std::to_string(m.zones.grain[z]) +
@@ -587,10 +673,18 @@ void Solver::Impl::monitor_stage() {
       }
     }
   }
+  const std::size_t face_block_count = face_blocks.size() - 1;
   for (std::size_t b = 0; b < contact_block_event.size(); ++b) {
     if (!contact_block_event[b]) continue;
-    for (std::size_t i = b * block_size; i < std::min(m.contacts.size(), (b + 1) * block_size);
-         ++i) {
+    std::size_t first = 0, last = 0;
+    if (b < face_block_count) {
+      first = m.contact_faces.contact_offsets[face_blocks[b]];
+      last = m.contact_faces.contact_offsets[face_blocks[b + 1]];
+    } else {
+      first = twin_contacts + (b - face_block_count) * block_size;
+      last = std::min(m.contacts.size(), first + block_size);
+    }
+    for (std::size_t i = first; i < last; ++i) {
       if (!contact_event[i]) continue;
       const auto mode =
           contact_event[i] == static_cast<std::uint8_t>(kernels::ContactEvent::broke_tension)
@@ -599,6 +693,22 @@ void Solver::Impl::monitor_stage() {
       failures.push_back({static_cast<std::uint32_t>(i), cycle, time, mode});
       m.contacts.failure_cycle[i] = cycle;
       m.contacts.failure_time[i] = time;
+    }
+  }
+}
+
+void Solver::Impl::ratio_stage() {
+  double max_unbalanced = 0.0;
+  double sum_unbalanced = 0.0;
+  double sum_applied = 0.0;
+  reaction.fill(Eigen::Vector3d::Zero());
+  for (const auto& block : point_blocks) {
+    max_unbalanced = std::max(max_unbalanced, block.max_unbalanced);
+    sum_unbalanced += block.sum_unbalanced;
+    sum_applied += block.sum_applied;
+    for (int t = 0; t < geometry::boundary_count; ++t) {
+      reaction[t] +=
+          Eigen::Vector3d(block.reaction[t][0], block.reaction[t][1], block.reaction[t][2]);
     }
   }
   const std::size_t n = std::max<std::size_t>(m.points.size(), 1);
@@ -631,6 +741,7 @@ Solver::~Solver() = default;
 
 void Solver::cycle(long n) {
   for (long k = 0; k < n; ++k) {
+    impl_->measure = k == n - 1;
     if (impl_->settings.serial) {
       impl_->graph->run_serial();
     } else {
@@ -714,29 +825,14 @@ void Solver::set_velocity(geometry::Boundary tag, int component, double velocity
   }
 }
 
-std::size_t Solver::bytes_per_cycle() const {
-  const auto& im = *impl_;
-  const std::size_t np = im.m.points.size();
-  const std::size_t nz = im.m.zones.size();
-  const std::size_t nc = im.m.contacts.size();
-  const std::size_t nt = im.m.contact_faces.a0.size();
-  const std::size_t d = sizeof(double);
-  const std::size_t u = sizeof(std::uint32_t);
-  std::size_t bytes = 0;
-  // zones: positions and increments (6 per point), node ids, moduli, stress in and out, corner
-  // forces
-  bytes += np * 6 * d + nz * (4 * u + 2 * d + 12 * d + 12 * d + 1);
-  // face normals: both sides' triangle corners and the positions they read
-  bytes += nt * 6 * u + im.m.contact_faces.size() * 3 * d;
-  // sub-contacts: ids, weights, area, normal (in and out), stress (in and out) and strengths (in;
-  // written only when a bond breaks), force and its magnitude, state and event
-  bytes += nc * (4 * u + 3 * d + d + 6 * d + (8 + 4) * d + 4 * d + 1 + 1);
-  // grid points: gather lists, forces read back, position/velocity/increment (in and out), masses,
-  // drives, unbalanced force
-  bytes += (np + 1) * u + im.point_corners.size() * u + 12 * nz * d;
-  bytes += (np + 1) * u + im.m.point_contacts.size() * (u + d) + 4 * nc * d;
-  bytes += np * (3 * 2 * d + 3 * 2 * d + 3 * d + 2 * d + 3 + 3 * d + 3 * d + 1);
-  return bytes;
+std::size_t Solver::bytes_per_cycle(bool measured) const {
+  auto& im = *impl_;
+  kernels::Traffic t;
+  kernels::count_traffic(im.zone_view(), measured, t);
+  kernels::count_traffic(im.face_view(), measured, t);
+  kernels::count_traffic(im.general_view(), measured, t);
+  kernels::count_traffic(im.point_view(), measured, t);
+  return t.bytes;
 }
 
 void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, double velocity) {

@@ -2,13 +2,20 @@
 /// @file solver.hpp
 /// The explicit mechanical cycle of bonded deformable grains.
 ///
-/// One cycle: [zones: strain, objective stress update, corner forces] and [sub-contacts: relative
-/// displacement, contact law, forces] run concurrently (they read positions and displacement
-/// increments only), then [grid points: gather zone and sub-contact forces in a fixed order, add
-/// boundary and body forces, local non-viscous damping, central differences, boundary conditions],
-/// then [monitors: unbalanced-force ratios, failures, checks]. Each stage is a parallel loop over
-/// independent items, so results are bit-for-bit the same for the serial executor and any thread
-/// count (reductions are summed over fixed blocks in a fixed order).
+/// One cycle: [zones: strain, objective stress update, corner forces summed into the grid points
+/// of each grain] and [sub-contacts: face normals, relative displacement, contact law, forces] run
+/// concurrently (they read positions and displacement increments only), then [grid points: zone
+/// forces plus sub-contact forces gathered in a fixed order, body forces, local non-viscous
+/// damping, central differences, boundary conditions], then [checks: failures, inverted zones,
+/// runaways] and, on the cycle that measures, [ratios: unbalanced-force ratios and boundary
+/// reactions]. The passes are the kernels zone_pass, face_contact_pass / point_contact_pass and
+/// point_pass; each stage runs its pass over fixed blocks of independent items, so results are
+/// bit-for-bit the same for the serial executor and any thread count (reductions are summed over
+/// fixed blocks in a fixed order).
+///
+/// Measuring: the ratios, the unbalanced forces, boundary_force() and reaction() are computed on
+/// the last cycle of every cycle(n) call (every 10th cycle inside solve()), the only cycles whose
+/// values a caller can read; the other cycles skip the force magnitudes and sums they need.
 ///
 /// Quasi-static mode: dt = 1 and every grid point's mass is set from the stiffness it sees so that
 /// the unit step is stable (mass scaling). Dynamic mode: real lumped masses (rho V / 4 per zone
@@ -79,7 +86,8 @@ class Solver {
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  /// Runs n cycles. @throws SolverError.
+  /// Runs n cycles; the last one measures (ratios, unbalanced forces, reactions). @throws
+  /// SolverError.
   void cycle(long n = 1);
   /// Cycles until the max ratio is below `ratio_target` (checked every 10 cycles) or `max_cycles`.
   SolveResult solve(double ratio_target, long max_cycles);
@@ -93,9 +101,11 @@ class Solver {
   double kinetic_energy() const;
   /// Elastic energy stored in zones and intact or compressed sub-contacts (J).
   double strain_energy() const;
-  /// Sum of boundary reaction forces on grid points of `tag` (N): the force the boundary exerts.
+  /// Sum of boundary reaction forces on grid points of `tag` (N): the force the boundary exerts,
+  /// in the last cycle that measured.
   Eigen::Vector3d boundary_force(geometry::Boundary tag) const;
-  /// Sum of the reactions on the driven components of `points` in the last cycle (N): the force
+  /// Sum of the reactions on the driven components of `points` in the last cycle that measured
+  /// (N): the force
   /// the drives exert on them (a platen made of a set of grid points). Free components add 0.
   /// @throws InputError for a point out of range.
   Eigen::Vector3d reaction(std::span<const std::uint32_t> points) const;
@@ -112,10 +122,12 @@ class Solver {
   /// boundary_force() of every tag it has, as for tagged drives; an untagged point's is not
   /// reported. @throws InputError for a point or component out of range or a non-finite velocity.
   void set_point_drive(std::uint32_t point, int component, Drive drive, double velocity = 0.0);
-  /// Compulsory memory traffic of one cycle (bytes): every array a stage reads counted once, every
-  /// array it writes once more (read-modify-write arrays twice); gathers through index lists count
-  /// the indices too. A lower bound on what a cycle moves between memory and the cores.
-  std::size_t bytes_per_cycle() const;
+  /// Compulsory memory traffic of one cycle (bytes), counted from the columns of the passes' views
+  /// (kernels/traffic.hpp): every column a pass reads counted once, every column it writes once,
+  /// read-modify-write columns twice; gathers through index lists count the indices too. A lower
+  /// bound on what a cycle moves between memory and the cores. `measured`: of a cycle that
+  /// measures (force magnitudes, unbalanced forces), otherwise of a plain one.
+  std::size_t bytes_per_cycle(bool measured = false) const;
   /// The cycle's stage graph in DOT form.
   std::string graph_dot() const;
   /// Wall time spent in each stage so far (where a cycle's time goes). Zones and sub-contacts run

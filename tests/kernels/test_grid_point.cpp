@@ -13,6 +13,7 @@
 
 #include "kernels/grid_point.hpp"
 #include "kernels/tetrahedron.hpp"
+#include "kernels/zone_pass.hpp"
 
 namespace {
 
@@ -31,7 +32,7 @@ using gbm::kernels::zone_critical_time_step;
 using gbm::kernels::zone_mass_contribution;
 using gbm::kernels::zone_pass;
 using gbm::kernels::zone_stiffness_contribution;
-using gbm::kernels::ZoneView;
+using gbm::kernels::ZonePassView;
 using Nodes = std::array<Eigen::Vector3d, 4>;
 
 constexpr double bulk = 8.7e9;   // Pa
@@ -161,30 +162,28 @@ double mesh_amplitude_ratio(const Mesh& mesh, const std::vector<double>& mass, i
   std::array<std::vector<std::uint32_t>, 4> node;
   for (int k = 0; k < 4; ++k)
     for (const auto& t : mesh.zones) node[k].push_back(t[k]);
-  std::vector<double> k_zone(zones, bulk), g_zone(zones, shear);
+  // One grain holding every grid point and zone.
+  std::vector<std::uint32_t> zone_grain(zones, 0),
+      zone_offsets{0, static_cast<std::uint32_t>(zones)},
+      point_offsets{0, static_cast<std::uint32_t>(points)};
+  std::vector<double> k_grain{bulk}, g_grain{shear};
   std::array<std::vector<double>, 6> s;
   for (auto& col : s) col.assign(zones, 0.0);
-  std::vector<double> fx(4 * zones), fy(4 * zones), fz(4 * zones);
+  std::vector<double> fx(points), fy(points), fz(points), applied(points);
   std::vector<std::uint8_t> status(zones);
-  const ZoneView view{x,       y,       z,      dux,    duy,  duz,   node[0], node[1],
-                      node[2], node[3], k_zone, g_zone, s[0], s[1],  s[2],    s[3],
-                      s[4],    s[5],    fx,     fy,     fz,   status};
+  const ZonePassView view{
+      x,          y,       z,    dux,  duy,  duz,    node[0], node[1], node[2],      node[3],
+      zone_grain, s[0],    s[1], s[2], s[3], s[4],   s[5],    status,  zone_offsets, point_offsets,
+      k_grain,    g_grain, fx,   fy,   fz,   applied};
   double largest = 0.0;
   for (int step = 0; step < steps && largest < stop; ++step) {
-    zone_pass(view, 0, zones);
-    std::vector<Eigen::Vector3d> force(points, Eigen::Vector3d::Zero());
-    for (std::size_t zone = 0; zone < zones; ++zone)
-      for (std::size_t k = 0; k < 4; ++k)
-        force[mesh.zones[zone][k]] +=
-            Eigen::Vector3d(fx[4 * zone + k], fy[4 * zone + k], fz[4 * zone + k]);
+    zone_pass<false>(view, 0, 1);
     for (std::size_t i = 0; i < points; ++i) {
+      const Eigen::Vector3d force(fx[i], fy[i], fz[i]);
       const double inv_mass = 1.0 / mass[i];
-      integrate_component(x[i], vx[i], force[i].x(), inv_mass, 1.0, 0.0);
-      integrate_component(y[i], vy[i], force[i].y(), inv_mass, 1.0, 0.0);
-      integrate_component(z[i], vz[i], force[i].z(), inv_mass, 1.0, 0.0);
-      dux[i] = vx[i];
-      duy[i] = vy[i];
-      duz[i] = vz[i];
+      integrate_component(x[i], vx[i], dux[i], force.x(), inv_mass, 1.0, 0.0);
+      integrate_component(y[i], vy[i], duy[i], force.y(), inv_mass, 1.0, 0.0);
+      integrate_component(z[i], vz[i], duz[i], force.z(), inv_mass, 1.0, 0.0);
       const Eigen::Vector3d displacement = Eigen::Vector3d(x[i], y[i], z[i]) - mesh.points[i];
       largest = std::max(largest, displacement.norm() / u0);
     }

@@ -22,10 +22,8 @@ using gbm::kernels::stress_update;
 using gbm::kernels::tet_gradients;
 using gbm::kernels::tet_volume;
 using gbm::kernels::TetGradients;
-using gbm::kernels::zone_pass;
 using gbm::kernels::zone_update;
 using gbm::kernels::ZoneStatus;
-using gbm::kernels::ZoneView;
 using Nodes = std::array<Eigen::Vector3d, 4>;
 
 constexpr double bulk = 8.7e9;   // Pa (E = 12 GPa, nu = 0.27)
@@ -410,113 +408,4 @@ TEST_CASE("tetrahedron: Jaumann update keeps a rotating stress objective", "[ker
     for (const auto& fl : f0) force_scale = std::max(force_scale, fl.norm());
     for (int l = 0; l < 4; ++l) CHECK((f[l] - total_rotation * f0[l]).norm() <= 2e-3 * force_scale);
   }
-}
-
-TEST_CASE("tetrahedron: zone_pass matches the per-item functions", "[kernels][fast]") {
-  std::mt19937 rng(17);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const std::size_t zones = 10;
-  // Grid points: four per zone, stored in a shuffled order so that ids are not sequential.
-  std::vector<Nodes> tets;
-  for (std::size_t z = 0; z < zones; ++z) tets.push_back(random_tet(rng));
-  std::vector<std::uint32_t> order(4 * zones);
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::shuffle(order.begin(), order.end(), rng);
-  std::vector<double> x(4 * zones), y(4 * zones), z(4 * zones), dux(4 * zones), duy(4 * zones),
-      duz(4 * zones);
-  std::vector<Nodes> increments(zones);
-  std::array<std::vector<std::uint32_t>, 4> node;
-  for (auto& n : node) n.resize(zones);
-  for (std::size_t zone = 0; zone < zones; ++zone)
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::uint32_t id = order[4 * zone + k];
-      node[k][zone] = id;
-      const Eigen::Vector3d d(u(rng) * 1e-6, u(rng) * 1e-6, u(rng) * 1e-6);
-      increments[zone][k] = d;
-      x[id] = tets[zone][k].x();
-      y[id] = tets[zone][k].y();
-      z[id] = tets[zone][k].z();
-      dux[id] = d.x();
-      duy[id] = d.y();
-      duz[id] = d.z();
-    }
-  // Zone 7 is inverted.
-  std::swap(node[1][7], node[2][7]);
-  std::swap(tets[7][1], tets[7][2]);
-  std::swap(increments[7][1], increments[7][2]);
-
-  std::vector<double> k_zone(zones), g_zone(zones);
-  std::vector<Eigen::Matrix3d> stress0(zones);
-  std::array<std::vector<double>, 6> s;
-  for (auto& col : s) col.resize(zones);
-  for (std::size_t zone = 0; zone < zones; ++zone) {
-    k_zone[zone] = bulk * (1.0 + 0.5 * u(rng));
-    g_zone[zone] = shear * (1.0 + 0.5 * u(rng));
-    stress0[zone] = random_symmetric(rng, 1e7);
-    s[0][zone] = stress0[zone](0, 0);
-    s[1][zone] = stress0[zone](1, 1);
-    s[2][zone] = stress0[zone](2, 2);
-    s[3][zone] = stress0[zone](0, 1);
-    s[4][zone] = stress0[zone](1, 2);
-    s[5][zone] = stress0[zone](2, 0);
-  }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> fx(4 * zones, nan), fy(4 * zones, nan), fz(4 * zones, nan);
-  std::vector<std::uint8_t> status(zones, 255);
-
-  const ZoneView view{x,       y,       z,      dux,    duy,  duz,   node[0], node[1],
-                      node[2], node[3], k_zone, g_zone, s[0], s[1],  s[2],    s[3],
-                      s[4],    s[5],    fx,     fy,     fz,   status};
-
-  // A sub-range writes its own zones only.
-  zone_pass(view, 3, 5);
-  for (std::size_t zone = 0; zone < zones; ++zone) {
-    const bool inside = zone >= 3 && zone < 5;
-    CHECK((status[zone] != 255) == inside);
-    CHECK(std::isnan(fx[4 * zone]) == !inside);
-    CHECK((s[0][zone] != stress0[zone](0, 0)) == inside);
-  }
-  // The rest, in two more ranges.
-  zone_pass(view, 0, 3);
-  zone_pass(view, 5, zones);
-
-  for (std::size_t zone = 0; zone < zones; ++zone) {
-    INFO("zone " << zone);
-    Eigen::Matrix3d stress = stress0[zone];
-    std::array<Eigen::Vector3d, 4> f;
-    for (auto& fl : f) fl.setZero();
-    // Strain from the gradients at the mid-step configuration, forces from those at the end.
-    Nodes mid;
-    for (int k = 0; k < 4; ++k) mid[k] = tets[zone][k] - 0.5 * increments[zone][k];
-    TetGradients t;
-    TetGradients t_mid;
-    const bool valid = tet_gradients(tets[zone], t) && tet_gradients(mid, t_mid);
-    CHECK(valid == (zone != 7));
-    if (valid) {
-      Eigen::Matrix3d strain;
-      Eigen::Matrix3d spin;
-      strain_rotation_increment(t_mid, increments[zone], strain, spin);
-      stress_update(stress, strain, spin, k_zone[zone], g_zone[zone]);
-      nodal_forces(t, stress, f);
-    }
-    CHECK(status[zone] == (valid ? 0 : 1));
-    const double tol = 1e-14 * stress.norm();
-    CHECK(s[0][zone] == Approx(stress(0, 0)).margin(tol));
-    CHECK(s[1][zone] == Approx(stress(1, 1)).margin(tol));
-    CHECK(s[2][zone] == Approx(stress(2, 2)).margin(tol));
-    CHECK(s[3][zone] == Approx(stress(0, 1)).margin(tol));
-    CHECK(s[4][zone] == Approx(stress(1, 2)).margin(tol));
-    CHECK(s[5][zone] == Approx(stress(2, 0)).margin(tol));
-    double force_scale = 0.0;
-    for (const auto& fl : f) force_scale = std::max(force_scale, fl.norm());
-    for (std::size_t k = 0; k < 4; ++k) {
-      CHECK(fx[4 * zone + k] == Approx(f[k].x()).margin(1e-14 * force_scale));
-      CHECK(fy[4 * zone + k] == Approx(f[k].y()).margin(1e-14 * force_scale));
-      CHECK(fz[4 * zone + k] == Approx(f[k].z()).margin(1e-14 * force_scale));
-    }
-  }
-  // The inverted zone kept its stress and has zero corner forces.
-  CHECK(s[0][7] == stress0[7](0, 0));
-  CHECK(s[3][7] == stress0[7](0, 1));
-  for (std::size_t k = 0; k < 4; ++k) CHECK(fx[28 + k] == 0.0);
 }

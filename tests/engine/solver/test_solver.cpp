@@ -46,16 +46,53 @@ TEST_CASE("The cycle's stage graph runs zones and sub-contacts concurrently", "[
   model::Model m = small_model();
   solver::Solver s(m, solver::Settings{}, platens(-1e-9));
   const std::string dot = s.graph_dot();
-  CHECK(dot.find("zones") != std::string::npos);
-  // broad_phase (s0) leads to sub_contacts (s2); zones (s1) and sub_contacts (s2) both lead to
-  // grid_points (s3), which leads to monitors (s4); there is no edge between zones and
-  // sub_contacts, nor between the broad phase and zones.
+  // Without contact search there is no broad phase at all. zones (s0) and sub_contacts (s1) both
+  // lead to grid_points (s2), which leads to checks (s3) and ratios (s4); there is no edge
+  // between zones and sub_contacts.
+  CHECK(dot.find("broad_phase") == std::string::npos);
+  CHECK(dot.find("s0 [label=\"zones\"]") != std::string::npos);
+  CHECK(dot.find("s4 [label=\"ratios\"]") != std::string::npos);
   CHECK(dot.find("s0 -> s2") != std::string::npos);
-  CHECK(dot.find("s1 -> s3") != std::string::npos);
+  CHECK(dot.find("s1 -> s2") != std::string::npos);
   CHECK(dot.find("s2 -> s3") != std::string::npos);
-  CHECK(dot.find("s3 -> s4") != std::string::npos);
-  CHECK(dot.find("s1 -> s2") == std::string::npos);
+  CHECK(dot.find("s2 -> s4") != std::string::npos);
   CHECK(dot.find("s0 -> s1") == std::string::npos);
+}
+
+TEST_CASE("With contact search the broad phase leads to the sub-contacts, not to the zones",
+          "[solver][fast]") {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = 20;
+  spec.grains.morphology.iterations = 4;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  model::Model m = model::build_model(mesh, model::Material{});
+  solver::Settings settings;
+  settings.contact_search = true;
+  solver::Solver s(m, settings, platens(-1e-9), &mesh);
+  const std::string dot = s.graph_dot();
+  CHECK(dot.find("s0 [label=\"broad_phase\"]") != std::string::npos);
+  CHECK(dot.find("s0 -> s2") != std::string::npos);  // broad_phase -> sub_contacts
+  CHECK(dot.find("s0 -> s1") == std::string::npos);  // not -> zones
+  CHECK(dot.find("s1 -> s3") != std::string::npos);  // zones -> grid_points
+}
+
+TEST_CASE("Stages a cycle does not need do not run: ratios only on the cycles that measure",
+          "[solver][fast]") {
+  model::Model m = small_model();
+  solver::Solver s(m, solver::Settings{}, platens(-1e-9));
+  s.cycle(25);       // measures once, on its last cycle
+  s.cycle(1);        // measures
+  s.solve(0.0, 30);  // cycles in tens: measures 3 times
+  for (const auto& stage : s.stage_times()) {
+    INFO(stage.name);
+    if (stage.name == "ratios") {
+      CHECK(stage.runs == 5);
+    } else {
+      CHECK(stage.runs == 56);
+    }
+  }
 }
 
 TEST_CASE("A step graph rejects concurrent stages that write the same data", "[solver][fast]") {
@@ -89,31 +126,54 @@ TEST_CASE("A step graph counts the runs and time of each stage, skipping inactiv
   CHECK(g.stage_seconds()[1] >= 0.0);
 }
 
-TEST_CASE("Cycling is bit-identical for the serial executor, 1 thread and 2 threads",
+TEST_CASE("Cycling is bit-identical for the serial executor, 1, 2 and 3 threads",
           "[solver][fast]") {
+  // 300 grains: about 10,000 zones and 8,000 sub-contacts, several blocks of every pass, loaded
+  // fast enough to break bonds, so that failures and the broken-contact law are compared too.
+  struct Run {
+    model::Model m;
+    std::vector<solver::Failure> failures;
+    double ratio = 0;
+    Eigen::Vector3d top = Eigen::Vector3d::Zero();
+  };
   auto run = [](bool serial, int threads) {
-    model::Model m = small_model();
+    Run r{small_model(300)};
     solver::Settings settings;
     settings.serial = serial;
     settings.threads = threads;
-    solver::Solver s(m, settings, platens(-2e-9));
-    s.cycle(300);
-    return m;
+    solver::Solver s(r.m, settings, platens(-4e-8));
+    for (int k = 0; k < 8; ++k) s.cycle(50);
+    r.failures = s.failures();
+    r.ratio = s.max_ratio();
+    r.top = s.boundary_force(geometry::Boundary::top);
+    return r;
   };
-  const model::Model serial = run(true, 1);
-  const model::Model one = run(false, 1);
-  const model::Model two = run(false, 2);
-  for (const model::Model* other : {&one, &two}) {
-    CHECK(same_bits(serial.points.x, other->points.x));
-    CHECK(same_bits(serial.points.z, other->points.z));
-    CHECK(same_bits(serial.points.vz, other->points.vz));
-    CHECK(same_bits(serial.zones.szz, other->zones.szz));
-    CHECK(same_bits(serial.contacts.sn, other->contacts.sn));
-    CHECK(same_bits(serial.contacts.tx, other->contacts.tx));
+  const Run serial = run(true, 1);
+  REQUIRE(serial.m.zones.size() > 4 * 2048);
+  REQUIRE(serial.failures.size() > 20);
+  for (const int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    const Run other = run(false, threads);
+    CHECK(same_bits(serial.m.points.x, other.m.points.x));
+    CHECK(same_bits(serial.m.points.z, other.m.points.z));
+    CHECK(same_bits(serial.m.points.vz, other.m.points.vz));
+    CHECK(same_bits(serial.m.points.fz, other.m.points.fz));
+    CHECK(same_bits(serial.m.zones.szz, other.m.zones.szz));
+    CHECK(same_bits(serial.m.zones.sxy, other.m.zones.sxy));
+    CHECK(same_bits(serial.m.contacts.sn, other.m.contacts.sn));
+    CHECK(same_bits(serial.m.contacts.tx, other.m.contacts.tx));
+    CHECK(same_bits(serial.m.contact_faces.nx, other.m.contact_faces.nx));
+    CHECK(serial.ratio == other.ratio);
+    CHECK(serial.top == other.top);
+    REQUIRE(serial.failures.size() == other.failures.size());
+    for (std::size_t i = 0; i < serial.failures.size(); ++i) {
+      CHECK(serial.failures[i].sub_contact == other.failures[i].sub_contact);
+      CHECK(serial.failures[i].cycle == other.failures[i].cycle);
+    }
   }
   // The loading did something.
   double largest = 0.0;
-  for (double v : serial.zones.szz) largest = std::max(largest, std::abs(v));
+  for (double v : serial.m.zones.szz) largest = std::max(largest, std::abs(v));
   CHECK(largest > 0.0);
 }
 

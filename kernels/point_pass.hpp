@@ -1,0 +1,202 @@
+#pragma once
+/// @file point_pass.hpp
+/// The grid-point pass of the mechanical cycle: per grid point, the zone forces (summed by the
+/// zone pass), the sub-contact forces (gathered through a fixed-order list), body force, then per
+/// component either local damping and central differences (free) or the prescribed velocity
+/// (driven), and the checks and sums that the unbalanced-force ratio and the boundary reactions
+/// need (grid_point.hpp has the equations of damping and integration; these are its functions).
+///
+/// EQUATIONS, per grid point i and component d
+/// - f = zone force + sum over the gather entries of (signed weight) x (sub-contact force) + m g,
+///   the sub-contact sum in entry order. A twin pair's entries have weight -1 (side A) and +1
+///   (side B); other sub-contacts' entries carry -1 on side A and w_k on side B.
+/// - Free: f_d = f - alpha |f| sign(v) (damped_force), v += f_d dt / m, du = v dt, x += du.
+/// - Driven (fixed or prescribed velocity): v = prescribed, du = v dt, x += du; the boundary
+/// supplies
+///   -f (the reaction) and the unbalanced force is 0.
+/// - Checks: a step |du| above the runaway limit, or not finite, marks the grid point bad (the
+///   first of the range is reported with its force).
+/// - Measure cycles only: the unbalanced force is stored; the range's largest and summed
+///   unbalanced-force magnitudes, the summed "applied" force (zone part + sum |weight| |F| of its
+///   sub-contacts + |m g|), the reactions per driven point and per boundary tag.
+///
+/// UNITS: m, m/s, s, kg, N.
+///
+/// DATA LAYOUT ASSUMPTIONS
+/// - contact_offsets (size points + 1) and contact_entries: entry = 4 x sub-contact + slot (0 =
+///   side A, 1..3 = b0..b2), ascending sub-contact id per grid point. Sub-contacts below
+///   `twin_contacts` are twin pairs (slot 0 or 1, weights -1 and +1, no weight read); for the
+///   others entry_weight holds the signed weight of each entry.
+/// - Drives: one byte per grid point and component, 0 = free (solver::Drive::free), otherwise
+///   driven at drive_v; boundary holds one bit per boundary tag (tags 1..boundary_tags - 1).
+///
+/// READS the zone force and applied columns, the gather lists, sub-contact forces (and magnitudes
+/// when Measure), masses, drives, boundary bits; READS AND WRITES x, y, z, vx, vy, vz; WRITES
+/// dux, duy, duz, and (Measure) fx, fy, fz and the reactions of driven components, for grid
+/// points in [begin, end) only. No allocation, no I/O, no exceptions, no globals.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "kernels/grid_point.hpp"
+#include "kernels/traffic.hpp"
+
+namespace gbm::kernels {
+
+/// Boundary tags a grid point can carry (bits of its boundary byte).
+inline constexpr int boundary_tags = 8;
+
+struct PointPassView {
+  // Grid points: state
+  std::span<double> x, y, z;        ///< positions (m)
+  std::span<double> vx, vy, vz;     ///< velocities at half steps (m/s)
+  std::span<double> dux, duy, duz;  ///< out: this step's increments (m)
+  std::span<double> fx, fy, fz;     ///< out on Measure cycles: unbalanced force (N)
+  // Forces in
+  std::span<const double> zone_fx, zone_fy, zone_fz;  ///< sum of zone corner forces (N)
+  std::span<const double> zone_applied;               ///< sum of their magnitudes (N)
+  std::span<const std::uint32_t> contact_offsets, contact_entries;
+  std::span<const double>
+      entry_weight;  ///< signed weight per entry (sub-contacts >= twin_contacts)
+  std::size_t twin_contacts = 0;
+  std::span<const double> contact_fx, contact_fy, contact_fz;  ///< force on side B (N)
+  std::span<const double> contact_magnitude;                   ///< |force| (N), Measure
+  // Masses, drives, boundary
+  std::span<const double> inverse_mass;  ///< 1 / inertial mass (1/kg)
+  std::span<const double> real_mass;     ///< real mass, for gravity (kg)
+  std::span<const std::uint8_t> drive_x, drive_y, drive_z;
+  std::span<const double> drive_vx, drive_vy, drive_vz;  ///< prescribed velocities (m/s)
+  std::span<double> reaction_x, reaction_y, reaction_z;  ///< out on Measure cycles (N)
+  std::span<const std::uint8_t> boundary;
+  // Parameters
+  double gravity_x = 0, gravity_y = 0, gravity_z = 0;  ///< (m/s2)
+  double dt = 1;
+  double alpha = 0.8;       ///< local damping factor
+  double runaway_step = 0;  ///< largest allowed |du| (m)
+};
+
+/// What a range of grid points reports to the monitors.
+struct PointSummary {
+  std::uint32_t bad_point = std::numeric_limits<std::uint32_t>::max();  ///< first bad one
+  std::array<double, 3> bad_force{};                                    ///< its force (N)
+  double max_step = 0;                                                  ///< largest |du| (m)
+  // Measure cycles only
+  double max_unbalanced = 0;  ///< largest |unbalanced force| (N)
+  double sum_unbalanced = 0;
+  double sum_applied = 0;
+  std::array<std::array<double, 3>, boundary_tags> reaction{};  ///< per tag: force of the boundary
+};
+
+/// Grid points [begin, end), one step.
+template <bool Measure>
+inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
+                               std::size_t end) noexcept {
+  PointSummary out;
+  const bool gravity = v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0;
+  double max_step2 = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    double force[3] = {v.zone_fx[i], v.zone_fy[i], v.zone_fz[i]};
+    double applied = 0.0;
+    if constexpr (Measure) applied = v.zone_applied[i];
+    for (std::uint32_t k = v.contact_offsets[i]; k < v.contact_offsets[i + 1]; ++k) {
+      const std::uint32_t entry = v.contact_entries[k];
+      const std::uint32_t contact = entry / 4;
+      const double fcx = v.contact_fx[contact], fcy = v.contact_fy[contact],
+                   fcz = v.contact_fz[contact];
+      // A twin pair: -F on side A (slot 0), +F on side B; others: their signed weight.
+      const double sign = entry % 4 == 0 ? -1.0 : 1.0;
+      const bool twin = contact < v.twin_contacts;
+      const double w = twin ? sign : v.entry_weight[k];
+      force[0] += w * fcx;
+      force[1] += w * fcy;
+      force[2] += w * fcz;
+      if constexpr (Measure) applied += std::abs(w) * v.contact_magnitude[contact];
+    }
+    if (gravity) {
+      const double m = v.real_mass[i];
+      force[0] += v.gravity_x * m;
+      force[1] += v.gravity_y * m;
+      force[2] += v.gravity_z * m;
+      if constexpr (Measure)
+        applied += m * std::sqrt(v.gravity_x * v.gravity_x + v.gravity_y * v.gravity_y +
+                                 v.gravity_z * v.gravity_z);
+    }
+    const std::uint8_t drives[3] = {v.drive_x[i], v.drive_y[i], v.drive_z[i]};
+    double* x[3] = {&v.x[i], &v.y[i], &v.z[i]};
+    double* vel[3] = {&v.vx[i], &v.vy[i], &v.vz[i]};
+    double* du[3] = {&v.dux[i], &v.duy[i], &v.duz[i]};
+    double unbalanced[3] = {0.0, 0.0, 0.0};
+    for (int d = 0; d < 3; ++d) {
+      const double f = force[d];
+      if (drives[d] == 0) {
+        unbalanced[d] = f;
+        integrate_component(*x[d], *vel[d], *du[d], f, v.inverse_mass[i], v.dt, v.alpha);
+      } else {
+        const double prescribed = d == 0 ? v.drive_vx[i] : d == 1 ? v.drive_vy[i] : v.drive_vz[i];
+        *vel[d] = prescribed;
+        *du[d] = prescribed * v.dt;
+        *x[d] += *du[d];
+        if constexpr (Measure) {
+          // The boundary holds the grid point: it supplies -f (the reaction).
+          (d == 0 ? v.reaction_x : d == 1 ? v.reaction_y : v.reaction_z)[i] = -f;
+          const std::uint8_t bits = v.boundary[i];
+          for (int tag = 1; tag < boundary_tags; ++tag) {
+            if (bits & (1u << tag)) out.reaction[tag][d] -= f;
+          }
+        }
+      }
+    }
+    const double step2 = *du[0] * *du[0] + *du[1] * *du[1] + *du[2] * *du[2];
+    max_step2 = step2 > max_step2 ? step2 : max_step2;
+    bool bad = !(step2 <= v.runaway_step * v.runaway_step);
+    if constexpr (Measure) {
+      v.fx[i] = unbalanced[0];
+      v.fy[i] = unbalanced[1];
+      v.fz[i] = unbalanced[2];
+      const double magnitude =
+          std::sqrt(unbalanced[0] * unbalanced[0] + unbalanced[1] * unbalanced[1] +
+                    unbalanced[2] * unbalanced[2]);
+      out.max_unbalanced = std::max(out.max_unbalanced, magnitude);
+      out.sum_unbalanced += magnitude;
+      out.sum_applied += applied;
+      bad = bad || !std::isfinite(magnitude);
+    }
+    if (bad && out.bad_point == std::numeric_limits<std::uint32_t>::max()) {
+      out.bad_point = static_cast<std::uint32_t>(i);
+      out.bad_force = {force[0], force[1], force[2]};
+    }
+  }
+  out.max_step = std::sqrt(max_step2);
+  return out;
+}
+
+/// The columns point_pass moves over all grid points. The prescribed velocities and reactions
+/// are touched at driven grid points only (the platens), a small share left out of the count.
+inline void count_traffic(const PointPassView& v, bool measure, Traffic& t) {
+  for (const auto& c : {v.x, v.y, v.z, v.vx, v.vy, v.vz}) t.update(c);
+  for (const auto& c : {v.dux, v.duy, v.duz}) t.write(c);
+  if (measure) {
+    for (const auto& c : {v.fx, v.fy, v.fz}) t.write(c);
+    t.read(v.zone_applied);
+    t.read(v.contact_magnitude);
+  }
+  for (const auto& c : {v.zone_fx, v.zone_fy, v.zone_fz}) t.read(c);
+  t.read(v.contact_offsets);
+  t.read(v.contact_entries);
+  // Weights are read for the entries of general sub-contacts only.
+  std::size_t general = 0;
+  for (const std::uint32_t e : v.contact_entries) general += e / 4 >= v.twin_contacts;
+  t.bytes += general * sizeof(double);
+  for (const auto& c : {v.contact_fx, v.contact_fy, v.contact_fz}) t.read(c);
+  t.read(v.inverse_mass);
+  if (v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0) t.read(v.real_mass);
+  for (const auto& c : {v.drive_x, v.drive_y, v.drive_z}) t.read(c);
+  if (measure) t.read(v.boundary);
+}
+
+}  // namespace gbm::kernels
