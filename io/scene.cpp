@@ -761,8 +761,8 @@ class SceneReader {
   void read_solver(const toml::table& t, Scene& scene) {
     constexpr std::string_view path = "solver";
     check_keys(t, path,
-               {"mode", "damping", "safety", "threads", "serial", "gravity", "runaway_fraction",
-                "contact_search", "skin", "contact_gap"});
+               {"mode", "damping", "safety", "mass_bound", "threads", "serial", "gravity",
+                "runaway_fraction", "contact_search", "skin", "contact_gap"});
     solver::Settings& s = scene.solver;
     if (const auto mode = read_choice(t, path, "mode", {"quasi-static", "dynamic"})) {
       constexpr std::array modes{solver::Mode::quasi_static, solver::Mode::dynamic};
@@ -778,6 +778,10 @@ class SceneReader {
                    {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
                    "> 0 and <= 1"},
                   s.safety);
+    if (const auto bound = read_choice(t, path, "mass_bound", {"worst-case", "measured"})) {
+      constexpr std::array bounds{solver::MassBound::worst_case, solver::MassBound::measured};
+      s.mass_bound = bounds[*bound];
+    }
     std::int64_t threads = 0;
     if (read_integer(t, path, "threads", {0, 1024, ">= 0 and <= 1024 (0 = all cores)"}, threads)) {
       s.threads = static_cast<int>(threads);

@@ -489,6 +489,55 @@ int kernels_benchmark(int grains, int repeat) {
   return 0;
 }
 
+/// Quasi-static convergence: the bonded default cylinder is loaded between platens at `rate`
+/// (strain per cycle) for `load` cycles, then the platens stop and it relaxes; prints the cycles
+/// the unbalanced-force ratio (Eq. 9) takes to fall below 1e-2, 1e-3 and 1e-4, for the given
+/// damping, safety factor and mass bound. Fewer cycles to the same equilibrium is better.
+int relax_benchmark(int grains, const gbm::solver::Settings& settings, double rate, long load) {
+  using gbm::geometry::Boundary;
+  using gbm::solver::Drive;
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+  const double height = scene.specimen.domain.height;
+  const double v = 0.5 * rate * height;
+  const auto start = std::chrono::steady_clock::now();
+  gbm::solver::Solver s(
+      m, settings,
+      {{Boundary::top, 2, Drive::velocity, -v}, {Boundary::bottom, 2, Drive::velocity, v}}, &mesh);
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.cycle(load);
+  const double loaded_ratio = s.max_ratio();
+  s.set_velocity(Boundary::top, 2, 0.0);
+  s.set_velocity(Boundary::bottom, 2, 0.0);
+  std::string reached;
+  long total = 0;
+  for (const double target : {1e-2, 1e-3, 1e-4}) {
+    const auto r = s.solve(target, 200000 - total);
+    total += r.cycles;
+    reached += fmt::format("{}\"{:g}\": {}", reached.empty() ? "" : ", ", target,
+                           r.converged ? total : -1);
+  }
+  const double stress =
+      -0.5 * (s.boundary_force(Boundary::bottom).z() - s.boundary_force(Boundary::top).z()) /
+      (3.14159265358979 * 0.25 * scene.specimen.domain.diameter * scene.specimen.domain.diameter);
+  std::cout << "{\n  \"benchmark\": \"relax\",\n"
+            << fmt::format("  \"damping\": {},\n  \"safety\": {},\n  \"mass_bound\": \"{}\",\n",
+                           settings.damping, settings.safety,
+                           settings.mass_bound == gbm::solver::MassBound::measured ? "measured"
+                                                                                   : "worst-case")
+            << fmt::format("  \"eigenvalue_bound\": {:.4f},\n  \"setup_s\": {:.2f},\n",
+                           s.eigenvalue_bound(), setup_s)
+            << fmt::format("  \"rate\": {:g},\n  \"load_cycles\": {},\n", rate, load)
+            << fmt::format("  \"ratio_after_loading\": {:.4g},\n", loaded_ratio)
+            << fmt::format("  \"platen_stress_MPa\": {:.4f},\n", -stress / 1e6)
+            << fmt::format("  \"cycles_to_ratio\": {{{}}}\n", reached) << "}\n";
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"gbm-perf: benchmarks printing JSON"};
   app.require_subcommand(1);
@@ -523,11 +572,46 @@ int main(int argc, char** argv) {
   int triad_repeat = 10;
   triad->add_option("--repeat", triad_repeat, "timed passes; the best is kept")
       ->capture_default_str();
+  auto* rel = app.add_subcommand("relax", "cycles to equilibrium after elastic loading");
+  gbm::solver::Settings relax_settings;
+  relax_settings.threads = 2;
+  double relax_rate = 2e-7;
+  long relax_load = 2000;
+  bool measured = false;
+  rel->add_option("--grains", grains, "number of grains")->capture_default_str();
+  rel->add_option("--damping", relax_settings.damping, "local damping")->capture_default_str();
+  rel->add_option("--safety", relax_settings.safety, "mass margin")->capture_default_str();
+  rel->add_flag("--measured", measured, "measured mass bound (Lanczos)");
+  rel->add_option("--rate", relax_rate, "platen strain per cycle")->capture_default_str();
+  rel->add_option("--load", relax_load, "loading cycles")->capture_default_str();
+  rel->add_option("--threads", relax_settings.threads, "threads")->capture_default_str();
+  auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
+  eig->add_option("--grains", grains, "number of grains")->capture_default_str();
   auto* kern = app.add_subcommand("kernels", "each pass of the cycle alone, one thread");
   kern->add_option("--grains", grains, "number of grains")->capture_default_str();
   kern->add_option("--repeat", repeat, "passes; the median is reported")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (*kern) return kernels_benchmark(grains, repeat);
+  if (*rel) {
+    if (measured) relax_settings.mass_bound = gbm::solver::MassBound::measured;
+    return relax_benchmark(grains, relax_settings, relax_rate, relax_load);
+  }
+  if (*eig) {
+    gbm::io::Scene scene = gbm::io::default_scene();
+    scene.specimen.grains.count = grains;
+    const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+        gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+    gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+    gbm::solver::Solver s(m, gbm::solver::Settings{}, {});
+    for (int steps : {5, 10, 20, 40, 80, 160}) {
+      const auto start = std::chrono::steady_clock::now();
+      const double l = s.scaled_eigenvalue(steps);
+      std::cout << fmt::format(
+          "{{\"steps\": {}, \"lambda\": {:.6f}, \"s\": {:.2f}}}\n", steps, l,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return 0;
+  }
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
   if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
   return cycle_benchmark(grains, threads, cycles, repeat, contact_search, chunk);

@@ -28,6 +28,8 @@ add_executable(gbm_tests
   apps/test_calibrate_command.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_zone_pass.cpp
+  kernels/test_contact_pass.cpp
+  kernels/test_point_pass.cpp
   kernels/test_contact_law.cpp
   kernels/test_grid_point.cpp
   kernels/test_proximity.cpp

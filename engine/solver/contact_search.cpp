@@ -15,6 +15,9 @@
 #include "engine/core/diagnostics.hpp"
 #include "kernels/proximity.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace gbm::solver {
 
 namespace {
@@ -227,9 +230,10 @@ SearchResult ContactSearch::search(model::Model& m) {
 
   // Couplings that already exist, per grid point (CSR): side A to B's grain, side-B points with a
   // positive weight to A's grain.
-  const auto& c = m.contacts;
+  const auto& existing = m.contacts;
   const auto& grain = m.points.grain;
   auto each_coupling = [&](auto&& visit) {
+    const auto& c = existing;
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::uint32_t grain_a = grain[c.a[i]];
       visit(c.a[i], grain[c.b0[i]]);
@@ -247,16 +251,61 @@ SearchResult ContactSearch::search(model::Model& m) {
     coupled_grains_[coupled_fill_[point]++] = other;
   });
 
-  // Narrow phase over the pairs whose inflated boxes overlap.
-  std::vector<std::uint64_t> added;
-  std::vector<NearTriangle> near;
-  for (const std::uint64_t key : overlapping_pairs()) {
-    const auto g = static_cast<std::uint32_t>(key >> 32);
-    const auto h = static_cast<std::uint32_t>(key & 0xffffffffu);
-    ++result.pairs_tested;
-    added.clear();
-    narrow_phase(m, g, h, added, near, result);
-    narrow_phase(m, h, g, added, near, result);
+  // Narrow phase over the pairs whose inflated boxes overlap. A pair (g, h) only makes couplings
+  // of g's points to h and of h's points to g, so pairs are independent: they run in parallel,
+  // in fixed chunks, each chunk collecting its new sub-contacts, and the chunks are appended in
+  // pair order. The result is the serial one at any thread count.
+  const std::vector<std::uint64_t> pairs = overlapping_pairs();
+  result.pairs_tested = pairs.size();
+  constexpr std::size_t pairs_per_chunk = 64;
+  const std::size_t chunks = (pairs.size() + pairs_per_chunk - 1) / pairs_per_chunk;
+  std::vector<std::vector<NewContact>> made(chunks);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<std::uint64_t> added;
+        std::vector<NearTriangle> near;
+        for (std::size_t chunk = r.begin(); chunk < r.end(); ++chunk) {
+          const std::size_t last = std::min(pairs.size(), (chunk + 1) * pairs_per_chunk);
+          for (std::size_t k = chunk * pairs_per_chunk; k < last; ++k) {
+            const auto g = static_cast<std::uint32_t>(pairs[k] >> 32);
+            const auto h = static_cast<std::uint32_t>(pairs[k] & 0xffffffffu);
+            added.clear();
+            narrow_phase(m, g, h, added, near, made[chunk]);
+            narrow_phase(m, h, g, added, near, made[chunk]);
+          }
+        }
+      });
+  auto& c = m.contacts;
+  const double tan_residual = std::tan(m.material.contact.residual_friction);
+  for (const auto& chunk : made) {
+    for (const NewContact& n : chunk) {
+      c.a.push_back(n.a);
+      c.b0.push_back(n.b[0]);
+      c.b1.push_back(n.b[1]);
+      c.b2.push_back(n.b[2]);
+      c.w0.push_back(n.w[0]);
+      c.w1.push_back(n.w[1]);
+      c.w2.push_back(n.w[2]);
+      c.area.push_back(n.area);
+      c.nx.push_back(n.normal[0]);
+      c.ny.push_back(n.normal[1]);
+      c.nz.push_back(n.normal[2]);
+      c.sn.push_back(0.0);
+      c.tx.push_back(0.0);
+      c.ty.push_back(0.0);
+      c.tz.push_back(0.0);
+      c.tensile_strength.push_back(0.0);
+      c.cohesion.push_back(0.0);
+      c.tan_friction.push_back(tan_residual);
+      c.tan_residual.push_back(tan_residual);
+      c.tensile_strength0.push_back(0.0);
+      c.cohesion0.push_back(0.0);
+      c.state.push_back(model::ContactState::unbonded);
+      c.failure_cycle.push_back(-1);
+      c.failure_time.push_back(std::nan(""));
+      c.face.push_back(model::invalid_id);
+      ++result.created;
+    }
   }
 
   if (result.created > 0 || result.retired > 0) m.rebuild_gather();
@@ -313,14 +362,17 @@ void ContactSearch::make_boxes(const model::Model& m) {
   box_lo_.assign(ng, Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
   box_hi_.assign(ng, Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity()));
   surface_positions_.resize(surface_points_.size());
-  for (std::size_t g = 0; g < ng; ++g) {
-    for (std::uint32_t k = surface_offsets_[g]; k < surface_offsets_[g + 1]; ++k) {
-      const Eigen::Vector3d x = position(m.points, surface_points_[k]);
-      surface_positions_[k] = x;
-      box_lo_[g] = box_lo_[g].cwiseMin(x);
-      box_hi_[g] = box_hi_[g].cwiseMax(x);
-    }
-  }
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, ng, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t g = r.begin(); g < r.end(); ++g) {
+          for (std::uint32_t k = surface_offsets_[g]; k < surface_offsets_[g + 1]; ++k) {
+            const Eigen::Vector3d x = position(m.points, surface_points_[k]);
+            surface_positions_[k] = x;
+            box_lo_[g] = box_lo_[g].cwiseMin(x);
+            box_hi_[g] = box_hi_[g].cwiseMax(x);
+          }
+        }
+      });
 }
 
 std::vector<std::uint64_t> ContactSearch::overlapping_pairs() const {
@@ -387,16 +439,14 @@ std::vector<std::uint64_t> ContactSearch::overlapping_pairs() const {
   return pairs;
 }
 
-void ContactSearch::narrow_phase(model::Model& m, std::uint32_t g, std::uint32_t h,
+void ContactSearch::narrow_phase(const model::Model& m, std::uint32_t g, std::uint32_t h,
                                  std::vector<std::uint64_t>& added, std::vector<NearTriangle>& near,
-                                 SearchResult& result) const {
+                                 std::vector<NewContact>& made) const {
   const auto& p = m.points;
-  auto& c = m.contacts;
   const Eigen::Vector3d reach = Eigen::Vector3d::Constant(gap_);
   const Eigen::Vector3d lo = box_lo_[h] - reach;
   const Eigen::Vector3d hi = box_hi_[h] + reach;
   const double deepest = -(skin_ + gap_);
-  const double tan_residual = std::tan(m.material.contact.residual_friction);
 
   // Triangles of h whose box, grown by skin + gap, reaches g's box: the only ones a point of g
   // can qualify for (|d| <= skin + gap and a projection inside). Listed when first needed.
@@ -466,32 +516,11 @@ void ContactSearch::narrow_phase(model::Model& m, std::uint32_t g, std::uint32_t
     }
     best_weights /= best_weights.sum();
 
-    c.a.push_back(point);
-    c.b0.push_back(corners[0]);
-    c.b1.push_back(corners[1]);
-    c.b2.push_back(corners[2]);
-    c.w0.push_back(best_weights[0]);
-    c.w1.push_back(best_weights[1]);
-    c.w2.push_back(best_weights[2]);
-    c.area.push_back(area);
-    c.nx.push_back(normal.x());
-    c.ny.push_back(normal.y());
-    c.nz.push_back(normal.z());
-    c.sn.push_back(0.0);
-    c.tx.push_back(0.0);
-    c.ty.push_back(0.0);
-    c.tz.push_back(0.0);
-    c.tensile_strength.push_back(0.0);
-    c.cohesion.push_back(0.0);
-    c.tan_friction.push_back(tan_residual);
-    c.tan_residual.push_back(tan_residual);
-    c.tensile_strength0.push_back(0.0);
-    c.cohesion0.push_back(0.0);
-    c.state.push_back(model::ContactState::unbonded);
-    c.failure_cycle.push_back(-1);
-    c.failure_time.push_back(std::nan(""));
-    c.face.push_back(model::invalid_id);
-    ++result.created;
+    made.push_back({point,
+                    corners,
+                    {best_weights[0], best_weights[1], best_weights[2]},
+                    area,
+                    {normal.x(), normal.y(), normal.z()}});
 
     added.push_back(key);
     for (int j = 0; j < 3; ++j) {
@@ -503,10 +532,10 @@ void ContactSearch::narrow_phase(model::Model& m, std::uint32_t g, std::uint32_t
 // ------------------------------------------------------------------------------------------------
 // Normals of search-made sub-contacts
 
-void ContactSearch::update_normals(model::Model& m) const {
+void ContactSearch::update_normals(model::Model& m, std::size_t first) const {
   const auto& p = m.points;
   auto& c = m.contacts;
-  for (std::size_t i = 0; i < c.size(); ++i) {
+  for (std::size_t i = first; i < c.size(); ++i) {
     if (c.face[i] != model::invalid_id || c.b1[i] == model::invalid_id ||
         c.b2[i] == model::invalid_id) {
       continue;

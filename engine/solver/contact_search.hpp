@@ -78,8 +78,13 @@
 /// material point first touched, so after a slide of the order of a triangle the sub-contact no
 /// longer lies over its triangle, and it goes only when it opens); where the meshes of the two
 /// sides differ a face can be met from both sides.
-/// Serial and deterministic: the same model gives the same sub-contacts in the same order.
+/// Parallel (oneTBB, in the caller's task arena) over grains for the boxes, over cell buckets for
+/// the box pairing and over grain pairs for the narrow phase, and deterministic: pairs are
+/// independent (a pair (G, H) couples only G's points to H and H's to G), each fixed chunk of pairs
+/// collects its own new sub-contacts and the chunks are appended in pair order, so the same model
+/// gives the same sub-contacts in the same order at any thread count.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -136,8 +141,9 @@ class ContactSearch {
 
   /// Sets the normal of every sub-contact with face == invalid_id and three side-B grid points to
   /// minus the unit normal of the triangle (b0, b1, b2) at the current positions (a degenerate
-  /// triangle keeps the stored normal).
-  void update_normals(model::Model& m) const;
+  /// triangle keeps the stored normal). Sub-contacts below `first` are left alone (the solver
+  /// passes its first search-made one).
+  void update_normals(model::Model& m, std::size_t first = 0) const;
 
   /// Where the sub-contacts present before the last search went: new id, or model::invalid_id for
   /// a retired one (empty before the first search).
@@ -166,9 +172,17 @@ class ContactSearch {
     std::uint32_t triangle;
     Eigen::Vector3d lo, hi;
   };
-  void narrow_phase(model::Model& m, std::uint32_t g, std::uint32_t h,
+  /// A sub-contact the narrow phase found, appended to the store after all pairs are done.
+  struct NewContact {
+    std::uint32_t a;
+    std::array<std::uint32_t, 3> b;
+    std::array<double, 3> w;
+    double area;
+    std::array<double, 3> normal;
+  };
+  void narrow_phase(const model::Model& m, std::uint32_t g, std::uint32_t h,
                     std::vector<std::uint64_t>& added, std::vector<NearTriangle>& near,
-                    SearchResult& result) const;
+                    std::vector<NewContact>& made) const;
 
   double skin_ = 0.0;
   double gap_ = 0.0;

@@ -9,12 +9,21 @@ namespace gbm::solver {
 
 enum class Mode { quasi_static, dynamic };
 
+/// How quasi-static mass scaling bounds the largest eigenvalue of M^-1 K (grid_point.hpp).
+enum class MassBound {
+  worst_case,  ///< 4 max(k / m), the bound that holds for any assembly (masses m = 2 k)
+  measured,    ///< Lanczos steps on diag(k)^-1 K at set-up, with a 10 % margin
+};
+
 struct Settings {
   Mode mode = Mode::quasi_static;
   double damping = 0.8;  ///< local damping factor alpha, in [0, 1)
   double safety = 0.5;   ///< dynamic: fraction of the critical step; quasi-static: mass margin
-  int threads = 0;       ///< worker threads; 0 = all hardware threads
-  bool serial = false;   ///< run the stage table on the calling thread (no flow graph)
+  /// Quasi-static: the eigenvalue bound the masses are scaled to; either way omega_max dt is at
+  /// most 4 safety (sqrt(2) at the default 0.5).
+  MassBound mass_bound = MassBound::worst_case;
+  int threads = 0;      ///< worker threads; 0 = all hardware threads
+  bool serial = false;  ///< run the stage table on the calling thread (no flow graph)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses
   /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
   /// zone edge in one step (a runaway).

@@ -36,6 +36,10 @@ static_assert(model::invalid_id == kernels::no_point, "unused grid points share 
 /// so results do not depend on the number of threads.
 constexpr std::size_t block_size = 2048;
 
+/// Measured mass bound: Lanczos steps, and the margin on the eigenvalue they find.
+constexpr int lanczos_steps = 30;
+constexpr double measured_margin = 1.1;
+
 std::size_t block_count(std::size_t n) {
   return (n + block_size - 1) / block_size;
 }
@@ -98,6 +102,8 @@ struct Solver::Impl {
   // Grid-point stage
   std::vector<double> dux, duy, duz;
   std::vector<double> inverse_mass, real_mass;
+  std::vector<double> nodal_stiffness;  // k_i of mass scaling (N/m)
+  double largest_eigenvalue = 4.0;      // the bound on lambda_max(diag(k)^-1 K) the masses use
   std::vector<std::uint8_t> drive_x, drive_y, drive_z;
   std::vector<double> drive_vx, drive_vy, drive_vz;
   std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
@@ -152,6 +158,9 @@ struct Solver::Impl {
   bool broad_phase_due();
   void broad_phase_stage();
   void set_masses();
+  /// Largest eigenvalue of diag(stiffness)^-1 K, K the elastic stiffness of the bonded model at
+  /// the current configuration, by `steps` Lanczos steps (a lower bound that converges from below).
+  double scaled_eigenvalue(const std::vector<double>& stiffness, int steps);
   kernels::ZonePassView zone_view();
   kernels::ContactColumns contact_columns(std::size_t begin, std::size_t end);
   kernels::FaceContactView face_view();
@@ -410,7 +419,8 @@ void Solver::Impl::broad_phase_stage() {
 
 void Solver::Impl::set_masses() {
   const std::size_t np = m.points.size();
-  std::vector<double> stiffness(np, 0.0);
+  nodal_stiffness.assign(np, 0.0);
+  std::vector<double>& stiffness = nodal_stiffness;
   real_mass.assign(np, 0.0);
   const double modulus = bulk + 4.0 * shear / 3.0;
   for (std::size_t z = 0; z < m.zones.size(); ++z) {
@@ -444,9 +454,19 @@ void Solver::Impl::set_masses() {
   inverse_mass.assign(np, 0.0);
   if (settings.mode == Mode::quasi_static) {
     // dt = 1 and kernels::stable_mass (m = 2 k dt^2, stable for any assembly of zones and springs,
-    // see grid_point.hpp), scaled by (0.5 / safety)^2 so the default safety 0.5 is that rule.
+    // see grid_point.hpp), scaled by (0.5 / safety)^2 so the default safety 0.5 is that rule: it
+    // keeps lambda_max(M^-1 K) <= 4 max(k / m) = 8 safety^2 (2 at the default).
     dt = 1.0;
-    const double scale = std::pow(0.5 / settings.safety, 2);
+    double scale = std::pow(0.5 / settings.safety, 2);
+    largest_eigenvalue = 4.0;
+    if (settings.mass_bound == MassBound::measured) {
+      // The same limit 8 safety^2 on lambda_max(M^-1 K), from the measured largest eigenvalue of
+      // diag(k)^-1 K (Lanczos, converging from below) with a margin of 10 % for the steps not
+      // taken and for the stiffening of zones as they deform; never above the worst case.
+      largest_eigenvalue =
+          std::min(4.0, measured_margin * scaled_eigenvalue(stiffness, lanczos_steps));
+      scale *= largest_eigenvalue / 4.0;
+    }
     for (std::size_t p = 0; p < np; ++p) mass[p] = scale * kernels::stable_mass(stiffness[p], dt);
   } else {
     // Real masses; dt = safety x the smallest critical step sqrt(m / k) of grid_point.hpp (which
@@ -460,6 +480,213 @@ void Solver::Impl::set_masses() {
     dt = settings.safety * (std::isfinite(critical) ? critical : 1.0);
   }
   for (std::size_t p = 0; p < np; ++p) inverse_mass[p] = mass[p] > 0 ? 1.0 / mass[p] : 0.0;
+}
+
+double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int steps) {
+  const std::size_t np = m.points.size();
+  const std::size_t nz = m.zones.size();
+  const std::size_t nc = m.contacts.size();
+  auto& p = m.points;
+  auto& cf = m.contact_faces;
+  auto& c = m.contacts;
+  // Scratch state: K v = -(force of the displacement eps v from the stress-free current
+  // configuration), every sub-contact taken as bonded (the stiffest it can be). The passes are
+  // the cycle's kernels on scratch columns, so the bound is that of the operator the cycle runs.
+  std::vector<double> px(np), py(np), pz(np), ux(np), uy(np), uz(np);
+  std::vector<double> fx(np), fy(np), fz(np), applied(np);
+  std::array<std::vector<double>, 6> stress;
+  std::vector<std::uint8_t> status(nz);
+  std::vector<double> nx, ny, nz_, sn(nc), tx(nc), ty(nc), tz(nc), strong(nc, 1e300);
+  std::vector<double> tan_friction = c.tan_friction, tan_residual = c.tan_residual;
+  std::vector<model::ContactState> state(nc, model::ContactState::intact);
+  std::vector<double> cfx(nc), cfy(nc), cfz(nc), magnitude(nc);
+  std::vector<std::uint8_t> event(nc);
+  const double eps_scale = 1e-9 * std::max(runaway_step, 1e-12);  // m, far below any zone
+  auto apply = [&](const std::vector<double>& v, std::vector<double>& out) {
+    for (std::size_t i = 0; i < np; ++i) {
+      ux[i] = eps_scale * v[i];
+      uy[i] = eps_scale * v[np + i];
+      uz[i] = eps_scale * v[2 * np + i];
+      px[i] = p.x[i] + ux[i];
+      py[i] = p.y[i] + uy[i];
+      pz[i] = p.z[i] + uz[i];
+    }
+    for (auto& column : stress) column.assign(nz, 0.0);
+    const kernels::ZonePassView zv{px,
+                                   py,
+                                   pz,
+                                   ux,
+                                   uy,
+                                   uz,
+                                   m.zones.n0,
+                                   m.zones.n1,
+                                   m.zones.n2,
+                                   m.zones.n3,
+                                   m.zones.grain,
+                                   stress[0],
+                                   stress[1],
+                                   stress[2],
+                                   stress[3],
+                                   stress[4],
+                                   stress[5],
+                                   status,
+                                   m.grains.zone_offsets,
+                                   m.grains.point_offsets,
+                                   grain_bulk,
+                                   grain_shear,
+                                   fx,
+                                   fy,
+                                   fz,
+                                   applied};
+    for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
+      kernels::zone_pass<false>(zv, zone_blocks[b], zone_blocks[b + 1]);
+    });
+    std::fill(sn.begin(), sn.end(), 0.0);
+    std::fill(tx.begin(), tx.end(), 0.0);
+    std::fill(ty.begin(), ty.end(), 0.0);
+    std::fill(tz.begin(), tz.end(), 0.0);
+    nx = cf.nx;
+    ny = cf.ny;
+    nz_ = cf.nz;
+    auto columns = [&](std::size_t begin, std::size_t end) {
+      auto part = [&](auto& column) { return std::span(column).subspan(begin, end - begin); };
+      return kernels::ContactColumns{
+          part(c.area), part(sn),     part(tx),           part(ty),           part(tz),
+          part(strong), part(strong), part(tan_friction), part(tan_residual), part(state),
+          part(cfx),    part(cfy),    part(cfz),          part(magnitude),    part(event)};
+    };
+    if (twin_contacts > 0) {
+      const kernels::FaceContactView fv{px,
+                                        py,
+                                        pz,
+                                        ux,
+                                        uy,
+                                        uz,
+                                        cf.contact_offsets,
+                                        cf.triangle_offsets,
+                                        cf.a0,
+                                        cf.a1,
+                                        cf.a2,
+                                        cf.b0,
+                                        cf.b1,
+                                        cf.b2,
+                                        nx,
+                                        ny,
+                                        nz_,
+                                        std::span(c.a).first(twin_contacts),
+                                        std::span(c.b0).first(twin_contacts),
+                                        columns(0, twin_contacts),
+                                        contact_params};
+      for_each_block(face_blocks.size() - 1, [&](std::size_t b) {
+        kernels::face_contact_pass<false>(fv, face_blocks[b], face_blocks[b + 1]);
+      });
+    }
+    if (nc > twin_contacts) {
+      auto part = [&](auto& column) {
+        return std::span(column).subspan(twin_contacts, nc - twin_contacts);
+      };
+      const kernels::PointContactView gv{ux,
+                                         uy,
+                                         uz,
+                                         part(c.a),
+                                         part(c.b0),
+                                         part(c.b1),
+                                         part(c.b2),
+                                         part(c.w0),
+                                         part(c.w1),
+                                         part(c.w2),
+                                         part(c.nx),
+                                         part(c.ny),
+                                         part(c.nz),
+                                         columns(twin_contacts, nc),
+                                         contact_params};
+      kernels::point_contact_pass<false>(gv, 0, nc - twin_contacts);
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      double f[3] = {fx[i], fy[i], fz[i]};
+      for (std::uint32_t k = m.point_contact_offsets[i]; k < m.point_contact_offsets[i + 1]; ++k) {
+        const std::uint32_t contact = m.point_contacts[k] / 4;
+        const double w = point_contact_weight[k];
+        f[0] += w * cfx[contact];
+        f[1] += w * cfy[contact];
+        f[2] += w * cfz[contact];
+      }
+      out[i] = -f[0] / eps_scale;
+      out[np + i] = -f[1] / eps_scale;
+      out[2 * np + i] = -f[2] / eps_scale;
+    }
+  };
+  // Lanczos on A = D^-1/2 K D^-1/2 (D = diag of the nodal stiffness, the same for a point's three
+  // components), from a fixed pseudo-random start, so the result is deterministic.
+  const std::size_t n = 3 * np;
+  std::vector<double> root(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = stiffness[i % np];
+    root[i] = k > 0 ? 1.0 / std::sqrt(k) : 0.0;
+  }
+  std::vector<double> q(n), q_old(n, 0.0), w(n), v(n), kv(n);
+  std::uint64_t state_bits = 0x9e3779b97f4a7c15ull;
+  double norm = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    state_bits = state_bits * 6364136223846793005ull + 1442695040888963407ull;
+    q[i] = root[i] > 0 ? static_cast<double>(state_bits >> 11) / 9007199254740992.0 - 0.5 : 0.0;
+    norm += q[i] * q[i];
+  }
+  if (!(norm > 0)) return 0.0;
+  for (double& x : q) x /= std::sqrt(norm);
+  std::vector<double> alpha, beta;
+  double beta_old = 0.0;
+  for (int j = 0; j < steps; ++j) {
+    for (std::size_t i = 0; i < n; ++i) v[i] = root[i] * q[i];
+    apply(v, kv);
+    double a = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = root[i] * kv[i] - beta_old * q_old[i];
+      a += w[i] * q[i];
+    }
+    double b = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] -= a * q[i];
+      b += w[i] * w[i];
+    }
+    b = std::sqrt(b);
+    alpha.push_back(a);
+    if (!(b > 0) || j + 1 == steps) break;
+    beta.push_back(b);
+    for (std::size_t i = 0; i < n; ++i) {
+      q_old[i] = q[i];
+      q[i] = w[i] / b;
+    }
+    beta_old = b;
+  }
+  // Largest eigenvalue of the tridiagonal matrix (alpha, beta), by bisection on its Sturm count.
+  const std::size_t k = alpha.size();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double r = (i > 0 ? std::abs(beta[i - 1]) : 0.0) + (i + 1 < k ? std::abs(beta[i]) : 0.0);
+    lo = std::min(lo, alpha[i] - r);
+    hi = std::max(hi, alpha[i] + r);
+  }
+  auto above = [&](double x) {  // eigenvalues greater than x
+    std::size_t count = 0;
+    double d = 1.0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double off = i > 0 ? beta[i - 1] * beta[i - 1] : 0.0;
+      d = alpha[i] - x - (i > 0 ? off / d : 0.0);
+      if (d == 0.0) d = 1e-300;
+      if (d > 0) ++count;
+    }
+    return count;
+  };
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (above(mid) > 0) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return hi;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -622,7 +849,7 @@ void Solver::Impl::contact_stage() {
     });
   }
   if (m.contacts.size() > twin_contacts) {
-    if (search) search->update_normals(m);
+    if (search) search->update_normals(m, twin_contacts);
     const kernels::PointContactView view = general_view();
     // Ranges of the general view are relative to its first sub-contact.
     for_blocks(0, m.contacts.size() - twin_contacts,
@@ -734,7 +961,8 @@ Solver::Solver(model::Model& model, const Settings& settings,
                                                     settings.contact_gap, Retirement::search_made);
   }
   impl_->setup();
-  if (impl_->search) impl_->broad_phase_stage();
+  // The first search, in the solver's arena so that it uses the solver's threads.
+  if (impl_->search) impl_->arena->execute([this] { impl_->broad_phase_stage(); });
 }
 
 Solver::~Solver() = default;
@@ -764,6 +992,14 @@ SolveResult Solver::solve(double ratio_target, long max_cycles) {
   r.max_ratio = impl_->max_ratio;
   r.mean_ratio = impl_->mean_ratio;
   return r;
+}
+
+double Solver::eigenvalue_bound() const {
+  return impl_->largest_eigenvalue;
+}
+
+double Solver::scaled_eigenvalue(int steps) const {
+  return impl_->scaled_eigenvalue(impl_->nodal_stiffness, steps);
 }
 
 double Solver::time_step() const {

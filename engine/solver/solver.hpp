@@ -92,6 +92,13 @@ class Solver {
   /// Cycles until the max ratio is below `ratio_target` (checked every 10 cycles) or `max_cycles`.
   SolveResult solve(double ratio_target, long max_cycles);
 
+  /// Largest eigenvalue of diag(k)^-1 K after `steps` Lanczos steps: K the elastic stiffness of
+  /// the model at its current configuration with every sub-contact bonded, k the nodal stiffness
+  /// estimates of mass scaling (grid_point.hpp bounds it by 4).
+  double scaled_eigenvalue(int steps) const;
+  /// The bound on the largest eigenvalue of diag(k)^-1 K that the quasi-static masses are scaled
+  /// with: 4 (worst case) or the measured value with its margin (Settings::mass_bound).
+  double eigenvalue_bound() const;
   double time_step() const;
   double time() const;
   long cycles() const;

@@ -291,6 +291,47 @@ TEST_CASE("With contact search, grains that were apart come into contact and pus
   CHECK(std::abs(top_free) < 1e-6 * std::abs(top));
 }
 
+TEST_CASE("Contact search through the solver is the same at 1, 2 and 3 threads", "[solver][fast]") {
+  // 300 grains: the first search gives unbonded sub-contacts wherever grains touch only along an
+  // edge or at a vertex, over hundreds of grain pairs; loading then moves points past skin / 2.
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = 300;
+  spec.grains.morphology.iterations = 4;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  auto run = [&mesh](bool serial, int threads) {
+    model::Model m = model::build_model(mesh, model::Material{});
+    solver::Settings settings;
+    settings.serial = serial;
+    settings.threads = threads;
+    settings.contact_search = true;
+    settings.skin = 2e-6;
+    settings.contact_gap = 2e-6;
+    solver::Solver s(m, settings, platens(-5e-8), &mesh);
+    s.cycle(300);
+    return std::make_pair(std::move(m), s.contact_searches());
+  };
+  const auto [serial, searches] = run(true, 1);
+  const std::size_t bonded = mesh.pair_front.size();
+  INFO("sub-contacts " << serial.contacts.size() << " (bonded " << bonded << "), searches "
+                       << searches);
+  REQUIRE(serial.contacts.size() > bonded + 100);
+  REQUIRE(searches > 1);
+  for (const int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    const auto [other, other_searches] = run(false, threads);
+    CHECK(other_searches == searches);
+    CHECK(other.contacts.a == serial.contacts.a);
+    CHECK(other.contacts.b0 == serial.contacts.b0);
+    CHECK(other.contacts.b2 == serial.contacts.b2);
+    CHECK(same_bits(other.contacts.w1, serial.contacts.w1));
+    CHECK(same_bits(other.contacts.area, serial.contacts.area));
+    CHECK(same_bits(other.contacts.sn, serial.contacts.sn));
+    CHECK(same_bits(other.points.z, serial.points.z));
+  }
+}
+
 TEST_CASE("Contact search needs a mesh and a positive skin", "[solver][fast]") {
   const geometry::Mesh mesh = separated_cubes();
   model::Model m = model::build_model(mesh, model::Material{});
