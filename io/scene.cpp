@@ -837,12 +837,14 @@ class SceneReader {
     if (ucs) {
       check_keys(
           t, path,
-          {"kind", "strain_rate", "displacement_per_cycle", "platen_friction", "stop_fraction",
+          {"kind", "strain_rate", "displacement_per_cycle", "rate_control", "min_strain_rate",
+           "ratio_target", "crack_target", "ratio_interval", "platen_friction", "stop_fraction",
            "strain_limit", "record_interval", "max_cycles", "snapshots", "gauge_end_offset"});
     } else {
       check_keys(
           t, path,
-          {"kind", "strain_rate", "displacement_per_cycle", "platen_friction", "stop_fraction",
+          {"kind", "strain_rate", "displacement_per_cycle", "rate_control", "min_strain_rate",
+           "ratio_target", "crack_target", "ratio_interval", "platen_friction", "stop_fraction",
            "strain_limit", "record_interval", "max_cycles", "contact_half_angle"});
     }
     double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
@@ -865,6 +867,32 @@ class SceneReader {
       report({&node->source(), child_path(path, "displacement_per_cycle"), written(*node), "", "",
               "give either strain_rate or displacement_per_cycle, not both"});
     }
+    std::optional<bool> adaptive;
+    if (const auto control = read_choice(t, path, "rate_control", {"fixed", "adaptive"}))
+      adaptive = *control == 1;
+    double min_rate = 0, ratio_target = 0;
+    std::int64_t ratio_interval = 0;
+    const bool has_min_rate = read_quantity(
+        t, path, "min_strain_rate",
+        {dimensions::rate,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+         "> 0 and <= strain_rate (per cycle in quasi-static mode)"},
+        min_rate);
+    const bool has_target = read_quantity(
+        t, path, "ratio_target",
+        {dimensions::dimensionless,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1"},
+        ratio_target);
+    double crack_target = 0;
+    const bool has_crack_target = read_quantity(
+        t, path, "crack_target",
+        {dimensions::rate,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1 (share of sub-contacts per cycle in quasi-static mode)"},
+        crack_target);
+    const bool has_ratio_interval = read_integer(
+        t, path, "ratio_interval", {1, 1000000, ">= 1 and <= record_interval"}, ratio_interval);
     const bool has_friction = read_boolean(t, path, "platen_friction", friction);
     const bool has_stop = read_quantity(
         t, path, "stop_fraction",
@@ -890,9 +918,36 @@ class SceneReader {
       if (has_limit) spec.strain_limit = limit;
       if (has_interval) spec.record_interval = static_cast<long>(interval);
       if (has_max) spec.max_cycles = static_cast<long>(max_cycles);
+      if (adaptive) spec.adaptive.on = *adaptive;
+      if (has_min_rate) spec.adaptive.min_strain_rate = min_rate;
+      if (has_target) spec.adaptive.ratio_target = ratio_target;
+      if (has_crack_target) spec.adaptive.crack_target = crack_target;
+      if (has_ratio_interval) spec.adaptive.sample_interval = static_cast<long>(ratio_interval);
+    };
+    // Keys that bound each other: the adaptive floor and sample interval.
+    auto check_adaptive = [&](const auto& spec) {
+      if (const toml::node* node = t.get("min_strain_rate");
+          node && has_min_rate && spec.adaptive.min_strain_rate > spec.strain_rate) {
+        report({&node->source(), child_path(path, "min_strain_rate"), written(*node), "rate (1/s)",
+                "> 0 and <= strain_rate = " + display(spec.strain_rate, dimensions::rate),
+                "the adaptive rate's floor must not exceed its maximum, strain_rate"});
+      }
+      if (const toml::node* node = t.get("ratio_interval");
+          node && has_ratio_interval && spec.adaptive.sample_interval > spec.record_interval) {
+        report({&node->source(), child_path(path, "ratio_interval"), written(*node), "cycles",
+                fmt::format(">= 1 and <= record_interval = {}", spec.record_interval),
+                "the ratio must be sampled at least once per record"});
+      }
+      if (const toml::node* node = t.get("rate_control");
+          node && spec.adaptive.on && spec.displacement_per_cycle > 0) {
+        report({&node->source(), child_path(path, "rate_control"), written(*node), "",
+                "\"fixed\" with displacement_per_cycle",
+                "an adaptive rate is a strain rate: give strain_rate, not displacement_per_cycle"});
+      }
     };
     if (ucs) {
       apply(scene.ucs);
+      check_adaptive(scene.ucs);
       read_quantity(t, path, "gauge_end_offset",
                     {dimensions::length,
                      {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
@@ -920,6 +975,7 @@ class SceneReader {
       }
     } else {
       apply(scene.brazilian);
+      check_adaptive(scene.brazilian);
       read_quantity(t, path, "contact_half_angle",
                     {dimensions::angle,
                      {.lower = 0.0, .lower_inclusive = false, .upper = 30.0 * degree},

@@ -103,42 +103,55 @@ inline constexpr std::size_t contact_chunk = 64;
 /// The law's inputs that vary per sub-contact and are not columns: both normals and the relative
 /// increment, gathered for a chunk of consecutive sub-contacts.
 struct ContactChunk {
-  alignas(64) double ox[contact_chunk], oy[contact_chunk], oz[contact_chunk];  ///< previous normal
   alignas(64) double nx[contact_chunk], ny[contact_chunk], nz[contact_chunk];  ///< current normal
+  /// The plane's rotation from the previous normal o to n (the same for all sub-contacts of a
+  /// face): w = o x n and 1 / (1 + o . n), both 0 when there is nothing to rotate or the normal
+  /// turned by 180 degrees (o . n <= -1 + 1e-12), as contact_law.hpp's rotate_shear says.
+  alignas(64) double wx[contact_chunk], wy[contact_chunk], wz[contact_chunk];
+  alignas(64) double inverse[contact_chunk];
   alignas(64) double ux[contact_chunk], uy[contact_chunk], uz[contact_chunk];  ///< du of B - A (m)
   alignas(64) double state[contact_chunk];  ///< ContactState as a number
   alignas(64) double event[contact_chunk];  ///< out: ContactEvent as a number
 };
 
+/// The rotation terms of the plane from the previous unit normal o to the current n (see
+/// ContactChunk): w = o x n and 1 / (1 + o . n), or zeros when o . n <= -1 + 1e-12.
+inline void plane_rotation(const double (&o)[3], const double (&n)[3], double (&w)[3],
+                           double& inverse) noexcept {
+  const double c = (o[0] * n[0] + o[1] * n[1]) + o[2] * n[2];
+  const bool turn = c > -1.0 + 1.0e-12;
+  w[0] = turn ? o[1] * n[2] - o[2] * n[1] : 0.0;
+  w[1] = turn ? o[2] * n[0] - o[0] * n[2] : 0.0;
+  w[2] = turn ? o[0] * n[1] - o[1] * n[0] : 0.0;
+  inverse = turn ? 1.0 / (1.0 + c) : 0.0;
+}
+
 /// One sub-contact's step of the contact law (contact_law.hpp's contact_update) and its force,
 /// written out in scalars with selects instead of branches so that a loop over sub-contacts
-/// vectorises. Same operations in the same order as contact_update, rotate_shear, limit_broken
-/// and contact_traction (tested against them).
-/// @param[in] o previous unit normal; @param[in] n current unit normal; @param[in] u du (m)
+/// vectorises. The same operations as contact_update, rotate_shear, limit_broken and
+/// contact_traction, except that the rotation's division by 1 + o . n is a multiplication by its
+/// inverse, taken once per face (tested against them to round-off).
+/// @param[in] n current unit normal; @param[in] w, inverse the plane's rotation (plane_rotation)
+/// @param[in] u relative displacement increment of B with respect to A (m)
 /// @param[in,out] sn, t normal and shear stress (Pa)
 /// @param[in] tensile, cohesion, tan_friction, tan_residual strengths of the sub-contact
 /// @param[in] state ContactState as a number (0 intact, 1 and 2 broken, 3 unbonded)
 /// @param[out] f force on side B (N) for area `area`
 /// @return ContactEvent as a number (0 none, 1 broke in tension, 2 broke in shear)
-inline double contact_law_item(const ContactLawParams& law, const double (&o)[3],
-                               const double (&n)[3], const double (&u)[3], double& sn,
-                               double (&t)[3], double tensile, double cohesion, double tan_friction,
-                               double tan_residual, double state, double area,
+inline double contact_law_item(const ContactLawParams& law, const double (&n)[3],
+                               const double (&w)[3], double inverse, const double (&u)[3],
+                               double& sn, double (&t)[3], double tensile, double cohesion,
+                               double tan_friction, double tan_residual, double state, double area,
                                double (&f)[3]) noexcept {
-  // 1. Shear stress follows the plane (rotate_shear).
+  // 1. Shear stress follows the plane (rotate_shear): t + w x t + w x (w x t) / (1 + c).
   const double tx = t[0], ty = t[1], tz = t[2];
   const double magnitude2 = (tx * tx + ty * ty) + tz * tz;
-  const double c = (o[0] * n[0] + o[1] * n[1]) + o[2] * n[2];
-  const double wx = o[1] * n[2] - o[2] * n[1];
-  const double wy = o[2] * n[0] - o[0] * n[2];
-  const double wz = o[0] * n[1] - o[1] * n[0];
+  const double wx = w[0], wy = w[1], wz = w[2];
   const double vx = wy * tz - wz * ty, vy = wz * tx - wx * tz, vz = wx * ty - wy * tx;
   const double qx = wy * vz - wz * vy, qy = wz * vx - wx * vz, qz = wx * vy - wy * vx;
-  const double d = 1.0 + c;
-  const bool turn = c > -1.0 + 1.0e-12;
-  double rx = turn ? (tx + vx) + qx / d : tx;
-  double ry = turn ? (ty + vy) + qy / d : ty;
-  double rz = turn ? (tz + vz) + qz / d : tz;
+  double rx = (tx + vx) + qx * inverse;
+  double ry = (ty + vy) + qy * inverse;
+  double rz = (tz + vz) + qz * inverse;
   const double along = (rx * n[0] + ry * n[1]) + rz * n[2];
   rx = rx - along * n[0];
   ry = ry - along * n[1];
@@ -210,14 +223,14 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
   bool any = false;
 #pragma GCC ivdep
   for (std::size_t i = 0; i < count; ++i) {
-    const double o[3] = {k.ox[i], k.oy[i], k.oz[i]};
     const double n[3] = {k.nx[i], k.ny[i], k.nz[i]};
+    const double w[3] = {k.wx[i], k.wy[i], k.wz[i]};
     const double u[3] = {k.ux[i], k.uy[i], k.uz[i]};
     double s = sn[i];
     double t[3] = {tx[i], ty[i], tz[i]};
     double f[3];
-    const double e = contact_law_item(law, o, n, u, s, t, tensile[i], cohesion[i], tan_friction[i],
-                                      tan_residual[i], k.state[i], area[i], f);
+    const double e = contact_law_item(law, n, w, k.inverse[i], u, s, t, tensile[i], cohesion[i],
+                                      tan_friction[i], tan_residual[i], k.state[i], area[i], f);
     sn[i] = s;
     tx[i] = t[0];
     ty[i] = t[1];
@@ -281,16 +294,18 @@ inline std::uint8_t face_contact_pass(const FaceContactView& v, std::size_t face
   std::size_t count = 0;
   for (std::size_t f = face_begin; f < face_end; ++f) {
     const double o[3] = {v.nx[f], v.ny[f], v.nz[f]};
-    double n[3];
+    double n[3], w[3], inverse;
     face_normal(v, f, n);
+    plane_rotation(o, n, w, inverse);
     v.nx[f] = n[0];
     v.ny[f] = n[1];
     v.nz[f] = n[2];
     for (std::uint32_t i = v.contact_offsets[f]; i < v.contact_offsets[f + 1]; ++i) {
       const std::uint32_t a = v.a[i], b = v.b[i];
-      k.ox[count] = o[0];
-      k.oy[count] = o[1];
-      k.oz[count] = o[2];
+      k.wx[count] = w[0];
+      k.wy[count] = w[1];
+      k.wz[count] = w[2];
+      k.inverse[count] = inverse;
       k.nx[count] = n[0];
       k.ny[count] = n[1];
       k.nz[count] = n[2];
@@ -320,9 +335,11 @@ inline std::uint8_t point_contact_pass(const PointContactView& v, std::size_t be
     const std::size_t count = std::min(contact_chunk, end - first);
     for (std::size_t j = 0; j < count; ++j) {
       const std::size_t i = first + j;
-      k.ox[j] = k.nx[j] = v.nx[i];
-      k.oy[j] = k.ny[j] = v.ny[i];
-      k.oz[j] = k.nz[j] = v.nz[i];
+      // The normal follows its triangle (contact search updates it): nothing to rotate.
+      k.nx[j] = v.nx[i];
+      k.ny[j] = v.ny[i];
+      k.nz[j] = v.nz[i];
+      k.wx[j] = k.wy[j] = k.wz[j] = k.inverse[j] = 0.0;
       // sum_k w_k du_bk - du_a, in the order of contact search's weights.
       double ux = v.w0[i] * v.dux[v.b0[i]], uy = v.w0[i] * v.duy[v.b0[i]],
              uz = v.w0[i] * v.duz[v.b0[i]];

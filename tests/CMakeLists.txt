@@ -16,6 +16,7 @@ add_executable(gbm_tests
   engine/monitor/test_gauges.cpp
   engine/monitor/test_cracks.cpp
   engine/monitor/test_derived.cpp
+  engine/protocols/test_protocol.cpp
   engine/protocols/test_ucs.cpp
   engine/protocols/test_brazilian.cpp
   engine/protocols/test_calibration.cpp

@@ -28,6 +28,8 @@ enum Column : std::size_t {
   c_tensile,
   c_shear,
   c_ratio,
+  c_sampled_ratio,
+  c_rate,
   c_count
 };
 
@@ -35,6 +37,7 @@ void validate(const BrazilianSpec& s) {
   std::vector<Diagnostic> d;
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
                 s.record_interval, s.max_cycles);
+  check_adaptive(d, s.adaptive, s.strain_rate, s.displacement_per_cycle, s.record_interval);
   const double deg = 180.0 / std::numbers::pi;
   check_value(d, s.contact_half_angle > 0 && s.contact_half_angle <= std::numbers::pi / 6,
               "protocol.contact_half_angle", s.contact_half_angle * deg, "deg", "> 0 and <= 30 deg",
@@ -52,7 +55,9 @@ std::vector<std::pair<std::string, std::string>> brazilian_columns() {
           {"tensile_stress", "Pa"},
           {"cracks_tensile", ""},
           {"cracks_shear", ""},
-          {"max_ratio", ""}};
+          {"max_ratio", ""},
+          {"mean_sampled_ratio", ""},
+          {"strain_rate", "1/s"}};
 }
 
 BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
@@ -94,33 +99,48 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
                    "wide enough to hold surface grid points",
                    "no surface grid point lies under a loading strip; widen the arc"});
   }
+  RateController rate(spec.adaptive, spec.strain_rate, m.contacts.size());
   const double closure_per_time =
-      spec.displacement_per_cycle > 0 ? spec.displacement_per_cycle : spec.strain_rate * r.diameter;
+      spec.displacement_per_cycle > 0 ? spec.displacement_per_cycle : rate.rate() * r.diameter;
   solver::Solver solver(m, settings, {}, mesh);
   double speed = closure_per_time;
   if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic)
     speed = spec.displacement_per_cycle / solver.time_step();
-  for (const auto* strip : {&right, &left}) {
-    const double v = strip == &right ? -0.5 * speed : 0.5 * speed;
-    for (const std::uint32_t i : *strip) {
-      solver.set_point_drive(i, 0, Drive::velocity, v);
-      if (spec.platen_friction) {
-        solver.set_point_drive(i, 1, Drive::fixed);
-        solver.set_point_drive(i, 2, Drive::fixed);
+  auto drive_strips = [&](double closure_speed, bool hold) {
+    for (const auto* strip : {&right, &left}) {
+      const double v = strip == &right ? -0.5 * closure_speed : 0.5 * closure_speed;
+      for (const std::uint32_t i : *strip) {
+        solver.set_point_drive(i, 0, Drive::velocity, v);
+        if (hold && spec.platen_friction) {
+          solver.set_point_drive(i, 1, Drive::fixed);
+          solver.set_point_drive(i, 2, Drive::fixed);
+        }
       }
     }
-  }
+  };
+  drive_strips(speed, true);
+  double closure = 0.0;  // closure of the strips so far (m): the integral of their speed
 
   r.series.assign(c_count, {});
   monitor::CrackCatalogue catalogue;
   SnapshotLadder ladder({1.0});
   std::vector<double> row(c_count, 0.0);
   const double strength_factor = 2.0 / (std::numbers::pi * r.diameter * r.thickness);
+  const long sample = rate.sample_cycles(spec.record_interval);
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
-    solver.cycle(n);
+    const double time_before = solver.time();
+    for (long done = 0; done < n;) {
+      const long k = std::min(sample, n - done);
+      solver.cycle(k);
+      rate.sample(solver.max_ratio());
+      done += k;
+    }
+    // A fixed rate's closure is its speed times the time, as one product.
+    closure =
+        spec.adaptive.on ? closure + speed * (solver.time() - time_before) : speed * solver.time();
+    const double record_rate = speed / r.diameter;
     const std::size_t before = catalogue.size();
-    const double closure = speed * solver.time();
     catalogue.update(m, closure / r.diameter);
     // The right strip pushes in -x (its reaction is negative), the left in +x.
     const double load = 0.5 * (solver.reaction(left).x() - solver.reaction(right).x());
@@ -132,6 +152,9 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
     row[c_tensile] = static_cast<double>(catalogue.tensile());
     row[c_shear] = static_cast<double>(catalogue.shear());
     row[c_ratio] = solver.max_ratio();
+    rate.update(catalogue.size() - before, n);
+    row[c_sampled_ratio] = rate.mean_ratio();
+    row[c_rate] = record_rate;
     for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
     if (catalogue.size() > before) observer.cracks(std::span(catalogue.cracks()).subspan(before));
     observer.record(row);
@@ -151,6 +174,10 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
     if (solver.cycles() >= spec.max_cycles) {
       r.stop_reason = "cycle limit";
       break;
+    }
+    if (spec.adaptive.on) {
+      speed = rate.rate() * r.diameter;
+      drive_strips(speed, false);
     }
   }
   r.tensile_strength = strength_factor * r.peak_load;

@@ -11,7 +11,8 @@
 /// - Load P: the mean of the two strips' x reactions. Tensile strength 2 P / (pi D t) at the peak
 ///   load.
 /// - Every `record_interval` cycles the protocol records the cycle, time, platen displacement
-///   (closure), load, tensile stress 2 P / (pi D t), crack counts and equilibrium ratio.
+///   (closure), load, tensile stress 2 P / (pi D t), crack counts, equilibrium ratio (of the last
+///   cycle, and the mean of the adaptive rate's samples) and the closure rate over D.
 /// - It stops when the load has fallen below `stop_fraction` of its peak, at the closure limit
 ///   (`strain_limit` x D), or at `max_cycles`.
 /// - Snapshots: peak and end.
@@ -28,7 +29,10 @@
 namespace gbm::protocols {
 
 struct BrazilianSpec {
-  double strain_rate = 1e-7;  ///< closure rate over the diameter (1/s; per cycle quasi-static)
+  /// Closure rate over the diameter (1/s; per cycle quasi-static); the largest one when adaptive.
+  double strain_rate = 1e-7;
+  /// Adaptive loading rate (protocol.hpp); off: the rate is strain_rate throughout.
+  AdaptiveRate adaptive;
   double displacement_per_cycle = 0;  ///< closure per cycle (m); overrides strain_rate when > 0
   double contact_half_angle = 0.0872664626;  ///< alpha (rad), 5 deg
   bool platen_friction = true;
@@ -51,7 +55,7 @@ struct BrazilianResult {
   std::size_t cracks_shear = 0;
   std::string stop_reason;
   /// Columns: cycle, time, platen_displacement, load, tensile_stress, cracks_tensile,
-  /// cracks_shear, max_ratio.
+  /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.
   std::vector<std::vector<double>> series;
 };
 

@@ -110,6 +110,57 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
               ">= 1", "the test needs at least one cycle");
 }
 
+RateController::RateController(const AdaptiveRate& spec, double max_rate, std::size_t sub_contacts)
+    : spec_(spec),
+      max_rate_(max_rate),
+      sub_contacts_(static_cast<double>(std::max<std::size_t>(sub_contacts, 1))),
+      rate_(spec.on ? spec.min_strain_rate : max_rate) {}
+
+long RateController::sample_cycles(long record_interval) const {
+  return spec_.on ? std::min(spec_.sample_interval, record_interval) : record_interval;
+}
+
+void RateController::sample(double ratio) {
+  sum_ += ratio;
+  ++samples_;
+}
+
+void RateController::update(std::size_t new_cracks, long cycles) {
+  if (samples_ == 0) return;
+  last_mean_ = sum_ / static_cast<double>(samples_);
+  sum_ = 0;
+  samples_ = 0;
+  if (!spec_.on) return;
+  constexpr double fastest = 1.25, slowest = 0.5;
+  double factor = last_mean_ > 0 ? std::sqrt(spec_.ratio_target / last_mean_) : fastest;
+  const double crack_rate =
+      static_cast<double>(new_cracks) / static_cast<double>(std::max(cycles, 1L)) / sub_contacts_;
+  if (crack_rate > 0) factor = std::min(factor, std::sqrt(spec_.crack_target / crack_rate));
+  rate_ =
+      std::clamp(rate_ * std::clamp(factor, slowest, fastest), spec_.min_strain_rate, max_rate_);
+}
+
+void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a, double strain_rate,
+                    double displacement_per_cycle, long record_interval) {
+  if (!a.on) return;
+  check_value(d, !(displacement_per_cycle > 0), "protocol.rate_control", 1.0, "",
+              "\"fixed\" with displacement_per_cycle",
+              "an adaptive rate is a strain rate: give strain_rate, not displacement_per_cycle");
+  check_value(d, a.min_strain_rate > 0 && a.min_strain_rate <= strain_rate,
+              "protocol.min_strain_rate", a.min_strain_rate, "rate (1/s)",
+              fmt::format("> 0 and <= strain_rate = {:g} 1/s", strain_rate),
+              "the adaptive rate's floor must be positive and not above its maximum");
+  check_value(d, a.ratio_target > 0 && a.ratio_target < 1, "protocol.ratio_target", a.ratio_target,
+              "dimensionless", "> 0 and < 1", "the unbalanced-force ratio the rate is servoed to");
+  check_value(d, a.crack_target > 0 && a.crack_target < 1, "protocol.crack_target", a.crack_target,
+              "1/s (per cycle quasi-static)", "> 0 and < 1",
+              "the share of sub-contacts allowed to break per cycle");
+  check_value(d, a.sample_interval >= 1 && a.sample_interval <= record_interval,
+              "protocol.ratio_interval", static_cast<double>(a.sample_interval), "cycles",
+              fmt::format(">= 1 and <= record_interval = {}", record_interval),
+              "the ratio is sampled at least once per record");
+}
+
 std::string fraction_label(double fraction) {
   return std::to_string(static_cast<int>(std::lround(100.0 * fraction))) + " % of peak";
 }

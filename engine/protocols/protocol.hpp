@@ -69,6 +69,55 @@ class SnapshotLadder {
   bool have_peak_ = false;
 };
 
+/// Adaptive loading rate (docs/protocols.md, "Adaptive loading rate"). With `on`, the rate of a
+/// loading protocol follows how far the specimen is from equilibrium and how fast it cracks:
+/// - the paper's unbalanced-force ratio (Eq. 9) is sampled every `sample_interval` cycles;
+/// - at every record the rate is multiplied by min(sqrt(ratio_target / mean sampled ratio),
+///   sqrt(crack_target / crack rate)), the crack rate being the sub-contacts broken per cycle over
+///   the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25] and the
+///   rate to [min_strain_rate, the protocol's strain_rate].
+/// While the specimen is elastic and near equilibrium the rate climbs to its maximum; where cracks
+/// form or run it falls, by at most half per record, towards the minimum. It starts at the minimum.
+struct AdaptiveRate {
+  bool on = false;
+  double min_strain_rate = 5e-8;  ///< the smallest rate (1/s; per cycle in quasi-static mode)
+  double ratio_target = 0.02;     ///< the mean Eq. 9 ratio the rate is servoed to
+  double crack_target = 1e-5;     ///< sub-contacts broken per cycle, as a fraction of all
+  long sample_interval = 10;      ///< cycles between ratio samples
+};
+
+/// The rate of one loading protocol over its records: fixed, or adaptive (AdaptiveRate).
+class RateController {
+ public:
+  /// @param[in] max_rate the protocol's strain_rate: the fixed rate, or the adaptive maximum
+  /// @param[in] sub_contacts the model's sub-contacts (the crack rate's reference)
+  RateController(const AdaptiveRate& spec, double max_rate, std::size_t sub_contacts);
+  /// Strain rate for the next record (1/s; per cycle in quasi-static mode).
+  double rate() const { return rate_; }
+  /// Cycles between calls to sample() within a record: the record itself when fixed.
+  long sample_cycles(long record_interval) const;
+  /// One ratio sample (the Eq. 9 ratio of a measuring cycle).
+  void sample(double ratio);
+  /// At a record of `cycles` cycles in which `new_cracks` sub-contacts broke: the mean of the
+  /// ratio samples since the last record, and the rate from it and from the crack rate.
+  void update(std::size_t new_cracks, long cycles);
+  /// Mean of the samples of the last record (0 before the first).
+  double mean_ratio() const { return last_mean_; }
+
+ private:
+  AdaptiveRate spec_;
+  double max_rate_;
+  double sub_contacts_;
+  double rate_;
+  double sum_ = 0;
+  long samples_ = 0;
+  double last_mean_ = 0;
+};
+
+/// The checks of an AdaptiveRate against the protocol's maximum rate; none when it is off.
+void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a, double strain_rate,
+                    double displacement_per_cycle, long record_interval);
+
 /// Adds a Diagnostic for `key` (value printed with %g) unless `ok`.
 void check_value(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
                  const std::string& unit, const std::string& range, const std::string& message);

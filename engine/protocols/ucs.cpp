@@ -28,6 +28,8 @@ enum Column : std::size_t {
   c_tensile,
   c_shear,
   c_ratio,
+  c_sampled_ratio,
+  c_rate,
   c_count
 };
 
@@ -35,6 +37,7 @@ void validate(const UcsSpec& s) {
   std::vector<Diagnostic> d;
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
                 s.record_interval, s.max_cycles);
+  check_adaptive(d, s.adaptive, s.strain_rate, s.displacement_per_cycle, s.record_interval);
   for (const double f : s.snapshot_fractions) {
     check_value(d, f > 0 && f <= 1, "protocol.snapshots", f, "dimensionless", "> 0 and <= 1",
                 "snapshots are taken at fractions of the peak");
@@ -56,7 +59,9 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
           {"platen_stress", "Pa"},
           {"cracks_tensile", ""},
           {"cracks_shear", ""},
-          {"max_ratio", ""}};
+          {"max_ratio", ""},
+          {"mean_sampled_ratio", ""},
+          {"strain_rate", "1/s"}};
 }
 
 UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
@@ -65,9 +70,12 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   using geometry::Boundary;
   using solver::Drive;
   const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);
+  // The platens close at `closure_per_time`, each moving at half of it. With an adaptive rate
+  // the closure rate is set at every record from the controller's strain rate.
+  RateController rate(spec.adaptive, spec.strain_rate, m.contacts.size());
   const double closure_per_time = spec.displacement_per_cycle > 0
                                       ? spec.displacement_per_cycle  // dt = 1 in quasi-static mode
-                                      : spec.strain_rate * gauges.height;
+                                      : rate.rate() * gauges.height;
   const double v = 0.5 * closure_per_time;
   std::vector<solver::BoundaryCondition> conditions{{Boundary::top, 2, Drive::velocity, -v},
                                                     {Boundary::bottom, 2, Drive::velocity, v}};
@@ -79,15 +87,15 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   }
   solver::Solver solver(m, settings, conditions, mesh);
   // In dynamic mode the rate is per second; a displacement per cycle becomes a velocity.
-  if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic) {
-    const double vd = 0.5 * spec.displacement_per_cycle / solver.time_step();
-    solver.set_velocity(Boundary::top, 2, -vd);
-    solver.set_velocity(Boundary::bottom, 2, vd);
-  }
-  const double platen_speed =
-      spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic
-          ? spec.displacement_per_cycle / solver.time_step()
-          : closure_per_time;
+  double platen_speed = closure_per_time;
+  if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic)
+    platen_speed = spec.displacement_per_cycle / solver.time_step();
+  auto drive_platens = [&](double speed) {
+    solver.set_velocity(Boundary::top, 2, -0.5 * speed);
+    solver.set_velocity(Boundary::bottom, 2, 0.5 * speed);
+  };
+  drive_platens(platen_speed);
+  double closure = 0.0;  // closure of the platens so far (m): the integral of their speed
 
   UcsResult r;
   r.series.assign(c_count, {});
@@ -96,13 +104,23 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   std::vector<double> row(c_count, 0.0);
   double peak = 0;
   bool peak_passed = false;
+  const long sample = rate.sample_cycles(spec.record_interval);
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
-    solver.cycle(n);
+    const double time_before = solver.time();
+    for (long done = 0; done < n;) {
+      const long k = std::min(sample, n - done);
+      solver.cycle(k);
+      rate.sample(solver.max_ratio());
+      done += k;
+    }
+    // A fixed rate's closure is its speed times the time, as one product.
+    closure = spec.adaptive.on ? closure + platen_speed * (solver.time() - time_before)
+                               : platen_speed * solver.time();
+    const double record_rate = platen_speed / gauges.height;
     const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
     const std::size_t before = catalogue.size();
     catalogue.update(m, g.axial_strain);
-    const double closure = platen_speed * solver.time();
     const double top = solver.boundary_force(Boundary::top).z();
     const double bottom = solver.boundary_force(Boundary::bottom).z();
     row[c_cycle] = static_cast<double>(solver.cycles());
@@ -117,6 +135,9 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     row[c_tensile] = static_cast<double>(catalogue.tensile());
     row[c_shear] = static_cast<double>(catalogue.shear());
     row[c_ratio] = solver.max_ratio();
+    rate.update(catalogue.size() - before, n);
+    row[c_sampled_ratio] = rate.mean_ratio();
+    row[c_rate] = record_rate;
     for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
     if (catalogue.size() > before) {
       observer.cracks(std::span(catalogue.cracks()).subspan(before));
@@ -141,6 +162,10 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     if (solver.cycles() >= spec.max_cycles) {
       r.stop_reason = "cycle limit";
       break;
+    }
+    if (spec.adaptive.on) {
+      platen_speed = rate.rate() * gauges.height;
+      drive_platens(platen_speed);
     }
   }
   r.cycles = solver.cycles();

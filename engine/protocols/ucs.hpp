@@ -10,7 +10,8 @@
 ///     height);
 ///   - the gauge strains (axial, lateral, volumetric) and the stress of the central region;
 ///   - the platen stress (the mean of the two platen forces over the initial cross-section);
-///   - the crack counts and the equilibrium ratio.
+///   - the crack counts and the equilibrium ratio (of the record's last cycle, and the mean of the
+///     samples the adaptive rate took over the record), and the platen strain rate.
 ///   Everything is compression-positive.
 /// - It stops when the region stress has fallen below `stop_fraction` of its peak, at the strain
 ///   limit (platen strain), or at `max_cycles`.
@@ -31,9 +32,11 @@
 namespace gbm::protocols {
 
 struct UcsSpec {
-  /// Platen strain rate (1/s; per cycle in quasi-static mode). Used unless
-  /// displacement_per_cycle > 0.
+  /// Platen strain rate (1/s; per cycle in quasi-static mode), the largest one when the rate is
+  /// adaptive. Used unless displacement_per_cycle > 0.
   double strain_rate = 1e-7;
+  /// Adaptive loading rate (protocol.hpp); off: the rate is strain_rate throughout.
+  AdaptiveRate adaptive;
   /// Closure of the platens per cycle (m); overrides strain_rate when > 0.
   double displacement_per_cycle = 0;
   bool platen_friction = false;
@@ -57,7 +60,7 @@ struct UcsResult {
   std::string stop_reason;  ///< "post-peak", "strain limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
-  /// cracks_shear, max_ratio.
+  /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.
   std::vector<std::vector<double>> series;
 };
 

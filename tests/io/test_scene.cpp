@@ -177,9 +177,12 @@ TEST_CASE("the [solver] section maps into the solver settings", "[io][fast]") {
   const Scene scene = parse_scene(
       "[solver]\nmode = \"dynamic\"\ndamping = 0\nsafety = 0.8\nthreads = 2\nserial = true\n"
       "gravity = [0, \"0.5 m/s2\", -9.81]\nrunaway_fraction = 0.1\ncontact_search = true\n"
-      "skin = \"0.2 mm\"\ncontact_gap = \"0.3 mm\"\n",
+      "skin = \"0.2 mm\"\ncontact_gap = \"0.3 mm\"\nmass_bound = \"worst-case\"\n",
       "solver.toml");
   const auto& s = scene.solver;
+  CHECK(s.mass_bound == gbm::solver::MassBound::worst_case);
+  CHECK(parse_scene("[solver]\nmass_bound = \"measured\"\n", "m.toml").solver.mass_bound ==
+        gbm::solver::MassBound::measured);
   CHECK(s.mode == gbm::solver::Mode::dynamic);
   CHECK(s.damping == 0.0);
   CHECK(s.safety == Approx(0.8));
@@ -241,6 +244,55 @@ TEST_CASE("impossible [solver] values are rejected with key, value, unit and ran
   }
   SECTION("an unknown key") {
     check_problem(problem_of("[solver]\nsteps = 10\n"), "solver.steps", 2, false, false);
+  }
+  SECTION("an unknown mass bound") {
+    const auto d = problem_of("[solver]\nmass_bound = \"exact\"\n");
+    check_problem(d, "solver.mass_bound", 2, false);
+    CHECK(d.range.find("measured") != std::string::npos);
+  }
+}
+
+TEST_CASE("the adaptive loading rate's keys map into the protocols and are range-checked",
+          "[io][fast]") {
+  const Scene u = parse_scene(
+      "[protocol]\nkind = \"ucs\"\nstrain_rate = \"8e-7 1/s\"\nrate_control = \"adaptive\"\n"
+      "min_strain_rate = \"6e-8 1/s\"\nratio_target = 0.03\ncrack_target = \"2e-6 1/s\"\n"
+      "ratio_interval = 20\n",
+      "adaptive.toml");
+  CHECK(u.ucs.adaptive.on);
+  CHECK(u.ucs.strain_rate == Approx(8e-7));
+  CHECK(u.ucs.adaptive.min_strain_rate == Approx(6e-8));
+  CHECK(u.ucs.adaptive.ratio_target == Approx(0.03));
+  CHECK(u.ucs.adaptive.crack_target == Approx(2e-6));
+  CHECK(u.ucs.adaptive.sample_interval == 20);
+  const Scene b = parse_scene(
+      "[protocol]\nkind = \"brazilian\"\nrate_control = \"fixed\"\nmin_strain_rate = "
+      "\"1e-8 1/s\"\n",
+      "b.toml");
+  CHECK_FALSE(b.brazilian.adaptive.on);
+  CHECK(b.brazilian.adaptive.min_strain_rate == Approx(1e-8));
+  SECTION("a floor above the maximum") {
+    const auto d = problem_of(
+        "[protocol]\nstrain_rate = \"1e-7 1/s\"\nrate_control = \"adaptive\"\n"
+        "min_strain_rate = \"2e-7 1/s\"\n");
+    check_problem(d, "protocol.min_strain_rate", 4);
+    CHECK(d.range.find("strain_rate") != std::string::npos);
+  }
+  SECTION("a sample interval longer than the record interval") {
+    check_problem(problem_of("[protocol]\nrecord_interval = 50\nratio_interval = 60\n"),
+                  "protocol.ratio_interval", 3);
+  }
+  SECTION("a ratio target of 1") {
+    check_problem(problem_of("[protocol]\nratio_target = 1\n"), "protocol.ratio_target", 2, false);
+  }
+  SECTION("an adaptive displacement per cycle") {
+    check_problem(problem_of("[protocol]\ndisplacement_per_cycle = \"1 nm\"\n"
+                             "rate_control = \"adaptive\"\n"),
+                  "protocol.rate_control", 3, false);
+  }
+  SECTION("an unknown rate control") {
+    check_problem(problem_of("[protocol]\nrate_control = \"servo\"\n"), "protocol.rate_control", 2,
+                  false);
   }
 }
 

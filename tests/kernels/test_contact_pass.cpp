@@ -104,9 +104,12 @@ TEST_CASE("contact_pass: the vectorised law matches contact_update in every bran
       c.tan_friction[i] = s.tan_friction;
       c.state[i] = s.state;
       c.area[i] = 1e-6 * (1.5 + u(rng));
-      k.ox[j] = o.x();
-      k.oy[j] = o.y();
-      k.oz[j] = o.z();
+      const double od[3] = {o.x(), o.y(), o.z()}, nd[3] = {nn.x(), nn.y(), nn.z()};
+      double w[3];
+      plane_rotation(od, nd, w, k.inverse[j]);
+      k.wx[j] = w[0];
+      k.wy[j] = w[1];
+      k.wz[j] = w[2];
       k.nx[j] = nn.x();
       k.ny[j] = nn.y();
       k.nz[j] = nn.z();

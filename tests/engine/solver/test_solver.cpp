@@ -12,6 +12,10 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
 #include "engine/solver/step_graph.hpp"
+#include "kernels/grid_point.hpp"
+#include "kernels/tetrahedron.hpp"
+
+#include <Eigen/Eigenvalues>
 
 using namespace gbm;
 
@@ -190,6 +194,75 @@ TEST_CASE("Compression between platens relaxes towards equilibrium", "[solver][f
   const Eigen::Vector3d bottom = s.boundary_force(geometry::Boundary::bottom);
   CHECK(top.z() < 0);
   CHECK(top.z() == Approx(-bottom.z()).epsilon(1e-3));
+}
+
+TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K",
+          "[solver][fast]") {
+  // Two bonded grains: the dense stiffness of their zones (tetrahedron.hpp's reference functions)
+  // and twin-pair springs kn n n^T + ks (I - n n^T) per unit area, against the solver's Lanczos
+  // estimate; and masses scaled to it.
+  model::Model m = small_model(2);
+  const std::size_t np = m.points.size();
+  const auto n = static_cast<Eigen::Index>(3 * np);
+  const double bulk = kernels::bulk_modulus(m.material.grain.young, m.material.grain.poisson);
+  const double shear = kernels::shear_modulus(m.material.grain.young, m.material.grain.poisson);
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
+  std::vector<double> nodal(np, 0.0);
+  for (std::size_t z = 0; z < m.zones.size(); ++z) {
+    const std::uint32_t q[4] = {m.zones.n0[z], m.zones.n1[z], m.zones.n2[z], m.zones.n3[z]};
+    std::array<Eigen::Vector3d, 4> p;
+    for (int l = 0; l < 4; ++l) p[l] = {m.points.x[q[l]], m.points.y[q[l]], m.points.z[q[l]]};
+    kernels::TetGradients t;
+    REQUIRE(kernels::tet_gradients(p, t));
+    const auto kz = kernels::zone_stiffness_contribution(t, bulk, shear);
+    for (int l = 0; l < 4; ++l) nodal[q[l]] += kz[l];
+    for (int b = 0; b < 4; ++b) {
+      for (int j = 0; j < 3; ++j) {
+        std::array<Eigen::Vector3d, 4> du;
+        for (auto& d : du) d.setZero();
+        du[b][j] = 1.0;
+        Eigen::Matrix3d strain, spin, stress = Eigen::Matrix3d::Zero();
+        kernels::strain_rotation_increment(t, du, strain, spin);
+        kernels::stress_update(stress, strain, spin, bulk, shear);
+        std::array<Eigen::Vector3d, 4> f;
+        kernels::nodal_forces(t, stress, f);
+        for (int a = 0; a < 4; ++a)
+          for (int i = 0; i < 3; ++i) k(3 * q[a] + i, 3 * q[b] + j) -= f[a][i];
+      }
+    }
+  }
+  const auto& c = m.contacts;
+  const double kn = m.material.contact.normal_stiffness, ks = m.material.contact.shear_stiffness;
+  REQUIRE(c.size() > 0);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::array<double, 3> normal = m.contact_normal(i);
+    const Eigen::Vector3d nn(normal[0], normal[1], normal[2]);
+    const Eigen::Matrix3d spring =
+        c.area[i] * (kn * nn * nn.transpose() + ks * (Eigen::Matrix3d::Identity() - nn * nn.transpose()));
+    const std::uint32_t ends[2] = {c.a[i], c.b0[i]};
+    for (int r = 0; r < 2; ++r)
+      for (int q = 0; q < 2; ++q)
+        k.block<3, 3>(3 * ends[r], 3 * ends[q]) += (r == q ? 1.0 : -1.0) * spring;
+    nodal[c.a[i]] += std::max(kn, ks) * c.area[i];
+    nodal[c.b0[i]] += std::max(kn, ks) * c.area[i];
+  }
+  Eigen::VectorXd root(n);
+  for (Eigen::Index i = 0; i < n; ++i) root[i] = 1.0 / std::sqrt(nodal[static_cast<std::size_t>(i / 3)]);
+  const Eigen::MatrixXd a = root.asDiagonal() * k * root.asDiagonal();
+  const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a, Eigen::EigenvaluesOnly)
+                           .eigenvalues()
+                           .maxCoeff();
+  solver::Settings settings;
+  settings.mass_bound = solver::MassBound::measured;
+  solver::Solver s(m, settings, {});
+  INFO("dense " << exact << ", Lanczos " << s.scaled_eigenvalue(60));
+  CHECK(exact < 4.0);  // the worst-case bound holds
+  CHECK(s.scaled_eigenvalue(60) == Approx(exact).epsilon(1e-6));
+  // The masses are scaled to the measured value with its margin of 10 %: m = (lambda / 2) k
+  // (at the default safety 0.5, where the worst case gives m = 2 k).
+  CHECK(s.eigenvalue_bound() == Approx(1.1 * exact).epsilon(1e-3));
+  for (std::size_t i = 0; i < np; ++i)
+    CHECK(m.points.mass[i] == Approx(0.5 * s.eigenvalue_bound() * nodal[i]).epsilon(1e-9));
 }
 
 TEST_CASE("Impossible parameters are rejected before cycling", "[solver][fast]") {

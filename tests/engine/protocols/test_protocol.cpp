@@ -1,0 +1,101 @@
+// Tests of engine/protocols/protocol: the adaptive loading rate and the snapshot ladder.
+
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/protocols/protocol.hpp"
+
+using namespace gbm;
+
+namespace {
+
+protocols::AdaptiveRate adaptive() {
+  protocols::AdaptiveRate a;
+  a.on = true;
+  a.min_strain_rate = 5e-8;
+  a.ratio_target = 0.02;
+  a.crack_target = 1e-5;
+  a.sample_interval = 10;
+  return a;
+}
+
+/// One record of 100 cycles with ten ratio samples of `ratio` and `cracks` new cracks.
+void record(protocols::RateController& r, double ratio, std::size_t cracks) {
+  for (int k = 0; k < 10; ++k) r.sample(ratio);
+  r.update(cracks, 100);
+}
+
+}  // namespace
+
+TEST_CASE("A fixed rate stays at strain_rate and samples once per record", "[protocols][fast]") {
+  protocols::RateController r(protocols::AdaptiveRate{}, 1e-7, 1000);
+  CHECK(r.rate() == 1e-7);
+  CHECK(r.sample_cycles(100) == 100);
+  record(r, 0.5, 900);
+  CHECK(r.rate() == 1e-7);
+  CHECK(r.mean_ratio() == Approx(0.5));
+}
+
+TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or cracks rise",
+          "[protocols][fast]") {
+  protocols::RateController r(adaptive(), 8e-7, 100000);
+  CHECK(r.sample_cycles(100) == 10);
+  CHECK(r.sample_cycles(5) == 5);
+  // It starts at the floor and climbs by at most 1.25 per record while the specimen is calm.
+  CHECK(r.rate() == 5e-8);
+  record(r, 0.0, 0);
+  CHECK(r.rate() == Approx(6.25e-8));
+  for (int k = 0; k < 30; ++k) record(r, 0.001, 0);
+  CHECK(r.rate() == 8e-7);  // capped at strain_rate
+  // A ratio four times the target halves the rate (sqrt(1/4)), and no more than that.
+  record(r, 0.08, 0);
+  CHECK(r.rate() == Approx(4e-7));
+  record(r, 10.0, 0);
+  CHECK(r.rate() == Approx(2e-7));
+  // At the target it holds.
+  record(r, 0.02, 0);
+  CHECK(r.rate() == Approx(2e-7));
+  // Cracking faster than the target slows it even when the ratio is low: 4e-5 of the
+  // sub-contacts per cycle (400 in 100 cycles of 100,000) is four times the target.
+  record(r, 0.001, 400);
+  CHECK(r.rate() == Approx(1e-7));
+  // It never goes below the floor.
+  for (int k = 0; k < 10; ++k) record(r, 1.0, 100000);
+  CHECK(r.rate() == 5e-8);
+  // A record without samples changes nothing.
+  r.update(0, 100);
+  CHECK(r.rate() == 5e-8);
+}
+
+TEST_CASE("Impossible adaptive settings are reported with key, value and range",
+          "[protocols][fast]") {
+  auto problems = [](const protocols::AdaptiveRate& a, double rate, double displacement) {
+    std::vector<Diagnostic> d;
+    protocols::check_adaptive(d, a, rate, displacement, 100);
+    return d;
+  };
+  CHECK(problems(adaptive(), 1e-7, 0).empty());
+  protocols::AdaptiveRate off;
+  off.min_strain_rate = -1;  // ignored while off
+  CHECK(problems(off, 1e-7, 0).empty());
+  auto a = adaptive();
+  a.min_strain_rate = 2e-7;
+  auto d = problems(a, 1e-7, 0);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0].key == "protocol.min_strain_rate");
+  CHECK(d[0].range.find("strain_rate") != std::string::npos);
+  a = adaptive();
+  a.ratio_target = 0;
+  a.crack_target = 2;
+  a.sample_interval = 200;
+  d = problems(a, 1e-7, 0);
+  REQUIRE(d.size() == 3);
+  CHECK(d[0].key == "protocol.ratio_target");
+  CHECK(d[1].key == "protocol.crack_target");
+  CHECK(d[2].key == "protocol.ratio_interval");
+  d = problems(adaptive(), 1e-7, 1e-9);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0].key == "protocol.rate_control");
+}
