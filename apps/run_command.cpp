@@ -49,8 +49,15 @@ class ScopeTimer {
 /// Streams a protocol's output into the run folder, and times it.
 class FolderObserver : public protocols::Observer {
  public:
-  FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress, std::size_t stress)
-      : w_(w), m_(m), progress_(progress), stress_column_(stress) {}
+  /// @param stress, tensile, shear the record columns of the stress and the two crack counts
+  FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress, std::size_t stress,
+                 std::size_t tensile, std::size_t shear)
+      : w_(w),
+        m_(m),
+        progress_(progress),
+        stress_column_(stress),
+        tensile_column_(tensile),
+        shear_column_(shear) {}
 
   /// Seconds spent writing records, cracks and snapshots.
   double output_seconds() const { return output_s_; }
@@ -62,7 +69,7 @@ class FolderObserver : public protocols::Observer {
     if (progress_ && records_ % 20 == 0) {
       std::cerr << fmt::format("gbm run: cycle {:.0f}, stress {:.3f} MPa, cracks {:.0f}\n", row[0],
                                row[stress_column_] * 1e-6,
-                               row[row.size() - 3] + row[row.size() - 2]);
+                               row[tensile_column_] + row[shear_column_]);
     }
   }
 
@@ -129,7 +136,7 @@ class FolderObserver : public protocols::Observer {
   io::ResultsWriter& w_;
   const model::Model& m_;
   bool progress_;
-  std::size_t stress_column_;
+  std::size_t stress_column_, tensile_column_, shear_column_;
   std::size_t records_ = 0;
   double output_s_ = 0;
 };
@@ -156,13 +163,15 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
 
   const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
   const auto columns = ucs ? protocols::ucs_columns() : protocols::brazilian_columns();
-  std::size_t stress_column = 0;
+  std::size_t stress_column = 0, tensile_column = 0, shear_column = 0;
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (columns[i].first == (ucs ? "axial_stress" : "tensile_stress")) stress_column = i;
+    if (columns[i].first == "cracks_tensile") tensile_column = i;
+    if (columns[i].first == "cracks_shear") shear_column = i;
   }
   io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build,
                            ucs ? "ucs" : "brazilian");
-  FolderObserver observer(writer, m, progress, stress_column);
+  FolderObserver observer(writer, m, progress, stress_column, tensile_column, shear_column);
   std::vector<std::pair<std::string, io::SummaryValue>> summary;
   summary.emplace_back("scene", scene.name);
   summary.emplace_back("protocol", std::string(ucs ? "ucs" : "brazilian"));

@@ -130,13 +130,21 @@ inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
     double* x[3] = {&v.x[i], &v.y[i], &v.z[i]};
     double* vel[3] = {&v.vx[i], &v.vy[i], &v.vz[i]};
     double* du[3] = {&v.dux[i], &v.duy[i], &v.duz[i]};
-    double unbalanced[3] = {0.0, 0.0, 0.0};
-    for (int d = 0; d < 3; ++d) {
-      const double f = force[d];
-      if (drives[d] == 0) {
-        unbalanced[d] = f;
-        integrate_component(*x[d], *vel[d], *du[d], f, v.inverse_mass[i], v.dt, v.alpha);
-      } else {
+    double unbalanced[3] = {force[0], force[1], force[2]};
+    const double inverse_mass = v.inverse_mass[i];
+    if ((drives[0] | drives[1] | drives[2]) == 0) {
+      // A free grid point (almost all of them): the three components straight through.
+      integrate_component(v.x[i], v.vx[i], v.dux[i], force[0], inverse_mass, v.dt, v.alpha);
+      integrate_component(v.y[i], v.vy[i], v.duy[i], force[1], inverse_mass, v.dt, v.alpha);
+      integrate_component(v.z[i], v.vz[i], v.duz[i], force[2], inverse_mass, v.dt, v.alpha);
+    } else {
+      for (int d = 0; d < 3; ++d) {
+        const double f = force[d];
+        if (drives[d] == 0) {
+          integrate_component(*x[d], *vel[d], *du[d], f, inverse_mass, v.dt, v.alpha);
+          continue;
+        }
+        unbalanced[d] = 0.0;
         const double prescribed = d == 0 ? v.drive_vx[i] : d == 1 ? v.drive_vy[i] : v.drive_vz[i];
         *vel[d] = prescribed;
         *du[d] = prescribed * v.dt;

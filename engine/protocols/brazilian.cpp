@@ -130,16 +130,25 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
+    const double closure_before = closure;
+    double adaptive_closure = closure;
     for (long done = 0; done < n;) {
       const long k = std::min(sample, n - done);
+      if (spec.adaptive.on) {
+        // The strips move to the new rate in equal steps over the record.
+        speed = rate.rate_within(done + k, n) * r.diameter;
+        drive_strips(speed, false);
+      }
+      const double t0 = solver.time();
       solver.cycle(k);
+      adaptive_closure += speed * (solver.time() - t0);
       rate.sample(solver.max_ratio());
       done += k;
     }
     // A fixed rate's closure is its speed times the time, as one product.
-    closure =
-        spec.adaptive.on ? closure + speed * (solver.time() - time_before) : speed * solver.time();
-    const double record_rate = speed / r.diameter;
+    closure = spec.adaptive.on ? adaptive_closure : speed * solver.time();
+    const double record_rate =
+        (closure - closure_before) / (solver.time() - time_before) / r.diameter;
     const std::size_t before = catalogue.size();
     catalogue.update(m, closure / r.diameter);
     // The right strip pushes in -x (its reaction is negative), the left in +x.
@@ -174,10 +183,6 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
     if (solver.cycles() >= spec.max_cycles) {
       r.stop_reason = "cycle limit";
       break;
-    }
-    if (spec.adaptive.on) {
-      speed = rate.rate() * r.diameter;
-      drive_strips(speed, false);
     }
   }
   r.tensile_strength = strength_factor * r.peak_load;

@@ -114,7 +114,14 @@ RateController::RateController(const AdaptiveRate& spec, double max_rate, std::s
     : spec_(spec),
       max_rate_(max_rate),
       sub_contacts_(static_cast<double>(std::max<std::size_t>(sub_contacts, 1))),
-      rate_(spec.on ? spec.min_strain_rate : max_rate) {}
+      previous_(spec.on ? spec.min_strain_rate : max_rate),
+      rate_(previous_) {}
+
+double RateController::rate_within(long done, long n) const {
+  if (!spec_.on || n <= 0) return rate_;
+  const double f = std::clamp(static_cast<double>(done) / static_cast<double>(n), 0.0, 1.0);
+  return previous_ + (rate_ - previous_) * f;
+}
 
 long RateController::sample_cycles(long record_interval) const {
   return spec_.on ? std::min(spec_.sample_interval, record_interval) : record_interval;
@@ -131,6 +138,7 @@ void RateController::update(std::size_t new_cracks, long cycles) {
   sum_ = 0;
   samples_ = 0;
   if (!spec_.on) return;
+  previous_ = rate_;
   constexpr double fastest = 1.25, slowest = 0.5;
   double factor = last_mean_ > 0 ? std::sqrt(spec_.ratio_target / last_mean_) : fastest;
   const double crack_rate =

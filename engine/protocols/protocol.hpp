@@ -70,19 +70,22 @@ class SnapshotLadder {
 };
 
 /// Adaptive loading rate (docs/protocols.md, "Adaptive loading rate"). With `on`, the rate of a
-/// loading protocol follows how far the specimen is from equilibrium and how fast it cracks:
+/// loading protocol follows how fast the specimen cracks and how far it is from equilibrium:
 /// - the paper's unbalanced-force ratio (Eq. 9) is sampled every `sample_interval` cycles;
-/// - at every record the rate is multiplied by min(sqrt(ratio_target / mean sampled ratio),
-///   sqrt(crack_target / crack rate)), the crack rate being the sub-contacts broken per cycle over
-///   the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25] and the
-///   rate to [min_strain_rate, the protocol's strain_rate].
-/// While the specimen is elastic and near equilibrium the rate climbs to its maximum; where cracks
-/// form or run it falls, by at most half per record, towards the minimum. It starts at the minimum.
+/// - at every record the rate is multiplied by min(sqrt(crack_target / crack rate),
+///   sqrt(ratio_target / mean sampled ratio)), the crack rate being the sub-contacts broken per
+///   cycle over the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25]
+///   and the rate to [min_strain_rate, the protocol's strain_rate];
+/// - the platens reach the new rate in equal steps at the samples of the next record, not at once,
+///   so that the change itself does not shake the specimen.
+/// While the specimen is elastic the rate climbs to its maximum; once cracks form it follows the
+/// crack target, and where they run away (or the ratio rises above its target) it falls, by at
+/// most half per record, towards the minimum. It starts at the minimum.
 struct AdaptiveRate {
   bool on = false;
   double min_strain_rate = 5e-8;  ///< the smallest rate (1/s; per cycle in quasi-static mode)
-  double ratio_target = 0.02;     ///< the mean Eq. 9 ratio the rate is servoed to
-  double crack_target = 1e-5;     ///< sub-contacts broken per cycle, as a fraction of all
+  double crack_target = 6e-6;     ///< sub-contacts broken per cycle, as a fraction of all
+  double ratio_target = 0.1;      ///< the mean sampled Eq. 9 ratio above which the rate falls
   long sample_interval = 10;      ///< cycles between ratio samples
 };
 
@@ -92,8 +95,11 @@ class RateController {
   /// @param[in] max_rate the protocol's strain_rate: the fixed rate, or the adaptive maximum
   /// @param[in] sub_contacts the model's sub-contacts (the crack rate's reference)
   RateController(const AdaptiveRate& spec, double max_rate, std::size_t sub_contacts);
-  /// Strain rate for the next record (1/s; per cycle in quasi-static mode).
+  /// Strain rate the last update chose (1/s; per cycle in quasi-static mode).
   double rate() const { return rate_; }
+  /// Strain rate of the sample chunk ending `done` cycles into a record of `n` cycles: the
+  /// previous record's rate moved towards rate() in equal steps (rate() itself when fixed).
+  double rate_within(long done, long n) const;
   /// Cycles between calls to sample() within a record: the record itself when fixed.
   long sample_cycles(long record_interval) const;
   /// One ratio sample (the Eq. 9 ratio of a measuring cycle).
@@ -108,6 +114,7 @@ class RateController {
   AdaptiveRate spec_;
   double max_rate_;
   double sub_contacts_;
+  double previous_;
   double rate_;
   double sum_ = 0;
   long samples_ = 0;

@@ -108,16 +108,25 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
+    const double closure_before = closure;
+    double adaptive_closure = closure;
     for (long done = 0; done < n;) {
       const long k = std::min(sample, n - done);
+      if (spec.adaptive.on) {
+        // The platens move to the new rate in equal steps over the record.
+        platen_speed = rate.rate_within(done + k, n) * gauges.height;
+        drive_platens(platen_speed);
+      }
+      const double t0 = solver.time();
       solver.cycle(k);
+      adaptive_closure += platen_speed * (solver.time() - t0);
       rate.sample(solver.max_ratio());
       done += k;
     }
     // A fixed rate's closure is its speed times the time, as one product.
-    closure = spec.adaptive.on ? closure + platen_speed * (solver.time() - time_before)
-                               : platen_speed * solver.time();
-    const double record_rate = platen_speed / gauges.height;
+    closure = spec.adaptive.on ? adaptive_closure : platen_speed * solver.time();
+    const double record_rate =
+        (closure - closure_before) / (solver.time() - time_before) / gauges.height;
     const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
     const std::size_t before = catalogue.size();
     catalogue.update(m, g.axial_strain);
@@ -162,10 +171,6 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     if (solver.cycles() >= spec.max_cycles) {
       r.stop_reason = "cycle limit";
       break;
-    }
-    if (spec.adaptive.on) {
-      platen_speed = rate.rate() * gauges.height;
-      drive_platens(platen_speed);
     }
   }
   r.cycles = solver.cycles();

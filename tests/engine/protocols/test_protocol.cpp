@@ -32,6 +32,7 @@ void record(protocols::RateController& r, double ratio, std::size_t cracks) {
 TEST_CASE("A fixed rate stays at strain_rate and samples once per record", "[protocols][fast]") {
   protocols::RateController r(protocols::AdaptiveRate{}, 1e-7, 1000);
   CHECK(r.rate() == 1e-7);
+  CHECK(r.rate_within(30, 100) == 1e-7);
   CHECK(r.sample_cycles(100) == 100);
   record(r, 0.5, 900);
   CHECK(r.rate() == 1e-7);
@@ -45,8 +46,13 @@ TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or c
   CHECK(r.sample_cycles(5) == 5);
   // It starts at the floor and climbs by at most 1.25 per record while the specimen is calm.
   CHECK(r.rate() == 5e-8);
+  CHECK(r.rate_within(50, 100) == 5e-8);
   record(r, 0.0, 0);
   CHECK(r.rate() == Approx(6.25e-8));
+  // Within the next record the platens get there in equal steps.
+  CHECK(r.rate_within(0, 100) == Approx(5e-8));
+  CHECK(r.rate_within(50, 100) == Approx(5.625e-8));
+  CHECK(r.rate_within(100, 100) == Approx(6.25e-8));
   for (int k = 0; k < 30; ++k) record(r, 0.001, 0);
   CHECK(r.rate() == 8e-7);  // capped at strain_rate
   // A ratio four times the target halves the rate (sqrt(1/4)), and no more than that.
