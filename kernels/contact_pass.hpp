@@ -293,6 +293,16 @@ inline std::uint8_t face_contact_pass(const FaceContactView& v, std::size_t face
   std::size_t first = v.contact_offsets[face_begin];
   std::size_t count = 0;
   for (std::size_t f = face_begin; f < face_end; ++f) {
+    // The side-B points of the next face belong to another grain than this face's: ask for their
+    // cache lines now (positions for its normal, increments for its sub-contacts).
+    if (f + 1 < face_end) {
+      for (std::uint32_t i = v.contact_offsets[f + 1]; i < v.contact_offsets[f + 2]; ++i) {
+        const std::uint32_t b = v.b[i];
+        for (const double* column : {v.x.data(), v.y.data(), v.z.data(), v.dux.data(),
+                                     v.duy.data(), v.duz.data()})
+          __builtin_prefetch(column + b);
+      }
+    }
     const double o[3] = {v.nx[f], v.ny[f], v.nz[f]};
     double n[3], w[3], inverse;
     face_normal(v, f, n);
