@@ -56,13 +56,15 @@ cohesion = "19.5507 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
 
-# The mechanical cycle (docs/solver.md): quasi-static with mass scaling, local damping 0.8; all
-# cores; no body force; contact search between grains that were not neighbours off (on an intact
-# specimen it would add unbonded edge and vertex contacts, see docs/solver.md).
+# The mechanical cycle (docs/solver.md): quasi-static with mass scaling to the measured largest
+# eigenvalue, local damping 0.7; all cores; no body force; contact search between grains that were
+# not neighbours off (on an intact specimen it would add unbonded edge and vertex contacts, see
+# docs/solver.md).
 [solver]
 mode = "quasi-static"
-damping = 0.8
+damping = 0.7
 safety = 0.5
+mass_bound = "measured"
 threads = 0
 serial = false
 gravity = [0, 0, 0]
@@ -72,12 +74,18 @@ skin = "0.1 mm"
 contact_gap = "0.05 mm"
 
 # The laboratory test that `gbm run` runs (docs/protocols.md): uniaxial compression between
-# frictionless platens at 1e-7 platen strain per cycle (the rate study on this specimen in
-# docs/protocols.md), stopped below 70 % of the peak or at 2 % strain; a record every 100 cycles;
+# frictionless platens at an adaptive rate (fast while the specimen is elastic, slower as it
+# cracks, 5e-8 per cycle where cracks run away: within 1 % of a fixed 5e-8 per cycle in a quarter
+# of its cycles), stopped below 70 % of the peak or at 2 % strain; a record every 100 cycles;
 # snapshots at 50 % and 100 % of the peak and at the end; the axial gauges 10 mm from the ends.
 [protocol]
 kind = "ucs"
-strain_rate = "1e-7 1/s"
+rate_control = "adaptive"
+max_strain_rate = "1e-6 1/s"
+min_strain_rate = "5e-8 1/s"
+crack_target = "1e-5 1/s"
+ratio_target = 0.1
+ratio_interval = 10
 platen_friction = false
 stop_fraction = 0.7
 strain_limit = 0.02

@@ -835,17 +835,17 @@ class SceneReader {
     }
     const bool ucs = scene.protocol == Scene::Protocol::ucs;
     if (ucs) {
-      check_keys(
-          t, path,
-          {"kind", "strain_rate", "displacement_per_cycle", "rate_control", "min_strain_rate",
-           "ratio_target", "crack_target", "ratio_interval", "platen_friction", "stop_fraction",
-           "strain_limit", "record_interval", "max_cycles", "snapshots", "gauge_end_offset"});
+      check_keys(t, path,
+                 {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
+                  "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
+                  "platen_friction", "stop_fraction", "strain_limit", "record_interval",
+                  "max_cycles", "snapshots", "gauge_end_offset"});
     } else {
-      check_keys(
-          t, path,
-          {"kind", "strain_rate", "displacement_per_cycle", "rate_control", "min_strain_rate",
-           "ratio_target", "crack_target", "ratio_interval", "platen_friction", "stop_fraction",
-           "strain_limit", "record_interval", "max_cycles", "contact_half_angle"});
+      check_keys(t, path,
+                 {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
+                  "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
+                  "platen_friction", "stop_fraction", "strain_limit", "record_interval",
+                  "max_cycles", "contact_half_angle"});
     }
     double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
     bool friction = false;
@@ -870,14 +870,35 @@ class SceneReader {
     std::optional<bool> adaptive;
     if (const auto control = read_choice(t, path, "rate_control", {"fixed", "adaptive"}))
       adaptive = *control == 1;
-    double min_rate = 0, ratio_target = 0;
+    double max_rate = 0, min_rate = 0, ratio_target = 0;
     std::int64_t ratio_interval = 0;
+    const bool has_max_rate = read_quantity(
+        t, path, "max_strain_rate",
+        {dimensions::rate,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+         "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"},
+        max_rate);
     const bool has_min_rate = read_quantity(
         t, path, "min_strain_rate",
         {dimensions::rate,
          {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-         "> 0 and <= strain_rate (per cycle in quasi-static mode)"},
+         "> 0 and <= max_strain_rate (per cycle in quasi-static mode)"},
         min_rate);
+    // A fixed rate or a displacement per cycle without rate_control means a fixed rate; with
+    // rate_control = "adaptive" they are contradictions.
+    if (!adaptive && (t.contains("strain_rate") || t.contains("displacement_per_cycle")))
+      adaptive = false;
+    if (adaptive && *adaptive) {
+      for (const char* key : {"strain_rate", "displacement_per_cycle"}) {
+        if (const toml::node* node = t.get(key)) {
+          report({&node->source(), child_path(path, key), written(*node), "",
+                  "absent with rate_control = \"adaptive\"",
+                  fmt::format("{} sets a fixed rate; an adaptive rate takes max_strain_rate and "
+                              "min_strain_rate (or set rate_control = \"fixed\")",
+                              key)});
+        }
+      }
+    }
     const bool has_target = read_quantity(
         t, path, "ratio_target",
         {dimensions::dimensionless,
@@ -919,6 +940,7 @@ class SceneReader {
       if (has_interval) spec.record_interval = static_cast<long>(interval);
       if (has_max) spec.max_cycles = static_cast<long>(max_cycles);
       if (adaptive) spec.adaptive.on = *adaptive;
+      if (has_max_rate) spec.adaptive.max_strain_rate = max_rate;
       if (has_min_rate) spec.adaptive.min_strain_rate = min_rate;
       if (has_target) spec.adaptive.ratio_target = ratio_target;
       if (has_crack_target) spec.adaptive.crack_target = crack_target;
@@ -927,22 +949,17 @@ class SceneReader {
     // Keys that bound each other: the adaptive floor and sample interval.
     auto check_adaptive = [&](const auto& spec) {
       if (const toml::node* node = t.get("min_strain_rate");
-          node && has_min_rate && spec.adaptive.min_strain_rate > spec.strain_rate) {
+          node && has_min_rate && spec.adaptive.min_strain_rate > spec.adaptive.max_strain_rate) {
         report({&node->source(), child_path(path, "min_strain_rate"), written(*node), "rate (1/s)",
-                "> 0 and <= strain_rate = " + display(spec.strain_rate, dimensions::rate),
-                "the adaptive rate's floor must not exceed its maximum, strain_rate"});
+                "> 0 and <= max_strain_rate = " +
+                    display(spec.adaptive.max_strain_rate, dimensions::rate),
+                "the adaptive rate's floor must not exceed its ceiling, max_strain_rate"});
       }
       if (const toml::node* node = t.get("ratio_interval");
           node && has_ratio_interval && spec.adaptive.sample_interval > spec.record_interval) {
         report({&node->source(), child_path(path, "ratio_interval"), written(*node), "cycles",
                 fmt::format(">= 1 and <= record_interval = {}", spec.record_interval),
                 "the ratio must be sampled at least once per record"});
-      }
-      if (const toml::node* node = t.get("rate_control");
-          node && spec.adaptive.on && spec.displacement_per_cycle > 0) {
-        report({&node->source(), child_path(path, "rate_control"), written(*node), "",
-                "\"fixed\" with displacement_per_cycle",
-                "an adaptive rate is a strain rate: give strain_rate, not displacement_per_cycle"});
       }
     };
     if (ucs) {

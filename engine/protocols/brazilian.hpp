@@ -29,10 +29,11 @@
 namespace gbm::protocols {
 
 struct BrazilianSpec {
-  /// Closure rate over the diameter (1/s; per cycle quasi-static); the largest one when adaptive.
-  double strain_rate = 1e-7;
-  /// Adaptive loading rate (protocol.hpp); off: the rate is strain_rate throughout.
+  /// Adaptive loading rate (protocol.hpp), on by default; off: the rate is fixed.
   AdaptiveRate adaptive;
+  /// The fixed closure rate over the diameter (1/s; per cycle quasi-static), when the rate is not
+  /// adaptive and displacement_per_cycle is 0.
+  double strain_rate = 1e-7;
   double displacement_per_cycle = 0;  ///< closure per cycle (m); overrides strain_rate when > 0
   double contact_half_angle = 0.0872664626;  ///< alpha (rad), 5 deg
   bool platen_friction = true;

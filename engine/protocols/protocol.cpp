@@ -110,11 +110,12 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
               ">= 1", "the test needs at least one cycle");
 }
 
-RateController::RateController(const AdaptiveRate& spec, double max_rate, std::size_t sub_contacts)
+RateController::RateController(const AdaptiveRate& spec, double fixed_rate,
+                               std::size_t sub_contacts)
     : spec_(spec),
-      max_rate_(max_rate),
+      max_rate_(spec.on ? spec.max_strain_rate : fixed_rate),
       sub_contacts_(static_cast<double>(std::max<std::size_t>(sub_contacts, 1))),
-      previous_(spec.on ? spec.min_strain_rate : max_rate),
+      previous_(spec.on ? spec.min_strain_rate : fixed_rate),
       rate_(previous_) {}
 
 double RateController::rate_within(long done, long n) const {
@@ -148,20 +149,24 @@ void RateController::update(std::size_t new_cracks, long cycles) {
       std::clamp(rate_ * std::clamp(factor, slowest, fastest), spec_.min_strain_rate, max_rate_);
 }
 
-void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a, double strain_rate,
+void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,
                     double displacement_per_cycle, long record_interval) {
   if (!a.on) return;
   check_value(d, !(displacement_per_cycle > 0), "protocol.rate_control", 1.0, "",
               "\"fixed\" with displacement_per_cycle",
-              "an adaptive rate is a strain rate: give strain_rate, not displacement_per_cycle");
-  check_value(d, a.min_strain_rate > 0 && a.min_strain_rate <= strain_rate,
+              "an adaptive rate is a strain rate: remove displacement_per_cycle");
+  check_value(d, a.max_strain_rate > 0 && a.max_strain_rate < 1e-2, "protocol.max_strain_rate",
+              a.max_strain_rate, "rate (1/s)", "> 0 and < 0.01",
+              "the adaptive rate's ceiling must be positive and small");
+  check_value(d, a.min_strain_rate > 0 && a.min_strain_rate <= a.max_strain_rate,
               "protocol.min_strain_rate", a.min_strain_rate, "rate (1/s)",
-              fmt::format("> 0 and <= strain_rate = {:g} 1/s", strain_rate),
-              "the adaptive rate's floor must be positive and not above its maximum");
+              fmt::format("> 0 and <= max_strain_rate = {:g} 1/s", a.max_strain_rate),
+              "the adaptive rate's floor must be positive and not above its ceiling");
   check_value(d, a.ratio_target > 0 && a.ratio_target < 1, "protocol.ratio_target", a.ratio_target,
-              "dimensionless", "> 0 and < 1", "the unbalanced-force ratio the rate is servoed to");
+              "dimensionless", "> 0 and < 1",
+              "the unbalanced-force ratio above which the rate falls");
   check_value(d, a.crack_target > 0 && a.crack_target < 1, "protocol.crack_target", a.crack_target,
-              "1/s (per cycle quasi-static)", "> 0 and < 1",
+              "rate (1/s; per cycle quasi-static)", "> 0 and < 1",
               "the share of sub-contacts allowed to break per cycle");
   check_value(d, a.sample_interval >= 1 && a.sample_interval <= record_interval,
               "protocol.ratio_interval", static_cast<double>(a.sample_interval), "cycles",

@@ -75,16 +75,20 @@ class SnapshotLadder {
 /// - at every record the rate is multiplied by min(sqrt(crack_target / crack rate),
 ///   sqrt(ratio_target / mean sampled ratio)), the crack rate being the sub-contacts broken per
 ///   cycle over the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25]
-///   and the rate to [min_strain_rate, the protocol's strain_rate];
+///   and the rate to [min_strain_rate, max_strain_rate];
 /// - the platens reach the new rate in equal steps at the samples of the next record, not at once,
 ///   so that the change itself does not shake the specimen.
 /// While the specimen is elastic the rate climbs to its maximum; once cracks form it follows the
 /// crack target, and where they run away (or the ratio rises above its target) it falls, by at
 /// most half per record, towards the minimum. It starts at the minimum.
+/// The defaults are the measured choice of docs/protocols.md: on the default specimen they give
+/// the UCS, E, Poisson's ratio and strain at peak of a fixed 5e-8 per cycle within 1 % in a quarter
+/// of its cycles.
 struct AdaptiveRate {
-  bool on = false;
+  bool on = true;
+  double max_strain_rate = 1e-6;  ///< the largest rate (1/s; per cycle in quasi-static mode)
   double min_strain_rate = 5e-8;  ///< the smallest rate (1/s; per cycle in quasi-static mode)
-  double crack_target = 6e-6;     ///< sub-contacts broken per cycle, as a fraction of all
+  double crack_target = 1e-5;     ///< sub-contacts broken per cycle, as a fraction of all
   double ratio_target = 0.1;      ///< the mean sampled Eq. 9 ratio above which the rate falls
   long sample_interval = 10;      ///< cycles between ratio samples
 };
@@ -92,9 +96,9 @@ struct AdaptiveRate {
 /// The rate of one loading protocol over its records: fixed, or adaptive (AdaptiveRate).
 class RateController {
  public:
-  /// @param[in] max_rate the protocol's strain_rate: the fixed rate, or the adaptive maximum
+  /// @param[in] fixed_rate the protocol's strain_rate, used when the rate is not adaptive
   /// @param[in] sub_contacts the model's sub-contacts (the crack rate's reference)
-  RateController(const AdaptiveRate& spec, double max_rate, std::size_t sub_contacts);
+  RateController(const AdaptiveRate& spec, double fixed_rate, std::size_t sub_contacts);
   /// Strain rate the last update chose (1/s; per cycle in quasi-static mode).
   double rate() const { return rate_; }
   /// Strain rate of the sample chunk ending `done` cycles into a record of `n` cycles: the
@@ -121,8 +125,8 @@ class RateController {
   double last_mean_ = 0;
 };
 
-/// The checks of an AdaptiveRate against the protocol's maximum rate; none when it is off.
-void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a, double strain_rate,
+/// The checks of an AdaptiveRate; none when it is off.
+void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,
                     double displacement_per_cycle, long record_interval);
 
 /// Adds a Diagnostic for `key` (value printed with %g) unless `ok`.

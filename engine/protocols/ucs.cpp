@@ -37,7 +37,7 @@ void validate(const UcsSpec& s) {
   std::vector<Diagnostic> d;
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
                 s.record_interval, s.max_cycles);
-  check_adaptive(d, s.adaptive, s.strain_rate, s.displacement_per_cycle, s.record_interval);
+  check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
   for (const double f : s.snapshot_fractions) {
     check_value(d, f > 0 && f <= 1, "protocol.snapshots", f, "dimensionless", "> 0 and <= 1",
                 "snapshots are taken at fractions of the peak");

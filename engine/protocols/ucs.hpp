@@ -32,11 +32,11 @@
 namespace gbm::protocols {
 
 struct UcsSpec {
-  /// Platen strain rate (1/s; per cycle in quasi-static mode), the largest one when the rate is
-  /// adaptive. Used unless displacement_per_cycle > 0.
-  double strain_rate = 1e-7;
-  /// Adaptive loading rate (protocol.hpp); off: the rate is strain_rate throughout.
+  /// Adaptive loading rate (protocol.hpp), on by default; off: the rate is fixed.
   AdaptiveRate adaptive;
+  /// The fixed platen strain rate (1/s; per cycle in quasi-static mode), when the rate is not
+  /// adaptive and displacement_per_cycle is 0.
+  double strain_rate = 1e-7;
   /// Closure of the platens per cycle (m); overrides strain_rate when > 0.
   double displacement_per_cycle = 0;
   bool platen_friction = false;

@@ -17,11 +17,13 @@ enum class MassBound {
 
 struct Settings {
   Mode mode = Mode::quasi_static;
-  double damping = 0.8;  ///< local damping factor alpha, in [0, 1)
-  double safety = 0.5;   ///< dynamic: fraction of the critical step; quasi-static: mass margin
+  /// Local damping factor alpha, in [0, 1): 0.7 (PFC's default; 3DEC's is 0.8) relaxes the
+  /// default specimen to equilibrium in fewer cycles (docs/solver.md, "Mass scaling and damping").
+  double damping = 0.7;
+  double safety = 0.5;  ///< dynamic: fraction of the critical step; quasi-static: mass margin
   /// Quasi-static: the eigenvalue bound the masses are scaled to; either way omega_max dt is at
   /// most 4 safety (sqrt(2) at the default 0.5).
-  MassBound mass_bound = MassBound::worst_case;
+  MassBound mass_bound = MassBound::measured;
   int threads = 0;      ///< worker threads; 0 = all hardware threads
   bool serial = false;  ///< run the stage table on the calling thread (no flow graph)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses

@@ -137,6 +137,9 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(solver.contact_search == solver_defaults.contact_search);
   CHECK(solver.skin == Approx(solver_defaults.skin));
   CHECK(solver.contact_gap == Approx(solver_defaults.contact_gap));
+  CHECK(solver.damping == 0.7);
+  CHECK(solver.mass_bound == gbm::solver::MassBound::measured);
+  CHECK(solver.mass_bound == solver_defaults.mass_bound);
 
   // [protocol] equals the UcsSpec defaults.
   const gbm::protocols::UcsSpec ucs_defaults;
@@ -151,6 +154,15 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(scene.ucs.max_cycles == ucs_defaults.max_cycles);
   CHECK(scene.ucs.snapshot_fractions == ucs_defaults.snapshot_fractions);
   CHECK(scene.ucs.gauges.end_offset == Approx(ucs_defaults.gauges.end_offset));
+  const auto& a = scene.ucs.adaptive;
+  CHECK(a.on);
+  CHECK(a.on == ucs_defaults.adaptive.on);
+  CHECK(a.max_strain_rate == Approx(1e-6));
+  CHECK(a.max_strain_rate == Approx(ucs_defaults.adaptive.max_strain_rate));
+  CHECK(a.min_strain_rate == Approx(ucs_defaults.adaptive.min_strain_rate));
+  CHECK(a.crack_target == Approx(ucs_defaults.adaptive.crack_target));
+  CHECK(a.ratio_target == Approx(ucs_defaults.adaptive.ratio_target));
+  CHECK(a.sample_interval == ucs_defaults.adaptive.sample_interval);
 }
 
 TEST_CASE("apps/scenes/ucs.toml is the built-in default scene's test", "[io][fast]") {
@@ -165,6 +177,13 @@ TEST_CASE("apps/scenes/ucs.toml is the built-in default scene's test", "[io][fas
   CHECK(u.material == d.material);
   CHECK(u.protocol == d.protocol);
   CHECK(u.ucs.strain_rate == d.ucs.strain_rate);
+  CHECK(u.ucs.adaptive.on == d.ucs.adaptive.on);
+  CHECK(u.ucs.adaptive.max_strain_rate == d.ucs.adaptive.max_strain_rate);
+  CHECK(u.ucs.adaptive.min_strain_rate == d.ucs.adaptive.min_strain_rate);
+  CHECK(u.ucs.adaptive.crack_target == d.ucs.adaptive.crack_target);
+  CHECK(u.ucs.adaptive.ratio_target == d.ucs.adaptive.ratio_target);
+  CHECK(u.solver.damping == d.solver.damping);
+  CHECK(u.solver.mass_bound == d.solver.mass_bound);
   CHECK(u.ucs.platen_friction == d.ucs.platen_friction);
   CHECK(u.ucs.stop_fraction == d.ucs.stop_fraction);
   CHECK(u.ucs.strain_limit == d.ucs.strain_limit);
@@ -255,28 +274,35 @@ TEST_CASE("impossible [solver] values are rejected with key, value, unit and ran
 TEST_CASE("the adaptive loading rate's keys map into the protocols and are range-checked",
           "[io][fast]") {
   const Scene u = parse_scene(
-      "[protocol]\nkind = \"ucs\"\nstrain_rate = \"8e-7 1/s\"\nrate_control = \"adaptive\"\n"
+      "[protocol]\nkind = \"ucs\"\nrate_control = \"adaptive\"\nmax_strain_rate = \"8e-7 1/s\"\n"
       "min_strain_rate = \"6e-8 1/s\"\nratio_target = 0.03\ncrack_target = \"2e-6 1/s\"\n"
       "ratio_interval = 20\n",
       "adaptive.toml");
   CHECK(u.ucs.adaptive.on);
-  CHECK(u.ucs.strain_rate == Approx(8e-7));
+  CHECK(u.ucs.adaptive.max_strain_rate == Approx(8e-7));
   CHECK(u.ucs.adaptive.min_strain_rate == Approx(6e-8));
   CHECK(u.ucs.adaptive.ratio_target == Approx(0.03));
   CHECK(u.ucs.adaptive.crack_target == Approx(2e-6));
   CHECK(u.ucs.adaptive.sample_interval == 20);
+  // A fixed strain rate (or a displacement per cycle) alone means a fixed rate.
+  const Scene f = parse_scene("[protocol]\nstrain_rate = \"2e-7 1/s\"\n", "f.toml");
+  CHECK_FALSE(f.ucs.adaptive.on);
+  CHECK(f.ucs.strain_rate == Approx(2e-7));
+  CHECK_FALSE(
+      parse_scene("[protocol]\ndisplacement_per_cycle = \"1 nm\"\n", "d.toml").ucs.adaptive.on);
+  // Adaptive by default.
+  CHECK(parse_scene("[protocol]\nkind = \"brazilian\"\n", "b.toml").brazilian.adaptive.on);
   const Scene b = parse_scene(
       "[protocol]\nkind = \"brazilian\"\nrate_control = \"fixed\"\nmin_strain_rate = "
       "\"1e-8 1/s\"\n",
       "b.toml");
   CHECK_FALSE(b.brazilian.adaptive.on);
   CHECK(b.brazilian.adaptive.min_strain_rate == Approx(1e-8));
-  SECTION("a floor above the maximum") {
-    const auto d = problem_of(
-        "[protocol]\nstrain_rate = \"1e-7 1/s\"\nrate_control = \"adaptive\"\n"
-        "min_strain_rate = \"2e-7 1/s\"\n");
-    check_problem(d, "protocol.min_strain_rate", 4);
-    CHECK(d.range.find("strain_rate") != std::string::npos);
+  SECTION("a floor above the ceiling") {
+    const auto d =
+        problem_of("[protocol]\nmax_strain_rate = \"1e-7 1/s\"\nmin_strain_rate = \"2e-7 1/s\"\n");
+    check_problem(d, "protocol.min_strain_rate", 3);
+    CHECK(d.range.find("max_strain_rate") != std::string::npos);
   }
   SECTION("a sample interval longer than the record interval") {
     check_problem(problem_of("[protocol]\nrecord_interval = 50\nratio_interval = 60\n"),
@@ -285,10 +311,10 @@ TEST_CASE("the adaptive loading rate's keys map into the protocols and are range
   SECTION("a ratio target of 1") {
     check_problem(problem_of("[protocol]\nratio_target = 1\n"), "protocol.ratio_target", 2, false);
   }
-  SECTION("an adaptive displacement per cycle") {
-    check_problem(problem_of("[protocol]\ndisplacement_per_cycle = \"1 nm\"\n"
-                             "rate_control = \"adaptive\"\n"),
-                  "protocol.rate_control", 3, false);
+  SECTION("a fixed rate with an adaptive one") {
+    check_problem(problem_of("[protocol]\nrate_control = \"adaptive\"\n"
+                             "strain_rate = \"1e-7 1/s\"\n"),
+                  "protocol.strain_rate", 3, false);
   }
   SECTION("an unknown rate control") {
     check_problem(problem_of("[protocol]\nrate_control = \"servo\"\n"), "protocol.rate_control", 2,

@@ -14,6 +14,7 @@ namespace {
 protocols::AdaptiveRate adaptive() {
   protocols::AdaptiveRate a;
   a.on = true;
+  a.max_strain_rate = 8e-7;
   a.min_strain_rate = 5e-8;
   a.ratio_target = 0.02;
   a.crack_target = 1e-5;
@@ -30,7 +31,9 @@ void record(protocols::RateController& r, double ratio, std::size_t cracks) {
 }  // namespace
 
 TEST_CASE("A fixed rate stays at strain_rate and samples once per record", "[protocols][fast]") {
-  protocols::RateController r(protocols::AdaptiveRate{}, 1e-7, 1000);
+  protocols::AdaptiveRate fixed;
+  fixed.on = false;
+  protocols::RateController r(fixed, 1e-7, 1000);
   CHECK(r.rate() == 1e-7);
   CHECK(r.rate_within(30, 100) == 1e-7);
   CHECK(r.sample_cycles(100) == 100);
@@ -41,7 +44,7 @@ TEST_CASE("A fixed rate stays at strain_rate and samples once per record", "[pro
 
 TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or cracks rise",
           "[protocols][fast]") {
-  protocols::RateController r(adaptive(), 8e-7, 100000);
+  protocols::RateController r(adaptive(), 1e-7, 100000);  // the fixed rate is not used
   CHECK(r.sample_cycles(100) == 10);
   CHECK(r.sample_cycles(5) == 5);
   // It starts at the floor and climbs by at most 1.25 per record while the specimen is calm.
@@ -54,7 +57,7 @@ TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or c
   CHECK(r.rate_within(50, 100) == Approx(5.625e-8));
   CHECK(r.rate_within(100, 100) == Approx(6.25e-8));
   for (int k = 0; k < 30; ++k) record(r, 0.001, 0);
-  CHECK(r.rate() == 8e-7);  // capped at strain_rate
+  CHECK(r.rate() == 8e-7);  // capped at max_strain_rate
   // A ratio four times the target halves the rate (sqrt(1/4)), and no more than that.
   record(r, 0.08, 0);
   CHECK(r.rate() == Approx(4e-7));
@@ -77,31 +80,35 @@ TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or c
 
 TEST_CASE("Impossible adaptive settings are reported with key, value and range",
           "[protocols][fast]") {
-  auto problems = [](const protocols::AdaptiveRate& a, double rate, double displacement) {
+  auto problems = [](const protocols::AdaptiveRate& a, double displacement) {
     std::vector<Diagnostic> d;
-    protocols::check_adaptive(d, a, rate, displacement, 100);
+    protocols::check_adaptive(d, a, displacement, 100);
     return d;
   };
-  CHECK(problems(adaptive(), 1e-7, 0).empty());
+  CHECK(problems(adaptive(), 0).empty());
   protocols::AdaptiveRate off;
+  off.on = false;
   off.min_strain_rate = -1;  // ignored while off
-  CHECK(problems(off, 1e-7, 0).empty());
+  CHECK(problems(off, 0).empty());
   auto a = adaptive();
-  a.min_strain_rate = 2e-7;
-  auto d = problems(a, 1e-7, 0);
+  a.min_strain_rate = 9e-7;
+  auto d = problems(a, 0);
   REQUIRE(d.size() == 1);
   CHECK(d[0].key == "protocol.min_strain_rate");
-  CHECK(d[0].range.find("strain_rate") != std::string::npos);
+  CHECK(d[0].range.find("max_strain_rate") != std::string::npos);
   a = adaptive();
+  a.max_strain_rate = 0.5;
+  a.min_strain_rate = 1e-8;
   a.ratio_target = 0;
   a.crack_target = 2;
   a.sample_interval = 200;
-  d = problems(a, 1e-7, 0);
-  REQUIRE(d.size() == 3);
-  CHECK(d[0].key == "protocol.ratio_target");
-  CHECK(d[1].key == "protocol.crack_target");
-  CHECK(d[2].key == "protocol.ratio_interval");
-  d = problems(adaptive(), 1e-7, 1e-9);
+  d = problems(a, 0);
+  REQUIRE(d.size() == 4);
+  CHECK(d[0].key == "protocol.max_strain_rate");
+  CHECK(d[1].key == "protocol.ratio_target");
+  CHECK(d[2].key == "protocol.crack_target");
+  CHECK(d[3].key == "protocol.ratio_interval");
+  d = problems(adaptive(), 1e-9);
   REQUIRE(d.size() == 1);
   CHECK(d[0].key == "protocol.rate_control");
 }

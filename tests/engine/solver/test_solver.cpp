@@ -196,8 +196,7 @@ TEST_CASE("Compression between platens relaxes towards equilibrium", "[solver][f
   CHECK(top.z() == Approx(-bottom.z()).epsilon(1e-3));
 }
 
-TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K",
-          "[solver][fast]") {
+TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K", "[solver][fast]") {
   // Two bonded grains: the dense stiffness of their zones (tetrahedron.hpp's reference functions)
   // and twin-pair springs kn n n^T + ks (I - n n^T) per unit area, against the solver's Lanczos
   // estimate; and masses scaled to it.
@@ -238,7 +237,8 @@ TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K",
     const std::array<double, 3> normal = m.contact_normal(i);
     const Eigen::Vector3d nn(normal[0], normal[1], normal[2]);
     const Eigen::Matrix3d spring =
-        c.area[i] * (kn * nn * nn.transpose() + ks * (Eigen::Matrix3d::Identity() - nn * nn.transpose()));
+        c.area[i] *
+        (kn * nn * nn.transpose() + ks * (Eigen::Matrix3d::Identity() - nn * nn.transpose()));
     const std::uint32_t ends[2] = {c.a[i], c.b0[i]};
     for (int r = 0; r < 2; ++r)
       for (int q = 0; q < 2; ++q)
@@ -247,7 +247,8 @@ TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K",
     nodal[c.b0[i]] += std::max(kn, ks) * c.area[i];
   }
   Eigen::VectorXd root(n);
-  for (Eigen::Index i = 0; i < n; ++i) root[i] = 1.0 / std::sqrt(nodal[static_cast<std::size_t>(i / 3)]);
+  for (Eigen::Index i = 0; i < n; ++i)
+    root[i] = 1.0 / std::sqrt(nodal[static_cast<std::size_t>(i / 3)]);
   const Eigen::MatrixXd a = root.asDiagonal() * k * root.asDiagonal();
   const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a, Eigen::EigenvaluesOnly)
                            .eigenvalues()
@@ -312,8 +313,13 @@ geometry::Mesh separated_cubes() {
   for (int k = 0; k < 2; ++k) {
     geometry::ConvexPolyhedronSpec cube;
     const double z0 = k * (e + gap);
+    // The upper cube is shifted by a quarter edge in x and y, so that its lower corners lie over
+    // the inside of the lower cube's top face (a corner exactly over the rim of the other face is
+    // found or missed by the nanometres the cube bulges under its load).
+    const double shift = k * 0.25 * e;
     for (int c = 0; c < 8; ++c) {
-      cube.vertices.emplace_back((c & 1) * e, ((c >> 1) & 1) * e, z0 + ((c >> 2) & 1) * e);
+      cube.vertices.emplace_back(shift + (c & 1) * e, shift + ((c >> 1) & 1) * e,
+                                 z0 + ((c >> 2) & 1) * e);
     }
     spec.domain.polyhedra.push_back(cube);
   }
