@@ -38,21 +38,21 @@ iterations = 40
 mode = "fan"
 
 # Material calibrated to the paper's Table 1 by gbm calibrate, on small specimens and then on the
-# default ones (docs/protocols.md): E 12.03 GPa, Poisson 0.253, UCS 51.0 MPa (52.3 MPa at the
-# calibration's 2e-7 per cycle), Brazilian strength 3.60 MPa. The paper's own Table 2 values were:
-# grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
+# default ones (docs/protocols.md), with the adaptive rate, damping 0.7 and the measured mass
+# bound: E 11.99 GPa, Poisson 0.264, UCS 51.98 MPa, Brazilian strength 3.25 MPa. The paper's own
+# Table 2 values were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
 # Grain material: linear elastic.
 [material.grain]
-young = "13.1597 GPa"
+young = "13.0391 GPa"
 poisson = 0.27
 density = "2188 kg/m3"
 
 # Sub-contacts between grains: springs per unit area, tension cut-off, Coulomb slip with cohesion.
 [material.contact]
-normal_stiffness = "43.8655 GPa/mm"
-shear_stiffness = "21.9328 GPa/mm"
-tensile_strength = "4.31291 MPa"
-cohesion = "19.5507 MPa"
+normal_stiffness = "43.4635 GPa/mm"
+shear_stiffness = "21.7318 GPa/mm"
+tensile_strength = "4.2191 MPa"
+cohesion = "20.3566 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
 

@@ -9,7 +9,7 @@ namespace gbm::model {
 
 /// Linear-elastic grain material.
 struct GrainMaterial {
-  double young = 13.1597e9;  ///< Young's modulus E (Pa)
+  double young = 13.0391e9;  ///< Young's modulus E (Pa)
   double poisson = 0.27;     ///< Poisson's ratio nu (-), in (-1, 0.5)
   double density = 2188.0;   ///< density (kg/m3)
   bool operator==(const GrainMaterial&) const = default;
@@ -17,10 +17,10 @@ struct GrainMaterial {
 
 /// Sub-contact (grain interface) material: springs with a Coulomb slip law and tension cut-off.
 struct ContactMaterial {
-  double normal_stiffness = 43.8655e12;            ///< Kn (Pa/m); 43.8655 GPa/mm
-  double shear_stiffness = 21.9328e12;             ///< Ks (Pa/m)
-  double tensile_strength = 4.31291e6;             ///< T (Pa)
-  double cohesion = 19.5507e6;                     ///< c (Pa)
+  double normal_stiffness = 43.4635e12;            ///< Kn (Pa/m); 43.4635 GPa/mm
+  double shear_stiffness = 21.7318e12;             ///< Ks (Pa/m)
+  double tensile_strength = 4.2191e6;             ///< T (Pa)
+  double cohesion = 20.3566e6;                     ///< c (Pa)
   double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
   double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg
   bool operator==(const ContactMaterial&) const = default;

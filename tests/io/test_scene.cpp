@@ -109,16 +109,16 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
 
   const gbm::model::Material material_defaults;
   const auto& grain = scene.material.grain;
-  CHECK(grain.young == Approx(13.1597e9));
+  CHECK(grain.young == Approx(13.0391e9));
   CHECK(grain.young == Approx(material_defaults.grain.young));
   CHECK(grain.poisson == Approx(0.27));
   CHECK(grain.density == Approx(2188.0));
   const auto& contact = scene.material.contact;
-  CHECK(contact.normal_stiffness == Approx(43.8655e12));
+  CHECK(contact.normal_stiffness == Approx(43.4635e12));
   CHECK(contact.normal_stiffness == Approx(material_defaults.contact.normal_stiffness));
-  CHECK(contact.shear_stiffness == Approx(21.9328e12));
-  CHECK(contact.tensile_strength == Approx(4.31291e6));
-  CHECK(contact.cohesion == Approx(19.5507e6));
+  CHECK(contact.shear_stiffness == Approx(21.7318e12));
+  CHECK(contact.tensile_strength == Approx(4.2191e6));
+  CHECK(contact.cohesion == Approx(20.3566e6));
   CHECK(contact.friction == Approx(27.0 * degree));
   CHECK(contact.friction == Approx(material_defaults.contact.friction));
   CHECK(contact.residual_friction == Approx(6.0 * degree));
