@@ -27,9 +27,6 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
-#include "kernels/contact_pass.hpp"
-#include "kernels/point_pass.hpp"
-#include "kernels/zone_pass.hpp"
 
 namespace {
 
@@ -255,6 +252,11 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
       out += fmt::format("{}\"{}\": {:.4f}", i ? ", " : "", stage_names[i], median(values[i]));
     return out + "}";
   };
+  auto stage_value = [&](const std::vector<std::vector<double>>& values, const std::string& name) {
+    for (std::size_t i = 0; i < stage_names.size(); ++i)
+      if (stage_names[i] == name) return median(values[i]);
+    return 0.0;
+  };
   std::string runs = "{";
   for (std::size_t i = 0; i < stage_names.size(); ++i)
     runs += fmt::format("{}\"{}\": {}", i ? ", " : "", stage_names[i], stage_runs[i]);
@@ -300,6 +302,12 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
       << fmt::format("  \"stage_ms_per_cycle_1\": {},\n", stage_json(stage_ms_1))
       << fmt::format("  \"stage_runs\": {},\n", runs)
       << fmt::format(
+             "  \"stage_ns_per_item_1\": {{\"zones\": {:.2f}, \"sub_contacts\": {:.2f}, "
+             "\"grid_points\": {:.2f}}},\n",
+             1e6 * stage_value(stage_ms_1, "zones") / zones,
+             1e6 * stage_value(stage_ms_1, "sub_contacts") / contacts,
+             1e6 * stage_value(stage_ms_1, "grid_points") / points)
+      << fmt::format(
              "  \"bytes_per_cycle\": {:.0f},\n  \"bytes_per_plain_cycle\": {},\n  "
              "\"bytes_per_measured_cycle\": {},\n",
              bytes, bytes_plain, bytes_measured)
@@ -327,165 +335,6 @@ int triad_benchmark(int threads, int log2_elements, int repeat) {
                              triad_bandwidth(t, log2_elements, repeat), t < threads ? "," : "");
   }
   std::cout << "}\n";
-  return 0;
-}
-
-/// Each pass of the cycle alone, on one thread, over the whole bonded default model (the kernels
-/// the solver wires into stages, with the solver's scratch columns built here): ns per item, items
-/// per second. The increments are a small random field, so every item does its full arithmetic.
-int kernels_benchmark(int grains, int repeat) {
-  namespace k = gbm::kernels;
-  gbm::io::Scene scene = gbm::io::default_scene();
-  scene.specimen.grains.count = grains;
-  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
-      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
-  gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
-  const std::size_t np = m.points.size(), nz = m.zones.size(), nc = m.contacts.size();
-  std::vector<double> dux(np), duy(np), duz(np), zfx(np), zfy(np), zfz(np), zap(np);
-  for (std::size_t i = 0; i < np; ++i) {
-    dux[i] = 1e-12 * static_cast<double>(i % 7);
-    duy[i] = -1e-12 * static_cast<double>(i % 5);
-    duz[i] = 1e-12 * static_cast<double>(i % 3);
-  }
-  std::vector<std::uint8_t> status(nz), event(nc);
-  const double bulk = gbm::kernels::bulk_modulus(m.material.grain.young, m.material.grain.poisson);
-  const double shear =
-      gbm::kernels::shear_modulus(m.material.grain.young, m.material.grain.poisson);
-  std::vector<double> grain_bulk(m.grains.size(), bulk), grain_shear(m.grains.size(), shear);
-  std::vector<double> cfx(nc), cfy(nc), cfz(nc), cmag(nc);
-  auto& p = m.points;
-  auto& z = m.zones;
-  auto& c = m.contacts;
-  auto& cf = m.contact_faces;
-  const k::ZonePassView zv{p.x,
-                           p.y,
-                           p.z,
-                           dux,
-                           duy,
-                           duz,
-                           z.n0,
-                           z.n1,
-                           z.n2,
-                           z.n3,
-                           z.grain,
-                           z.sxx,
-                           z.syy,
-                           z.szz,
-                           z.sxy,
-                           z.syz,
-                           z.szx,
-                           status,
-                           m.grains.zone_offsets,
-                           m.grains.point_offsets,
-                           grain_bulk,
-                           grain_shear,
-                           zfx,
-                           zfy,
-                           zfz,
-                           zap};
-  const k::ContactColumns cc{
-      c.area,     c.sn,           c.tx,           c.ty,    c.tz, c.tensile_strength,
-      c.cohesion, c.tan_friction, c.tan_residual, c.state, cfx,  cfy,
-      cfz,        cmag,           event};
-  const k::FaceContactView fv{
-      p.x,
-      p.y,
-      p.z,
-      dux,
-      duy,
-      duz,
-      cf.contact_offsets,
-      cf.triangle_offsets,
-      cf.a0,
-      cf.a1,
-      cf.a2,
-      cf.b0,
-      cf.b1,
-      cf.b2,
-      cf.nx,
-      cf.ny,
-      cf.nz,
-      c.a,
-      c.b0,
-      cc,
-      {m.material.contact.normal_stiffness, m.material.contact.shear_stiffness}};
-  std::vector<double> inverse_mass(np, 1e-3), real_mass(np, 0.0), zero(np, 0.0), react(np, 0.0);
-  std::vector<double> weight(m.point_contacts.size(), 1.0);
-  std::vector<std::uint8_t> free(np, 0);
-  std::vector<double> px = p.x, py = p.y, pz = p.z, vx(np), vy(np), vz(np), ux(np), uy(np), uz(np),
-                      fx(np), fy(np), fz(np);
-  k::PointPassView pv;
-  pv.x = px;
-  pv.y = py;
-  pv.z = pz;
-  pv.vx = vx;
-  pv.vy = vy;
-  pv.vz = vz;
-  pv.dux = ux;
-  pv.duy = uy;
-  pv.duz = uz;
-  pv.fx = fx;
-  pv.fy = fy;
-  pv.fz = fz;
-  pv.zone_fx = zfx;
-  pv.zone_fy = zfy;
-  pv.zone_fz = zfz;
-  pv.zone_applied = zap;
-  pv.contact_offsets = m.point_contact_offsets;
-  pv.contact_entries = m.point_contacts;
-  pv.entry_weight = weight;
-  pv.twin_contacts = nc;
-  pv.contact_fx = cfx;
-  pv.contact_fy = cfy;
-  pv.contact_fz = cfz;
-  pv.contact_magnitude = cmag;
-  pv.inverse_mass = inverse_mass;
-  pv.real_mass = real_mass;
-  pv.drive_x = free;
-  pv.drive_y = free;
-  pv.drive_z = free;
-  pv.drive_vx = zero;
-  pv.drive_vy = zero;
-  pv.drive_vz = zero;
-  pv.reaction_x = react;
-  pv.reaction_y = react;
-  pv.reaction_z = react;
-  pv.boundary = p.boundary;
-  pv.runaway_step = 1.0;
-  auto time_of = [&](auto&& pass) {
-    std::vector<double> seconds;
-    for (int r = 0; r < std::max(repeat, 1); ++r) {
-      const auto start = std::chrono::steady_clock::now();
-      pass();
-      seconds.push_back(
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    }
-    return median(seconds);
-  };
-  const std::size_t ng = m.grains.size(), nf = cf.size();
-  const double zone_s = time_of([&] { k::zone_pass<false>(zv, 0, ng); });
-  const double zone_m_s = time_of([&] { k::zone_pass<true>(zv, 0, ng); });
-  const double face_s = time_of([&] { k::face_contact_pass<false>(fv, 0, nf); });
-  const double face_m_s = time_of([&] { k::face_contact_pass<true>(fv, 0, nf); });
-  const double point_s = time_of([&] { k::point_pass<false>(pv, 0, np); });
-  const double point_m_s = time_of([&] { k::point_pass<true>(pv, 0, np); });
-  const double ns = 1e9;
-  std::cout << "{\n  \"benchmark\": \"kernels\",\n"
-            << fmt::format("  \"zones\": {},\n  \"sub_contacts\": {},\n  \"grid_points\": {},\n",
-                           nz, nc, np)
-            << fmt::format("  \"repeat\": {},\n", repeat)
-            << fmt::format("  \"zone_pass_ns_per_zone\": {:.2f},\n", ns * zone_s / nz)
-            << fmt::format("  \"zone_pass_measure_ns_per_zone\": {:.2f},\n", ns * zone_m_s / nz)
-            << fmt::format("  \"face_contact_pass_ns_per_sub_contact\": {:.2f},\n",
-                           ns * face_s / nc)
-            << fmt::format("  \"face_contact_pass_measure_ns_per_sub_contact\": {:.2f},\n",
-                           ns * face_m_s / nc)
-            << fmt::format("  \"point_pass_ns_per_grid_point\": {:.2f},\n", ns * point_s / np)
-            << fmt::format("  \"point_pass_measure_ns_per_grid_point\": {:.2f},\n",
-                           ns * point_m_s / np)
-            << fmt::format("  \"zones_per_s\": {:.4g},\n  \"sub_contacts_per_s\": {:.4g},\n",
-                           nz / zone_s, nc / face_s)
-            << fmt::format("  \"grid_points_per_s\": {:.4g}\n", np / point_s) << "}\n";
   return 0;
 }
 
@@ -587,11 +436,7 @@ int main(int argc, char** argv) {
   rel->add_option("--threads", relax_settings.threads, "threads")->capture_default_str();
   auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
   eig->add_option("--grains", grains, "number of grains")->capture_default_str();
-  auto* kern = app.add_subcommand("kernels", "each pass of the cycle alone, one thread");
-  kern->add_option("--grains", grains, "number of grains")->capture_default_str();
-  kern->add_option("--repeat", repeat, "passes; the median is reported")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  if (*kern) return kernels_benchmark(grains, repeat);
   if (*rel) {
     if (measured) relax_settings.mass_bound = gbm::solver::MassBound::measured;
     return relax_benchmark(grains, relax_settings, relax_rate, relax_load);

@@ -126,27 +126,14 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
   SnapshotLadder ladder({1.0});
   std::vector<double> row(c_count, 0.0);
   const double strength_factor = 2.0 / (std::numbers::pi * r.diameter * r.thickness);
-  const long sample = rate.sample_cycles(spec.record_interval);
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
     const double closure_before = closure;
-    double adaptive_closure = closure;
-    for (long done = 0; done < n;) {
-      const long k = std::min(sample, n - done);
-      if (spec.adaptive.on) {
-        // The strips move to the new rate in equal steps over the record.
-        speed = rate.rate_within(done + k, n) * r.diameter;
-        drive_strips(speed, false);
-      }
-      const double t0 = solver.time();
-      solver.cycle(k);
-      adaptive_closure += speed * (solver.time() - t0);
-      rate.sample(solver.max_ratio());
-      done += k;
-    }
+    const double added = run_record(solver, rate, n, spec.record_interval, r.diameter, speed,
+                                    [&](double v) { drive_strips(v, false); });
     // A fixed rate's closure is its speed times the time, as one product.
-    closure = spec.adaptive.on ? adaptive_closure : speed * solver.time();
+    closure = spec.adaptive.on ? closure + added : speed * solver.time();
     const double record_rate =
         (closure - closure_before) / (solver.time() - time_before) / r.diameter;
     const std::size_t before = catalogue.size();

@@ -149,6 +149,27 @@ void RateController::update(std::size_t new_cracks, long cycles) {
       std::clamp(rate_ * std::clamp(factor, slowest, fastest), spec_.min_strain_rate, max_rate_);
 }
 
+double run_record(solver::Solver& solver, RateController& rate, long n, long record_interval,
+                  double length, double& speed, const std::function<void(double)>& drive) {
+  const long sample = rate.sample_cycles(record_interval);
+  const bool adaptive = rate.adaptive();
+  double closure = 0.0;
+  for (long done = 0; done < n;) {
+    const long k = std::min(sample, n - done);
+    if (adaptive) {
+      // The platens move to the new rate in equal steps over the record.
+      speed = rate.rate_within(done + k, n) * length;
+      drive(speed);
+    }
+    const double t0 = solver.time();
+    solver.cycle(k);
+    closure += speed * (solver.time() - t0);
+    rate.sample(solver.max_ratio());
+    done += k;
+  }
+  return closure;
+}
+
 void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,
                     double displacement_per_cycle, long record_interval) {
   if (!a.on) return;

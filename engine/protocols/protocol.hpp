@@ -5,6 +5,7 @@
 /// keeps the snapshots a test needs at fractions of a peak it does not know in advance.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "engine/core/diagnostics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/cracks.hpp"
+#include "engine/solver/solver.hpp"
 
 namespace gbm::protocols {
 
@@ -101,6 +103,8 @@ class RateController {
   RateController(const AdaptiveRate& spec, double fixed_rate, std::size_t sub_contacts);
   /// Strain rate the last update chose (1/s; per cycle in quasi-static mode).
   double rate() const { return rate_; }
+  /// True for an adaptive rate.
+  bool adaptive() const { return spec_.on; }
   /// Strain rate of the sample chunk ending `done` cycles into a record of `n` cycles: the
   /// previous record's rate moved towards rate() in equal steps (rate() itself when fixed).
   double rate_within(long done, long n) const;
@@ -124,6 +128,13 @@ class RateController {
   long samples_ = 0;
   double last_mean_ = 0;
 };
+
+/// Cycles one record of `n` cycles in chunks of rate.sample_cycles(): before each chunk an
+/// adaptive rate is set (`drive(speed)` with speed = rate x `length`, the closure per unit time),
+/// after it the Eq. 9 ratio is sampled. `speed` holds the speed in force and is updated.
+/// @return the closure over the record: the sum of speed x time over the chunks (m)
+double run_record(solver::Solver& solver, RateController& rate, long n, long record_interval,
+                  double length, double& speed, const std::function<void(double)>& drive);
 
 /// The checks of an AdaptiveRate; none when it is off.
 void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,

@@ -104,27 +104,14 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   std::vector<double> row(c_count, 0.0);
   double peak = 0;
   bool peak_passed = false;
-  const long sample = rate.sample_cycles(spec.record_interval);
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
     const double closure_before = closure;
-    double adaptive_closure = closure;
-    for (long done = 0; done < n;) {
-      const long k = std::min(sample, n - done);
-      if (spec.adaptive.on) {
-        // The platens move to the new rate in equal steps over the record.
-        platen_speed = rate.rate_within(done + k, n) * gauges.height;
-        drive_platens(platen_speed);
-      }
-      const double t0 = solver.time();
-      solver.cycle(k);
-      adaptive_closure += platen_speed * (solver.time() - t0);
-      rate.sample(solver.max_ratio());
-      done += k;
-    }
+    const double added = run_record(solver, rate, n, spec.record_interval, gauges.height,
+                                    platen_speed, drive_platens);
     // A fixed rate's closure is its speed times the time, as one product.
-    closure = spec.adaptive.on ? adaptive_closure : platen_speed * solver.time();
+    closure = spec.adaptive.on ? closure + added : platen_speed * solver.time();
     const double record_rate =
         (closure - closure_before) / (solver.time() - time_before) / gauges.height;
     const monitor::GaugeReading g = monitor::read_gauges(m, gauges);

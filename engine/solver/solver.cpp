@@ -161,10 +161,25 @@ struct Solver::Impl {
   /// Largest eigenvalue of diag(stiffness)^-1 K, K the elastic stiffness of the bonded model at
   /// the current configuration, by `steps` Lanczos steps (a lower bound that converges from below).
   double scaled_eigenvalue(const std::vector<double>& stiffness, int steps);
-  kernels::ZonePassView zone_view();
-  kernels::ContactColumns contact_columns(std::size_t begin, std::size_t end);
-  kernels::FaceContactView face_view();
-  kernels::PointContactView general_view();
+  /// The columns the zone and sub-contact passes read and write: the model's and the solver's
+  /// (state()), or the scratch copies of the eigenvalue measurement.
+  struct PassColumns {
+    std::span<const double> x, y, z, dux, duy, duz;
+    std::array<std::span<double>, 6> stress;  // xx, yy, zz, xy, yz, zx
+    std::span<std::uint8_t> zone_status;
+    std::span<double> zone_fx, zone_fy, zone_fz, zone_applied;
+    std::span<double> face_nx, face_ny, face_nz;
+    std::span<double> sn, tx, ty, tz, tensile_strength, cohesion, tan_friction;
+    std::span<const double> tan_residual;
+    std::span<model::ContactState> state;
+    std::span<double> fx, fy, fz, magnitude;
+    std::span<std::uint8_t> event;
+  };
+  PassColumns state();
+  kernels::ZonePassView zone_view(const PassColumns& s);
+  kernels::ContactColumns contact_columns(const PassColumns& s, std::size_t begin, std::size_t end);
+  kernels::FaceContactView face_view(const PassColumns& s);
+  kernels::PointContactView general_view(const PassColumns& s);
   kernels::PointPassView point_view();
   void zone_stage();
   void contact_stage();
@@ -498,7 +513,7 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
   std::vector<std::uint8_t> status(nz);
   std::vector<double> nx, ny, nz_, sn(nc), tx(nc), ty(nc), tz(nc), strong(nc, 1e300);
   std::vector<double> tan_friction = c.tan_friction, tan_residual = c.tan_residual;
-  std::vector<model::ContactState> state(nc, model::ContactState::intact);
+  std::vector<model::ContactState> bonded(nc, model::ContactState::intact);
   std::vector<double> cfx(nc), cfy(nc), cfz(nc), magnitude(nc);
   std::vector<std::uint8_t> event(nc);
   const double eps_scale = 1e-9 * std::max(runaway_step, 1e-12);  // m, far below any zone
@@ -512,35 +527,6 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
       pz[i] = p.z[i] + uz[i];
     }
     for (auto& column : stress) column.assign(nz, 0.0);
-    const kernels::ZonePassView zv{px,
-                                   py,
-                                   pz,
-                                   ux,
-                                   uy,
-                                   uz,
-                                   m.zones.n0,
-                                   m.zones.n1,
-                                   m.zones.n2,
-                                   m.zones.n3,
-                                   m.zones.grain,
-                                   stress[0],
-                                   stress[1],
-                                   stress[2],
-                                   stress[3],
-                                   stress[4],
-                                   stress[5],
-                                   status,
-                                   m.grains.zone_offsets,
-                                   m.grains.point_offsets,
-                                   grain_bulk,
-                                   grain_shear,
-                                   fx,
-                                   fy,
-                                   fz,
-                                   applied};
-    for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
-      kernels::zone_pass<false>(zv, zone_blocks[b], zone_blocks[b + 1]);
-    });
     std::fill(sn.begin(), sn.end(), 0.0);
     std::fill(tx.begin(), tx.end(), 0.0);
     std::fill(ty.begin(), ty.end(), 0.0);
@@ -548,59 +534,47 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
     nx = cf.nx;
     ny = cf.ny;
     nz_ = cf.nz;
-    auto columns = [&](std::size_t begin, std::size_t end) {
-      auto part = [&](auto& column) { return std::span(column).subspan(begin, end - begin); };
-      return kernels::ContactColumns{
-          part(c.area), part(sn),     part(tx),           part(ty),           part(tz),
-          part(strong), part(strong), part(tan_friction), part(tan_residual), part(state),
-          part(cfx),    part(cfy),    part(cfz),          part(magnitude),    part(event)};
-    };
+    const PassColumns scratch{px,
+                              py,
+                              pz,
+                              ux,
+                              uy,
+                              uz,
+                              {stress[0], stress[1], stress[2], stress[3], stress[4], stress[5]},
+                              status,
+                              fx,
+                              fy,
+                              fz,
+                              applied,
+                              nx,
+                              ny,
+                              nz_,
+                              sn,
+                              tx,
+                              ty,
+                              tz,
+                              strong,
+                              strong,
+                              tan_friction,
+                              tan_residual,
+                              bonded,
+                              cfx,
+                              cfy,
+                              cfz,
+                              magnitude,
+                              event};
+    const kernels::ZonePassView zv = zone_view(scratch);
+    for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
+      kernels::zone_pass<false>(zv, zone_blocks[b], zone_blocks[b + 1]);
+    });
     if (twin_contacts > 0) {
-      const kernels::FaceContactView fv{px,
-                                        py,
-                                        pz,
-                                        ux,
-                                        uy,
-                                        uz,
-                                        cf.contact_offsets,
-                                        cf.triangle_offsets,
-                                        cf.a0,
-                                        cf.a1,
-                                        cf.a2,
-                                        cf.b0,
-                                        cf.b1,
-                                        cf.b2,
-                                        nx,
-                                        ny,
-                                        nz_,
-                                        std::span(c.a).first(twin_contacts),
-                                        std::span(c.b0).first(twin_contacts),
-                                        columns(0, twin_contacts),
-                                        contact_params};
+      const kernels::FaceContactView fv = face_view(scratch);
       for_each_block(face_blocks.size() - 1, [&](std::size_t b) {
         kernels::face_contact_pass<false>(fv, face_blocks[b], face_blocks[b + 1]);
       });
     }
     if (nc > twin_contacts) {
-      auto part = [&](auto& column) {
-        return std::span(column).subspan(twin_contacts, nc - twin_contacts);
-      };
-      const kernels::PointContactView gv{ux,
-                                         uy,
-                                         uz,
-                                         part(c.a),
-                                         part(c.b0),
-                                         part(c.b1),
-                                         part(c.b2),
-                                         part(c.w0),
-                                         part(c.w1),
-                                         part(c.w2),
-                                         part(c.nx),
-                                         part(c.ny),
-                                         part(c.nz),
-                                         columns(twin_contacts, nc),
-                                         contact_params};
-      kernels::point_contact_pass<false>(gv, 0, nc - twin_contacts);
+      kernels::point_contact_pass<false>(general_view(scratch), 0, nc - twin_contacts);
     }
     for (std::size_t i = 0; i < np; ++i) {
       double f[3] = {fx[i], fy[i], fz[i]};
@@ -693,53 +667,9 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
 // Stages: each wires a kernel pass over its blocks
 // ---------------------------------------------------------------------------------------------
 
-kernels::ZonePassView Solver::Impl::zone_view() {
+Solver::Impl::PassColumns Solver::Impl::state() {
+  auto& p = m.points;
   auto& z = m.zones;
-  auto& p = m.points;
-  return {p.x,
-          p.y,
-          p.z,
-          dux,
-          duy,
-          duz,
-          z.n0,
-          z.n1,
-          z.n2,
-          z.n3,
-          z.grain,
-          z.sxx,
-          z.syy,
-          z.szz,
-          z.sxy,
-          z.syz,
-          z.szx,
-          zone_status,
-          m.grains.zone_offsets,
-          m.grains.point_offsets,
-          grain_bulk,
-          grain_shear,
-          zone_fx,
-          zone_fy,
-          zone_fz,
-          zone_applied};
-}
-
-kernels::ContactColumns Solver::Impl::contact_columns(std::size_t begin, std::size_t end) {
-  auto& c = m.contacts;
-  const std::size_t n = end - begin;
-  auto part = [&](auto& column) { return std::span(column).subspan(begin, n); };
-  return {part(c.area),         part(c.sn),
-          part(c.tx),           part(c.ty),
-          part(c.tz),           part(c.tensile_strength),
-          part(c.cohesion),     part(c.tan_friction),
-          part(c.tan_residual), part(c.state),
-          part(contact_fx),     part(contact_fy),
-          part(contact_fz),     part(contact_magnitude),
-          part(contact_event)};
-}
-
-kernels::FaceContactView Solver::Impl::face_view() {
-  auto& p = m.points;
   auto& c = m.contacts;
   auto& cf = m.contact_faces;
   return {p.x,
@@ -748,6 +678,91 @@ kernels::FaceContactView Solver::Impl::face_view() {
           dux,
           duy,
           duz,
+          {z.sxx, z.syy, z.szz, z.sxy, z.syz, z.szx},
+          zone_status,
+          zone_fx,
+          zone_fy,
+          zone_fz,
+          zone_applied,
+          cf.nx,
+          cf.ny,
+          cf.nz,
+          c.sn,
+          c.tx,
+          c.ty,
+          c.tz,
+          c.tensile_strength,
+          c.cohesion,
+          c.tan_friction,
+          c.tan_residual,
+          c.state,
+          contact_fx,
+          contact_fy,
+          contact_fz,
+          contact_magnitude,
+          contact_event};
+}
+
+kernels::ZonePassView Solver::Impl::zone_view(const PassColumns& s) {
+  auto& z = m.zones;
+  return {s.x,
+          s.y,
+          s.z,
+          s.dux,
+          s.duy,
+          s.duz,
+          z.n0,
+          z.n1,
+          z.n2,
+          z.n3,
+          z.grain,
+          s.stress[0],
+          s.stress[1],
+          s.stress[2],
+          s.stress[3],
+          s.stress[4],
+          s.stress[5],
+          s.zone_status,
+          m.grains.zone_offsets,
+          m.grains.point_offsets,
+          grain_bulk,
+          grain_shear,
+          s.zone_fx,
+          s.zone_fy,
+          s.zone_fz,
+          s.zone_applied};
+}
+
+kernels::ContactColumns Solver::Impl::contact_columns(const PassColumns& s, std::size_t begin,
+                                                      std::size_t end) {
+  const std::size_t n = end - begin;
+  auto part = [&](auto column) { return column.subspan(begin, n); };
+  return {part(std::span<const double>(m.contacts.area)),
+          part(s.sn),
+          part(s.tx),
+          part(s.ty),
+          part(s.tz),
+          part(s.tensile_strength),
+          part(s.cohesion),
+          part(s.tan_friction),
+          part(s.tan_residual),
+          part(s.state),
+          part(s.fx),
+          part(s.fy),
+          part(s.fz),
+          part(s.magnitude),
+          part(s.event)};
+}
+
+kernels::FaceContactView Solver::Impl::face_view(const PassColumns& s) {
+  auto& c = m.contacts;
+  auto& cf = m.contact_faces;
+  return {s.x,
+          s.y,
+          s.z,
+          s.dux,
+          s.duy,
+          s.duz,
           cf.contact_offsets,
           cf.triangle_offsets,
           cf.a0,
@@ -756,26 +771,26 @@ kernels::FaceContactView Solver::Impl::face_view() {
           cf.b0,
           cf.b1,
           cf.b2,
-          cf.nx,
-          cf.ny,
-          cf.nz,
+          s.face_nx,
+          s.face_ny,
+          s.face_nz,
           std::span(c.a).first(twin_contacts),
           std::span(c.b0).first(twin_contacts),
-          contact_columns(0, twin_contacts),
+          contact_columns(s, 0, twin_contacts),
           contact_params};
 }
 
-kernels::PointContactView Solver::Impl::general_view() {
+kernels::PointContactView Solver::Impl::general_view(const PassColumns& s) {
   auto& c = m.contacts;
   const std::size_t n = c.size() - twin_contacts;
   auto part = [&](auto& column) { return std::span(column).subspan(twin_contacts, n); };
-  return {dux,           duy,
-          duz,           part(c.a),
+  return {s.dux,         s.duy,
+          s.duz,         part(c.a),
           part(c.b0),    part(c.b1),
           part(c.b2),    part(c.w0),
           part(c.w1),    part(c.w2),
           part(c.nx),    part(c.ny),
-          part(c.nz),    contact_columns(twin_contacts, c.size()),
+          part(c.nz),    contact_columns(s, twin_contacts, c.size()),
           contact_params};
 }
 
@@ -828,7 +843,7 @@ kernels::PointPassView Solver::Impl::point_view() {
 }
 
 void Solver::Impl::zone_stage() {
-  const kernels::ZonePassView view = zone_view();
+  const kernels::ZonePassView view = zone_view(state());
   const bool with_norms = measure;
   for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
     zone_block_bad[b] = with_norms
@@ -841,7 +856,7 @@ void Solver::Impl::contact_stage() {
   const std::size_t face_block_count = face_blocks.size() - 1;
   const bool with_norms = measure;
   if (twin_contacts > 0) {
-    const kernels::FaceContactView view = face_view();
+    const kernels::FaceContactView view = face_view(state());
     for_each_block(face_block_count, [&](std::size_t b) {
       contact_block_event[b] =
           with_norms ? kernels::face_contact_pass<true>(view, face_blocks[b], face_blocks[b + 1])
@@ -850,7 +865,7 @@ void Solver::Impl::contact_stage() {
   }
   if (m.contacts.size() > twin_contacts) {
     if (search) search->update_normals(m, twin_contacts);
-    const kernels::PointContactView view = general_view();
+    const kernels::PointContactView view = general_view(state());
     // Ranges of the general view are relative to its first sub-contact.
     for_blocks(0, m.contacts.size() - twin_contacts,
                [&](std::size_t b, std::size_t begin, std::size_t end) {
@@ -1064,9 +1079,10 @@ void Solver::set_velocity(geometry::Boundary tag, int component, double velocity
 std::size_t Solver::bytes_per_cycle(bool measured) const {
   auto& im = *impl_;
   kernels::Traffic t;
-  kernels::count_traffic(im.zone_view(), measured, t);
-  kernels::count_traffic(im.face_view(), measured, t);
-  kernels::count_traffic(im.general_view(), measured, t);
+  const Impl::PassColumns s = im.state();
+  kernels::count_traffic(im.zone_view(s), measured, t);
+  kernels::count_traffic(im.face_view(s), measured, t);
+  kernels::count_traffic(im.general_view(s), measured, t);
   kernels::count_traffic(im.point_view(), measured, t);
   return t.bytes;
 }
