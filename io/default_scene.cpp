@@ -39,7 +39,8 @@ mode = "fan"
 
 # Material calibrated to the paper's Table 1 by gbm calibrate, on small specimens and then on the
 # default ones (docs/protocols.md), with the adaptive rate, damping 0.7 and the measured mass
-# bound: E 11.99 GPa, Poisson 0.264, UCS 51.98 MPa, Brazilian strength 3.25 MPa. The paper's own
+# bound; with this scene's adaptive rate it gives E 11.90 GPa, Poisson 0.258, UCS 51.29 MPa and
+# (brazilian.toml) a Brazilian strength of 3.13 MPa. The paper's own
 # Table 2 values were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
 # Grain material: linear elastic.
 [material.grain]
@@ -75,15 +76,15 @@ contact_gap = "0.05 mm"
 
 # The laboratory test that `gbm run` runs (docs/protocols.md): uniaxial compression between
 # frictionless platens at an adaptive rate (fast while the specimen is elastic, slower as it
-# cracks, 5e-8 per cycle where cracks run away: within 1 % of a fixed 5e-8 per cycle in a quarter
+# cracks, 5e-8 per cycle where cracks run away: within 1 % of a fixed 5e-8 per cycle in 40 %
 # of its cycles), stopped below 70 % of the peak or at 2 % strain; a record every 100 cycles;
 # snapshots at 50 % and 100 % of the peak and at the end; the axial gauges 10 mm from the ends.
 [protocol]
 kind = "ucs"
 rate_control = "adaptive"
-max_strain_rate = "1e-6 1/s"
+max_strain_rate = "4e-7 1/s"
 min_strain_rate = "5e-8 1/s"
-crack_target = "1e-5 1/s"
+crack_target = "6e-6 1/s"
 ratio_target = 0.1
 ratio_interval = 10
 platen_friction = false

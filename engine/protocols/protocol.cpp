@@ -131,6 +131,12 @@ long RateController::sample_cycles(long record_interval) const {
 void RateController::sample(double ratio) {
   sum_ += ratio;
   ++samples_;
+  // The brake: a cascade of breakages at the peak shows in the ratio within tens of cycles, long
+  // before the record ends, and the platens must not push on through it.
+  if (spec_.on && samples_ >= 2 && sum_ / static_cast<double>(samples_) > spec_.ratio_target) {
+    previous_ = spec_.min_strain_rate;
+    rate_ = spec_.min_strain_rate;
+  }
 }
 
 void RateController::update(std::size_t new_cracks, long cycles) {

@@ -79,18 +79,21 @@ class SnapshotLadder {
 ///   cycle over the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25]
 ///   and the rate to [min_strain_rate, max_strain_rate];
 /// - the platens reach the new rate in equal steps at the samples of the next record, not at once,
-///   so that the change itself does not shake the specimen.
+///   so that the change itself does not shake the specimen;
+/// - the brake: once the mean of a record's samples so far (two at least) passes ratio_target,
+///   the rate drops to min_strain_rate at once, so that the platens do not push on through the
+///   cascade of breakages at the peak.
 /// While the specimen is elastic the rate climbs to its maximum; once cracks form it follows the
 /// crack target, and where they run away (or the ratio rises above its target) it falls, by at
 /// most half per record, towards the minimum. It starts at the minimum.
 /// The defaults are the measured choice of docs/protocols.md: on the default specimen they give
-/// the UCS, E, Poisson's ratio and strain at peak of a fixed 5e-8 per cycle within 1 % in a quarter
+/// the UCS, E, Poisson's ratio and strain at peak of a fixed 5e-8 per cycle within 1 % in 40 %
 /// of its cycles.
 struct AdaptiveRate {
   bool on = true;
-  double max_strain_rate = 1e-6;  ///< the largest rate (1/s; per cycle in quasi-static mode)
+  double max_strain_rate = 4e-7;  ///< the largest rate (1/s; per cycle in quasi-static mode)
   double min_strain_rate = 5e-8;  ///< the smallest rate (1/s; per cycle in quasi-static mode)
-  double crack_target = 1e-5;     ///< sub-contacts broken per cycle, as a fraction of all
+  double crack_target = 6e-6;     ///< sub-contacts broken per cycle, as a fraction of all
   double ratio_target = 0.1;      ///< the mean sampled Eq. 9 ratio above which the rate falls
   long sample_interval = 10;      ///< cycles between ratio samples
 };

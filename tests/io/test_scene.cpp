@@ -157,7 +157,8 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   const auto& a = scene.ucs.adaptive;
   CHECK(a.on);
   CHECK(a.on == ucs_defaults.adaptive.on);
-  CHECK(a.max_strain_rate == Approx(1e-6));
+  CHECK(a.max_strain_rate == Approx(4e-7));
+  CHECK(a.crack_target == Approx(6e-6));
   CHECK(a.max_strain_rate == Approx(ucs_defaults.adaptive.max_strain_rate));
   CHECK(a.min_strain_rate == Approx(ucs_defaults.adaptive.min_strain_rate));
   CHECK(a.crack_target == Approx(ucs_defaults.adaptive.crack_target));

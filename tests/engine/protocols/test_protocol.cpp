@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <vector>
 
 #include "engine/core/diagnostics.hpp"
@@ -58,24 +59,43 @@ TEST_CASE("The adaptive rate climbs near equilibrium, falls where the ratio or c
   CHECK(r.rate_within(100, 100) == Approx(6.25e-8));
   for (int k = 0; k < 30; ++k) record(r, 0.001, 0);
   CHECK(r.rate() == 8e-7);  // capped at max_strain_rate
-  // A ratio four times the target halves the rate (sqrt(1/4)), and no more than that.
-  record(r, 0.08, 0);
-  CHECK(r.rate() == Approx(4e-7));
-  record(r, 10.0, 0);
-  CHECK(r.rate() == Approx(2e-7));
-  // At the target it holds.
-  record(r, 0.02, 0);
-  CHECK(r.rate() == Approx(2e-7));
   // Cracking faster than the target slows it even when the ratio is low: 4e-5 of the
   // sub-contacts per cycle (400 in 100 cycles of 100,000) is four times the target.
   record(r, 0.001, 400);
-  CHECK(r.rate() == Approx(1e-7));
-  // It never goes below the floor.
-  for (int k = 0; k < 10; ++k) record(r, 1.0, 100000);
+  CHECK(r.rate() == Approx(4e-7));
+  // No more than half per record, however fast the cracks.
+  record(r, 0.001, 100000);
+  CHECK(r.rate() == Approx(2e-7));
+  // At the crack target it holds.
+  record(r, 0.001, 100);
+  CHECK(r.rate() == Approx(2e-7));
+  // A mean ratio below its target but near it slows the climb: sqrt(0.02 / 0.016).
+  record(r, 0.016, 0);
+  CHECK(r.rate() == Approx(2e-7 * std::sqrt(0.02 / 0.016)));
+  // The brake: once the mean of a record's samples so far (two at least) passes the ratio
+  // target, the rate drops to the floor at once, within the record, not at its end.
+  const double before = r.rate();
+  r.sample(0.05);  // one sample alone does not brake
+  CHECK(r.rate() == Approx(before));
+  CHECK(r.rate_within(100, 100) == Approx(before));
+  r.sample(0.001);  // mean 0.0255 > 0.02
   CHECK(r.rate() == 5e-8);
-  // A record without samples changes nothing.
+  CHECK(r.rate_within(30, 100) == 5e-8);
   r.update(0, 100);
   CHECK(r.rate() == 5e-8);
+  CHECK(r.mean_ratio() == Approx(0.0255));
+  // It never goes below the floor, and climbs again by 1.25 per calm record.
+  for (int k = 0; k < 10; ++k) record(r, 1.0, 100000);
+  CHECK(r.rate() == 5e-8);
+  record(r, 0.001, 0);
+  CHECK(r.rate() == Approx(6.25e-8));
+  r.sample(0.001);
+  r.sample(0.001);
+  r.update(0, 20);
+  CHECK(r.rate() == Approx(7.8125e-8));
+  // A record without samples changes nothing.
+  r.update(0, 100);
+  CHECK(r.rate() == Approx(7.8125e-8));
 }
 
 TEST_CASE("Impossible adaptive settings are reported with key, value and range",
