@@ -46,14 +46,20 @@ struct Gauges {
   std::vector<GaugePair> lateral;
   std::vector<std::uint32_t> region_zones;  ///< zones of the central grains
   double region_volume = 0;                 ///< their initial volume (m3)
-  double radius = 0;                        ///< specimen radius from the points' extent (m)
-  double height = 0;                        ///< z extent (m)
-  double z_min = 0;                         ///< lowest z (m)
-  double cross_section = 0;                 ///< pi radius^2 (m2)
+  double radius = 0;  ///< half the mean horizontal extent of the points (m): the region's scale
+  double height = 0;  ///< z extent (m)
+  double z_min = 0;   ///< lowest z (m)
+  /// The loaded area: the mean of the top and bottom faces' areas projected on the xy plane (m2),
+  /// e.g. the inscribed polygon's area for a faceted cylinder, width x depth for a box.
+  double cross_section = 0;
 };
 
-/// Places gauges on the model's initial positions: each gauge point is the grid point nearest its
-/// target on the specimen surface (points tagged lateral when there are any).
+/// Places gauges on the model's initial positions, following the specimen's shape (cylinder, box,
+/// polyhedra, `.tess`): each gauge's target is where a horizontal ray from the axis (the centre of
+/// the bounding box) at the gauge's height leaves the specimen through its tagged sides (lateral,
+/// or the box's x_min ... y_max), and the gauge point is the side grid point nearest it. A model
+/// without tagged sides uses the bounding radius and every point. The loaded area is the mean of
+/// the top and bottom faces' areas projected on the xy plane (pi r^2 without tagged ends).
 /// @throws std::invalid_argument when the model has no points, a pair would use one point twice,
 ///   or the region holds no zone.
 Gauges place_gauges(const model::Model& m, const GaugeSpec& spec = {});

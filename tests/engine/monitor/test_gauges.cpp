@@ -2,7 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
@@ -23,6 +25,36 @@ model::Model small_cylinder() {
   spec.grains.morphology.iterations = 4;
   return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
                             model::Material{});
+}
+
+model::Model small_box() {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.010, 0.008, 0.020);
+  spec.grains.count = 120;
+  spec.grains.morphology.iterations = 4;
+  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
+                            model::Material{});
+}
+
+bool tagged(const model::Model& m, std::uint32_t i, geometry::Boundary b) {
+  return (m.points.boundary[i] & (1u << static_cast<unsigned>(b))) != 0;
+}
+
+/// Shortens by e along z and widens by nu e about the points' centre in x and y.
+void strain_uniformly(model::Model& m, double e, double nu) {
+  double cx = 0, cy = 0;
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    cx += m.points.x0[i];
+    cy += m.points.y0[i];
+  }
+  cx /= static_cast<double>(m.points.size());
+  cy /= static_cast<double>(m.points.size());
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    m.points.x[i] = cx + (m.points.x0[i] - cx) * (1 + nu * e);
+    m.points.y[i] = cy + (m.points.y0[i] - cy) * (1 + nu * e);
+    m.points.z[i] = m.points.z0[i] * (1 - e);
+  }
 }
 
 }  // namespace
@@ -47,25 +79,65 @@ TEST_CASE("Gauges sit on the surface at the paper's positions", "[monitor][fast]
   CHECK_FALSE(g.region_zones.empty());
   CHECK(g.region_volume > 0);
   CHECK(g.region_volume < 0.3 * std::acos(-1.0) * 0.005 * 0.005 * 0.020);
+  // The loaded area is the end face the tessellation made: the inscribed 32-gon, 0.6 % under
+  // pi r^2.
+  const double polygon = 16.0 * 0.005 * 0.005 * std::sin(2.0 * std::acos(-1.0) / 32.0);
+  CHECK(g.cross_section == Approx(polygon).epsilon(1e-9));
+  for (const auto& pair : g.lateral) {
+    CHECK(tagged(m, pair.a, geometry::Boundary::lateral));
+    CHECK(tagged(m, pair.b, geometry::Boundary::lateral));
+  }
+}
+
+TEST_CASE("On a box the gauges and the loaded area follow its faces", "[monitor][fast]") {
+  const model::Model m = small_box();
+  const monitor::Gauges g = monitor::place_gauges(m);
+  REQUIRE(g.axial.size() == 2);
+  REQUIRE(g.lateral.size() == 3);
+  // Width x depth, not pi r^2 from the bounding box (27 % more for a square).
+  CHECK(g.cross_section == Approx(0.010 * 0.008).epsilon(1e-9));
+  CHECK(g.height == Approx(0.020).epsilon(1e-9));
+  using geometry::Boundary;
+  // Axial pairs at 0 and 180 deg: on the x_max and x_min sides, near their centre lines.
+  const auto& p = m.points;
+  const auto [ylo, yhi] = std::minmax_element(p.y0.begin(), p.y0.end());
+  const double y_mid = 0.5 * (*ylo + *yhi);
+  CHECK(*yhi - *ylo == Approx(0.008).epsilon(1e-9));
+  const monitor::GaugePair& east = g.axial[0];
+  const monitor::GaugePair& west = g.axial[1];
+  for (const std::uint32_t i : {east.a, east.b}) {
+    CHECK(tagged(m, i, Boundary::x_max));
+    CHECK(std::abs(p.y0[i] - y_mid) < 0.002);
+  }
+  for (const std::uint32_t i : {west.a, west.b}) {
+    CHECK(tagged(m, i, Boundary::x_min));
+    CHECK(std::abs(p.y0[i] - y_mid) < 0.002);
+  }
+  // Lateral pairs: at 0 deg across the width (10 mm); at 60 and 120 deg from the y sides, where
+  // a ray from the axis leaves the 8 mm depth: 8 / sin 60 = 9.24 mm apart.
+  const monitor::GaugePair& across = g.lateral[0];
+  CHECK(tagged(m, across.a, Boundary::x_max));
+  CHECK(tagged(m, across.b, Boundary::x_min));
+  CHECK(across.length0 == Approx(0.010).margin(0.0015));
+  for (int k = 1; k < 3; ++k) {
+    const monitor::GaugePair& pair = g.lateral[static_cast<std::size_t>(k)];
+    CHECK((tagged(m, pair.a, Boundary::y_max) || tagged(m, pair.a, Boundary::y_min)));
+    CHECK((tagged(m, pair.b, Boundary::y_max) || tagged(m, pair.b, Boundary::y_min)));
+    CHECK(pair.length0 == Approx(0.008 / std::sin(std::acos(-1.0) / 3.0)).margin(0.002));
+  }
+  // A uniform strain reads exactly on the box too.
+  model::Model d = m;
+  strain_uniformly(d, 1e-3, 0.25);
+  const monitor::GaugeReading r = monitor::read_gauges(d, g);
+  CHECK(r.axial_strain == Approx(1e-3).epsilon(1e-9));
+  CHECK(r.lateral_strain == Approx(-0.25e-3).epsilon(1e-9));
 }
 
 TEST_CASE("Gauges read a uniform strain and a uniform stress exactly", "[monitor][fast]") {
   model::Model m = small_cylinder();
   const monitor::Gauges g = monitor::place_gauges(m);
-  // Shorten by e along z and widen by nu e radially about the axis (x, y centred on 0).
   const double e = 1e-3, nu = 0.25;
-  double cx = 0, cy = 0;
-  for (std::size_t i = 0; i < m.points.size(); ++i) {
-    cx += m.points.x0[i];
-    cy += m.points.y0[i];
-  }
-  cx /= static_cast<double>(m.points.size());
-  cy /= static_cast<double>(m.points.size());
-  for (std::size_t i = 0; i < m.points.size(); ++i) {
-    m.points.x[i] = cx + (m.points.x0[i] - cx) * (1 + nu * e);
-    m.points.y[i] = cy + (m.points.y0[i] - cy) * (1 + nu * e);
-    m.points.z[i] = m.points.z0[i] * (1 - e);
-  }
+  strain_uniformly(m, e, nu);
   for (std::size_t k = 0; k < m.zones.size(); ++k) m.zones.szz[k] = -5e6;
   const monitor::GaugeReading r = monitor::read_gauges(m, g);
   CHECK(r.axial_strain == Approx(e).epsilon(1e-9));

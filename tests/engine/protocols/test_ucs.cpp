@@ -124,3 +124,30 @@ TEST_CASE("Impossible UCS settings are rejected before cycling", "[protocols][fa
   // Nothing cycled: the model is untouched.
   CHECK(m.points.x == m.points.x0);
 }
+
+TEST_CASE(
+    "On a box specimen the platen stress is the region's stress (the loaded area follows "
+    "the shape)",
+    "[protocols][fast]") {
+  // The small UCS scene's grains and material in a 10 x 10 x 20 mm box, loaded elastically.
+  io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  scene.specimen.domain.kind = geometry::DomainKind::box;
+  scene.specimen.domain.box_size = Eigen::Vector3d(0.010, 0.010, 0.020);
+  scene.ucs.adaptive.on = false;
+  scene.ucs.strain_rate = 1e-6;
+  scene.ucs.max_cycles = 1000;
+  scene.ucs.snapshot_fractions.clear();
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  Recorder rec;
+  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, scene.solver, scene.ucs, rec);
+  REQUIRE(r.stop_reason == "cycle limit");
+  const double region = r.series[7].back(), platen = r.series[8].back();
+  INFO("region " << region * 1e-6 << " MPa, platen " << platen * 1e-6 << " MPa");
+  REQUIRE(region > 5e6);  // well loaded, still elastic
+  CHECK(r.cracks_tensile + r.cracks_shear < m.contacts.size() / 100);
+  // With pi r^2 of the bounding box as the area the platen stress read 4 / pi = 1.27 times
+  // the region's.
+  CHECK(platen / region == Approx(1.0).margin(0.05));
+}
