@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -106,6 +108,54 @@ std::string_view type_name(const toml::node& node) {
   }
 }
 
+/// Most parts a dotted key or a table header may have. toml++ builds one nested table per part,
+/// recursively, so a key of 1e5 parts overflows the stack; no scene needs more than four.
+constexpr int max_key_parts = 64;
+
+/// The first dotted key or table header in `text` with more than max_key_parts parts: its line
+/// (1-based) and its number of parts, or {0, 0}. A key is a run of bare-key characters, quoted
+/// parts, spaces and dots that ends at "=" (a key) or "]" (a header); strings and comments are
+/// skipped, so dots inside them do not count.
+std::pair<int, int> overlong_key(std::string_view text) {
+  int line = 1, dots = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"' || c == '\'') {
+      const bool triple = text.substr(i, 3) == std::string(3, c);
+      const std::size_t open = triple ? 3 : 1;
+      std::size_t j = i + open;
+      for (; j < text.size(); ++j) {
+        if (text[j] == '\n') {
+          ++line;
+          if (!triple) break;  // an unterminated string: toml++ reports it
+        }
+        if (c == '"' && text[j] == '\\') {
+          if (j + 1 < text.size() && text[j + 1] == '\n') ++line;
+          ++j;
+          continue;
+        }
+        if (text[j] == c && (!triple || text.substr(j, 3) == std::string(3, c))) break;
+      }
+      i = std::min(text.size(), j + (triple ? 2 : 0));
+      if (i < text.size() && text[i] == '\n') dots = 0;
+      continue;  // a quoted key part continues the run
+    }
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '_' || c == '-' || c == ' ' || c == '\t') continue;
+    if (c == '.') {
+      ++dots;
+      continue;
+    }
+    if ((c == '=' || c == ']') && dots + 1 > max_key_parts) return {line, dots + 1};
+    if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    }
+    if (c == '\n') ++line;
+    dots = 0;
+  }
+  return {0, 0};
+}
+
 /// A typical way to write a quantity of a dimension, for messages.
 std::string example_of(Dimension dimension) {
   if (dimension == dimensions::length) return "\"50 mm\"";
@@ -150,6 +200,14 @@ class SceneReader {
     scene.source = source_;
     scene.text = std::string(text_);
 
+    if (const auto [line, parts] = overlong_key(text_); line > 0) {
+      Diagnostic d;
+      d.file = source_;
+      d.line = line;
+      d.message = fmt::format("a dotted key or table header of {} parts; at most {} are accepted",
+                              parts, max_key_parts);
+      throw InputError(std::move(d));
+    }
     toml::table root;
     try {
       root = toml::parse(text_, std::string_view(source_));
@@ -332,9 +390,10 @@ class SceneReader {
     } else if (const auto* s = node.as_string()) {
       const ParsedQuantity q = parse_quantity(s->get());
       if (!q.ok()) return fail("cannot read the quantity: " + q.error);
-      if (!q.has_unit || q.dimension == dimensions::dimensionless) {
-        value = q.value * (q.has_unit ? 1.0 : number_scale);
+      if (!q.has_unit) {
+        value = q.value * number_scale;
       } else if (q.dimension != rule.dimension) {
+        // A unit that cancels ("10 mm/m", "0.01 1", "13 GPa/Pa") is no length, modulus or angle.
         return fail(fmt::format("wrong dimension: \"{}\" is {}, expected {}", s->get(),
                                 dimension_name(q.dimension), dimension_name(rule.dimension)));
       } else {

@@ -67,6 +67,11 @@ constexpr std::string_view superscript_three = "\xC2\xB3";
 
 /// Largest power accepted after a unit: keeps factors finite.
 constexpr int max_exponent = 12;
+/// Deepest nesting of parentheses: the parser recurses once per level.
+constexpr int max_depth = 16;
+/// Largest exponent of a base dimension in a unit expression (pressure per area is m^-3), so that
+/// exponent arithmetic cannot wrap around an integer.
+constexpr int max_dimension_exponent = 24;
 
 /// Length in bytes of the UTF-8 character starting with `lead`.
 std::size_t utf8_length(unsigned char lead) {
@@ -116,6 +121,7 @@ class UnitParser {
         factor *= term_factor;
         dimension = dimension * term_dimension;
       }
+      if (!in_range(factor, dimension)) return false;
     }
   }
 
@@ -127,6 +133,25 @@ class UnitParser {
 
  private:
   bool at(char c) const { return pos_ < text_.size() && text_[pos_] == c; }
+
+  /// False (with the error set) when a factor is no longer a finite positive number or an
+  /// exponent of the dimension leaves [-max_dimension_exponent, max_dimension_exponent].
+  bool in_range(double factor, const Dimension& d) {
+    const auto fits = [](int e) {
+      return e >= -max_dimension_exponent && e <= max_dimension_exponent;
+    };
+    if (!fits(d.length) || !fits(d.mass) || !fits(d.time) || !fits(d.angle)) {
+      error_ =
+          fmt::format("the unit's powers are out of range (each base unit between ^-{} and ^{})",
+                      max_dimension_exponent, max_dimension_exponent);
+      return false;
+    }
+    if (!std::isfinite(factor) || !(factor > 0.0)) {
+      error_ = "the unit's size is out of range";
+      return false;
+    }
+    return true;
+  }
   bool starts_with(std::string_view s) const { return text_.substr(pos_).starts_with(s); }
 
   bool is_identifier_char() const {
@@ -154,9 +179,16 @@ class UnitParser {
     bool identifier = false;
     std::string_view token;
     if (at('(')) {
+      if (depth_ == max_depth) {
+        error_ = fmt::format("parentheses nested deeper than {}", max_depth);
+        return false;
+      }
       ++pos_;
       skip_spaces();
-      if (!parse_expression(factor, dimension)) return false;
+      ++depth_;
+      const bool inner = parse_expression(factor, dimension);
+      --depth_;
+      if (!inner) return false;
       skip_spaces();
       if (!at(')')) {
         error_ = pos_ < text_.size() ? fmt::format("expected \")\" before \"{}\"", current_char())
@@ -222,8 +254,10 @@ class UnitParser {
       }
     }
     if (exponent != 1) {
+      // Bounded before multiplying: |exponent| <= 12 and every exponent of `dimension` <= 24.
       factor = std::pow(factor, exponent);
       dimension = dimension.pow(exponent);
+      return in_range(factor, dimension);
     }
     return true;
   }
@@ -253,6 +287,7 @@ class UnitParser {
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::string error_;
 };
 

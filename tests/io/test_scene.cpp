@@ -489,6 +489,49 @@ TEST_CASE("range checks report key, line, value, unit and range", "[io][fast]") 
   }
 }
 
+TEST_CASE("a unit that cancels does not pass for a length, a modulus or an angle", "[io][fast]") {
+  const auto problems = problems_of(
+      "[specimen]\ndiameter = \"10 mm/m\"\nheight = \"0.01 1\"\n[material.grain]\n"
+      "young = \"13 GPa/Pa\"\n[material.contact]\nfriction = \"0.47 m/m\"\n");
+  REQUIRE(problems.size() == 4);
+  const char* keys[] = {"specimen.diameter", "specimen.height", "material.grain.young",
+                        "material.contact.friction"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    INFO(problems[i].format());
+    CHECK(problems[i].key == keys[i]);
+    CHECK_THAT(problems[i].message, Catch::Contains("is dimensionless"));
+    CHECK_FALSE(problems[i].unit.empty());
+    CHECK_FALSE(problems[i].range.empty());
+  }
+  // A dimensionless key still takes one ("0.3 1" for a Poisson's ratio).
+  const Scene scene = parse_scene("[material.grain]\npoisson = \"0.3 1\"\n", "test.toml");
+  CHECK(scene.material.grain.poisson == Approx(0.3));
+}
+
+TEST_CASE("keys and headers of too many parts are refused before TOML parses them", "[io][fast]") {
+  // 1e5 parts once overflowed the stack inside the TOML parser.
+  std::string key;
+  for (int k = 0; k < 100000; ++k) key += "a.";
+  const auto dotted = problems_of("[scene]\nname = \"x\"\n" + key + "b = 1\n");
+  REQUIRE(dotted.size() == 1);
+  CHECK(dotted[0].line == 3);
+  CHECK_THAT(dotted[0].message, Catch::Contains("100001 parts") && Catch::Contains("at most 64"));
+  const auto header = problems_of("[" + key + "b]\nx = 1\n");
+  REQUIRE(header.size() == 1);
+  CHECK(header[0].line == 1);
+  // Dots in strings, comments and numbers do not count, and 64 parts are still TOML's to judge.
+  const std::string dots(200, '.');
+  const Scene ok = parse_scene("# " + dots + "\n[scene]\nname = \"" + dots +
+                                   "\"\n[specimen]\ndiameter = 0.05 # " + dots + "\n",
+                               "test.toml");
+  CHECK(ok.name == dots);
+  std::string parts = "p";
+  for (int k = 1; k < 64; ++k) parts += ".p";
+  const auto sixty_four = problems_of(parts + " = 1\n");
+  REQUIRE_FALSE(sixty_four.empty());
+  CHECK_THAT(sixty_four[0].message, !Catch::Contains("at most 64"));
+}
+
 TEST_CASE("structural problems are diagnosed", "[io][fast]") {
   SECTION("unknown key lists the accepted keys") {
     const auto d = problem_of("[specimen]\ndiameter = \"50 mm\"\ncolour = \"red\"\n");

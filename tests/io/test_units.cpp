@@ -203,3 +203,38 @@ TEST_CASE("dimension_name and si_unit describe dimensions", "[io][fast]") {
   }
   CHECK(si_unit(dimensions::dimensionless).empty());
 }
+
+TEST_CASE("parse_quantity bounds its nesting, its powers and its size", "[io][fast]") {
+  // 1e5 nested parentheses once overflowed the stack; 16 levels are read, 17 are refused.
+  const std::string deep = "5 " + std::string(100000, '(') + "mm" + std::string(100000, ')');
+  ParsedQuantity q = parse_quantity(deep);
+  REQUIRE_FALSE(q.ok());
+  CHECK_THAT(q.error, Catch::Contains("nested deeper than 16"));
+  const std::string sixteen = "5 " + std::string(16, '(') + "mm" + std::string(16, ')');
+  CHECK(parse_quantity(sixteen).ok());
+  CHECK(parse_quantity(sixteen).value == Approx(5e-3));
+  CHECK_FALSE(parse_quantity("5 " + std::string(17, '(') + "mm" + std::string(17, ')')).ok());
+  // Powers of powers once wrapped around an int until a length came out.
+  std::string wrap = "50 " + std::string(9, '(') + "m";
+  for (int k = 0; k < 9; ++k) wrap += ")^12";
+  q = parse_quantity(wrap);
+  REQUIRE_FALSE(q.ok());
+  CHECK_THAT(q.error, Catch::Contains("powers are out of range"));
+  CHECK_FALSE(parse_quantity("1 (m^12)^3").ok());  // m^36
+  CHECK(parse_quantity("1 (m^12)^2").ok());        // m^24, the largest accepted
+  CHECK(parse_quantity("1 (m^12)^2").dimension == (Dimension{24, 0, 0, 0}));
+  // A unit whose size leaves the doubles.
+  q = parse_quantity("1 ((TPa^12)^12)");
+  REQUIRE_FALSE(q.ok());
+  CHECK_THAT(q.error, Catch::Contains("out of range"));
+}
+
+TEST_CASE("a unit that cancels is dimensionless, not the key's dimension", "[io][fast]") {
+  for (const char* text : {"0.01 1", "10 mm/m", "0.01 m^0", "13 GPa/Pa", "0.47 m/m"}) {
+    INFO(text);
+    const ParsedQuantity q = parse_quantity(text);
+    REQUIRE(q.ok());
+    CHECK(q.has_unit);
+    CHECK(q.dimension == dimensions::dimensionless);
+  }
+}
