@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "engine/core/diagnostics.hpp"
+#include "io/json.hpp"
 
 namespace gbm::apps {
 
@@ -34,14 +35,19 @@ std::string material_fragment(const model::Material& m, const std::string& comme
 
 namespace {
 
-std::string stage_json(const std::string& name, const protocols::CalibrationResult& r,
-                       int evaluations, const std::string& fragment_path) {
-  return fmt::format(
-      "{{\"stage\": \"{}\", \"met\": {}, \"evaluations\": {}, \"rounds\": {}, "
-      "\"E_GPa\": {:.6g}, \"poisson\": {:.6g}, \"ucs_MPa\": {:.6g}, \"bts_MPa\": {:.6g}, "
-      "\"material\": \"{}\"}}",
-      name, r.met ? "true" : "false", evaluations, r.rounds, r.last.young * 1e-9, r.last.poisson,
-      r.last.ucs * 1e-6, r.last.bts * 1e-6, fragment_path);
+io::Json stage_json(const std::string& name, const protocols::CalibrationResult& r, int evaluations,
+                    const std::string& fragment_path) {
+  io::Json j = io::Json::object();
+  j["stage"] = name;
+  j["met"] = r.met;
+  j["evaluations"] = evaluations;
+  j["rounds"] = r.rounds;
+  j["E_GPa"] = io::json_number(r.last.young * 1e-9);
+  j["poisson"] = io::json_number(r.last.poisson);
+  j["ucs_MPa"] = io::json_number(r.last.ucs * 1e-6);
+  j["bts_MPa"] = io::json_number(r.last.bts * 1e-6);
+  j["material"] = fragment_path;
+  return j;
 }
 
 }  // namespace
@@ -77,7 +83,8 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
   int evaluation = 0;
   model::Material material = stages.front().ucs.material;
   protocols::CalibrationResult r;
-  std::string fragment, stages_json;
+  std::string fragment;
+  io::Json stages_json = io::Json::array();
   for (const CalibrationStage& st : stages) {
     auto on_step = [&](const protocols::CalibrationStep& s) {
       const auto& m = s.material;
@@ -108,21 +115,25 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
     // Written at once, so that an interrupted calibration keeps every finished stage.
     const fs::path stage_path = fs::path(out_dir) / ("material-" + st.name + ".toml");
     std::ofstream(stage_path) << fragment;
-    if (!stages_json.empty()) stages_json += ",\n";
-    stages_json += "    " + stage_json(st.name, r, r.evaluations, stage_path.string());
+    stages_json.push_back(stage_json(st.name, r, r.evaluations, stage_path.string()));
   }
   const fs::path fragment_path = fs::path(out_dir) / "material.toml";
   std::ofstream(fragment_path) << fragment;
-  return fmt::format(
-      "{{\n  \"met\": {},\n  \"evaluations\": {},\n  \"E_GPa\": {:.6g},\n  \"poisson\": {:.6g},\n"
-      "  \"ucs_MPa\": {:.6g},\n  \"bts_MPa\": {:.6g},\n  \"grain_young_GPa\": {:.6g},\n"
-      "  \"normal_stiffness_GPa_per_mm\": {:.6g},\n  \"shear_stiffness_GPa_per_mm\": {:.6g},\n"
-      "  \"tensile_strength_MPa\": {:.6g},\n  \"cohesion_MPa\": {:.6g},\n  \"material\": "
-      "\"{}\",\n  \"stages\": [\n{}\n  ]\n}}\n",
-      r.met ? "true" : "false", evaluation, r.last.young * 1e-9, r.last.poisson, r.last.ucs * 1e-6,
-      r.last.bts * 1e-6, r.material.grain.young * 1e-9, r.material.contact.normal_stiffness * 1e-12,
-      r.material.contact.shear_stiffness * 1e-12, r.material.contact.tensile_strength * 1e-6,
-      r.material.contact.cohesion * 1e-6, fragment_path.string(), stages_json);
+  io::Json j = io::Json::object();
+  j["met"] = r.met;
+  j["evaluations"] = evaluation;
+  j["E_GPa"] = io::json_number(r.last.young * 1e-9);
+  j["poisson"] = io::json_number(r.last.poisson);
+  j["ucs_MPa"] = io::json_number(r.last.ucs * 1e-6);
+  j["bts_MPa"] = io::json_number(r.last.bts * 1e-6);
+  j["grain_young_GPa"] = io::json_number(r.material.grain.young * 1e-9);
+  j["normal_stiffness_GPa_per_mm"] = io::json_number(r.material.contact.normal_stiffness * 1e-12);
+  j["shear_stiffness_GPa_per_mm"] = io::json_number(r.material.contact.shear_stiffness * 1e-12);
+  j["tensile_strength_MPa"] = io::json_number(r.material.contact.tensile_strength * 1e-6);
+  j["cohesion_MPa"] = io::json_number(r.material.contact.cohesion * 1e-6);
+  j["material"] = fragment_path.string();
+  j["stages"] = std::move(stages_json);
+  return io::json_text(j);
 }
 
 }  // namespace gbm::apps

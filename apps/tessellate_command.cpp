@@ -10,6 +10,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "io/geometry_writer.hpp"
+#include "io/json.hpp"
 
 namespace gbm::apps {
 
@@ -32,23 +33,20 @@ std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
   const auto& m = report.morphology;
   const auto& before = report.before_regularisation;
   const auto& after = report.after_regularisation;
-  std::string json = "{\n";
-  auto add = [&json](const char* key, const std::string& value) {
-    if (json.size() > 2) json += ",\n";
-    json += fmt::format("  \"{}\": {}", key, value);
-  };
-  auto number = [](double v) { return fmt::format("{:.6g}", v); };
-  add("scene", fmt::format("\"{}\"", scene.name));
-  add("grains", std::to_string(t.grain_count()));
-  add("seeds", std::to_string(report.seeds));
-  add("hidden_seeds", std::to_string(report.hidden_seeds));
-  add("faces", std::to_string(t.face_count()));
-  add("shared_faces", std::to_string(shared));
-  add("boundary_faces", std::to_string(t.face_count() - shared));
-  add("vertices", std::to_string(t.vertices.size()));
-  add("zones", std::to_string(mesh.zones.size()));
-  add("grid_points", std::to_string(mesh.points.size()));
-  add("interface_pairs", std::to_string(mesh.pair_front.size()));
+  io::Json json = io::Json::object();
+  auto add = [&json](const char* key, io::Json value) { json[key] = std::move(value); };
+  auto number = [](double v) { return io::json_number(v); };
+  add("scene", scene.name);
+  add("grains", t.grain_count());
+  add("seeds", report.seeds);
+  add("hidden_seeds", report.hidden_seeds);
+  add("faces", t.face_count());
+  add("shared_faces", shared);
+  add("boundary_faces", t.face_count() - shared);
+  add("vertices", t.vertices.size());
+  add("zones", mesh.zones.size());
+  add("grid_points", mesh.points.size());
+  add("interface_pairs", mesh.pair_front.size());
   add("domain_volume_mm3", number(t.domain_volume * 1e9));
   add("volume_error", number(quality.total_volume / t.domain_volume - 1.0));
   add("diameq_mean", number(m.diameq_mean * 1e3));
@@ -57,10 +55,10 @@ std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
   add("sphericity_sd", number(m.sphericity_sd));
   add("ks_diameq", number(m.ks_diameq));
   add("ks_roundness", number(m.ks_roundness));
-  add("optimisation_iterations", std::to_string(report.iterations));
+  add("optimisation_iterations", report.iterations);
   add("regularisation_length_mm", number(report.regularisation_length * 1e3));
-  add("collapsed_edges", std::to_string(report.collapsed_edges));
-  add("rejected_collapses", std::to_string(report.rejected_collapses));
+  add("collapsed_edges", report.collapsed_edges);
+  add("rejected_collapses", report.rejected_collapses);
   add("shortest_edge_before_mm", number(before.shortest_edge * 1e3));
   add("shortest_edge_after_mm", number(after.shortest_edge * 1e3));
   add("smallest_face_before_mm2", number(before.smallest_face * 1e6));
@@ -74,8 +72,7 @@ std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
   add("zoning_s", number(std::chrono::duration<double>(zoned - tessellated).count()));
   add("write_s", number(std::chrono::duration<double>(written - zoned).count()));
   add("wall_s", number(seconds));
-  json += "\n}\n";
-  return json;
+  return io::json_text(json);
 }
 
 }  // namespace gbm::apps

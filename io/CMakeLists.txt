@@ -5,7 +5,8 @@ add_library(gbm_io
   default_scene.cpp
   geometry_writer.cpp
   results.cpp
+  json.cpp
 )
 target_include_directories(gbm_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gbm_io PUBLIC gbm_core gbm_geometry gbm_model
+target_link_libraries(gbm_io PUBLIC gbm_core gbm_geometry gbm_model nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus fmt::fmt HDF5::HDF5)

@@ -11,6 +11,8 @@
 
 #include "io/results.hpp"
 
+#include "io/json.hpp"
+
 #include "io/hdf5_writer.hpp"
 
 #include <hdf5.h>
@@ -122,53 +124,6 @@ std::string xml_escape(const std::string& text) {
     }
   }
   return out;
-}
-
-/// `text` as a JSON string literal (with the quotes).
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-  return out;
-}
-
-std::string json_value(const SummaryValue& v) {
-  if (const auto* d = std::get_if<double>(&v)) {
-    return std::isfinite(*d) ? fmt::format("{:.6g}", *d) : std::string("null");
-  }
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return fmt::format("{}", *i);
-  if (const auto* s = std::get_if<std::string>(&v)) return json_string(*s);
-  return std::get<bool>(v) ? "true" : "false";
 }
 
 void create_folder(const fs::path& folder) {
@@ -547,18 +502,19 @@ void write_summary(const std::string& dir,
                    const std::vector<std::pair<std::string, SummaryValue>>& entries) {
   const fs::path folder(dir);
   create_folder(folder);
-  std::string text;
-  if (entries.empty()) {
-    text = "{}\n";
-  } else {
-    text = "{\n";
-    for (std::size_t k = 0; k < entries.size(); ++k) {
-      text += fmt::format("  {}: {}{}\n", json_string(entries[k].first),
-                          json_value(entries[k].second), k + 1 < entries.size() ? "," : "");
+  Json j = Json::object();
+  for (const auto& [key, value] : entries) {
+    if (const auto* d = std::get_if<double>(&value)) {
+      j[key] = json_number(*d);
+    } else if (const auto* i = std::get_if<std::int64_t>(&value)) {
+      j[key] = *i;
+    } else if (const auto* s = std::get_if<std::string>(&value)) {
+      j[key] = *s;
+    } else {
+      j[key] = std::get<bool>(value);
     }
-    text += "}\n";
   }
-  write_text_file(folder / "summary.json", text);
+  write_text_file(folder / "summary.json", json_text(j));
 }
 
 }  // namespace gbm::io

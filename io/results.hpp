@@ -114,7 +114,8 @@ class ResultsWriter {
 /// A value of summary.json.
 using SummaryValue = std::variant<double, std::int64_t, std::string, bool>;
 
-/// Writes DIR/summary.json (an object with the entries in the given order; doubles with 6
+/// Writes DIR/summary.json with nlohmann/json (an object with the entries in the given order;
+/// strings escaped, invalid UTF-8 replaced; doubles rounded to 6
 /// significant digits, non-finite doubles as null), via a temporary file and a rename.
 /// @throws std::runtime_error naming the path when writing fails.
 void write_summary(const std::string& dir,

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtbb-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libhdf5-dev hdf5-tools catch2 libtomlplusplus-dev libcli11-dev libfmt-dev
+  libhdf5-dev hdf5-tools catch2 libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libbenchmark-dev
   python3-matplotlib python3-h5py python3-numpy
 )

@@ -13,6 +13,7 @@
 #include <string>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "tests/apps/cli_helpers.hpp"
 
@@ -151,4 +152,20 @@ TEST_CASE("gbm reports invalid scenes with exit code 2", "[apps][fast]") {
     CHECK(r.code == 2);
     CHECK(r.err.find("does-not-exist.toml") != std::string::npos);
   }
+}
+
+TEST_CASE("gbm tessellate prints valid JSON whatever the scene's name", "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "named.toml";
+  std::string text = small_scene;
+  // A quote, a backslash, a newline, a tab and a NUL, as TOML escapes.
+  const std::string name_line = "name = \"small-cylinder\"";
+  text.replace(text.find(name_line), name_line.size(), "name = \"q\\\"b\\\\s\\nn\\tt\\u0000z\"");
+  write_file(scene, text);
+  const Run r = run_cli("tessellate " + quoted(scene) + " --no-write", dir);
+  INFO("stdout:\n" << r.out << "stderr:\n" << r.err);
+  REQUIRE(r.code == 0);
+  const auto json = nlohmann::json::parse(r.out);
+  CHECK(json.at("scene").get<std::string>() == std::string("q\"b\\s\nn\tt\0z", 11));
+  CHECK(json.at("grains").get<int>() > 100);
 }

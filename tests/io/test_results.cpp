@@ -2,6 +2,7 @@
 // with the HDF5 C API.
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <hdf5.h>
 #include <sys/types.h>
@@ -630,7 +631,7 @@ TEST_CASE("results: summary.json lists the entries in order", "[io][results][fas
   gbm::io::write_summary(dir.string(), entries);  // replaces the first one
   CHECK(read_text(dir / "summary.json") ==
         "{\n"
-        "  \"peak_stress\": 1.23457e+08,\n"
+        "  \"peak_stress\": 123457000.0,\n"
         "  \"small\": -0.000123457,\n"
         "  \"cycles\": 123456789012,\n"
         "  \"note\": \"say \\\"hi\\\"\\\\ \\n\\tx\\u0001\",\n"
@@ -646,6 +647,16 @@ TEST_CASE("results: summary.json lists the entries in order", "[io][results][fas
 
   gbm::io::write_summary(dir.string(), {});
   CHECK(read_text(dir / "summary.json") == "{}\n");
+
+  // A NUL and invalid UTF-8 (a scene name is free text): escaped and replaced, still JSON.
+  gbm::io::write_summary(dir.string(),
+                         {{"scene", std::string("a\0b\xff", 4)}, {"tiny", 1e-308 * 1e-10}});
+  const std::string text = read_text(dir / "summary.json");
+  CHECK(text.find("\"a\\u0000b\xEF\xBF\xBD\"") != std::string::npos);
+
+  const auto j = nlohmann::json::parse(text);
+  CHECK(j.at("scene").get<std::string>() == std::string("a\0b\xEF\xBF\xBD", 6));
+  CHECK(j.at("tiny").is_number());
 }
 
 TEST_CASE("results: a closed writer refuses further calls", "[io][results][fast]") {
