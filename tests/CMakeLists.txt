@@ -24,6 +24,7 @@ add_executable(gbm_tests
   io/test_scene.cpp
   io/test_geometry_writer.cpp
   io/test_results.cpp
+  io/test_json.cpp
   apps/test_tessellate_command.cpp
   apps/test_run_command.cpp
   apps/test_calibrate_command.cpp
