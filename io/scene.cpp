@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string_view>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -272,14 +273,27 @@ class SceneReader {
   }
 
   /// Byte offset in the text of a toml++ position (1-based line, 1-based column in characters).
+  /// The byte offsets of a line's characters, made once per line that a diagnostic names (so
+  /// that 1e5 diagnostics on one long line cost one pass over it, not one each).
+  const std::vector<std::size_t>& character_offsets(std::uint32_t line) const {
+    auto [it, fresh] = character_offsets_.try_emplace(line);
+    if (fresh) {
+      std::size_t i = line_starts_[line - 1];
+      while (i < text_.size() && text_[i] != '\n') {
+        it->second.push_back(i);
+        ++i;
+        while (i < text_.size() && (static_cast<unsigned char>(text_[i]) & 0xC0) == 0x80) ++i;
+      }
+      it->second.push_back(i);  // the line's end
+    }
+    return it->second;
+  }
+
   std::size_t offset_of(const toml::source_position& p) const {
     if (p.line == 0 || p.line > line_starts_.size()) return text_.size();
-    std::size_t i = line_starts_[p.line - 1];
-    for (std::uint32_t c = 1; c < p.column && i < text_.size() && text_[i] != '\n'; ++c) {
-      ++i;
-      while (i < text_.size() && (static_cast<unsigned char>(text_[i]) & 0xC0) == 0x80) ++i;
-    }
-    return i;
+    const std::vector<std::size_t>& at = character_offsets(p.line);
+    const std::size_t column = std::max<std::size_t>(p.column, 1);
+    return at[std::min(column - 1, at.size() - 1)];
   }
 
   /// The value as written in the text, comments dropped and whitespace collapsed.
@@ -1155,6 +1169,7 @@ class SceneReader {
   std::string_view text_;
   std::string source_;
   fs::path base_dir_;
+  mutable std::unordered_map<std::uint32_t, std::vector<std::size_t>> character_offsets_;
   std::vector<std::size_t> line_starts_;
   std::vector<Diagnostic> problems_;
   bool max_edge_ok_ = false;

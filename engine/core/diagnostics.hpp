@@ -7,6 +7,7 @@
 /// all of them and throw one `InputError` holding the whole list, so a user sees every mistake at
 /// once, before any work starts.
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -54,9 +55,13 @@ struct Diagnostic {
   }
 };
 
-/// Thrown when an input has one or more problems; `what()` lists them all, one per line.
+/// Thrown when an input has one or more problems. `diagnostics()` holds them all; `what()` lists
+/// them one per line, the first `max_listed` of them, and then how many more there are (a
+/// malformed file can hold 1e5 problems on one line, and nobody reads past the first few).
 class InputError : public std::runtime_error {
  public:
+  static constexpr std::size_t max_listed = 200;
+
   explicit InputError(std::vector<Diagnostic> diagnostics)
       : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
   explicit InputError(Diagnostic diagnostic)
@@ -67,9 +72,14 @@ class InputError : public std::runtime_error {
  private:
   static std::string join(const std::vector<Diagnostic>& diagnostics) {
     std::string text;
-    for (const auto& d : diagnostics) {
+    const std::size_t listed = std::min(diagnostics.size(), max_listed);
+    for (std::size_t i = 0; i < listed; ++i) {
       if (!text.empty()) text += '\n';
-      text += d.format();
+      text += diagnostics[i].format();
+    }
+    if (diagnostics.size() > listed) {
+      text += "\n... and " + std::to_string(diagnostics.size() - listed) +
+              " more problems (the first " + std::to_string(listed) + " are listed)";
     }
     return text;
   }

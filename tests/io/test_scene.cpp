@@ -826,3 +826,26 @@ TEST_CASE("Every scene shipped in apps/scenes is valid", "[io][fast]") {
   CHECK(t2.material.contact.cohesion == Approx(table2.contact.cohesion).epsilon(1e-12));
   CHECK(t2.material.contact.friction == Approx(table2.contact.friction).epsilon(1e-12));
 }
+
+TEST_CASE("a line of 1e5 bad values is diagnosed in linear time and listed in part", "[io][fast]") {
+  // Each diagnostic once walked its line from the start to its column: minutes for this.
+  std::string vertices;
+  for (int k = 0; k < 100000; ++k) vertices += k == 0 ? "[\"x\",1,1]" : ",[\"x\",1,1]";
+  const std::string text =
+      "[specimen]\nshape = \"polyhedra\"\n[[specimen.polyhedron]]\nvertices = [" + vertices + "]\n";
+  try {
+    parse_scene(text, "long.toml");
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    const auto& all = error.diagnostics();
+    REQUIRE(all.size() >= 100000);
+    // The last one sits at the column of the last "x", counted in characters.
+    CHECK(all[99999].line == 4);
+    CHECK(all[0].column == 14);                   // vertices = [["x"
+    CHECK(all[99999].column == 14 + 10 * 99999);  // ten characters per ,["x",1,1]
+    CHECK(all[99999].value == "\"x\"");
+    const std::string what = error.what();
+    CHECK(std::count(what.begin(), what.end(), '\n') == 200);
+    CHECK_THAT(what, Catch::Contains("more problems (the first 200 are listed)"));
+  }
+}
