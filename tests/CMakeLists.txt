@@ -37,12 +37,14 @@ add_executable(gbm_tests
   kernels/test_proximity.cpp
   verification/test_elastic.cpp
   verification/test_contact.cpp
+  regression/test_small_scenes.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor
                       gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_SCENES="${PROJECT_SOURCE_DIR}/apps/scenes"
+  GBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GBM_CLI="$<TARGET_FILE:gbm>")
 add_dependencies(gbm_tests gbm)
 catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
