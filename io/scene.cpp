@@ -57,6 +57,13 @@ struct QuantityRule {
   std::string range;
 };
 
+/// A platen strain rate (fixed, or the adaptive rate's ceiling): per unit time, which is per
+/// cycle in quasi-static mode.
+const QuantityRule loading_rate{
+    dimensions::rate,
+    {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+    "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"};
+
 /// An integer key's interval.
 struct IntegerRule {
   std::int64_t lower;
@@ -923,12 +930,7 @@ class SceneReader {
     double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
     bool friction = false;
     std::int64_t interval = 0, max_cycles = 0;
-    const bool has_rate = read_quantity(
-        t, path, "strain_rate",
-        {dimensions::rate,
-         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-         "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"},
-        strain_rate);
+    const bool has_rate = read_quantity(t, path, "strain_rate", loading_rate, strain_rate);
     const bool has_displacement =
         read_quantity(t, path, "displacement_per_cycle",
                       {dimensions::length,
@@ -945,12 +947,7 @@ class SceneReader {
       adaptive = *control == 1;
     double max_rate = 0, min_rate = 0, ratio_target = 0;
     std::int64_t ratio_interval = 0;
-    const bool has_max_rate = read_quantity(
-        t, path, "max_strain_rate",
-        {dimensions::rate,
-         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-         "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"},
-        max_rate);
+    const bool has_max_rate = read_quantity(t, path, "max_strain_rate", loading_rate, max_rate);
     const bool has_min_rate = read_quantity(
         t, path, "min_strain_rate",
         {dimensions::rate,

@@ -28,6 +28,18 @@ using namespace gbm;
 
 namespace {
 
+/// The specimen of an example scene, built as `gbm run` builds it.
+struct Specimen {
+  io::Scene scene;
+  geometry::Mesh mesh;
+  model::Model model;
+  explicit Specimen(const std::string& name)
+      : scene(io::load_scene(std::string(GBM_SCENES "/") + name)),
+        mesh(geometry::zone_tessellation(geometry::tessellate(scene.specimen),
+                                         scene.specimen.zoning)),
+        model(model::build_model(mesh, scene.material)) {}
+};
+
 nlohmann::json references() {
   std::ifstream in(GBM_SOURCE_DIR "/tests/regression/small_scenes.json");
   REQUIRE(in);
@@ -38,12 +50,10 @@ nlohmann::json references() {
 
 TEST_CASE("Regression: the small UCS scene gives its stored results", "[regression][slow]") {
   const auto ref = references().at("ucs-small");
-  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
-  const geometry::Mesh mesh =
-      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
-  model::Model m = model::build_model(mesh, scene.material);
+  Specimen s("ucs-small.toml");
   protocols::Observer none;
-  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, scene.solver, scene.ucs, none);
+  const protocols::UcsResult r =
+      protocols::run_ucs(s.model, &s.mesh, s.scene.solver, s.scene.ucs, none);
   const auto& p = r.properties;
   INFO("UCS " << p.peak * 1e-6 << " MPa, E " << p.young_secant * 1e-9 << " GPa, nu " << p.poisson
               << ", strain " << p.strain_at_peak << ", cracks " << r.cracks_tensile_pre_peak
@@ -61,13 +71,10 @@ TEST_CASE("Regression: the small UCS scene gives its stored results", "[regressi
 
 TEST_CASE("Regression: the small Brazilian scene gives its stored results", "[regression][slow]") {
   const auto ref = references().at("brazilian-small");
-  const io::Scene scene = io::load_scene(GBM_SCENES "/brazilian-small.toml");
-  const geometry::Mesh mesh =
-      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
-  model::Model m = model::build_model(mesh, scene.material);
+  Specimen s("brazilian-small.toml");
   protocols::Observer none;
   const protocols::BrazilianResult r =
-      protocols::run_brazilian(m, &mesh, scene.solver, scene.brazilian, none);
+      protocols::run_brazilian(s.model, &s.mesh, s.scene.solver, s.scene.brazilian, none);
   INFO("BTS " << r.tensile_strength * 1e-6 << " MPa, closure " << r.closure_at_peak * 1e3
               << " mm, cracks " << r.cracks_tensile << " / " << r.cracks_shear);
   CHECK(r.tensile_strength * 1e-6 == Approx(ref.at("bts_MPa").get<double>()).epsilon(0.03));
