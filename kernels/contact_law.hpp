@@ -22,7 +22,11 @@
 ///    call. So ts stays in the current plane with its magnitude kept, and a pure tilt of the plane
 ///    carries ts exactly with it. A normal that turned by 180 degrees (c <= -1 + 1e-12) falls back
 ///    to projection and rescaling alone.
-/// 2. Springs: sn <- sn - kn dun, ts <- ts - ks dus.
+/// 2. Gap and springs: g <- g + dun (the normal gap, opening positive); ts <- ts - ks dus; an
+///    intact sub-contact takes sn <- sn - kn dun, a broken or unbonded one sn <- -kn g. A crack
+///    remembers how far it has opened: it carries compression only once its gap has closed again
+///    (g < 0), however it moved meanwhile. While intact the two forms agree (sn = -kn g when the
+///    sub-contact started stress-free at g = 0), so the bonded response is the incremental one.
 /// 3. Strength, in this order:
 ///    - intact and -sn > T: breaks in tension; T = c = 0, tan_friction = tan_residual_friction,
 ///      sn = 0, ts = 0 (the crack is open).
@@ -34,7 +38,8 @@
 ///      ts = 0 (open); otherwise |ts| <= sn tan(phi_r), ts scaled back along itself if beyond.
 ///    Strict inequalities: a stress exactly at a strength does not break the contact.
 ///
-/// UNITS: kn, ks in Pa/m; sn, ts, T, c in Pa; displacements in m; tan of friction dimensionless.
+/// UNITS: kn, ks in Pa/m; sn, ts, T, c in Pa; displacements and g in m; tan of friction
+/// dimensionless.
 /// Assumes T >= 0, c >= 0, tan_friction >= 0, tan_residual_friction >= 0 and unit normals.
 /// READS ContactLawParams, both normals, du; READS AND WRITES ContactStress. No allocation, no I/O,
 /// no exceptions, no globals.
@@ -76,6 +81,9 @@ struct ContactStress {
   double cohesion = 0.0;                         ///< current c (Pa); 0 once broken
   double tan_friction = 0.0;                     ///< tan(phi); tan(phi_r) once broken
   double tan_residual_friction = 0.0;            ///< tan(phi_r)
+  /// Normal gap g (m), opening positive: the sum of dun since the sub-contact was stress-free. A
+  /// broken or unbonded sub-contact is in compression only while g < 0.
+  double gap = 0.0;
   ContactState state = ContactState::intact;
 };
 
@@ -135,10 +143,11 @@ inline ContactEvent contact_update(const ContactLawParams& p, const Eigen::Vecto
   // Shear stress follows the plane
   s.ts = rotate_shear(s.ts, normal_old, normal);
 
-  // Springs
+  // Gap and springs
   const double dun = du.dot(normal);
   const Eigen::Vector3d dus = du - dun * normal;
-  s.sn -= p.kn * dun;
+  s.gap += dun;
+  s.sn = s.state == ContactState::intact ? s.sn - p.kn * dun : -p.kn * s.gap;
   s.ts -= p.ks * dus;
 
   // Strength

@@ -29,7 +29,7 @@
 /// - Sub-contact columns are indexed by sub-contact id; a twin pair's side-B point is `b`.
 ///
 /// face_contact_pass READS x, y, z, dux, duy, duz, the face offsets and triangle corners, a, b,
-/// area, tan_residual; READS AND WRITES nx, ny, nz of its faces, and sn, tx, ty, tz, state,
+/// area, tan_residual; READS AND WRITES nx, ny, nz of its faces, and sn, tx, ty, tz, gap, state,
 /// tensile_strength, cohesion, tan_friction of their sub-contacts (the last four only when a bond
 /// breaks); WRITES fx, fy, fz, event (and magnitude, when Measure) of those sub-contacts.
 /// point_contact_pass reads and writes the same sub-contact columns over a range of sub-contacts,
@@ -60,6 +60,7 @@ struct ContactColumns {
   std::span<const double> area;  ///< (m2)
   std::span<double> sn;          ///< normal stress (Pa), compression-positive
   std::span<double> tx, ty, tz;  ///< shear stress vector (Pa)
+  std::span<double> gap;         ///< normal gap (m), opening positive (contact_law.hpp)
   std::span<double> tensile_strength, cohesion, tan_friction;  ///< written when a bond breaks
   std::span<const double> tan_residual;                        ///< tan(phi_r)
   std::span<ContactState> state;                               ///< written when a bond breaks
@@ -134,13 +135,15 @@ inline void plane_rotation(const double (&o)[3], const double (&n)[3], double (&
 /// @param[in] n current unit normal; @param[in] w, inverse the plane's rotation (plane_rotation)
 /// @param[in] u relative displacement increment of B with respect to A (m)
 /// @param[in,out] sn, t normal and shear stress (Pa)
+/// @param[in,out] gap normal gap (m), opening positive
 /// @param[in] tensile, cohesion, tan_friction, tan_residual strengths of the sub-contact
 /// @param[in] state ContactState as a number (0 intact, 1 and 2 broken, 3 unbonded)
 /// @param[out] f force on side B (N) for area `area`
 /// @return ContactEvent as a number (0 none, 1 broke in tension, 2 broke in shear)
 inline double contact_law_item(const ContactLawParams& law, const double (&n)[3],
                                const double (&w)[3], double inverse, const double (&u)[3],
-                               double& sn, double (&t)[3], double tensile, double cohesion,
+                               double& sn, double (&t)[3], double& gap, double tensile,
+                               double cohesion,
                                double tan_friction, double tan_residual, double state, double area,
                                double (&f)[3]) noexcept {
   // 1. Shear stress follows the plane (rotate_shear): t + w x t + w x (w x t) / (1 + c).
@@ -163,14 +166,16 @@ inline double contact_law_item(const ContactLawParams& law, const double (&n)[3]
   double sx = keep ? tx : (lost ? 0.0 : rx * rescale);
   double sy = keep ? ty : (lost ? 0.0 : ry * rescale);
   double sz = keep ? tz : (lost ? 0.0 : rz * rescale);
-  // 2. Springs.
+  // 2. Gap and springs: intact sn - kn dun, broken or unbonded -kn g.
   const double dun = (u[0] * n[0] + u[1] * n[1]) + u[2] * n[2];
-  double s = sn - law.kn * dun;
+  const double g = gap + dun;
+  const bool intact = state == 0.0;
+  double s = intact ? sn - law.kn * dun : -law.kn * g;
+  gap = g;
   sx = sx - law.ks * (u[0] - dun * n[0]);
   sy = sy - law.ks * (u[1] - dun * n[1]);
   sz = sz - law.ks * (u[2] - dun * n[2]);
   // 3. Strength. (Bit operators on bools, not && and ||, keep the function free of branches.)
-  const bool intact = state == 0.0;
   const bool tension = intact & (-s > tensile);
   const double compression = s > 0.0 ? s : 0.0;
   const double strength = cohesion + compression * tan_friction;
@@ -211,6 +216,7 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
   double* __restrict tx = c.tx.data() + first;
   double* __restrict ty = c.ty.data() + first;
   double* __restrict tz = c.tz.data() + first;
+  double* __restrict gap = c.gap.data() + first;
   const double* __restrict tensile = c.tensile_strength.data() + first;
   const double* __restrict cohesion = c.cohesion.data() + first;
   const double* __restrict tan_friction = c.tan_friction.data() + first;
@@ -228,9 +234,11 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
     const double u[3] = {k.ux[i], k.uy[i], k.uz[i]};
     double s = sn[i];
     double t[3] = {tx[i], ty[i], tz[i]};
+    double g = gap[i];
     double f[3];
-    const double e = contact_law_item(law, n, w, k.inverse[i], u, s, t, tensile[i], cohesion[i],
+    const double e = contact_law_item(law, n, w, k.inverse[i], u, s, t, g, tensile[i], cohesion[i],
                                       tan_friction[i], tan_residual[i], k.state[i], area[i], f);
+    gap[i] = g;
     sn[i] = s;
     tx[i] = t[0];
     ty[i] = t[1];
@@ -377,7 +385,7 @@ inline std::uint8_t point_contact_pass(const PointContactView& v, std::size_t be
 /// are written only when a bond breaks), forces and events written.
 inline void count_traffic(const ContactColumns& c, bool measure, Traffic& t) {
   t.read(c.area);
-  for (const auto& col : {c.sn, c.tx, c.ty, c.tz}) t.update(col);
+  for (const auto& col : {c.sn, c.tx, c.ty, c.tz, c.gap}) t.update(col);
   for (const auto& col : {c.tensile_strength, c.cohesion, c.tan_friction}) t.read(col);
   t.read(c.tan_residual);
   t.read(c.state);

@@ -63,6 +63,10 @@ struct SubContactStore {
   std::vector<double> nx, ny, nz;
   std::vector<double> sn;                 ///< normal stress (Pa), compression positive
   std::vector<double> tx, ty, tz;         ///< shear stress vector in the contact plane (Pa)
+  /// Normal gap (m), opening positive: the normal relative displacement since the sub-contact was
+  /// stress-free (0 for a twin pair at build, the separation found for a search-made one). A crack
+  /// is open while gap > 0 and carries compression only once it has closed (contact_law.hpp).
+  std::vector<double> gap;
   std::vector<double> tensile_strength;   ///< current T (Pa)
   std::vector<double> cohesion;           ///< current c (Pa)
   std::vector<double> tan_friction;       ///< tan(phi), residual once broken

@@ -60,6 +60,7 @@ void for_each_column(model::SubContactStore& c, Visit&& visit) {
   visit(c.tx);
   visit(c.ty);
   visit(c.tz);
+  visit(c.gap);
   visit(c.tensile_strength);
   visit(c.cohesion);
   visit(c.tan_friction);
@@ -294,6 +295,7 @@ SearchResult ContactSearch::search(model::Model& m) {
       c.tx.push_back(0.0);
       c.ty.push_back(0.0);
       c.tz.push_back(0.0);
+      c.gap.push_back(n.gap);
       c.tensile_strength.push_back(0.0);
       c.cohesion.push_back(0.0);
       c.tan_friction.push_back(tan_residual);
@@ -520,7 +522,8 @@ void ContactSearch::narrow_phase(const model::Model& m, std::uint32_t g, std::ui
                     corners,
                     {best_weights[0], best_weights[1], best_weights[2]},
                     area,
-                    {normal.x(), normal.y(), normal.z()}});
+                    {normal.x(), normal.y(), normal.z()},
+                    std::max(best_distance, 0.0)});
 
     added.push_back(key);
     for (int j = 0; j < 3; ++j) {

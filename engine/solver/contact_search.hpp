@@ -179,6 +179,9 @@ class ContactSearch {
     std::array<double, 3> w;
     double area;
     std::array<double, 3> normal;
+    /// Initial gap (m): the separation found, or 0 where the point already overlaps (an overlap
+    /// found late is forgiven rather than released as an impulse).
+    double gap;
   };
   void narrow_phase(const model::Model& m, std::uint32_t g, std::uint32_t h,
                     std::vector<std::uint64_t>& added, std::vector<NearTriangle>& near,

@@ -169,7 +169,7 @@ struct Solver::Impl {
     std::span<std::uint8_t> zone_status;
     std::span<double> zone_fx, zone_fy, zone_fz, zone_applied;
     std::span<double> face_nx, face_ny, face_nz;
-    std::span<double> sn, tx, ty, tz, tensile_strength, cohesion, tan_friction;
+    std::span<double> sn, tx, ty, tz, gap, tensile_strength, cohesion, tan_friction;
     std::span<const double> tan_residual;
     std::span<model::ContactState> state;
     std::span<double> fx, fy, fz, magnitude;
@@ -511,7 +511,7 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
   std::vector<double> fx(np), fy(np), fz(np), applied(np);
   std::array<std::vector<double>, 6> stress;
   std::vector<std::uint8_t> status(nz);
-  std::vector<double> nx, ny, nz_, sn(nc), tx(nc), ty(nc), tz(nc), strong(nc, 1e300);
+  std::vector<double> nx, ny, nz_, sn(nc), tx(nc), ty(nc), tz(nc), gap(nc), strong(nc, 1e300);
   std::vector<double> tan_friction = c.tan_friction, tan_residual = c.tan_residual;
   std::vector<model::ContactState> bonded(nc, model::ContactState::intact);
   std::vector<double> cfx(nc), cfy(nc), cfz(nc), magnitude(nc);
@@ -531,6 +531,7 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
     std::fill(tx.begin(), tx.end(), 0.0);
     std::fill(ty.begin(), ty.end(), 0.0);
     std::fill(tz.begin(), tz.end(), 0.0);
+    std::fill(gap.begin(), gap.end(), 0.0);
     nx = cf.nx;
     ny = cf.ny;
     nz_ = cf.nz;
@@ -553,6 +554,7 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
                               tx,
                               ty,
                               tz,
+                              gap,
                               strong,
                               strong,
                               tan_friction,
@@ -691,6 +693,7 @@ Solver::Impl::PassColumns Solver::Impl::state() {
           c.tx,
           c.ty,
           c.tz,
+          c.gap,
           c.tensile_strength,
           c.cohesion,
           c.tan_friction,
@@ -742,6 +745,7 @@ kernels::ContactColumns Solver::Impl::contact_columns(const PassColumns& s, std:
           part(s.tx),
           part(s.ty),
           part(s.tz),
+          part(s.gap),
           part(s.tensile_strength),
           part(s.cohesion),
           part(s.tan_friction),

@@ -59,6 +59,7 @@ TEST_CASE("contact_law: zero relative displacement changes nothing", "[kernels][
       loaded.tan_friction = loaded.tan_residual_friction;
     }
     loaded.sn = 5e6;
+    loaded.gap = -5e6 / params.kn;
     loaded.ts = 0.4e6 * tangent(normal);
     const ContactStress before = loaded;
     for (int step = 0; step < 100; ++step)
@@ -123,20 +124,68 @@ TEST_CASE("contact_law: broken contacts carry no tension", "[kernels][fast]") {
       CHECK(s.sn == 0.0);
       CHECK(s.ts.isZero(0.0));
     }
-    // Closing gives compression from zero; slip is limited by residual friction.
+    CHECK(s.gap == Approx(1e-7).epsilon(1e-12));
+    // Closing by 2.5e-7 after opening by 1e-7: compression from the overlap of 1.5e-7 only.
     CHECK(contact_update(params, normal, normal, -2.5e-7 * normal, s) == ContactEvent::none);
-    CHECK(s.sn == Approx(1e7).epsilon(1e-12));
+    CHECK(s.sn == Approx(params.kn * 1.5e-7).epsilon(1e-9));
     for (int step = 0; step < 50; ++step) {
       CHECK(contact_update(params, normal, normal, 1e-8 * t, s) == ContactEvent::none);
       CHECK(s.ts.norm() <= s.sn * s.tan_residual_friction * (1.0 + 1e-15));
     }
-    CHECK(s.ts.norm() == Approx(1e7 * std::tan(6.0 * deg)).epsilon(1e-12));
+    CHECK(s.ts.norm() == Approx(s.sn * std::tan(6.0 * deg)).epsilon(1e-12));
     CHECK(s.ts.dot(t) < 0.0);  // against the slip of B
     CHECK(s.state == state);
     // Re-opening releases everything.
     CHECK(contact_update(params, normal, normal, 3e-7 * normal, s) == ContactEvent::none);
     CHECK(s.sn == 0.0);
     CHECK(s.ts.isZero(0.0));
+  }
+}
+
+TEST_CASE("contact_law: a crack carries compression only once its faces overlap again",
+          "[kernels][fast]") {
+  // Two points A and B of a twin pair, moved along random paths; the crack's normal stress must
+  // follow the geometric overlap -(x_B - x_A) . n at every step, however far it opened before.
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d t = tangent(normal);
+  for (const ContactState state : {ContactState::broken_tension, ContactState::unbonded}) {
+    INFO("state " << static_cast<int>(state));
+    ContactStress s = intact();
+    if (state == ContactState::broken_tension) {
+      // Break it in tension first: the opening at the break stays in the gap.
+      const Eigen::Vector3d pull = (1.01 * s.tensile_strength / params.kn) * normal;
+      REQUIRE(contact_update(params, normal, normal, pull, s) == ContactEvent::broke_tension);
+    } else {
+      s.state = state;
+      s.tensile_strength = s.cohesion = 0.0;
+      s.tan_friction = s.tan_residual_friction;
+    }
+    Eigen::Vector3d xa = Eigen::Vector3d::Zero();
+    Eigen::Vector3d xb = s.gap * normal;
+    int closed = 0, open = 0;
+    for (int step = 0; step < 2000; ++step) {
+      // Wide excursions: the gap swings by +-0.4 um about its start, with slip.
+      const double phase = std::cos(step * 0.01);
+      const Eigen::Vector3d dub =
+          (4e-9 * phase + 3e-10 * u(rng)) * normal + 1e-9 * u(rng) * t;
+      const Eigen::Vector3d dua = 1e-10 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      xb += dub;
+      xa += dua;
+      REQUIRE(contact_update(params, normal, normal, dub - dua, s) == ContactEvent::none);
+      const double geometric_gap = (xb - xa).dot(normal);
+      CHECK(s.gap == Approx(geometric_gap).margin(1e-18));
+      const double expected = std::max(0.0, -params.kn * geometric_gap);
+      CHECK(s.sn == Approx(expected).margin(1e-6));  // Pa
+      if (geometric_gap < 0.0) {
+        ++closed;
+      } else {
+        ++open;
+        CHECK(s.ts.isZero(0.0));
+      }
+    }
+    CHECK(closed > 100);
+    CHECK(open > 100);
   }
 }
 

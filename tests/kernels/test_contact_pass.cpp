@@ -26,7 +26,7 @@ constexpr ContactLawParams law{40e12, 20e12};  // Pa/m: 40 and 20 GPa/mm
 
 /// Owned columns behind a ContactColumns view.
 struct Columns {
-  std::vector<double> area, sn, tx, ty, tz, tensile, cohesion, tan_friction, tan_residual;
+  std::vector<double> area, sn, tx, ty, tz, gap, tensile, cohesion, tan_friction, tan_residual;
   std::vector<ContactState> state;
   std::vector<double> fx, fy, fz, magnitude;
   std::vector<std::uint8_t> event;
@@ -36,6 +36,7 @@ struct Columns {
         tx(n, 0.0),
         ty(n, 0.0),
         tz(n, 0.0),
+        gap(n, 0.0),
         tensile(n, 5e6),
         cohesion(n, 20e6),
         tan_friction(n, std::tan(0.47)),
@@ -47,8 +48,8 @@ struct Columns {
         magnitude(n, std::nan("")),
         event(n, 255) {}
   ContactColumns view() {
-    return {area,         sn,    tx, ty, tz, tensile,   cohesion, tan_friction,
-            tan_residual, state, fx, fy, fz, magnitude, event};
+    return {area,         sn,           tx,    ty, tz, gap, tensile,   cohesion,
+            tan_friction, tan_residual, state, fx, fy, fz,  magnitude, event};
   }
 };
 
@@ -85,6 +86,8 @@ TEST_CASE("contact_pass: the vectorised law matches contact_update in every bran
       const Eigen::Vector3d du = 2e-7 * Eigen::Vector3d(u(rng), u(rng), u(rng));
       ContactStress s;
       s.sn = 1e7 * u(rng);
+      // A gap of either sign, not tied to sn: a broken one's stress comes from it alone.
+      s.gap = 3e-7 * u(rng);
       // A shear stress in the old plane (or none at all).
       Eigen::Vector3d t = 1e7 * Eigen::Vector3d(u(rng), u(rng), u(rng));
       t -= t.dot(o) * o;
@@ -99,6 +102,7 @@ TEST_CASE("contact_pass: the vectorised law matches contact_update in every bran
       c.tx[i] = t.x();
       c.ty[i] = t.y();
       c.tz[i] = t.z();
+      c.gap[i] = s.gap;
       c.tensile[i] = s.tensile_strength;
       c.cohesion[i] = s.cohesion;
       c.tan_friction[i] = s.tan_friction;
@@ -137,6 +141,7 @@ TEST_CASE("contact_pass: the vectorised law matches contact_update in every bran
     CHECK(c.cohesion[i] == s.cohesion);
     CHECK(c.tan_friction[i] == s.tan_friction);
     CHECK(c.sn[i] == Approx(s.sn).margin(scale));
+    CHECK(c.gap[i] == s.gap);
     CHECK(c.tx[i] == Approx(s.ts.x()).margin(scale));
     CHECK(c.ty[i] == Approx(s.ts.y()).margin(scale));
     CHECK(c.tz[i] == Approx(s.ts.z()).margin(scale));
@@ -261,7 +266,8 @@ TEST_CASE("contact_pass: a general sub-contact takes the weighted increment of i
   const std::vector<double> w0{0.2}, w1{0.3}, w2{0.5}, nx{0.0}, ny{0.0}, nz{1.0};
   Columns c(1);
   c.state[0] = ContactState::unbonded;
-  c.sn[0] = 1e6;  // in compression
+  c.sn[0] = 1e6;  // in compression: closed by 1e6 / kn
+  c.gap[0] = -1e6 / law.kn;
   c.tensile[0] = 0.0;
   c.cohesion[0] = 0.0;
   const PointContactView v{dux, duy, duz, a, b0, b1, b2, w0, w1, w2, nx, ny, nz, c.view(), law};
@@ -269,6 +275,7 @@ TEST_CASE("contact_pass: a general sub-contact takes the weighted increment of i
   const double dun = 0.2 * 2e-9 + 0.3 * -1e-9 + 0.5 * 4e-9 - 1e-9;  // B relative to A, along +z
   CHECK(c.sn[0] == Approx(1e6 - law.kn * dun));
   CHECK(c.fz[0] == Approx((1e6 - law.kn * dun) * c.area[0]));
+  CHECK(c.gap[0] == Approx(-1e6 / law.kn + dun));
   CHECK(c.state[0] == ContactState::unbonded);
 }
 
