@@ -1,8 +1,10 @@
 /// @file main.cpp
-/// The gbm command line: `gbm tessellate`, `gbm run`, `gbm calibrate`, `gbm scene`, `gbm info`.
+/// The gbm command line: `gbm tessellate`, `gbm run`, `gbm calibrate`, `gbm study`, `gbm scene`,
+/// `gbm info`.
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 
 #include "apps/calibrate_command.hpp"
 #include "apps/run_command.hpp"
+#include "apps/study_command.hpp"
 #include "apps/tessellate_command.hpp"
 #include "build_id.hpp"  // GBM_BUILD, generated at build time
 #include "engine/core/diagnostics.hpp"
@@ -95,6 +98,30 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   calibrate->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
 
+  gbm::apps::StudyOptions study_options;
+  auto* study = app.add_subcommand(
+      "study", "sweep one scene key and tabulate cost (cycles, time, memory) against error");
+  study->add_option("scene", study_options.scene_path,
+                    "scene file (TOML); the built-in default when omitted");
+  study->add_option("--knob", study_options.knob, "dotted scene key to sweep, e.g. grains.count");
+  study->add_option("--values", study_options.values, "its values, comma-separated")
+      ->delimiter(',');
+  study->add_option("--set", study_options.sets, "KEY=VALUE set in every run (repeatable)");
+  study->add_option("--reference", study_options.reference,
+                    "the value errors are relative to (default: the last)");
+  study->add_option("--out", study_options.out_dir, "study folder")->capture_default_str();
+  study->add_option("--threads", study_options.threads, "threads in all (default: all cores)");
+  study->add_option("--jobs", study_options.jobs, "runs at a time (default: threads / 2)");
+  study->add_flag("--slurm", study_options.slurm,
+                  "write a Slurm job array and its gathering step instead of running");
+  study->add_option("--slurm-cpus", study_options.slurm_cpus, "cores per array task")
+      ->capture_default_str();
+  study->add_option("--slurm-time", study_options.slurm_time, "time limit per array task")
+      ->capture_default_str();
+  study->add_option("--slurm-partition", study_options.slurm_partition, "Slurm partition");
+  study->add_flag("--gather", study_options.gather,
+                  "rebuild the table of the study folder --out from its runs");
+
   auto* info = app.add_subcommand("info", "print the version and build");
 
   CLI11_PARSE(app, argc, argv);
@@ -125,6 +152,11 @@ int main(int argc, char** argv) {
         const auto s = gbm::io::load_scene(check_path);
         std::cout << check_path << ": valid scene \"" << s.name << "\"\n";
       }
+    } else if (*study) {
+      std::error_code ec;
+      std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+      if (ec || exe.empty()) exe = argv[0];
+      std::cout << gbm::apps::run_study(study_options, build, exe) << std::flush;
     } else if (*info) {
       std::cout << "gbm " << build << "\n";
     }

@@ -7,10 +7,14 @@ Usage:
 Reads RUN_DIR/results.h5 (layout in io/results.hpp, format "gbm-results-1") and writes PNG
 figures into DIR (default RUN_DIR), printing the path of every file written, one per line.
 
-- protocol "ucs":       stress_strain.png, cracks.png, specimen.png
+- protocol "ucs":       stress_strain.png, cracks.png, specimen.png, fracture.png
 - protocol "brazilian": load_displacement.png, cracks.png, specimen.png
 - any other protocol:   series.png (every column against the record index), cracks.png and
                         specimen.png
+
+fracture.png shows where the cracks after the peak lie: a section through the specimen's axis
+across the densest band that summary.json reports (localisation_*), and the profile of the
+cracks along the band's normal against an even spread (the grid points of the last snapshot).
 
 Copes with runs that stopped early (few records), an empty or missing /cracks, missing snapshots
 (the specimen outline is then left out) and NaN values. Exits with code 2 and a message on stderr
@@ -669,6 +673,111 @@ def plot_specimen(run, out_dir, written):
 # ----------------------------------------------------------------------------------- main
 
 
+def _summary(run_dir):
+    """summary.json of the run folder as a dict ({} when missing or unreadable)."""
+    import json
+
+    try:
+        with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
+            d = json.load(f)
+        return d if isinstance(d, dict) else {}
+    except (OSError, ValueError):
+        return {}
+
+
+def _number(d, key):
+    v = d.get(key)
+    return float(v) if isinstance(v, (int, float)) and math.isfinite(float(v)) else math.nan
+
+
+def plot_fracture(run, summary, out_dir, written):
+    """The cracks after the peak: a section across the densest band, and their profile."""
+    mm = 1e3
+    c = run.cracks
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 6.5), gridspec_kw={"width_ratios": [1.1, 1]})
+    peak = _peak_index(run)
+    normal = np.array([_number(summary, f"localisation_band_normal_{k}") for k in "xyz"])
+    offset = _number(summary, "localisation_band_offset_mm")
+    width = _number(summary, "localisation_band_mm")
+    index = _number(summary, "localisation_index")
+    have_band = bool(np.all(np.isfinite(normal)) and math.isfinite(offset) and width > 0)
+    if not all(k in c for k in ("x", "y", "z", "cycle")) or peak is None or not run.has("cycle"):
+        for a in (ax, bx):
+            _note(a, "no cracks or no records")
+        fig.suptitle(_title(run, "fracture after the peak"))
+        _save(fig, out_dir, "fracture.png", written)
+        return
+    peak_cycle = run.col("cycle")[peak]
+    xyz = np.stack([c["x"], c["y"], c["z"]], axis=1) * mm
+    after = c["cycle"] > peak_cycle
+    post = xyz[after]
+    modes = c["mode"][after]
+    # Section plane: the axis (z) and the horizontal direction of the band's normal.
+    if have_band and math.hypot(normal[0], normal[1]) > 1e-6:
+        e1 = np.array([normal[0], normal[1], 0.0]) / math.hypot(normal[0], normal[1])
+    else:
+        e1 = np.array([1.0, 0.0, 0.0])
+    e2 = np.cross([0.0, 0.0, 1.0], e1)
+    centre = np.median(run.points * mm, axis=0) if run.points is not None else np.zeros(3)
+    thickness = width if math.isfinite(width) and width > 0 else 8.0
+    near = np.abs((post - centre) @ e2) <= 0.5 * thickness
+    u, z = (post - centre) @ e1, post[:, 2]
+    for mode, colour, label in ((TENSION, COLOUR_TENSION, "tensile"), (SHEAR, COLOUR_SHEAR, "shear")):
+        sel = near & (modes == mode)
+        ax.scatter(u[sel], z[sel], s=2, c=colour, alpha=0.5, linewidths=0,
+                   label=f"{label} ({int(sel.sum()):,})")
+    if run.points is not None:
+        pu, pz = (run.points * mm - centre) @ e1, run.points[:, 2] * mm
+        ax.set_xlim(pu.min() - 2, pu.max() + 2)
+        ax.set_ylim(pz.min() - 2, pz.max() + 2)
+    if have_band:
+        # The band's edges where they cut the section plane: n . (x - 0) = offset +- w / 2, with
+        # x = centre + u e1 + (z - centre_z) e_z, so a u + b z = o +- w / 2.
+        a = float(normal @ e1)
+        b = float(normal[2])
+        base = float(normal @ centre) - b * centre[2]
+        uu = np.array(ax.get_xlim())
+        for edge in (-0.5 * width, 0.5 * width):
+            if abs(b) > 1e-6:
+                ax.plot(uu, (offset + edge - base - a * uu) / b, color="0.2", lw=1.2, ls="--")
+            else:
+                ax.axvline((offset + edge - base) / a, color="0.2", lw=1.2, ls="--")
+    ax.set_aspect("equal")
+    ax.set_xlabel("distance across the section (mm)")
+    ax.set_ylabel("height z (mm)")
+    ax.set_title(f"section {thickness:.1f} mm thick through the axis, cracks after the peak")
+    ax.legend(loc="upper right", markerscale=4)
+    # Profile along the band's normal: cracks after the peak against the specimen's volume.
+    if have_band and len(post):
+        s_cracks = post @ normal
+        lo, hi = s_cracks.min(), s_cracks.max()
+        if run.points is not None:
+            s_even = (run.points * mm) @ normal
+            lo, hi = min(lo, s_even.min()), max(hi, s_even.max())
+        bins = np.linspace(lo, hi, max(10, int((hi - lo) / (width / 4)) + 1))
+        bx.hist(s_cracks, bins=bins, density=True, color="tab:orange", alpha=0.7,
+                label=f"cracks after the peak ({len(post):,})")
+        if run.points is not None:
+            bx.hist(s_even, bins=bins, density=True, histtype="step", color="0.2", lw=1.5,
+                    label="an even spread (grid points)")
+        bx.axvspan(offset - 0.5 * width, offset + 0.5 * width, color="0.5", alpha=0.2,
+                   label=f"densest band, {width:.1f} mm")
+        bx.set_xlabel("position along the band's normal (mm)")
+        bx.set_ylabel("density (1/mm)")
+        share = _number(summary, "localisation_post_peak_share")
+        even = _number(summary, "localisation_even_share")
+        angle = _number(summary, "localisation_band_angle_to_axis_deg")
+        bx.set_title(f"band at {angle:.0f} deg to the axis: {100 * share:.1f} % of the cracks, "
+                     f"{100 * even:.1f} % evenly", fontsize=10)
+        bx.legend(loc="upper right")
+    else:
+        _note(bx, "no localisation in summary.json" if len(post) else "no cracks after the peak")
+    head = f"localisation index {index:.2f}" if math.isfinite(index) else "localisation"
+    fig.suptitle(_title(run, "fracture after the peak") + f": {head}")
+    fig.tight_layout()
+    _save(fig, out_dir, "fracture.png", written)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Plot the results.h5 of a gbm run folder.")
     p.add_argument("run_dir", metavar="RUN_DIR", help="run folder holding results.h5")
@@ -690,6 +799,7 @@ def main(argv=None):
     written = []
     if run.protocol == "ucs":
         plot_stress_strain(run, out, written)
+        plot_fracture(run, _summary(args.run_dir), out, written)
     elif run.protocol == "brazilian":
         plot_load_displacement(run, out, written)
     else:

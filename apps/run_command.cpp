@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -198,7 +199,26 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                          static_cast<std::int64_t>(r.cracks_tensile_pre_peak));
     summary.emplace_back("cracks_shear_pre_peak",
                          static_cast<std::int64_t>(r.cracks_shear_pre_peak));
+    // Localisation (monitor/localisation.hpp): null where too few cracks.
+    const auto or_null = [](bool valid, double v) {
+      return valid ? v : std::numeric_limits<double>::quiet_NaN();
+    };
+    const monitor::Localisation& l = r.localisation;
+    summary.emplace_back("localisation_band_mm", l.band.width * 1e3);
+    summary.emplace_back("localisation_post_peak_cracks", static_cast<std::int64_t>(l.cracks));
+    summary.emplace_back("localisation_post_peak_share", or_null(l.valid, l.band.share));
+    summary.emplace_back("localisation_even_share", or_null(l.valid, l.even_share));
+    summary.emplace_back("localisation_index", or_null(l.valid, l.index));
+    summary.emplace_back("localisation_band_angle_to_axis_deg", or_null(l.valid, l.angle_to_axis));
+    summary.emplace_back("localisation_band_normal_x", or_null(l.valid, l.band.normal[0]));
+    summary.emplace_back("localisation_band_normal_y", or_null(l.valid, l.band.normal[1]));
+    summary.emplace_back("localisation_band_normal_z", or_null(l.valid, l.band.normal[2]));
+    summary.emplace_back("localisation_band_offset_mm", or_null(l.valid, l.band.offset * 1e3));
+    const monitor::Localisation& lp = r.localisation_pre_peak;
+    summary.emplace_back("localisation_pre_peak_share", or_null(lp.valid, lp.band.share));
+    summary.emplace_back("localisation_pre_peak_index", or_null(lp.valid, lp.index));
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    summary.emplace_back("relaxation_cycles", static_cast<std::int64_t>(r.relaxation_cycles));
     cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
     summary.emplace_back("properties_valid", p.valid);

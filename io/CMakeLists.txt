@@ -2,6 +2,7 @@
 add_library(gbm_io
   units.cpp
   scene.cpp
+  scene_edit.cpp
   default_scene.cpp
   geometry_writer.cpp
   results.cpp

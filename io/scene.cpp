@@ -813,7 +813,7 @@ class SceneReader {
       constexpr std::string_view path = "material.contact";
       check_keys(*c, path,
                  {"normal_stiffness", "shear_stiffness", "tensile_strength", "cohesion", "friction",
-                  "residual_friction"});
+                  "residual_friction", "strength_scatter", "strength_seed"});
       model::ContactMaterial& contact = scene.material.contact;
       const QuantityRule stiffness{
           dimensions::stiffness_per_area, {.lower = 0.0, .lower_inclusive = false}, "> 0"};
@@ -835,6 +835,14 @@ class SceneReader {
           *c, path, "residual_friction",
           {dimensions::angle, {.lower = 0.0}, ">= 0 and <= friction"}, contact.residual_friction);
       residual_valid_ = residual_ok || !residual_given;
+      read_quantity(*c, path, "strength_scatter",
+                    {dimensions::dimensionless, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1"},
+                    contact.strength_scatter);
+      std::int64_t seed = 0;
+      if (read_integer(*c, path, "strength_seed",
+                       {0, std::numeric_limits<std::int64_t>::max(), ">= 0"}, seed)) {
+        contact.strength_seed = static_cast<std::uint64_t>(seed);
+      }
     }
   }
 
@@ -919,7 +927,8 @@ class SceneReader {
                  {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
                   "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
                   "platen_friction", "stop_fraction", "strain_limit", "record_interval",
-                  "max_cycles", "snapshots", "gauge_end_offset"});
+                  "max_cycles", "snapshots", "gauge_end_offset", "post_peak", "relax_ratio",
+                  "relax_cycles"});
     } else {
       check_keys(t, path,
                  {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
@@ -1040,6 +1049,19 @@ class SceneReader {
                      {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
                      "> 0 and <= 1 m"},
                     scene.ucs.gauges.end_offset);
+      if (const auto post = read_choice(t, path, "post_peak", {"continue", "relax"}))
+        scene.ucs.post_peak_relax = *post == 1;
+      read_quantity(t, path, "relax_ratio",
+                    {dimensions::dimensionless,
+                     {.lower = 0.0, .lower_inclusive = false, .upper = 1.0,
+                      .upper_inclusive = false},
+                     "> 0 and < 1"},
+                    scene.ucs.relax_ratio);
+      std::int64_t relax_cycles = 0;
+      if (read_integer(t, path, "relax_cycles", {1, 100'000'000, ">= 1 and <= 1e8"},
+                       relax_cycles)) {
+        scene.ucs.relax_cycles = static_cast<long>(relax_cycles);
+      }
       if (const toml::node* node = t.get("snapshots")) {
         const std::string full = child_path(path, "snapshots");
         const toml::array* array = node->as_array();

@@ -16,6 +16,7 @@ add_executable(gbm_tests
   engine/monitor/test_gauges.cpp
   engine/monitor/test_cracks.cpp
   engine/monitor/test_derived.cpp
+  engine/monitor/test_localisation.cpp
   engine/protocols/test_protocol.cpp
   engine/protocols/test_ucs.cpp
   engine/protocols/test_brazilian.cpp
@@ -25,9 +26,11 @@ add_executable(gbm_tests
   io/test_geometry_writer.cpp
   io/test_results.cpp
   io/test_json.cpp
+  io/test_scene_edit.cpp
   apps/test_tessellate_command.cpp
   apps/test_run_command.cpp
   apps/test_calibrate_command.cpp
+  apps/test_study_command.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_zone_pass.cpp
   kernels/test_contact_pass.cpp

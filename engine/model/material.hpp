@@ -5,6 +5,8 @@
 /// specimens (docs/protocols.md, "Calibration"); table2_material() gives the paper's own
 /// micro-parameters (its Table 2), where the calibration started.
 
+#include <cstdint>
+
 namespace gbm::model {
 
 /// Linear-elastic grain material.
@@ -23,6 +25,11 @@ struct ContactMaterial {
   double cohesion = 20.3566e6;                     ///< c (Pa)
   double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
   double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg
+  /// Scatter of the strengths over grain boundaries: T and c of every tessellation face are
+  /// multiplied by one factor drawn from a normal distribution of mean 1 and this standard
+  /// deviation, cut to [max(0, 1 - 3 sd), 1 + 3 sd]. 0: every face has T and c (the default).
+  double strength_scatter = 0.0;
+  std::uint64_t strength_seed = 1;  ///< seed of the factors
   bool operator==(const ContactMaterial&) const = default;
 };
 

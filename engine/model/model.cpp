@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace gbm::model {
 
@@ -120,6 +121,27 @@ std::size_t Model::bytes() const {
   return b;
 }
 
+std::vector<double> strength_factors(std::size_t faces, double scatter, std::uint64_t seed) {
+  // splitmix64 for uniform numbers (the same on every platform and library), Box-Muller for
+  // the normal ones; factors outside [max(0, 1 - 3 sd), 1 + 3 sd] are cut to it.
+  std::uint64_t state = seed;
+  auto next = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+  };
+  const double lo = std::max(0.0, 1.0 - 3.0 * scatter), hi = 1.0 + 3.0 * scatter;
+  std::vector<double> out(faces);
+  for (std::size_t i = 0; i < faces; ++i) {
+    const double u1 = next(), u2 = next();
+    const double normal = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    out[i] = std::clamp(1.0 + scatter * normal, lo, hi);
+  }
+  return out;
+}
+
 Model build_model(const geometry::Mesh& mesh, const Material& material) {
   Model m;
   m.material = material;
@@ -186,6 +208,17 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
   for (auto* v : {&c.sn, &c.tx, &c.ty, &c.tz, &c.gap}) v->assign(nc, 0.0);
   c.tensile_strength.assign(nc, cm.tensile_strength);
   c.cohesion.assign(nc, cm.cohesion);
+  if (cm.strength_scatter > 0.0) {
+    // One factor per shared face, in face order (strength_factors), for all its sub-contacts.
+    const std::vector<double> factors =
+        strength_factors(mesh.shared_faces.size(), cm.strength_scatter, cm.strength_seed);
+    for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
+      for (std::uint32_t k = mesh.pair_offsets[s]; k < mesh.pair_offsets[s + 1]; ++k) {
+        c.tensile_strength[k] *= factors[s];
+        c.cohesion[k] *= factors[s];
+      }
+    }
+  }
   c.tan_friction.assign(nc, std::tan(cm.friction));
   c.tan_residual.assign(nc, std::tan(cm.residual_friction));
   c.tensile_strength0 = c.tensile_strength;

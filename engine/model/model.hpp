@@ -124,8 +124,14 @@ struct Model {
 
 /// Builds the model of a zoned specimen: grid points and zones from the mesh, one bonded
 /// sub-contact per interface pair (side A = front grain, area = tributary area, normal = the face
-/// normal), strengths and friction from `material`. Velocities, forces and stresses start at zero;
-/// masses at zero (the solver sets them).
+/// normal), strengths and friction from `material` (T and c of each shared face scaled by its
+/// strength_factors entry when material.contact.strength_scatter > 0). Velocities, forces and
+/// stresses start at zero; masses at zero (the solver sets them).
 Model build_model(const geometry::Mesh& mesh, const Material& material);
+
+/// The strength factor of each of `faces` grain boundaries: normal with mean 1 and standard
+/// deviation `scatter`, cut to [max(0, 1 - 3 scatter), 1 + 3 scatter], from `seed` (splitmix64
+/// and Box-Muller: the same numbers on every platform).
+std::vector<double> strength_factors(std::size_t faces, double scatter, std::uint64_t seed);
 
 }  // namespace gbm::model

@@ -42,6 +42,10 @@ void validate(const UcsSpec& s) {
     check_value(d, f > 0 && f <= 1, "protocol.snapshots", f, "dimensionless", "> 0 and <= 1",
                 "snapshots are taken at fractions of the peak");
   }
+  check_value(d, s.relax_ratio > 0 && s.relax_ratio < 1, "protocol.relax_ratio", s.relax_ratio,
+              "dimensionless", "> 0 and < 1", "the ratio to relax to past the peak");
+  check_value(d, s.relax_cycles >= 1, "protocol.relax_cycles", static_cast<double>(s.relax_cycles),
+              "cycles", ">= 1", "the cycles one relaxation may take");
   if (!d.empty()) throw InputError(std::move(d));
 }
 
@@ -99,11 +103,15 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
 
   UcsResult r;
   r.series.assign(c_count, {});
+  // Where cracks can form, and the band width of the localisation measure, on the intact model.
+  const std::vector<monitor::Point> sites = monitor::crack_sites(m);
+  const double band_width = 2.0 * monitor::equivalent_grain_diameter(m);
   monitor::CrackCatalogue catalogue;
   SnapshotLadder ladder(spec.snapshot_fractions);
   std::vector<double> row(c_count, 0.0);
   double peak = 0;
   bool peak_passed = false;
+  double relaxed_time = 0.0;  // time spent with the platens stopped (post_peak_relax)
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
@@ -111,7 +119,7 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     const double added = run_record(solver, rate, n, spec.record_interval, gauges.height,
                                     platen_speed, drive_platens);
     // A fixed rate's closure is its speed times the time, as one product.
-    closure = spec.adaptive.on ? closure + added : platen_speed * solver.time();
+    closure = spec.adaptive.on ? closure + added : platen_speed * (solver.time() - relaxed_time);
     const double record_rate =
         (closure - closure_before) / (solver.time() - time_before) / gauges.height;
     const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
@@ -159,6 +167,16 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       r.stop_reason = "cycle limit";
       break;
     }
+    if (spec.post_peak_relax && g.axial_stress < 0.99 * peak &&
+        solver.max_ratio() > spec.relax_ratio) {
+      // Past the peak and out of balance: hold the platens while the model settles.
+      const double before_relax = solver.time();
+      drive_platens(0.0);
+      const long cap = std::min(spec.relax_cycles, spec.max_cycles - solver.cycles());
+      r.relaxation_cycles += solver.solve(spec.relax_ratio, cap).cycles;
+      drive_platens(platen_speed);
+      relaxed_time += solver.time() - before_relax;
+    }
   }
   r.cycles = solver.cycles();
   r.time = solver.time();
@@ -168,6 +186,16 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
   r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
                                              r.series[c_lateral]);
+  {
+    // The catalogue is in order of failure: the first cracks_*_pre_peak entries came before the
+    // peak record.
+    const std::size_t pre = r.cracks_tensile_pre_peak + r.cracks_shear_pre_peak;
+    std::vector<monitor::Point> before, after;
+    for (std::size_t i = 0; i < catalogue.size(); ++i)
+      (i < pre ? before : after).push_back(catalogue.cracks()[i].position);
+    r.localisation = monitor::localisation(after, sites, band_width);
+    r.localisation_pre_peak = monitor::localisation(before, sites, band_width);
+  }
   for (const double f : spec.snapshot_fractions) {
     if (const Snapshot* s = ladder.nearest(f)) {
       Snapshot copy = *s;

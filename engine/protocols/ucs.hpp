@@ -25,6 +25,7 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/derived.hpp"
+#include "engine/monitor/localisation.hpp"
 #include "engine/monitor/gauges.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/solver/settings.hpp"
@@ -46,6 +47,12 @@ struct UcsSpec {
   long max_cycles = 5'000'000;
   std::vector<double> snapshot_fractions = {0.5, 1.0};  ///< of peak, pre-peak; the end is added
   monitor::GaugeSpec gauges;
+  /// Past the peak (stress below 99 % of it), after every record whose unbalanced-force ratio is
+  /// above relax_ratio: stop the platens and relax the model until the ratio is below relax_ratio
+  /// (or relax_cycles have run), then go on. Off: the platens keep moving (the default).
+  bool post_peak_relax = false;
+  double relax_ratio = 0.01;
+  long relax_cycles = 20'000;
 };
 
 struct UcsResult {
@@ -57,7 +64,12 @@ struct UcsResult {
   std::size_t cracks_shear = 0;
   std::size_t cracks_tensile_pre_peak = 0;
   std::size_t cracks_shear_pre_peak = 0;
-  std::string stop_reason;  ///< "post-peak", "strain limit" or "cycle limit"
+  /// How localised the cracks after the peak are (monitor/localisation.hpp), in bands two
+  /// equivalent grain diameters wide; and the same for the cracks up to the peak.
+  monitor::Localisation localisation;
+  monitor::Localisation localisation_pre_peak;
+  long relaxation_cycles = 0;  ///< cycles spent relaxing with the platens stopped (post_peak_relax)
+  std::string stop_reason;    ///< "post-peak", "strain limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
   /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.

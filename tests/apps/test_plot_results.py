@@ -13,6 +13,7 @@ on failure.
 """
 
 import argparse
+import json
 import os
 import shutil
 import subprocess
@@ -265,7 +266,7 @@ def main():
     else:
         root = tempfile.mkdtemp(prefix="gbm_plot_test_")
     rng = np.random.default_rng(42)
-    ucs_png = ["stress_strain.png", "cracks.png", "specimen.png"]
+    ucs_png = ["stress_strain.png", "cracks.png", "specimen.png", "fracture.png"]
     bra_png = ["load_displacement.png", "cracks.png", "specimen.png"]
     try:
         # 1. UCS with a peak, growing cracks, NaN values and two snapshots (fixed-length strings)
@@ -275,6 +276,13 @@ def main():
         write_results(os.path.join(d, "results.h5"), "ucs", UCS_COLUMNS, series, cracks, snaps,
                       scene=SCENE.format(name="synthetic-sandstone", shape="cylinder",
                                          height="100 mm"))
+        # A summary with the localisation keys, so that fracture.png draws its band.
+        with open(os.path.join(d, "summary.json"), "w", encoding="utf-8") as fh:
+            json.dump({"localisation_band_mm": 8.0, "localisation_post_peak_share": 0.3,
+                       "localisation_even_share": 0.16, "localisation_index": 1.9,
+                       "localisation_band_angle_to_axis_deg": 30.0,
+                       "localisation_band_normal_x": 0.866, "localisation_band_normal_y": 0.0,
+                       "localisation_band_normal_z": 0.5, "localisation_band_offset_mm": 1.0}, fh)
         check_pngs("ucs", d, ucs_png, run_script(d))
 
         # 2. Brazilian disc, output into another folder via --out (variable-length strings)

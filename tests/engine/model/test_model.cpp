@@ -94,3 +94,44 @@ TEST_CASE("consistent() notices a column of the wrong length", "[model][fast]") 
   m.contacts.sn.pop_back();
   CHECK_FALSE(m.consistent());
 }
+
+TEST_CASE("Strength scatter: one normal factor per grain boundary, cut at 3 standard deviations",
+          "[model][fast]") {
+  const std::vector<double> f = model::strength_factors(100000, 0.2, 7);
+  double sum = 0, sum2 = 0, lo = 1e9, hi = -1e9;
+  for (const double v : f) {
+    sum += v;
+    sum2 += v * v;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const double mean = sum / f.size();
+  const double sd = std::sqrt(sum2 / f.size() - mean * mean);
+  CHECK(mean == Approx(1.0).margin(0.003));
+  CHECK(sd == Approx(0.2).epsilon(0.02));
+  CHECK(lo >= 1.0 - 0.6 - 1e-12);
+  CHECK(hi <= 1.0 + 0.6 + 1e-12);
+  CHECK(lo < 0.5);  // the tails are there
+  // Deterministic, and the seed matters; never below zero for a wide scatter.
+  CHECK(model::strength_factors(1000, 0.2, 7) ==
+        std::vector<double>(f.begin(), f.begin() + 1000));
+  CHECK(model::strength_factors(1000, 0.2, 8) != model::strength_factors(1000, 0.2, 7));
+  for (const double v : model::strength_factors(10000, 0.8, 3)) CHECK(v >= 0.0);
+
+  // In a model: every sub-contact of a face has its face's factor, T and c alike.
+  model::Material material;
+  material.contact.strength_scatter = 0.3;
+  material.contact.strength_seed = 11;
+  const geometry::Mesh mesh = small_mesh();
+  const model::Model m = model::build_model(mesh, material);
+  const std::vector<double> factors =
+      model::strength_factors(mesh.shared_faces.size(), 0.3, 11);
+  const auto& c = m.contacts;
+  for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
+    for (std::uint32_t k = mesh.pair_offsets[s]; k < mesh.pair_offsets[s + 1]; ++k) {
+      CHECK(c.tensile_strength[k] == material.contact.tensile_strength * factors[s]);
+      CHECK(c.cohesion[k] == material.contact.cohesion * factors[s]);
+      CHECK(c.tensile_strength0[k] == c.tensile_strength[k]);
+    }
+  }
+}

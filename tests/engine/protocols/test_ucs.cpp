@@ -151,3 +151,32 @@ TEST_CASE(
   // the region's.
   CHECK(platen / region == Approx(1.0).margin(0.05));
 }
+
+TEST_CASE("Post-peak relaxation: the platens stop while the model settles, the rise is unchanged",
+          "[protocols][slow]") {
+  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  auto run = [&](bool relax) {
+    model::Model m = model::build_model(mesh, scene.material);
+    protocols::UcsSpec spec = scene.ucs;
+    spec.post_peak_relax = relax;
+    spec.relax_cycles = 5000;
+    Recorder rec;
+    return std::make_pair(protocols::run_ucs(m, &mesh, scene.solver, spec, rec), rec.rows);
+  };
+  const auto [plain, plain_rows] = run(false);
+  const auto [relaxed, relaxed_rows] = run(true);
+  // Up to the peak nothing differs.
+  CHECK(relaxed.properties.peak == plain.properties.peak);
+  CHECK(relaxed.cracks_tensile_pre_peak == plain.cracks_tensile_pre_peak);
+  CHECK(plain.relaxation_cycles == 0);
+  REQUIRE(relaxed.relaxation_cycles > 0);
+  CHECK(relaxed.cycles >= relaxed.relaxation_cycles);
+  // The platens did not move while it relaxed: the platen closure per cycle of loading is the
+  // plain run's, so the closure at the end is below plain's closure at the same cycle count.
+  const std::size_t c_cycle = 0, c_closure = 2;
+  CHECK(relaxed_rows.back()[c_closure] <
+        relaxed_rows.back()[c_cycle] / plain_rows.back()[c_cycle] * plain_rows.back()[c_closure]);
+  CHECK(relaxed.stop_reason == "post-peak");
+}

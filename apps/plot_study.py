@@ -1,0 +1,119 @@
+#!/usr/bin/python3
+"""Plot a gbm study: cost against error for each result of the sweep.
+
+Usage:
+    /usr/bin/python3 apps/plot_study.py STUDY_DIR
+
+Reads STUDY_DIR/study.csv and STUDY_DIR/study.json (written by `gbm study`) and writes
+STUDY_DIR/study.png: one panel per result (UCS, E, Poisson's ratio, ... or BTS, ...) with the
+absolute error (%) of every run against its wall time, each point labelled with its value and the
+reference drawn hollow; and one panel with the cost of every run (cycles, wall time, memory,
+each relative to the reference's). Prints the path written. Exits with code 2 and a message when
+the folder has no study.
+
+Needs numpy and matplotlib (Debian: python3-numpy, python3-matplotlib).
+"""
+
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HEADINGS = {
+    "ucs_MPa": "UCS", "E_GPa": "E", "poisson": "Poisson's ratio",
+    "strain_at_peak": "strain at peak", "cracks_tensile_pre_peak": "tensile cracks to peak",
+    "cracks_shear_pre_peak": "shear cracks to peak", "localisation_index": "localisation index",
+    "bts_MPa": "BTS", "closure_at_peak_mm": "closure at peak", "cracks_tensile": "tensile cracks",
+    "cracks_shear": "shear cracks",
+}
+COSTS = (("cycles", "cycles"), ("wall_s", "wall time"), ("peak_rss_MiB", "memory"))
+
+
+def number(text):
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return math.nan
+    return v if math.isfinite(v) else math.nan
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    folder = argv[1]
+    try:
+        with open(os.path.join(folder, "study.json"), encoding="utf-8") as f:
+            study = json.load(f)
+        with open(os.path.join(folder, "study.csv"), encoding="utf-8", newline="") as f:
+            rows = list(csv.DictReader(f))
+    except (OSError, ValueError) as e:
+        print(f"plot_study: error: no study in {folder}: {e}", file=sys.stderr)
+        return 2
+    knob = study.get("knob", "knob")
+    results = [k[: -len("_error_percent")] for k in (rows[0].keys() if rows else [])
+               if k.endswith("_error_percent")]
+    ok = [r for r in rows if r.get("status") == "ok"]
+    ref = next((r for r in ok if r.get("reference") == "1"), None)
+    panels = len(results) + 1
+    cols = 4 if panels > 6 else 3
+    lines = (panels + cols - 1) // cols
+    fig, axes = plt.subplots(lines, cols, figsize=(4.2 * cols, 3.6 * lines), squeeze=False)
+    flat = [a for line in axes for a in line]
+
+    # Cost of every run, relative to the reference.
+    ax = flat[0]
+    labels = [r["value"] for r in ok]
+    x = range(len(ok))
+    for k, (key, name) in enumerate(COSTS):
+        base = number(ref[key]) if ref else math.nan
+        ys = [number(r[key]) / base if base and math.isfinite(base) else math.nan for r in ok]
+        ax.plot(list(x), ys, marker="o", label=name)
+    ax.set_xticks(list(x))
+    ax.set_xticklabels(labels, rotation=30, ha="right", fontsize=8)
+    ax.set_xlabel(knob)
+    ax.set_ylabel("cost / reference's")
+    ax.set_title("cost")
+    ax.grid(alpha=0.35)
+    ax.legend(fontsize=8)
+
+    # Error against wall time, per result.
+    for ax, key in zip(flat[1:], results):
+        for r in ok:
+            t = number(r["wall_s"])
+            e = number(r[f"{key}_error_percent"])
+            is_ref = r.get("reference") == "1"
+            if is_ref:
+                e = 0.0
+            if not (math.isfinite(t) and math.isfinite(e)):
+                continue
+            ax.scatter([t], [abs(e)], s=36, facecolors="none" if is_ref else "tab:blue",
+                       edgecolors="tab:blue", zorder=3)
+            ax.annotate(r["value"], (t, abs(e)), textcoords="offset points", xytext=(4, 4),
+                        fontsize=8)
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel("|error| (%)")
+        ax.set_title(HEADINGS.get(key, key))
+        ax.grid(alpha=0.35)
+    for ax in flat[panels:]:
+        ax.axis("off")
+    failed = len(rows) - len(ok)
+    title = f"gbm study of {knob}: error relative to {study.get('reference', '?')} (hollow)"
+    if failed:
+        title += f"; {failed} run(s) without results"
+    fig.suptitle(title)
+    fig.tight_layout()
+    out = os.path.join(folder, "study.png")
+    fig.savefig(out, dpi=130)
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

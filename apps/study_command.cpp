@@ -1,0 +1,434 @@
+/// @file study_command.cpp
+/// `gbm study`: one knob swept, runs in child processes, the table of cost against error.
+
+#include "apps/study_command.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/diagnostics.hpp"
+#include "io/json.hpp"
+#include "io/scene.hpp"
+#include "io/scene_edit.hpp"
+
+extern char** environ;
+
+namespace gbm::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A figure of the table: its summary.json key and its heading.
+struct Figure {
+  const char* key;
+  const char* heading;
+};
+
+/// Cost, then results, by protocol.
+const std::vector<Figure> cost_figures{
+    {"cycles", "cycles"}, {"wall_s", "wall (s)"}, {"peak_rss_MiB", "memory (MiB)"}};
+const std::vector<Figure> ucs_figures{{"ucs_MPa", "UCS (MPa)"},
+                                      {"E_GPa", "E (GPa)"},
+                                      {"poisson", "Poisson"},
+                                      {"strain_at_peak", "strain at peak"},
+                                      {"cracks_tensile_pre_peak", "tensile cracks to peak"},
+                                      {"cracks_shear_pre_peak", "shear cracks to peak"},
+                                      {"localisation_index", "localisation"}};
+const std::vector<Figure> brazilian_figures{{"bts_MPa", "BTS (MPa)"},
+                                            {"closure_at_peak_mm", "closure at peak (mm)"},
+                                            {"cracks_tensile", "tensile cracks"},
+                                            {"cracks_shear", "shear cracks"}};
+
+[[noreturn]] void refuse(const std::string& key, const std::string& value,
+                         const std::string& range, const std::string& message) {
+  throw InputError(Diagnostic{"gbm study", 0, 0, key, value, "", range, message});
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
+
+std::string run_name(std::size_t i) { return fmt::format("{:02d}", i); }
+
+/// A shell word in single quotes.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Starts `exe args...` with standard output and error into `log`.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  std::vector<std::string> words{exe};
+  words.insert(words.end(), args.begin(), args.end());
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: error {}", exe, rc));
+  return pid;
+}
+
+/// One row of the table.
+struct Row {
+  std::string value;
+  std::string status;  ///< "ok", or why there are no results
+  std::map<std::string, double> figures;
+};
+
+std::string number_text(double v) {
+  if (!std::isfinite(v)) return "";
+  return fmt::format("{:.6g}", v);
+}
+
+/// For the Markdown table: whole numbers in full, others to 4 significant digits.
+std::string short_text(double v) {
+  if (!std::isfinite(v)) return "";
+  if (v == std::round(v) && std::abs(v) < 1e15) return fmt::format("{:.0f}", v);
+  return fmt::format("{:.4g}", v);
+}
+
+/// The table of a study folder, from study.json and every run's summary.json.
+std::string gather(const fs::path& dir, const std::string& exe_note) {
+  const nlohmann::json study = nlohmann::json::parse(read_file(dir / "study.json"));
+  const std::string knob = study.at("knob");
+  const std::string reference = study.at("reference");
+  const std::string protocol = study.at("protocol");
+  const auto& results = protocol == "brazilian" ? brazilian_figures : ucs_figures;
+  std::vector<Row> rows;
+  std::size_t ref = 0;
+  const auto& values = study.at("values");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    Row r;
+    r.value = values[i].get<std::string>();
+    if (r.value == reference) ref = i;
+    const fs::path summary = dir / "runs" / run_name(i) / "summary.json";
+    std::error_code ec;
+    if (!fs::exists(summary, ec)) {
+      r.status = "no summary.json (see runs/" + run_name(i) + "/run.log)";
+    } else {
+      try {
+        const nlohmann::json s = nlohmann::json::parse(read_file(summary));
+        r.status = "ok";
+        for (const auto* list : {&cost_figures, &results}) {
+          for (const Figure& f : *list) {
+            const auto it = s.find(f.key);
+            r.figures[f.key] = it != s.end() && it->is_number() ? it->get<double>() : NAN;
+          }
+        }
+      } catch (const std::exception& e) {
+        r.status = std::string("unreadable summary.json: ") + e.what();
+      }
+    }
+    rows.push_back(std::move(r));
+  }
+  auto error = [&](const Row& r, const char* key) -> double {
+    const Row& base = rows[ref];
+    if (r.status != "ok" || base.status != "ok") return NAN;
+    const double a = r.figures.at(key), b = base.figures.at(key);
+    if (!std::isfinite(a) || !std::isfinite(b) || b == 0.0) return NAN;
+    return 100.0 * (a - b) / std::abs(b);
+  };
+
+  // CSV: value, status, cost, each result and its error.
+  std::ostringstream csv;
+  csv << "value,status";
+  for (const Figure& f : cost_figures) csv << "," << f.key;
+  for (const Figure& f : results) csv << "," << f.key << "," << f.key << "_error_percent";
+  csv << ",reference\n";
+  auto csv_text = [](const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    csv << csv_text(r.value) << "," << csv_text(r.status);
+    for (const Figure& f : cost_figures)
+      csv << "," << (r.status == "ok" ? number_text(r.figures.at(f.key)) : "");
+    for (const Figure& f : results) {
+      csv << "," << (r.status == "ok" ? number_text(r.figures.at(f.key)) : "");
+      csv << "," << number_text(error(r, f.key));
+    }
+    csv << "," << (i == ref ? 1 : 0) << "\n";
+  }
+  write_file(dir / "study.csv", csv.str());
+
+  // Markdown: result (error %) per cell.
+  std::ostringstream md;
+  md << fmt::format("Sweep of `{}` ({} runs); errors relative to {} = {} (marked *).\n\n", knob,
+                    rows.size(), knob, reference);
+  md << "| " << knob;
+  for (const Figure& f : cost_figures) md << " | " << f.heading;
+  for (const Figure& f : results) md << " | " << f.heading;
+  md << " |\n|---";
+  for (std::size_t k = 0; k < cost_figures.size() + results.size(); ++k) md << "|---";
+  md << "|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    md << "| " << r.value << (i == ref ? " *" : "");
+    if (r.status != "ok") {
+      md << " | " << r.status;
+      for (std::size_t k = 1; k < cost_figures.size() + results.size(); ++k) md << " |";
+      md << " |\n";
+      continue;
+    }
+    for (const Figure& f : cost_figures) md << " | " << short_text(r.figures.at(f.key));
+    for (const Figure& f : results) {
+      md << " | " << short_text(r.figures.at(f.key));
+      const double e = error(r, f.key);
+      if (i != ref && std::isfinite(e)) md << fmt::format(" ({:+.2f} %)", e);
+    }
+    md << " |\n";
+  }
+  if (!exe_note.empty()) md << "\n" << exe_note << "\n";
+  write_file(dir / "study.md", md.str());
+  return md.str();
+}
+
+/// Draws DIR/study.png with apps/plot_study.py, when the script and Debian's Python are there.
+std::string plot(const fs::path& dir) {
+#ifdef GBM_PLOT_STUDY
+  const std::string script = GBM_PLOT_STUDY;
+#else
+  const std::string script;
+#endif
+  const std::string python = "/usr/bin/python3";
+  std::error_code ec;
+  if (script.empty() || !fs::exists(script, ec) || !fs::exists(python, ec))
+    return "No plot: apps/plot_study.py or /usr/bin/python3 not found.";
+  const pid_t pid = spawn(python, {script, dir.string()}, dir / "plot.log");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  return "No plot: plot_study.py failed (see plot.log).";
+}
+
+}  // namespace
+
+std::string run_study(const StudyOptions& o, const std::string& build, const std::string& exe) {
+  const fs::path dir = o.out_dir;
+  if (o.gather) {
+    std::string md = gather(dir, "");
+    const std::string note = plot(dir);
+    return note.empty() ? md : md + "\n" + note + "\n";
+  }
+
+  // Options, before anything is built.
+  if (o.knob.empty()) refuse("--knob", "", "a dotted scene key", "name the key to sweep");
+  if (o.values.empty())
+    refuse("--values", "", "a comma-separated list", "give at least one value to sweep");
+  for (std::size_t i = 0; i < o.values.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.values[i] == o.values[j])
+        refuse("--values", o.values[i], "distinct values", "a value is listed twice");
+    }
+  }
+  const std::string reference = o.reference.empty() ? o.values.back() : o.reference;
+  if (std::find(o.values.begin(), o.values.end(), reference) == o.values.end())
+    refuse("--reference", reference, "one of --values", "the reference must be a swept value");
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (o.threads < 0) refuse("--threads", std::to_string(o.threads), ">= 0", "negative threads");
+  if (o.jobs < 0) refuse("--jobs", std::to_string(o.jobs), ">= 0", "negative jobs");
+  const int threads = o.threads > 0 ? o.threads : hardware;
+  const int values = static_cast<int>(o.values.size());
+  const int jobs = std::min(values, o.jobs > 0 ? o.jobs : std::max(1, threads / 2));
+  const int per_run = std::max(1, threads / jobs);
+  if (o.slurm && (o.slurm_cpus < 1 || o.slurm_cpus > 1024))
+    refuse("--slurm-cpus", std::to_string(o.slurm_cpus), ">= 1 and <= 1024",
+           "cores per array task");
+
+  // The scenes, every one validated before the first run.
+  std::string base;
+  std::string source = "<default>";
+  if (o.scene_path.empty()) {
+    base = std::string(io::default_scene_text());
+  } else {
+    io::load_scene(o.scene_path);  // the base must be valid on its own
+    base = read_file(o.scene_path);
+    source = o.scene_path;
+    const fs::path folder = fs::absolute(fs::path(o.scene_path)).parent_path();
+    base = io::absolute_tess_file(base, folder.string(), source);
+  }
+  for (const std::string& set : o.sets) {
+    const auto eq = set.find('=');
+    if (eq == std::string::npos || eq == 0)
+      refuse("--set", set, "KEY=VALUE", "a fixed setting is a key, '=' and a value");
+    base = io::set_scene_key(base, set.substr(0, eq), set.substr(eq + 1), source);
+  }
+  std::vector<std::string> scenes;
+  std::string protocol;
+  for (std::size_t i = 0; i < o.values.size(); ++i) {
+    const std::string label = fmt::format("{} with {} = {}", source, o.knob, o.values[i]);
+    std::string text = io::set_scene_key(base, o.knob, o.values[i], label);
+    const io::Scene s = io::parse_scene(text, label);
+    const std::string p = s.protocol == io::Scene::Protocol::brazilian ? "brazilian" : "ucs";
+    if (!protocol.empty() && p != protocol)
+      refuse(o.knob, o.values[i], "one protocol per study", "the sweep changes the protocol");
+    protocol = p;
+    scenes.push_back(std::move(text));
+  }
+
+  // The folder.
+  fs::create_directories(dir / "runs");
+  nlohmann::ordered_json study;
+  study["knob"] = o.knob;
+  study["values"] = o.values;
+  study["reference"] = reference;
+  study["protocol"] = protocol;
+  study["sets"] = o.sets;
+  study["scene"] = o.scene_path.empty() ? std::string("<default>") : o.scene_path;
+  study["build"] = build;
+  write_file(dir / "study.json", study.dump(2) + "\n");
+  // A run folder that already holds this scene and its summary.json is kept, not run again: an
+  // interrupted study resumes, and (every run being deterministic) a run of the same scene can be
+  // shared between studies by copying its folder.
+  std::vector<bool> finished(scenes.size(), false);
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const fs::path run = dir / "runs" / run_name(i);
+    fs::create_directories(run);
+    const std::string text = fmt::format("# gbm study: {} = {}\n", o.knob, o.values[i]) + scenes[i];
+    std::error_code ec;
+    // The scene after the first line (which names the study's knob) must match.
+    auto body = [](const std::string& t) { return t.substr(std::min(t.size(), t.find('\n') + 1)); };
+    if (fs::exists(run / "summary.json", ec) && fs::exists(run / "scene.toml", ec) &&
+        body(read_file(run / "scene.toml")) == body(text)) {
+      finished[i] = true;
+      continue;
+    }
+    fs::remove(run / "summary.json", ec);
+    write_file(run / "scene.toml", text);
+  }
+  const fs::path absolute = fs::absolute(dir).lexically_normal();
+
+  if (o.slurm) {
+    fs::create_directories(dir / "slurm");
+    std::ostringstream runs;
+    for (std::size_t i = 0; i < scenes.size(); ++i) runs << " " << run_name(i);
+    std::string head = "#!/bin/bash\n";
+    std::string partition =
+        o.slurm_partition.empty() ? "" : "#SBATCH --partition=" + o.slurm_partition + "\n";
+    const std::string array = fmt::format(
+        "{}# gbm study of {}: one gbm run per value, as a Slurm job array.\n"
+        "#SBATCH --job-name=gbm-study\n"
+        "#SBATCH --array=0-{}\n"
+        "#SBATCH --cpus-per-task={}\n"
+        "#SBATCH --time={}\n"
+        "{}"
+        "#SBATCH --output={}/runs/slurm-%a.log\n"
+        "set -euo pipefail\n"
+        "runs=({} )\n"
+        "run={}/runs/${{runs[$SLURM_ARRAY_TASK_ID]}}\n"
+        "exec {} run \"$run/scene.toml\" --out \"$run\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" "
+        "--quiet > \"$run/run.log\" 2>&1\n",
+        head, o.knob, scenes.size() - 1, o.slurm_cpus, o.slurm_time, partition,
+        absolute.string(), runs.str(), quoted(absolute.string()), quoted(exe));
+    const std::string gather_script = fmt::format(
+        "{}# gbm study of {}: the table, once every run of the array has ended.\n"
+        "#SBATCH --job-name=gbm-study-gather\n"
+        "#SBATCH --cpus-per-task=1\n"
+        "#SBATCH --time=00:10:00\n"
+        "{}"
+        "#SBATCH --output={}/slurm/gather.log\n"
+        "set -euo pipefail\n"
+        "exec {} study --gather --out {}\n",
+        head, o.knob, partition, absolute.string(), quoted(exe), quoted(absolute.string()));
+    const std::string submit = fmt::format(
+        "#!/bin/bash\n"
+        "# Submits the runs of the study as a job array and the gathering step after them.\n"
+        "set -euo pipefail\n"
+        "cd {}\n"
+        "array=$(sbatch --parsable slurm/array.sbatch)\n"
+        "sbatch --dependency=afterany:${{array%%;*}} slurm/gather.sbatch\n",
+        quoted(absolute.string()));
+    write_file(dir / "slurm" / "array.sbatch", array);
+    write_file(dir / "slurm" / "gather.sbatch", gather_script);
+    write_file(dir / "slurm" / "submit.sh", submit);
+    fs::permissions(dir / "slurm" / "submit.sh", fs::perms::owner_exec, fs::perm_options::add);
+    return fmt::format(
+        "Wrote a Slurm job array of {} runs ({} cores each) in {}/slurm.\n"
+        "Submit it with: bash {}/slurm/submit.sh\n"
+        "The table is gathered into {}/study.md once the runs have ended.\n",
+        scenes.size(), o.slurm_cpus, absolute.string(), absolute.string(), absolute.string());
+  }
+
+  // The runs, `jobs` at a time, in the order of the values.
+  using clock = std::chrono::steady_clock;
+  std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
+  std::size_t next = 0, done = 0;
+  std::cerr << fmt::format("gbm study: {} runs of {}, {} at a time, {} threads each\n",
+                           scenes.size(), o.knob, jobs, per_run);
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    if (!finished[i]) continue;
+    ++done;
+    std::cerr << fmt::format("gbm study: {}/{} {} = {}: kept from an earlier run\n", done,
+                             scenes.size(), o.knob, o.values[i]);
+  }
+  while (done < scenes.size()) {
+    while (next < scenes.size() && finished[next]) ++next;
+    while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
+      const fs::path run = dir / "runs" / run_name(next);
+      const pid_t pid = spawn(exe,
+                              {"run", (run / "scene.toml").string(), "--out", run.string(),
+                               "--threads", std::to_string(per_run), "--quiet"},
+                              run / "run.log");
+      running[pid] = {next, clock::now()};
+      ++next;
+      while (next < scenes.size() && finished[next]) ++next;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("waiting for a run failed");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const auto [index, start] = it->second;
+    running.erase(it);
+    ++done;
+    const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+    const std::string how = WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
+                                              : fmt::format("signal {}", WTERMSIG(status));
+    std::cerr << fmt::format("gbm study: {}/{} {} = {}: {} after {:.0f} s\n", done,
+                             scenes.size(), o.knob, o.values[index], how, seconds);
+  }
+  std::string md = gather(dir, "");
+  const std::string note = plot(dir);
+  return note.empty() ? md : md + "\n" + note + "\n";
+}
+
+}  // namespace gbm::apps

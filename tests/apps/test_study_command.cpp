@@ -1,0 +1,166 @@
+// Tests of `gbm study`, run as a separate process on the tiny UCS scene.
+
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/apps/cli_helpers.hpp"
+
+namespace {
+
+using namespace gbm::test;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+/// Field k of a CSV line without quoted commas.
+std::string field(const std::string& line, std::size_t k) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < k; ++i) start = line.find(',', start) + 1;
+  const std::string f = line.substr(start, line.find(',', start) - start);
+  return f.size() >= 2 && f.front() == '"' ? f.substr(1, f.size() - 2) : f;
+}
+
+std::size_t column(const std::string& header, const std::string& name) {
+  std::istringstream in(header);
+  std::string f;
+  for (std::size_t k = 0; std::getline(in, f, ','); ++k)
+    if (f == name) return k;
+  return std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("gbm study sweeps a key, tabulates cost against error, and resumes",
+          "[apps][slow]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  const fs::path out = dir.path / "study";
+  write_file(scene, tiny_ucs);
+  const std::string args = "study " + quoted(scene) +
+                           " --knob protocol.strain_rate --values '4e-6,2e-6 1/s' --out " +
+                           quoted(out) + " --threads 2 --jobs 2";
+  const Run r = run_cli(args, dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* file : {"study.json", "study.csv", "study.md", "runs/00/scene.toml",
+                           "runs/00/summary.json", "runs/01/summary.json", "runs/01/run.log"}) {
+    INFO(file);
+    CHECK(fs::exists(out / file));
+  }
+  // Each run's scene holds its value; the rest of the scene is the tiny one.
+  const std::string first = read_file(out / "runs/00/scene.toml");
+  const auto at = first.find("\nstrain_rate = ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(first.substr(at + 15)) == 4e-6);  // a number, written exactly
+  CHECK(read_file(out / "runs/01/scene.toml").find("strain_rate = '2e-6 1/s'") !=
+        std::string::npos);
+  CHECK(read_file(out / "runs/01/scene.toml").find("name = 'tiny-ucs'") != std::string::npos);
+
+  const auto csv = lines_of(read_file(out / "study.csv"));
+  REQUIRE(csv.size() == 3);
+  const std::size_t ucs = column(csv[0], "ucs_MPa");
+  const std::size_t ucs_error = column(csv[0], "ucs_MPa_error_percent");
+  const std::size_t cycles = column(csv[0], "cycles");
+  const std::size_t reference = column(csv[0], "reference");
+  REQUIRE(ucs != std::string::npos);
+  REQUIRE(ucs_error != std::string::npos);
+  CHECK(field(csv[1], 0) == "4e-6");
+  CHECK(field(csv[1], 1) == "ok");
+  CHECK(field(csv[2], reference) == "1");  // the last value by default
+  CHECK(std::stod(field(csv[2], ucs_error)) == 0.0);
+  // The error is the relative difference of the two runs' results, in per cent.
+  const double fast = std::stod(field(csv[1], ucs)), slow = std::stod(field(csv[2], ucs));
+  CHECK(std::stod(field(csv[1], ucs_error)) == Approx(100.0 * (fast - slow) / slow).epsilon(1e-4));
+  // Half the rate takes more cycles; the summary's figures are the table's.
+  CHECK(std::stod(field(csv[2], cycles)) > std::stod(field(csv[1], cycles)));
+  const std::string summary = read_file(out / "runs/01/summary.json");
+  CHECK(json_number(summary, "ucs_MPa") == Approx(slow).epsilon(1e-5));
+  const std::string md = read_file(out / "study.md");
+  CHECK(md.find("| protocol.strain_rate | cycles | wall (s) | memory (MiB) | UCS (MPa)") !=
+        std::string::npos);
+  CHECK(md.find("| 2e-6 1/s *") != std::string::npos);
+  CHECK(r.out == md);
+
+  // Again: both runs are kept, and the table is the same.
+  const Run again = run_cli(args, dir);
+  REQUIRE(again.code == 0);
+  CHECK(again.err.find("1/2 protocol.strain_rate = 4e-6: kept from an earlier run") !=
+        std::string::npos);
+  CHECK(lines_of(read_file(out / "study.csv")) == csv);
+}
+
+TEST_CASE("gbm study checks every scene of the sweep before running any", "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  write_file(scene, tiny_ucs);
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--knob grains.count --values 20,0", "grains.count"},
+           {"--knob grains.colour --values 1,2", "grains.colour"},
+           {"--knob protocol.strain_rate --values '1e-6 m'", "protocol.strain_rate"},
+           {"--knob grains.count.x --values 1", "not a table"},
+           {"--knob 'grains..count' --values 1", "empty part"},
+           {"--knob grains.count --values 20,20", "listed twice"},
+           {"--knob grains.count --values 20,30 --reference 40", "--reference"},
+           {"--knob grains.count", "--values"},
+           {"--knob grains.count --values 20 --set nonsense", "--set"}}) {
+    INFO(c.args);
+    const fs::path out = dir.path / "study";
+    const Run r = run_cli("study " + quoted(scene) + " " + c.args + " --out " + quoted(out), dir);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(out / "runs"));
+  }
+}
+
+TEST_CASE("gbm study --slurm writes a job array and its gathering step", "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  const fs::path out = dir.path / "study";
+  write_file(scene, tiny_ucs);
+  const Run r = run_cli("study " + quoted(scene) +
+                            " --knob grains.count --values 20,30,40 --slurm --slurm-cpus 8"
+                            " --slurm-time 02:00:00 --slurm-partition compute --out " +
+                            quoted(out),
+                        dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(fs::exists(out / "runs/00/summary.json"));  // nothing ran
+  const std::string array = read_file(out / "slurm/array.sbatch");
+  const std::string gather = read_file(out / "slurm/gather.sbatch");
+  const std::string submit = read_file(out / "slurm/submit.sh");
+  const std::string root = fs::absolute(out).lexically_normal().string();
+  CHECK(array.rfind("#!/bin/bash\n", 0) == 0);
+  for (const std::string& line :
+       {std::string("#SBATCH --array=0-2\n"), std::string("#SBATCH --cpus-per-task=8\n"),
+        std::string("#SBATCH --time=02:00:00\n"), std::string("#SBATCH --partition=compute\n"),
+        std::string("runs=( 00 01 02 )\n"), "run='" + root + "'/runs/${runs[$SLURM_ARRAY_TASK_ID]}\n",
+        std::string(" run \"$run/scene.toml\" --out \"$run\" --threads "
+                    "\"${SLURM_CPUS_PER_TASK:-1}\" --quiet")}) {
+    INFO(line);
+    CHECK(array.find(line) != std::string::npos);
+  }
+  CHECK(array.find("'" + fs::canonical(GBM_CLI).string() + "' run") != std::string::npos);
+  CHECK(gather.find(" study --gather --out '" + root + "'\n") != std::string::npos);
+  CHECK(submit.find("array=$(sbatch --parsable slurm/array.sbatch)\n") != std::string::npos);
+  CHECK(submit.find("sbatch --dependency=afterany:${array%%;*} slurm/gather.sbatch\n") !=
+        std::string::npos);
+  // Every scene of the array exists and holds its value.
+  for (int i = 0; i < 3; ++i) {
+    const std::string text = read_file(out / ("runs/0" + std::to_string(i) + "/scene.toml"));
+    CHECK(text.find("count = " + std::to_string(20 + 10 * i)) != std::string::npos);
+  }
+  // Gathering before the runs: a table of runs without results, not an error.
+  const Run g = run_cli("study --gather --out " + quoted(out), dir);
+  CHECK(g.code == 0);
+  CHECK(read_file(out / "study.csv").find("no summary.json") != std::string::npos);
+}
