@@ -55,8 +55,8 @@ const std::vector<Figure> brazilian_figures{{"bts_MPa", "BTS (MPa)"},
                                             {"cracks_tensile", "tensile cracks"},
                                             {"cracks_shear", "shear cracks"}};
 
-[[noreturn]] void refuse(const std::string& key, const std::string& value,
-                         const std::string& range, const std::string& message) {
+[[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
+                         const std::string& message) {
   throw InputError(Diagnostic{"gbm study", 0, 0, key, value, "", range, message});
 }
 
@@ -78,7 +78,9 @@ void write_file(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
-std::string run_name(std::size_t i) { return fmt::format("{:02d}", i); }
+std::string run_name(std::size_t i) {
+  return fmt::format("{:02d}", i);
+}
 
 /// A shell word in single quotes.
 std::string quoted(const std::string& s) {
@@ -357,8 +359,8 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
         "run={}/runs/${{runs[$SLURM_ARRAY_TASK_ID]}}\n"
         "exec {} run \"$run/scene.toml\" --out \"$run\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" "
         "--quiet > \"$run/run.log\" 2>&1\n",
-        head, o.knob, scenes.size() - 1, o.slurm_cpus, o.slurm_time, partition,
-        absolute.string(), runs.str(), quoted(absolute.string()), quoted(exe));
+        head, o.knob, scenes.size() - 1, o.slurm_cpus, o.slurm_time, partition, absolute.string(),
+        runs.str(), quoted(absolute.string()), quoted(exe));
     const std::string gather_script = fmt::format(
         "{}# gbm study of {}: the table, once every run of the array has ended.\n"
         "#SBATCH --job-name=gbm-study-gather\n"
@@ -423,8 +425,8 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
     const double seconds = std::chrono::duration<double>(clock::now() - start).count();
     const std::string how = WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
                                               : fmt::format("signal {}", WTERMSIG(status));
-    std::cerr << fmt::format("gbm study: {}/{} {} = {}: {} after {:.0f} s\n", done,
-                             scenes.size(), o.knob, o.values[index], how, seconds);
+    std::cerr << fmt::format("gbm study: {}/{} {} = {}: {} after {:.0f} s\n", done, scenes.size(),
+                             o.knob, o.values[index], how, seconds);
   }
   std::string md = gather(dir, "");
   const std::string note = plot(dir);

@@ -34,10 +34,10 @@ struct StudyOptions {
   int threads = 0;  ///< threads in all; 0 = the machine's
   int jobs = 0;     ///< runs at a time; 0 = threads / 2 (at least 1, at most the values)
   bool slurm = false;
-  int slurm_cpus = 4;                     ///< --cpus-per-task of each array task
-  std::string slurm_time = "12:00:00";    ///< --time of each array task
-  std::string slurm_partition;            ///< --partition, none when empty
-  bool gather = false;                    ///< only rebuild the table of an existing DIR
+  int slurm_cpus = 4;                   ///< --cpus-per-task of each array task
+  std::string slurm_time = "12:00:00";  ///< --time of each array task
+  std::string slurm_partition;          ///< --partition, none when empty
+  bool gather = false;                  ///< only rebuild the table of an existing DIR
 };
 
 /// The study (see the header). Every scene of the sweep is built and validated before any run

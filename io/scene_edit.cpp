@@ -25,9 +25,9 @@ toml::table parse_text(std::string_view text, const std::string& source) {
     return toml::parse(text, std::string_view(source));
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw InputError({Diagnostic{source, static_cast<int>(where.line),
-                                 static_cast<int>(where.column), "", "", "", "",
-                                 std::string(e.description())}});
+    throw InputError(
+        {Diagnostic{source, static_cast<int>(where.line), static_cast<int>(where.column), "", "",
+                    "", "", std::string(e.description())}});
   }
 }
 
@@ -53,7 +53,8 @@ std::string set_scene_key(std::string_view text, const std::string& key, const s
     }
     const bool bare = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
                       (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
-    if (!bare) refuse(source, key, value, "a key has only letters, digits, '_' and '-' between dots");
+    if (!bare)
+      refuse(source, key, value, "a key has only letters, digits, '_' and '-' between dots");
     part += ch;
   }
   parts.push_back(part);

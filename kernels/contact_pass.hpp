@@ -143,9 +143,8 @@ inline void plane_rotation(const double (&o)[3], const double (&n)[3], double (&
 inline double contact_law_item(const ContactLawParams& law, const double (&n)[3],
                                const double (&w)[3], double inverse, const double (&u)[3],
                                double& sn, double (&t)[3], double& gap, double tensile,
-                               double cohesion,
-                               double tan_friction, double tan_residual, double state, double area,
-                               double (&f)[3]) noexcept {
+                               double cohesion, double tan_friction, double tan_residual,
+                               double state, double area, double (&f)[3]) noexcept {
   // 1. Shear stress follows the plane (rotate_shear): t + w x t + w x (w x t) / (1 + c).
   const double tx = t[0], ty = t[1], tz = t[2];
   const double magnitude2 = (tx * tx + ty * ty) + tz * tz;
@@ -306,8 +305,8 @@ inline std::uint8_t face_contact_pass(const FaceContactView& v, std::size_t face
     if (f + 1 < face_end) {
       for (std::uint32_t i = v.contact_offsets[f + 1]; i < v.contact_offsets[f + 2]; ++i) {
         const std::uint32_t b = v.b[i];
-        for (const double* column : {v.x.data(), v.y.data(), v.z.data(), v.dux.data(),
-                                     v.duy.data(), v.duz.data()})
+        for (const double* column :
+             {v.x.data(), v.y.data(), v.z.data(), v.dux.data(), v.duy.data(), v.duz.data()})
           __builtin_prefetch(column + b);
       }
     }

@@ -19,6 +19,7 @@ add_executable(gbm_tests
   engine/monitor/test_localisation.cpp
   engine/protocols/test_protocol.cpp
   engine/protocols/test_ucs.cpp
+  engine/protocols/test_extremes.cpp
   engine/protocols/test_brazilian.cpp
   engine/protocols/test_calibration.cpp
   io/test_units.cpp

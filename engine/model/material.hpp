@@ -21,7 +21,7 @@ struct GrainMaterial {
 struct ContactMaterial {
   double normal_stiffness = 43.4635e12;            ///< Kn (Pa/m); 43.4635 GPa/mm
   double shear_stiffness = 21.7318e12;             ///< Ks (Pa/m)
-  double tensile_strength = 4.2191e6;             ///< T (Pa)
+  double tensile_strength = 4.2191e6;              ///< T (Pa)
   double cohesion = 20.3566e6;                     ///< c (Pa)
   double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
   double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg

@@ -37,8 +37,8 @@ bool Model::consistent() const {
   }
   const auto& c = contacts;
   if (!same_length(c.size(), c.a, c.b0, c.b1, c.b2, c.w0, c.w1, c.w2, c.area, c.nx, c.ny, c.nz,
-                   c.sn, c.tx, c.ty, c.tz, c.gap, c.tensile_strength, c.cohesion,
-                   c.tan_friction, c.tan_residual, c.tensile_strength0, c.cohesion0, c.state, c.failure_cycle,
+                   c.sn, c.tx, c.ty, c.tz, c.gap, c.tensile_strength, c.cohesion, c.tan_friction,
+                   c.tan_residual, c.tensile_strength0, c.cohesion0, c.state, c.failure_cycle,
                    c.failure_time, c.face)) {
     return false;
   }
@@ -106,8 +106,8 @@ std::size_t Model::bytes() const {
   for (const auto* v : {&z.n0, &z.n1, &z.n2, &z.n3, &z.grain}) b += bytes_of(*v);
   const auto& c = contacts;
   for (const auto* v : {&c.w0, &c.w1, &c.w2, &c.area, &c.nx, &c.ny, &c.nz, &c.sn, &c.tx, &c.ty,
-                        &c.tz, &c.gap, &c.tensile_strength, &c.cohesion, &c.tan_friction, &c.tan_residual,
-                        &c.tensile_strength0, &c.cohesion0, &c.failure_time}) {
+                        &c.tz, &c.gap, &c.tensile_strength, &c.cohesion, &c.tan_friction,
+                        &c.tan_residual, &c.tensile_strength0, &c.cohesion0, &c.failure_time}) {
     b += bytes_of(*v);
   }
   for (const auto* v : {&c.a, &c.b0, &c.b1, &c.b2, &c.face}) b += bytes_of(*v);

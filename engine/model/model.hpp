@@ -61,8 +61,8 @@ struct SubContactStore {
   /// normal when the model was built (the current one is ContactFaceStore::nx..nz, see
   /// Model::contact_normal); for a search-made one the current normal.
   std::vector<double> nx, ny, nz;
-  std::vector<double> sn;                 ///< normal stress (Pa), compression positive
-  std::vector<double> tx, ty, tz;         ///< shear stress vector in the contact plane (Pa)
+  std::vector<double> sn;          ///< normal stress (Pa), compression positive
+  std::vector<double> tx, ty, tz;  ///< shear stress vector in the contact plane (Pa)
   /// Normal gap (m), opening positive: the normal relative displacement since the sub-contact was
   /// stress-free (0 for a twin pair at build, the separation found for a search-made one). A crack
   /// is open while gap > 0 and carries compression only once it has closed (contact_law.hpp).

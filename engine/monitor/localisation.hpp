@@ -44,12 +44,12 @@ struct Band {
 
 /// Localisation of a set of cracks relative to the crack sites.
 struct Localisation {
-  std::size_t cracks = 0;     ///< cracks measured
-  Band band;                  ///< their densest band
-  double even_share = 0;      ///< share of the sites in the cracks' densest band
-  double index = 0;           ///< band.share / even_share (0 when invalid)
-  double angle_to_axis = 0;   ///< angle between the band's plane and the z axis (degrees)
-  bool valid = false;         ///< false for fewer than 20 cracks or no sites
+  std::size_t cracks = 0;    ///< cracks measured
+  Band band;                 ///< their densest band
+  double even_share = 0;     ///< share of the sites in the cracks' densest band
+  double index = 0;          ///< band.share / even_share (0 when invalid)
+  double angle_to_axis = 0;  ///< angle between the band's plane and the z axis (degrees)
+  bool valid = false;        ///< false for fewer than 20 cracks or no sites
 };
 
 /// The densest band of width `width` (m) over all orientations.

@@ -64,6 +64,8 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
                               const solver::Settings& settings, const BrazilianSpec& spec,
                               Observer& observer) {
   validate(spec);
+  check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
+                          settings.mode == solver::Mode::quasi_static);
   using solver::Drive;
   const auto& p = m.points;
   BrazilianResult r;

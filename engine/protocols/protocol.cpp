@@ -110,6 +110,25 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
               ">= 1", "the test needs at least one cycle");
 }
 
+void check_quasi_static_rate(const AdaptiveRate& a, double strain_rate,
+                             double displacement_per_cycle, bool quasi_static) {
+  if (!quasi_static) return;
+  std::vector<Diagnostic> d;
+  const std::string range =
+      fmt::format("<= {:g} per cycle in quasi-static mode", max_quasi_static_rate);
+  const std::string why =
+      "faster than this the platens outrun the relaxation and the response "
+      "is dynamic, not quasi-static (docs/limits.md)";
+  if (a.on) {
+    check_value(d, a.max_strain_rate <= max_quasi_static_rate, "protocol.max_strain_rate",
+                a.max_strain_rate, "rate (1/s; per cycle quasi-static)", range, why);
+  } else if (!(displacement_per_cycle > 0)) {
+    check_value(d, strain_rate <= max_quasi_static_rate, "protocol.strain_rate", strain_rate,
+                "rate (1/s; per cycle quasi-static)", range, why);
+  }
+  if (!d.empty()) throw InputError(std::move(d));
+}
+
 RateController::RateController(const AdaptiveRate& spec, double fixed_rate,
                                std::size_t sub_contacts)
     : spec_(spec),

@@ -153,6 +153,15 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
                    double stop_fraction, double strain_limit, long record_interval,
                    long max_cycles);
 
+/// The largest platen strain per cycle a quasi-static test accepts (docs/limits.md: at 1e-4 the
+/// loading modulus of a small specimen is 7 % high, at 1e-3 three times too high).
+inline constexpr double max_quasi_static_rate = 1e-4;
+
+/// In quasi-static mode (dt = 1, rates per cycle): the fixed strain rate and an adaptive rate's
+/// ceiling must not exceed max_quasi_static_rate. Throws InputError listing what does.
+void check_quasi_static_rate(const AdaptiveRate& a, double strain_rate,
+                             double displacement_per_cycle, bool quasi_static);
+
 /// A percentage label, e.g. "50 % of peak".
 std::string fraction_label(double fraction);
 /// A snapshot name, e.g. "peak" for 1, "pre_peak_50" for 0.5.

@@ -71,6 +71,8 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
 UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
                   const UcsSpec& spec, Observer& observer) {
   validate(spec);
+  check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
+                          settings.mode == solver::Mode::quasi_static);
   using geometry::Boundary;
   using solver::Drive;
   const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);

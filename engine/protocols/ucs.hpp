@@ -25,8 +25,8 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/derived.hpp"
-#include "engine/monitor/localisation.hpp"
 #include "engine/monitor/gauges.hpp"
+#include "engine/monitor/localisation.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/solver/settings.hpp"
 
@@ -69,7 +69,7 @@ struct UcsResult {
   monitor::Localisation localisation;
   monitor::Localisation localisation_pre_peak;
   long relaxation_cycles = 0;  ///< cycles spent relaxing with the platens stopped (post_peak_relax)
-  std::string stop_reason;    ///< "post-peak", "strain limit" or "cycle limit"
+  std::string stop_reason;     ///< "post-peak", "strain limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
   /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.

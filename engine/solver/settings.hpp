@@ -9,6 +9,10 @@ namespace gbm::solver {
 
 enum class Mode { quasi_static, dynamic };
 
+/// The least local damping a quasi-static model accepts: undamped it never settles
+/// (docs/limits.md).
+inline constexpr double min_quasi_static_damping = 0.01;
+
 /// How quasi-static mass scaling bounds the largest eigenvalue of M^-1 K (grid_point.hpp).
 enum class MassBound {
   worst_case,  ///< 4 max(k / m), the bound that holds for any assembly (masses m = 2 k)
@@ -17,8 +21,9 @@ enum class MassBound {
 
 struct Settings {
   Mode mode = Mode::quasi_static;
-  /// Local damping factor alpha, in [0, 1): 0.7 (PFC's default; 3DEC's is 0.8) relaxes the
-  /// default specimen to equilibrium in fewer cycles (docs/solver.md, "Mass scaling and damping").
+  /// Local damping factor alpha, in [0, 1) (>= min_quasi_static_damping when quasi-static): 0.7
+  /// (PFC's default; 3DEC's is 0.8) relaxes the default specimen to equilibrium in fewer cycles
+  /// (docs/solver.md, "Mass scaling and damping").
   double damping = 0.7;
   double safety = 0.5;  ///< dynamic: fraction of the critical step; quasi-static: mass margin
   /// Quasi-static: the eigenvalue bound the masses are scaled to; either way omega_max dt is at

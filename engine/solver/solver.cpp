@@ -224,6 +224,12 @@ void Solver::Impl::validate() const {
         "the residual friction angle must lie in [0, 90) deg");
   check(settings.damping >= 0 && settings.damping < 1, "solver.damping", settings.damping,
         "dimensionless", ">= 0 and < 1", "local damping must lie in [0, 1)");
+  // Undamped, a quasi-static model never settles (docs/limits.md: at 0 the ratio stays at 0.02;
+  // at 0.02 it falls below 1e-3 within 3,000 cycles).
+  check(settings.mode != Mode::quasi_static || settings.damping >= min_quasi_static_damping,
+        "solver.damping", settings.damping, "dimensionless", ">= 0.01 and < 1 in quasi-static mode",
+        "without damping a quasi-static model never settles; use mode = \"dynamic\" for an "
+        "undamped model");
   check(settings.safety > 0 && settings.safety <= 1, "solver.safety", settings.safety,
         "dimensionless", "> 0 and <= 1", "the time-step safety factor must lie in (0, 1]");
   check(settings.runaway_fraction > 0 && std::isfinite(settings.runaway_fraction),

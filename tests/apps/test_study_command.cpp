@@ -37,8 +37,7 @@ std::size_t column(const std::string& header, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("gbm study sweeps a key, tabulates cost against error, and resumes",
-          "[apps][slow]") {
+TEST_CASE("gbm study sweeps a key, tabulates cost against error, and resumes", "[apps][slow]") {
   TempDir dir;
   const fs::path scene = dir.path / "tiny.toml";
   const fs::path out = dir.path / "study";
@@ -103,16 +102,16 @@ TEST_CASE("gbm study checks every scene of the sweep before running any", "[apps
   struct Case {
     std::string args, expect;
   };
-  for (const Case& c : std::vector<Case>{
-           {"--knob grains.count --values 20,0", "grains.count"},
-           {"--knob grains.colour --values 1,2", "grains.colour"},
-           {"--knob protocol.strain_rate --values '1e-6 m'", "protocol.strain_rate"},
-           {"--knob grains.count.x --values 1", "not a table"},
-           {"--knob 'grains..count' --values 1", "empty part"},
-           {"--knob grains.count --values 20,20", "listed twice"},
-           {"--knob grains.count --values 20,30 --reference 40", "--reference"},
-           {"--knob grains.count", "--values"},
-           {"--knob grains.count --values 20 --set nonsense", "--set"}}) {
+  for (const Case& c :
+       std::vector<Case>{{"--knob grains.count --values 20,0", "grains.count"},
+                         {"--knob grains.colour --values 1,2", "grains.colour"},
+                         {"--knob protocol.strain_rate --values '1e-6 m'", "protocol.strain_rate"},
+                         {"--knob grains.count.x --values 1", "not a table"},
+                         {"--knob 'grains..count' --values 1", "empty part"},
+                         {"--knob grains.count --values 20,20", "listed twice"},
+                         {"--knob grains.count --values 20,30 --reference 40", "--reference"},
+                         {"--knob grains.count", "--values"},
+                         {"--knob grains.count --values 20 --set nonsense", "--set"}}) {
     INFO(c.args);
     const fs::path out = dir.path / "study";
     const Run r = run_cli("study " + quoted(scene) + " " + c.args + " --out " + quoted(out), dir);
@@ -143,7 +142,8 @@ TEST_CASE("gbm study --slurm writes a job array and its gathering step", "[apps]
   for (const std::string& line :
        {std::string("#SBATCH --array=0-2\n"), std::string("#SBATCH --cpus-per-task=8\n"),
         std::string("#SBATCH --time=02:00:00\n"), std::string("#SBATCH --partition=compute\n"),
-        std::string("runs=( 00 01 02 )\n"), "run='" + root + "'/runs/${runs[$SLURM_ARRAY_TASK_ID]}\n",
+        std::string("runs=( 00 01 02 )\n"),
+        "run='" + root + "'/runs/${runs[$SLURM_ARRAY_TASK_ID]}\n",
         std::string(" run \"$run/scene.toml\" --out \"$run\" --threads "
                     "\"${SLURM_CPUS_PER_TASK:-1}\" --quiet")}) {
     INFO(line);

@@ -47,8 +47,7 @@ TEST_CASE("set_scene_key refuses malformed keys", "[io][fast]") {
   CHECK_THROWS_AS(io::set_scene_key("not = = toml", "grains.count", "1", "t"), InputError);
 }
 
-TEST_CASE("absolute_tess_file anchors a relative .tess path at the scene's folder",
-          "[io][fast]") {
+TEST_CASE("absolute_tess_file anchors a relative .tess path at the scene's folder", "[io][fast]") {
   const std::string text = "[grains]\ntess_file = \"data/cells.tess\"\n";
   const std::string out = io::absolute_tess_file(text, "/some/folder", "t");
   CHECK(out.find("'/some/folder/data/cells.tess'") != std::string::npos);

@@ -167,8 +167,7 @@ TEST_CASE("contact_law: a crack carries compression only once its faces overlap 
     for (int step = 0; step < 2000; ++step) {
       // Wide excursions: the gap swings by +-0.4 um about its start, with slip.
       const double phase = std::cos(step * 0.01);
-      const Eigen::Vector3d dub =
-          (4e-9 * phase + 3e-10 * u(rng)) * normal + 1e-9 * u(rng) * t;
+      const Eigen::Vector3d dub = (4e-9 * phase + 3e-10 * u(rng)) * normal + 1e-9 * u(rng) * t;
       const Eigen::Vector3d dua = 1e-10 * Eigen::Vector3d(u(rng), u(rng), u(rng));
       xb += dub;
       xa += dua;

@@ -113,8 +113,7 @@ TEST_CASE("Strength scatter: one normal factor per grain boundary, cut at 3 stan
   CHECK(hi <= 1.0 + 0.6 + 1e-12);
   CHECK(lo < 0.5);  // the tails are there
   // Deterministic, and the seed matters; never below zero for a wide scatter.
-  CHECK(model::strength_factors(1000, 0.2, 7) ==
-        std::vector<double>(f.begin(), f.begin() + 1000));
+  CHECK(model::strength_factors(1000, 0.2, 7) == std::vector<double>(f.begin(), f.begin() + 1000));
   CHECK(model::strength_factors(1000, 0.2, 8) != model::strength_factors(1000, 0.2, 7));
   for (const double v : model::strength_factors(10000, 0.8, 3)) CHECK(v >= 0.0);
 
@@ -124,8 +123,7 @@ TEST_CASE("Strength scatter: one normal factor per grain boundary, cut at 3 stan
   material.contact.strength_seed = 11;
   const geometry::Mesh mesh = small_mesh();
   const model::Model m = model::build_model(mesh, material);
-  const std::vector<double> factors =
-      model::strength_factors(mesh.shared_faces.size(), 0.3, 11);
+  const std::vector<double> factors = model::strength_factors(mesh.shared_faces.size(), 0.3, 11);
   const auto& c = m.contacts;
   for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
     for (std::uint32_t k = mesh.pair_offsets[s]; k < mesh.pair_offsets[s + 1]; ++k) {
