@@ -17,6 +17,7 @@
 #include "apps/tessellate_command.hpp"
 #include "build_id.hpp"  // GBM_BUILD, generated at build time
 #include "engine/core/diagnostics.hpp"
+#include "engine/geometry/estimate.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
 
@@ -24,8 +25,14 @@ namespace {
 
 constexpr const char* build = GBM_BUILD;
 
+/// The scene, refused when its specimen cannot be built here (engine/geometry/estimate.hpp).
+gbm::io::Scene checked(gbm::io::Scene s) {
+  gbm::geometry::check_size(s.specimen, gbm::geometry::physical_memory(), s.source);
+  return s;
+}
+
 gbm::io::Scene scene_from(const std::string& path) {
-  return path.empty() ? gbm::io::default_scene() : gbm::io::load_scene(path);
+  return checked(path.empty() ? gbm::io::default_scene() : gbm::io::load_scene(path));
 }
 
 }  // namespace
@@ -138,18 +145,16 @@ int main(int argc, char** argv) {
       targets.ucs = target_ucs_mpa * 1e6;
       targets.bts = target_bts_mpa * 1e6;
       std::vector<gbm::apps::CalibrationStage> stages;
-      stages.push_back({"small", gbm::io::load_scene(cal_ucs), gbm::io::load_scene(cal_bz)});
-      if (!cal_no_full) {
-        stages.push_back(
-            {"full", gbm::io::load_scene(cal_full_ucs), gbm::io::load_scene(cal_full_bz)});
-      }
+      stages.push_back({"small", scene_from(cal_ucs), scene_from(cal_bz)});
+      if (!cal_no_full)
+        stages.push_back({"full", scene_from(cal_full_ucs), scene_from(cal_full_bz)});
       std::cout << gbm::apps::run_calibrate(stages, targets, cal_rounds, cal_out, cal_threads)
                 << std::flush;
     } else if (*scene) {
       if (print_default || check_path.empty()) {
         std::cout << gbm::io::default_scene_text();
       } else {
-        const auto s = gbm::io::load_scene(check_path);
+        const auto s = scene_from(check_path);
         std::cout << check_path << ": valid scene \"" << s.name << "\"\n";
       }
     } else if (*study) {

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/geometry/estimate.hpp"
 #include "io/json.hpp"
 #include "io/scene.hpp"
 #include "io/scene_edit.hpp"
@@ -300,6 +301,7 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
     const std::string label = fmt::format("{} with {} = {}", source, o.knob, o.values[i]);
     std::string text = io::set_scene_key(base, o.knob, o.values[i], label);
     const io::Scene s = io::parse_scene(text, label);
+    geometry::check_size(s.specimen, geometry::physical_memory(), label);
     const std::string p = s.protocol == io::Scene::Protocol::brazilian ? "brazilian" : "ucs";
     if (!protocol.empty() && p != protocol)
       refuse(o.knob, o.values[i], "one protocol per study", "the sweep changes the protocol");

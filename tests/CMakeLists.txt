@@ -9,6 +9,7 @@ add_executable(gbm_tests
   engine/geometry/test_morphology.cpp
   engine/geometry/test_regularise.cpp
   engine/geometry/test_zoning.cpp
+  engine/geometry/test_estimate.cpp
   engine/geometry/test_neper_tess.cpp
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp

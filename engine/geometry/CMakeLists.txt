@@ -2,6 +2,7 @@
 # Neper .tess import. The only target that includes CGAL.
 add_library(gbm_geometry
   tessellation.cpp
+  estimate.cpp
   laguerre.cpp
   polyhedron.cpp
   morphology.cpp
@@ -12,3 +13,4 @@ add_library(gbm_geometry
 target_include_directories(gbm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(gbm_geometry PUBLIC gbm_core Eigen3::Eigen PRIVATE CGAL::CGAL Threads::Threads)
+target_link_libraries(gbm_geometry PRIVATE fmt::fmt)

@@ -71,3 +71,20 @@ TEST_CASE("gbm run rejects an impossible protocol before cycling", "[apps][fast]
   CHECK(r.err.find("> 0 and < 1") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "run" / "results.h5"));
 }
+
+TEST_CASE("gbm scene and gbm run refuse a specimen no tessellation can zone, before building",
+          "[apps][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "needle.toml";
+  std::string text = tiny_ucs;
+  text.replace(text.find("diameter = \"8 mm\""), 17, "diameter = \"1 nm\"");
+  text.replace(text.find("height = \"16 mm\""), 16, "height = \"10 m\"");
+  write_file(scene, text);
+  for (const std::string command :
+       {"scene " + quoted(scene), "run --quiet " + quoted(scene) + " --out " + quoted(dir.path)}) {
+    INFO(command);
+    const Run r = run_cli(command, dir);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("specimen.height = 10 m (diameter 1e-09 m)") != std::string::npos);
+  }
+}
