@@ -2,6 +2,11 @@
 add_library(gbm_io
   units.cpp
   scene.cpp
+  scene_reader.cpp
+  scene_specimen.cpp
+  scene_material.cpp
+  scene_solver.cpp
+  scene_protocol.cpp
   scene_edit.cpp
   default_scene.cpp
   geometry_writer.cpp

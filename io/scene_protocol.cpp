@@ -1,0 +1,208 @@
+/// @file scene_protocol.cpp
+/// Scene section [protocol]: the laboratory test, UCS or Brazilian, and how it is driven.
+
+#include "io/scene_sections.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace gbm::io::detail {
+namespace {
+
+/// A platen strain rate (fixed, or the adaptive rate's ceiling): per unit time, which is per
+/// cycle in quasi-static mode.
+const QuantityRule loading_rate{
+    dimensions::rate,
+    {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+    "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"};
+
+}  // namespace
+
+void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
+  constexpr std::string_view path = "protocol";
+  if (const auto kind = reader.read_choice(t, path, "kind", {"ucs", "brazilian"})) {
+    scene.protocol = *kind == 0 ? Scene::Protocol::ucs : Scene::Protocol::brazilian;
+  }
+  const bool ucs = scene.protocol == Scene::Protocol::ucs;
+  if (ucs) {
+    reader.check_keys(
+        t, path,
+        {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
+         "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
+         "platen_friction", "stop_fraction", "strain_limit", "record_interval", "max_cycles",
+         "snapshots", "gauge_end_offset", "post_peak", "relax_ratio", "relax_cycles"});
+  } else {
+    reader.check_keys(t, path,
+                      {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
+                       "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
+                       "platen_friction", "stop_fraction", "strain_limit", "record_interval",
+                       "max_cycles", "contact_half_angle"});
+  }
+  double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
+  bool friction = false;
+  std::int64_t interval = 0, max_cycles = 0;
+  const bool has_rate = reader.read_quantity(t, path, "strain_rate", loading_rate, strain_rate);
+  const bool has_displacement =
+      reader.read_quantity(t, path, "displacement_per_cycle",
+                           {dimensions::length,
+                            {.lower = 0.0, .lower_inclusive = false, .upper = 1e-3},
+                            "> 0 and <= 1 mm"},
+                           displacement);
+  if (t.contains("strain_rate") && t.contains("displacement_per_cycle")) {
+    const toml::node* node = t.get("displacement_per_cycle");
+    reader.report({&node->source(), child_path(path, "displacement_per_cycle"),
+                   reader.written(*node), "", "",
+                   "give either strain_rate or displacement_per_cycle, not both"});
+  }
+  std::optional<bool> adaptive;
+  if (const auto control = reader.read_choice(t, path, "rate_control", {"fixed", "adaptive"}))
+    adaptive = *control == 1;
+  double max_rate = 0, min_rate = 0, ratio_target = 0;
+  std::int64_t ratio_interval = 0;
+  const bool has_max_rate =
+      reader.read_quantity(t, path, "max_strain_rate", loading_rate, max_rate);
+  const bool has_min_rate = reader.read_quantity(
+      t, path, "min_strain_rate",
+      {dimensions::rate,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+       "> 0 and <= max_strain_rate (per cycle in quasi-static mode)"},
+      min_rate);
+  // A fixed rate or a displacement per cycle without rate_control means a fixed rate; with
+  // rate_control = "adaptive" they are contradictions.
+  if (!adaptive && (t.contains("strain_rate") || t.contains("displacement_per_cycle")))
+    adaptive = false;
+  if (adaptive && *adaptive) {
+    for (const char* key : {"strain_rate", "displacement_per_cycle"}) {
+      if (const toml::node* node = t.get(key)) {
+        reader.report(
+            {&node->source(), child_path(path, key), reader.written(*node), "",
+             "absent with rate_control = \"adaptive\"",
+             fmt::format("{} sets a fixed rate; an adaptive rate takes max_strain_rate and "
+                         "min_strain_rate (or set rate_control = \"fixed\")",
+                         key)});
+      }
+    }
+  }
+  const bool has_target = reader.read_quantity(
+      t, path, "ratio_target",
+      {dimensions::dimensionless,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+       "> 0 and < 1"},
+      ratio_target);
+  double crack_target = 0;
+  const bool has_crack_target = reader.read_quantity(
+      t, path, "crack_target",
+      {dimensions::rate,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+       "> 0 and < 1 (share of sub-contacts per cycle in quasi-static mode)"},
+      crack_target);
+  const bool has_ratio_interval = reader.read_integer(
+      t, path, "ratio_interval", {1, 1000000, ">= 1 and <= record_interval"}, ratio_interval);
+  const bool has_friction = reader.read_boolean(t, path, "platen_friction", friction);
+  const bool has_stop = reader.read_quantity(
+      t, path, "stop_fraction",
+      {dimensions::dimensionless,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+       "> 0 and < 1"},
+      stop);
+  const bool has_limit = reader.read_quantity(
+      t, path, "strain_limit",
+      {dimensions::dimensionless,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+       "> 0 and < 1"},
+      limit);
+  const bool has_interval = reader.read_integer(t, path, "record_interval",
+                                                {1, 1000000, ">= 1 and <= 1000000"}, interval);
+  const bool has_max = reader.read_integer(t, path, "max_cycles",
+                                           {1, 1000000000000, ">= 1 and <= 1e12"}, max_cycles);
+  auto apply = [&](auto& spec) {
+    if (has_rate) spec.strain_rate = strain_rate;
+    if (has_displacement) spec.displacement_per_cycle = displacement;
+    if (has_friction) spec.platen_friction = friction;
+    if (has_stop) spec.stop_fraction = stop;
+    if (has_limit) spec.strain_limit = limit;
+    if (has_interval) spec.record_interval = static_cast<long>(interval);
+    if (has_max) spec.max_cycles = static_cast<long>(max_cycles);
+    if (adaptive) spec.adaptive.on = *adaptive;
+    if (has_max_rate) spec.adaptive.max_strain_rate = max_rate;
+    if (has_min_rate) spec.adaptive.min_strain_rate = min_rate;
+    if (has_target) spec.adaptive.ratio_target = ratio_target;
+    if (has_crack_target) spec.adaptive.crack_target = crack_target;
+    if (has_ratio_interval) spec.adaptive.sample_interval = static_cast<long>(ratio_interval);
+  };
+  // Keys that bound each other: the adaptive floor and sample interval.
+  auto check_adaptive = [&](const auto& spec) {
+    if (const toml::node* node = t.get("min_strain_rate");
+        node && has_min_rate && spec.adaptive.min_strain_rate > spec.adaptive.max_strain_rate) {
+      reader.report({&node->source(), child_path(path, "min_strain_rate"), reader.written(*node),
+                     "rate (1/s)",
+                     "> 0 and <= max_strain_rate = " +
+                         display(spec.adaptive.max_strain_rate, dimensions::rate),
+                     "the adaptive rate's floor must not exceed its ceiling, max_strain_rate"});
+    }
+    if (const toml::node* node = t.get("ratio_interval");
+        node && has_ratio_interval && spec.adaptive.sample_interval > spec.record_interval) {
+      reader.report({&node->source(), child_path(path, "ratio_interval"), reader.written(*node),
+                     "cycles",
+                     fmt::format(">= 1 and <= record_interval = {}", spec.record_interval),
+                     "the ratio must be sampled at least once per record"});
+    }
+  };
+  if (ucs) {
+    apply(scene.ucs);
+    check_adaptive(scene.ucs);
+    reader.read_quantity(t, path, "gauge_end_offset",
+                         {dimensions::length,
+                          {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                          "> 0 and <= 1 m"},
+                         scene.ucs.gauges.end_offset);
+    if (const auto post = reader.read_choice(t, path, "post_peak", {"continue", "relax"}))
+      scene.ucs.post_peak_relax = *post == 1;
+    reader.read_quantity(
+        t, path, "relax_ratio",
+        {dimensions::dimensionless,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1"},
+        scene.ucs.relax_ratio);
+    std::int64_t relax_cycles = 0;
+    if (reader.read_integer(t, path, "relax_cycles", {1, 100'000'000, ">= 1 and <= 1e8"},
+                            relax_cycles)) {
+      scene.ucs.relax_cycles = static_cast<long>(relax_cycles);
+    }
+    if (const toml::node* node = t.get("snapshots")) {
+      const std::string full = child_path(path, "snapshots");
+      const toml::array* array = node->as_array();
+      if (array == nullptr) {
+        reader.report({&node->source(), full, reader.written(*node), "",
+                       "an array of fractions in (0, 1]", "expected an array such as [0.5, 1.0]"});
+      } else {
+        std::vector<double> fractions;
+        const QuantityRule rule{dimensions::dimensionless,
+                                {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                                "> 0 and <= 1 (fractions of the peak)"};
+        bool ok = true;
+        for (std::size_t i = 0; i < array->size(); ++i) {
+          double f = 0;
+          ok = reader.to_quantity(*array->get(i), element_path(full, i), rule, f) && ok;
+          fractions.push_back(f);
+        }
+        if (ok) scene.ucs.snapshot_fractions = fractions;
+      }
+    }
+  } else {
+    apply(scene.brazilian);
+    check_adaptive(scene.brazilian);
+    reader.read_quantity(t, path, "contact_half_angle",
+                         {dimensions::angle,
+                          {.lower = 0.0, .lower_inclusive = false, .upper = 30.0 * degree},
+                          "> 0 and <= 30 deg"},
+                         scene.brazilian.contact_half_angle);
+  }
+}
+
+}  // namespace gbm::io::detail

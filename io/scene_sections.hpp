@@ -1,0 +1,50 @@
+#pragma once
+/// @file scene_sections.hpp
+/// The schema of each scene section (internal to gbm_io): one reader per section, each filling its
+/// part of the Scene through a SceneReader, which collects the problems. `parse_scene`
+/// (scene.cpp) calls them in the order of this file, then checks keys of different sections
+/// against each other.
+///
+/// A section reader is called only when its section is present and is a table; it checks its own
+/// keys and values and never throws. A new section gets a reader here, in a file of its group
+/// (scene_<group>.cpp), a call in scene.cpp and its name in the accepted top-level sections there.
+
+#include <toml++/toml.h>
+
+#include "io/scene.hpp"
+#include "io/scene_reader.hpp"
+
+namespace gbm::io::detail {
+
+/// What section readers tell the checks across sections: which values they read validly.
+struct ReadFacts {
+  bool max_edge_ok = false;    ///< zoning.max_edge was given and valid
+  bool friction_valid = true;  ///< material.contact.friction is absent or valid
+  bool residual_valid = true;  ///< material.contact.residual_friction is absent or valid
+};
+
+// scene_specimen.cpp
+
+/// [specimen], with its size array and [[specimen.polyhedron]] tables.
+void read_specimen(SceneReader& reader, const toml::table& t, Scene& scene);
+/// [grains], with grains.tess_file and [grains.morphology].
+void read_grains(SceneReader& reader, const toml::table& t, Scene& scene);
+/// [zoning].
+void read_zoning(SceneReader& reader, const toml::table& t, Scene& scene, ReadFacts& facts);
+
+// scene_material.cpp
+
+/// [material], with [material.grain] and [material.contact].
+void read_material(SceneReader& reader, const toml::table& t, Scene& scene, ReadFacts& facts);
+
+// scene_solver.cpp
+
+/// [solver].
+void read_solver(SceneReader& reader, const toml::table& t, Scene& scene);
+
+// scene_protocol.cpp
+
+/// [protocol]: the keys of the kind it names (UCS or Brazilian).
+void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene);
+
+}  // namespace gbm::io::detail
