@@ -1,4 +1,5 @@
-# Input and output: scene parsing and validation with units, HDF5/XDMF writers.
+# Input and output: scene parsing and validation with units, the Neper .tess format, HDF5/XDMF
+# writers.
 add_library(gbm_io
   units.cpp
   scene.cpp
@@ -9,6 +10,7 @@ add_library(gbm_io
   scene_protocol.cpp
   scene_edit.cpp
   default_scene.cpp
+  neper_tess.cpp
   geometry_writer.cpp
   results.cpp
   json.cpp

@@ -193,8 +193,12 @@ void SceneReader::report(Report r) {
   problems_.push_back(std::move(d));
 }
 
+void SceneReader::report_other_file(const std::vector<Diagnostic>& problems) {
+  other_problems_.insert(other_problems_.end(), problems.begin(), problems.end());
+}
+
 void SceneReader::throw_problems() {
-  if (problems_.empty()) return;
+  if (problems_.empty() && other_problems_.empty()) return;
   std::stable_sort(
       problems_.begin(), problems_.end(), [](const Diagnostic& a, const Diagnostic& b) {
         const auto key = [](const Diagnostic& d) {
@@ -202,6 +206,7 @@ void SceneReader::throw_problems() {
         };
         return key(a) < key(b);
       });
+  problems_.insert(problems_.end(), other_problems_.begin(), other_problems_.end());
   throw InputError(std::move(problems_));
 }
 

@@ -102,11 +102,15 @@ class SceneReader {
   /// Records a problem of the scene file.
   void report(Report r);
 
+  /// Records problems of another file that the scene names (a grains.tess_file), each with that
+  /// file's name and line: they are listed after the scene's own, in the order given.
+  void report_other_file(const std::vector<Diagnostic>& problems);
+
   /// The value as written in the text, comments dropped and whitespace collapsed.
   std::string written(const toml::node& node) const;
 
-  /// Throws every problem recorded, sorted by line and column (those without a line last), or
-  /// returns when there is none.
+  /// Throws every problem recorded, those of the scene sorted by line and column (those without a
+  /// line last), then those of other files, or returns when there is none.
   /// @throws InputError listing them all.
   void throw_problems();
 
@@ -162,7 +166,8 @@ class SceneReader {
   std::filesystem::path base_dir_;
   mutable std::unordered_map<std::uint32_t, std::vector<std::size_t>> character_offsets_;
   std::vector<std::size_t> line_starts_;
-  std::vector<Diagnostic> problems_;
+  std::vector<Diagnostic> problems_;        ///< of the scene
+  std::vector<Diagnostic> other_problems_;  ///< of files the scene names
 };
 
 }  // namespace gbm::io::detail

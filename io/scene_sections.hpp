@@ -27,7 +27,8 @@ struct ReadFacts {
 
 /// [specimen], with its size array and [[specimen.polyhedron]] tables.
 void read_specimen(SceneReader& reader, const toml::table& t, Scene& scene);
-/// [grains], with grains.tess_file and [grains.morphology].
+/// [grains], with [grains.morphology] and grains.tess_file, whose cells it reads (a problem of the
+/// .tess file is reported with that file's name and line, after the scene's own problems).
 void read_grains(SceneReader& reader, const toml::table& t, Scene& scene);
 /// [zoning].
 void read_zoning(SceneReader& reader, const toml::table& t, Scene& scene, ReadFacts& facts);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -19,6 +20,8 @@
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
+
+#include "io/neper_tess.hpp"
 
 namespace gbm::io::detail {
 namespace {
@@ -188,6 +191,17 @@ void read_tess_file(SceneReader& reader, const toml::table& t, geometry::GrainSp
   grains.tess_file = resolved.string();
 }
 
+/// Reads the cells of grains.tess_file (in m, by grains.tess_length_scale). A problem of the .tess
+/// file is reported with that file's name and line.
+void read_tess_cells(SceneReader& reader, geometry::GrainSpec& grains) {
+  try {
+    grains.imported_cells = std::make_shared<const geometry::ImportedCells>(
+        read_neper_tess(grains.tess_file, grains.tess_length_scale));
+  } catch (const InputError& error) {
+    reader.report_other_file(error.diagnostics());
+  }
+}
+
 void read_morphology(SceneReader& reader, const toml::table& t, geometry::GrainSpec& grains) {
   constexpr std::string_view path = "grains.morphology";
   reader.check_keys(t, path, {"diameq_sd", "roundness_mean", "roundness_sd", "iterations"});
@@ -254,6 +268,7 @@ void read_grains(SceneReader& reader, const toml::table& t, Scene& scene) {
                        grains.regularisation);
   read_tess_file(reader, t, grains);
   reader.read_length_scale(t, path, "tess_unit", grains.tess_length_scale);
+  if (!grains.tess_file.empty()) read_tess_cells(reader, grains);
   if (const toml::table* m = reader.section(t, path, "morphology"))
     read_morphology(reader, *m, grains);
 }

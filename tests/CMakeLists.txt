@@ -9,7 +9,6 @@ add_executable(gbm_tests
   engine/geometry/test_morphology.cpp
   engine/geometry/test_regularise.cpp
   engine/geometry/test_zoning.cpp
-  engine/geometry/test_neper_tess.cpp
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
   engine/solver/test_contact_search.cpp
@@ -24,6 +23,7 @@ add_executable(gbm_tests
   io/test_units.cpp
   io/test_scene.cpp
   io/test_geometry_writer.cpp
+  io/test_neper_tess.cpp
   io/test_results.cpp
   io/test_json.cpp
   io/test_scene_edit.cpp

@@ -1,5 +1,6 @@
 # Geometry: tessellation (CGAL regular triangulation), clipping, regularisation, zoning, interfaces,
-# Neper .tess import. The only target that includes CGAL.
+# the Tessellation of imported cells (the .tess file format itself is io/neper_tess). The only
+# target that includes CGAL.
 add_library(gbm_geometry
   tessellation.cpp
   laguerre.cpp
@@ -7,7 +8,7 @@ add_library(gbm_geometry
   morphology.cpp
   regularise.cpp
   zoning.cpp
-  neper_tess.cpp
+  imported_cells.cpp
 )
 target_include_directories(gbm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)

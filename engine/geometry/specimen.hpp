@@ -4,10 +4,13 @@
 /// scene file and validates them; `engine/geometry` turns them into grains and zones.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "engine/geometry/imported_cells.hpp"
 
 namespace gbm::geometry {
 
@@ -60,10 +63,14 @@ struct GrainSpec {
   /// Edges shorter than this fraction of the mean equivalent grain diameter are collapsed
   /// (0 switches regularisation off).
   double regularisation = 0.1;
-  /// When not empty, grains are read from this Neper `.tess` file instead of being generated.
+  /// When not empty, grains are taken from this Neper `.tess` file instead of being generated.
+  /// The scene loader reads it into `imported_cells`; the path stays here for records.
   std::string tess_file;
   /// Length of one `.tess` coordinate unit (m): 1e-3 when the file is in mm.
   double tess_length_scale = 1.0;
+  /// The cells of `tess_file`, coordinates in m (io::read_neper_tess, called by the scene loader).
+  /// When set, tessellate() builds the grains from them.
+  std::shared_ptr<const ImportedCells> imported_cells;
 };
 
 enum class ZoningMode {

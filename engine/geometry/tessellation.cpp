@@ -14,7 +14,6 @@
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/geometry/laguerre.hpp"
-#include "engine/geometry/neper_tess.hpp"
 #include "engine/geometry/polyhedron.hpp"
 #include "engine/geometry/regularise.hpp"
 
@@ -566,8 +565,13 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   r = TessellationReport{};
   Tessellation t;
   std::vector<Plane> planes;
-  if (!spec.grains.tess_file.empty()) {
-    t = read_neper_tess(spec.grains.tess_file, spec.grains.tess_length_scale);
+  const bool imported = spec.grains.imported_cells != nullptr;
+  if (imported) {
+    t = build_tessellation(*spec.grains.imported_cells);
+  } else if (!spec.grains.tess_file.empty()) {
+    throw InputError(Diagnostic{spec.grains.tess_file, 0, 0, "grains.tess_file", "", "", "",
+                                "the .tess file has not been read: the scene loader "
+                                "(io::load_scene) reads it into grains.imported_cells"});
   } else if (spec.domain.kind == DomainKind::polyhedra) {
     t = explicit_polyhedra(spec.domain);
   } else {
@@ -585,10 +589,10 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     t.domain_volume = domain.volume;
     planes = domain.planes;
   }
-  r.seeds = spec.domain.kind == DomainKind::polyhedra && spec.grains.tess_file.empty()
+  r.seeds = spec.domain.kind == DomainKind::polyhedra && !imported
                 ? spec.domain.polyhedra.size()
                 : static_cast<std::size_t>(spec.grains.count);
-  if (!spec.grains.tess_file.empty()) r.seeds = t.grain_count();
+  if (imported) r.seeds = t.grain_count();
   r.before_regularisation = edge_face_stats(t);
   r.regularisation_length = spec.grains.regularisation * mean_equivalent_diameter(t);
   if (r.regularisation_length > 0) {

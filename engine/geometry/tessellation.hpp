@@ -147,10 +147,24 @@ void set_geometry_threads(int threads);
 int geometry_threads();
 
 /// Builds the grains of a specimen: Laguerre or Poisson-Voronoi cells clipped to the domain,
-/// explicit polyhedra, or a Neper `.tess` import (spec.grains.tess_file), then regularised.
+/// explicit polyhedra, or imported cells (spec.grains.imported_cells, which the scene loader reads
+/// from spec.grains.tess_file), then regularised.
 /// Deterministic: the same spec gives byte-identical output.
-/// @throws InputError for impossible specs, GeometryError for degenerate configurations.
+/// @throws InputError for impossible specs (also for a tess_file whose cells were not read),
+/// GeometryError for degenerate configurations.
 Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report = nullptr);
+
+/// Builds a Tessellation from imported cells (imported_cells.hpp), not regularised: matches the two
+/// listings of each face (front: the polyhedron that lists it with a + sign), orients every loop
+/// counter-clockwise seen from outside its front grain, sets the seeds (the cells' own, else the
+/// grain centroids, with zero weights) and tags the boundary faces from their position: top and
+/// bottom by z, the box sides when every other boundary face lies on a side of the bounding box (or
+/// the domain type is "cube" or "box"), lateral otherwise. The domain is that box, or else a
+/// cylinder of the bounding box's size with one facet per lateral plane.
+/// @throws InputError naming the file and line of `cells.origin` for a face listed twice by one
+/// polyhedron or twice with one sign, a face no polyhedron lists, or a polyhedron without a
+/// positive volume; std::invalid_argument for cells whose sizes or ids do not fit together.
+Tessellation build_tessellation(const ImportedCells& cells);
 
 /// Checks the invariants every tessellation must satisfy and returns a list of violations
 /// (empty when valid): every face has >= 3 vertices and a valid front grain, every shared face

@@ -17,10 +17,10 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/geometry/neper_tess.hpp"
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "io/geometry_writer.hpp"
+#include "io/neper_tess.hpp"
 
 #include "tests/io/h5_test_helpers.hpp"
 
@@ -316,8 +316,8 @@ void check_xdmf(const fs::path& xdmf, const std::map<std::string, Read>& data) {
 }  // namespace
 
 TEST_CASE("write_geometry writes the zoned two cubes to HDF5 and XDMF", "[io][fast]") {
-  const Tessellation t =
-      gbm::geometry::read_neper_tess(std::string(GBM_TEST_DATA) + "/two_cubes.tess", 1e-3);
+  const Tessellation t = gbm::geometry::build_tessellation(
+      gbm::io::read_neper_tess(std::string(GBM_TEST_DATA) + "/two_cubes.tess", 1e-3));
   const Mesh m = fan_zoning(t);
   REQUIRE(m.zones.size() == 24);
   REQUIRE(m.pair_front.size() == 4);
@@ -417,8 +417,8 @@ TEST_CASE("write_geometry writes empty arrays as zero-length datasets", "[io][fa
 }
 
 TEST_CASE("write_geometry throws naming the path when it cannot write", "[io][fast]") {
-  const Tessellation t =
-      gbm::geometry::read_neper_tess(std::string(GBM_TEST_DATA) + "/two_cubes.tess");
+  const Tessellation t = gbm::geometry::build_tessellation(
+      gbm::io::read_neper_tess(std::string(GBM_TEST_DATA) + "/two_cubes.tess"));
   const Mesh m = fan_zoning(t);
   TempDir dir;
   const fs::path blocker = dir.path / "regular_file";

@@ -742,7 +742,8 @@ TEST_CASE("polyhedra problems are diagnosed", "[io][fast]") {
 TEST_CASE("tess_file is resolved against the scene file's folder", "[io][fast]") {
   const fs::path dir = scratch_folder();
   fs::create_directories(dir / "grains");
-  write_file(dir / "grains" / "cells.tess", "***tess\n");
+  // The scene loader reads the .tess file, so it must be a valid one.
+  fs::copy_file(std::string(GBM_TEST_DATA) + "/two_cubes.tess", dir / "grains" / "cells.tess");
   write_file(dir / "scene.toml",
              "[grains]\ntess_file = \"grains/cells.tess\"\ntess_unit = \"1 mm\"\n");
   const Scene scene = gbm::io::load_scene((dir / "scene.toml").string());
@@ -750,6 +751,8 @@ TEST_CASE("tess_file is resolved against the scene file's folder", "[io][fast]")
   CHECK(fs::equivalent(scene.specimen.grains.tess_file, dir / "grains" / "cells.tess"));
   CHECK(fs::path(scene.specimen.grains.tess_file).is_absolute());
   CHECK(scene.specimen.grains.tess_length_scale == Approx(1e-3));
+  REQUIRE(scene.specimen.grains.imported_cells != nullptr);
+  CHECK(scene.specimen.grains.imported_cells->vertices[2].x() == Approx(2e-3));
 
   // A bare unit is accepted for tess_unit too; a missing file is reported with the resolved path.
   write_file(dir / "other.toml", "[grains]\ntess_file = \"missing.tess\"\ntess_unit = \"mm\"\n");

@@ -1,22 +1,28 @@
-// Tests of the Neper .tess reader and writer on a hand-written two-cube file.
+// Tests of the Neper .tess reader and writer (io/neper_tess) on a hand-written two-cube file, with
+// the Tessellation that geometry::build_tessellation makes of the cells read; and of the scene
+// loader reading grains.tess_file.
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "engine/core/diagnostics.hpp"
-#include "engine/geometry/neper_tess.hpp"
+#include "engine/geometry/imported_cells.hpp"
 #include "engine/geometry/tessellation.hpp"
+#include "io/neper_tess.hpp"
+#include "io/scene.hpp"
 
 namespace {
 
@@ -115,9 +121,14 @@ void require_outward_loops(const Tessellation& t) {
   }
 }
 
+/// The Tessellation of a .tess file: the io reader, then the geometry builder.
+Tessellation read_tessellation(const std::string& path, double length_scale = 1.0) {
+  return gbm::geometry::build_tessellation(gbm::io::read_neper_tess(path, length_scale));
+}
+
 gbm::Diagnostic diagnostic_of(const std::string& path) {
   try {
-    gbm::geometry::read_neper_tess(path);
+    read_tessellation(path);
   } catch (const gbm::InputError& e) {
     REQUIRE(e.diagnostics().size() == 1);
     return e.diagnostics().front();
@@ -128,8 +139,9 @@ gbm::Diagnostic diagnostic_of(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("read_neper_tess reads two unit cubes with faces, tags and seeds", "[geometry][fast]") {
-  const Tessellation t = gbm::geometry::read_neper_tess(two_cubes);
+TEST_CASE("read_neper_tess reads two unit cubes with faces, tags and seeds",
+          "[io][geometry][fast]") {
+  const Tessellation t = read_tessellation(two_cubes);
 
   REQUIRE(t.vertices.size() == 12);
   REQUIRE(t.grain_count() == 2);
@@ -192,8 +204,8 @@ TEST_CASE("read_neper_tess reads two unit cubes with faces, tags and seeds", "[g
   CHECK(t.domain_planes.size() == 6);
 }
 
-TEST_CASE("read_neper_tess scales coordinates by length_scale", "[geometry][fast]") {
-  const Tessellation t = gbm::geometry::read_neper_tess(two_cubes, 1e-3);
+TEST_CASE("read_neper_tess scales coordinates by length_scale", "[io][geometry][fast]") {
+  const Tessellation t = read_tessellation(two_cubes, 1e-3);
   REQUIRE(t.vertices.size() == 12);
   CHECK(t.vertices[2].isApprox(Eigen::Vector3d(2e-3, 0, 0)));
   CHECK(t.vertices[11].isApprox(Eigen::Vector3d(2e-3, 1e-3, 1e-3)));
@@ -208,12 +220,12 @@ TEST_CASE("read_neper_tess scales coordinates by length_scale", "[geometry][fast
 }
 
 TEST_CASE("read_neper_tess fixes loops whose orientation disagrees with their sign",
-          "[geometry][fast]") {
+          "[io][geometry][fast]") {
   // Face 1 (x = 0) written clockwise seen from outside its polyhedron.
   TempDir dir;
   const fs::path path = dir.path / "reversed.tess";
   write_text(path, replace_once(read_text(two_cubes), "   1 4 1 7 10 4\n", "   1 4 1 4 10 7\n"));
-  const Tessellation t = gbm::geometry::read_neper_tess(path.string());
+  const Tessellation t = read_tessellation(path.string());
   require_outward_loops(t);
   CHECK(newell_normal(t, 0).normalized().isApprox(Eigen::Vector3d(-1, 0, 0)));
   CHECK(t.face_boundary[0] == Boundary::x_min);
@@ -221,7 +233,7 @@ TEST_CASE("read_neper_tess fixes loops whose orientation disagrees with their si
 }
 
 TEST_CASE("read_neper_tess without *seed uses grain centroids and zero weights",
-          "[geometry][fast]") {
+          "[io][geometry][fast]") {
   TempDir dir;
   const fs::path path = dir.path / "no_seed.tess";
   write_text(path,
@@ -230,14 +242,14 @@ TEST_CASE("read_neper_tess without *seed uses grain centroids and zero weights",
                           "   1 0.500000000000 0.500000000000 0.500000000000 0.250000000000\n"
                           "   2 1.500000000000 0.500000000000 0.500000000000 0.500000000000\n",
                           ""));
-  const Tessellation t = gbm::geometry::read_neper_tess(path.string());
+  const Tessellation t = read_tessellation(path.string());
   REQUIRE(t.seeds.size() == 2);
   CHECK(t.seeds[0].isApprox(Eigen::Vector3d(0.5, 0.5, 0.5)));
   CHECK(t.seeds[1].isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
   CHECK(t.weights == std::vector<double>{0.0, 0.0});
 }
 
-TEST_CASE("read_neper_tess tags a non-box domain with lateral faces", "[geometry][fast]") {
+TEST_CASE("read_neper_tess tags a non-box domain with lateral faces", "[io][geometry][fast]") {
   // Move the top edge of the x = 2 side to x = 1.5: that side leans, so the domain is no box.
   TempDir dir;
   const fs::path path = dir.path / "leaning.tess";
@@ -248,7 +260,7 @@ TEST_CASE("read_neper_tess tags a non-box domain with lateral faces", "[geometry
                       "  12  1.500000000000 1.000000000000 1.000000000000");
   text = replace_once(text, "  *general\n   cube\n", "  *general\n   poly\n");
   write_text(path, text);
-  const Tessellation t = gbm::geometry::read_neper_tess(path.string());
+  const Tessellation t = read_tessellation(path.string());
 
   const std::vector<Boundary> tags{Boundary::lateral, Boundary::interior, Boundary::lateral,
                                    Boundary::lateral, Boundary::bottom,   Boundary::top,
@@ -271,20 +283,20 @@ TEST_CASE("read_neper_tess tags a non-box domain with lateral faces", "[geometry
   // The same file with the domain type "cube" is still tagged by position where it can be.
   const fs::path cube_path = dir.path / "leaning_cube.tess";
   write_text(cube_path, replace_once(text, "  *general\n   poly\n", "  *general\n   cube\n"));
-  const Tessellation c = gbm::geometry::read_neper_tess(cube_path.string());
+  const Tessellation c = read_tessellation(cube_path.string());
   CHECK(c.domain.kind == gbm::geometry::DomainKind::box);
   CHECK(c.face_boundary[0] == Boundary::x_min);
   CHECK(c.face_boundary[6] == Boundary::lateral);
 }
 
-TEST_CASE("write_neper_tess round-trips through read_neper_tess", "[geometry][fast]") {
+TEST_CASE("write_neper_tess round-trips through read_neper_tess", "[io][geometry][fast]") {
   const double scale = GENERATE(1.0, 1e-3);
   INFO("length_scale " << scale);
-  const Tessellation a = gbm::geometry::read_neper_tess(two_cubes, scale);
+  const Tessellation a = read_tessellation(two_cubes, scale);
   TempDir dir;
   const fs::path path = dir.path / "copy.tess";
-  gbm::geometry::write_neper_tess(a, path.string(), scale);
-  const Tessellation b = gbm::geometry::read_neper_tess(path.string(), scale);
+  gbm::io::write_neper_tess(a, path.string(), scale);
+  const Tessellation b = read_tessellation(path.string(), scale);
 
   REQUIRE(b.vertices.size() == a.vertices.size());
   for (std::size_t v = 0; v < a.vertices.size(); ++v) {
@@ -315,7 +327,7 @@ TEST_CASE("write_neper_tess round-trips through read_neper_tess", "[geometry][fa
   }
 }
 
-TEST_CASE("read_neper_tess reports bad files with file and line", "[geometry][fast]") {
+TEST_CASE("read_neper_tess reports bad files with file and line", "[io][geometry][fast]") {
   SECTION("truncated file") {
     const std::string path = std::string(GBM_TEST_DATA) + "/bad_truncated.tess";
     const gbm::Diagnostic d = diagnostic_of(path);
@@ -371,5 +383,180 @@ TEST_CASE("read_neper_tess reports bad files with file and line", "[geometry][fa
     const gbm::Diagnostic d = diagnostic_of(path.string());
     CHECK(d.line > 0);
     CHECK(d.message.find("***end") != std::string::npos);
+  }
+}
+
+TEST_CASE("read_neper_tess gives plain cells in m with the lines of their ids", "[io][fast]") {
+  const gbm::geometry::ImportedCells c = gbm::io::read_neper_tess(two_cubes, 1e-3);
+  const std::string text = read_text(two_cubes);
+
+  REQUIRE(c.vertices.size() == 12);
+  CHECK(c.vertices[2].isApprox(Eigen::Vector3d(2e-3, 0, 0)));
+  REQUIRE(c.face_count() == 11);
+  // Loops as written, 0-based.
+  CHECK(std::vector<std::uint32_t>(c.face(0).begin(), c.face(0).end()) ==
+        std::vector<std::uint32_t>{0, 6, 9, 3});
+  REQUIRE(c.polyhedron_count() == 2);
+  REQUIRE(c.polyhedron(1).size() == 6);
+  CHECK(c.polyhedron(1)[0].face == 1);
+  CHECK_FALSE(c.polyhedron(1)[0].front);
+  CHECK(c.polyhedron(1)[1].face == 6);
+  CHECK(c.polyhedron(1)[1].front);
+  REQUIRE(c.seeds.size() == 2);
+  CHECK(c.seeds[1].isApprox(Eigen::Vector3d(1.5e-3, 0.5e-3, 0.5e-3)));
+  CHECK(c.weights == std::vector<double>{0.25e-3, 0.5e-3});
+  CHECK(c.domain_type == "cube");
+
+  CHECK(c.origin.file == two_cubes);
+  REQUIRE(c.origin.face_lines.size() == 11);
+  CHECK(c.origin.face_lines[0] == line_of(text, "   1 4 1 7 10 4\n"));
+  CHECK(c.origin.face_lines[10] == line_of(text, "  11 4 8 9 12 11\n"));
+  REQUIRE(c.origin.polyhedron_lines.size() == 2);
+  CHECK(c.origin.polyhedron_lines[1] == line_of(text, "   2 6 -2 7 8 9 10 11\n"));
+  REQUIRE(c.origin.polyhedron_face_lines.size() == 12);
+  CHECK(c.origin.polyhedron_face_lines[6] == line_of(text, "   2 6 -2 7 8 9 10 11\n"));
+}
+
+TEST_CASE("build_tessellation reports inconsistent cells at the lines of the file",
+          "[io][geometry][fast]") {
+  TempDir dir;
+  const fs::path path = dir.path / "cells.tess";
+  const auto check = [&](const std::string& text, const std::string& line_text,
+                         const std::string& value, const std::string& message) {
+    write_text(path, text);
+    // The io reader accepts the file: these are problems of the cells, found by the builder.
+    const gbm::geometry::ImportedCells cells = gbm::io::read_neper_tess(path.string());
+    try {
+      gbm::geometry::build_tessellation(cells);
+      FAIL("build_tessellation did not throw InputError");
+    } catch (const gbm::InputError& e) {
+      REQUIRE(e.diagnostics().size() == 1);
+      const gbm::Diagnostic& d = e.diagnostics().front();
+      CHECK(d.file == path.string());
+      CHECK(d.line == line_of(text, line_text));
+      CHECK(d.value == value);
+      CHECK(d.message == message);
+    }
+  };
+  const std::string cubes = read_text(two_cubes);
+  SECTION("a face listed with the same sign twice") {
+    const std::string line = "   2 6 2 7 8 9 10 11\n";
+    check(replace_once(cubes, "   2 6 -2 7 8 9 10 11\n", line), line, "2",
+          "expected face 2 with the opposite sign: polyhedron 1 already lists it with this sign");
+  }
+  SECTION("a face listed twice by one polyhedron") {
+    const std::string line = "   1 6 1 2 3 4 5 5\n";
+    check(replace_once(cubes, "   1 6 1 2 3 4 5 6\n", line), line, "5",
+          "expected each face once per polyhedron: polyhedron 1 lists face 5 twice");
+  }
+  SECTION("a face no polyhedron lists") {
+    check(replace_once(cubes, "   2 6 -2 7 8 9 10 11\n", "   2 5 -2 7 8 9 10\n"),
+          "  11 4 8 9 12 11\n", "11", "expected face 11 to belong to a polyhedron");
+  }
+  SECTION("a polyhedron without volume") {
+    // The x = 2 side moved onto x = 1 flattens grain 2.
+    std::string text = cubes;
+    for (const char* vertex : {"   3  2.000000000000 0.000000000000 0.000000000000     0\n",
+                               "   6  2.000000000000 1.000000000000 0.000000000000     0\n",
+                               "   9  2.000000000000 0.000000000000 1.000000000000     0\n",
+                               "  12  2.000000000000 1.000000000000 1.000000000000     0\n"}) {
+      std::string moved = vertex;
+      moved.replace(moved.find("2.0"), 3, "1.0");
+      text = replace_once(text, vertex, moved);
+    }
+    check(text, "   2 6 -2 7 8 9 10 11\n", "2",
+          "expected polyhedron 2 to enclose a positive volume");
+  }
+}
+
+TEST_CASE("build_tessellation refuses cells whose ids do not fit together", "[geometry][fast]") {
+  gbm::geometry::ImportedCells c = gbm::io::read_neper_tess(two_cubes);
+  c.face_vertices[3] = 12;  // vertex 13 of 12
+  CHECK_THROWS_AS(gbm::geometry::build_tessellation(c), std::invalid_argument);
+  c = gbm::io::read_neper_tess(two_cubes);
+  c.seeds.pop_back();
+  CHECK_THROWS_AS(gbm::geometry::build_tessellation(c), std::invalid_argument);
+}
+
+TEST_CASE("the scene loader reads grains.tess_file, and tessellate builds its cells",
+          "[io][fast]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "scene.toml";
+  write_text(scene,
+             "[grains]\ntess_file = '" + two_cubes + "'\ntess_unit = \"mm\"\nregularisation = 0\n");
+  const gbm::io::Scene s = gbm::io::load_scene(scene.string());
+  const gbm::geometry::GrainSpec& grains = s.specimen.grains;
+  REQUIRE(grains.imported_cells != nullptr);
+  CHECK(grains.imported_cells->polyhedron_count() == 2);
+  CHECK(grains.imported_cells->vertices[11].isApprox(Eigen::Vector3d(2e-3, 1e-3, 1e-3)));
+  CHECK(grains.imported_cells->origin.file == grains.tess_file);
+
+  // The same Tessellation as the io reader and the geometry builder make of the file.
+  gbm::geometry::TessellationReport report;
+  const Tessellation t = gbm::geometry::tessellate(s.specimen, &report);
+  const Tessellation direct = read_tessellation(two_cubes, 1e-3);
+  CHECK(report.seeds == 2);
+  CHECK(t.vertices == direct.vertices);
+  CHECK(t.face_vertices == direct.face_vertices);
+  CHECK(t.face_front == direct.face_front);
+  CHECK(t.face_back == direct.face_back);
+  CHECK(t.face_boundary == direct.face_boundary);
+  CHECK(t.grain_faces == direct.grain_faces);
+  CHECK(t.seeds == direct.seeds);
+  CHECK(t.weights == direct.weights);
+  CHECK(t.domain_volume == direct.domain_volume);
+
+  // A spec naming a .tess file whose cells were not read is refused, not generated.
+  gbm::geometry::SpecimenSpec spec = s.specimen;
+  spec.grains.imported_cells = nullptr;
+  try {
+    gbm::geometry::tessellate(spec);
+    FAIL("expected an InputError");
+  } catch (const gbm::InputError& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    CHECK(e.diagnostics()[0].key == "grains.tess_file");
+    CHECK(e.diagnostics()[0].file == grains.tess_file);
+  }
+}
+
+TEST_CASE("a malformed .tess file is an input error of the scene, at the file's line",
+          "[io][fast]") {
+  TempDir dir;
+  const fs::path tess = dir.path / "cells.tess";
+  const std::string text = replace_once(read_text(two_cubes), "   3  2.000000000000 0.000000000000",
+                                        "   3  2.0x0000000000 0.000000000000");
+  write_text(tess, text);
+  // A problem of the scene itself after the tess_file key: the scene's problems come first.
+  const fs::path scene = dir.path / "scene.toml";
+  write_text(scene, "[grains]\ntess_file = \"cells.tess\"\n[solver]\nbogus = 1\n");
+  try {
+    gbm::io::load_scene(scene.string());
+    FAIL("expected an InputError");
+  } catch (const gbm::InputError& e) {
+    REQUIRE(e.diagnostics().size() == 2);
+    const gbm::Diagnostic& own = e.diagnostics()[0];
+    CHECK(own.file == scene.string());
+    CHECK(own.key == "solver.bogus");
+    CHECK(own.line == 4);
+    const gbm::Diagnostic& d = e.diagnostics()[1];
+    CHECK(fs::equivalent(d.file, tess));
+    CHECK(d.line == line_of(text, "2.0x"));
+    CHECK(d.value == "2.0x0000000000");
+    CHECK(d.message == "expected a real number: a vertex coordinate");
+    CHECK_THAT(e.what(), Catch::Contains("cells.tess:" + std::to_string(d.line) + ": "));
+  }
+
+  // A truncated file, alone.
+  write_text(scene,
+             "[grains]\ntess_file = '" + std::string(GBM_TEST_DATA) + "/bad_truncated.tess'\n");
+  try {
+    gbm::io::parse_scene(read_text(scene.string()), scene.string());
+    FAIL("expected an InputError");
+  } catch (const gbm::InputError& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    const gbm::Diagnostic& d = e.diagnostics()[0];
+    CHECK(fs::equivalent(d.file, std::string(GBM_TEST_DATA) + "/bad_truncated.tess"));
+    CHECK(d.line > 0);
+    CHECK_THAT(d.message, Catch::Contains("file ends inside **face"));
   }
 }

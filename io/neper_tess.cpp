@@ -3,10 +3,11 @@
 ///
 /// The reader tokenises the whole file (whitespace-separated tokens, each with its 1-based line),
 /// parses the sections in any order into raw records, then validates every cross-reference against
-/// the counts, so a diagnostic can always point at the offending token. Geometry (face orientation,
-/// grain volumes, boundary tags, domain) is derived afterwards from the coordinates alone.
+/// the counts, so a diagnostic can always point at the offending token. The records become plain
+/// cells; their geometry (face matching and orientation, grain volumes, boundary tags, domain) is
+/// engine/geometry's build_tessellation.
 
-#include "engine/geometry/neper_tess.hpp"
+#include "io/neper_tess.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -31,8 +32,14 @@
 
 #include "engine/core/diagnostics.hpp"
 
-namespace gbm::geometry {
+namespace gbm::io {
 namespace {
+
+using geometry::Boundary;
+using geometry::DomainKind;
+using geometry::ImportedCells;
+using geometry::SignedFace;
+using geometry::Tessellation;
 
 // ---------------------------------------------------------------------------------------------
 // Tokens
@@ -436,8 +443,70 @@ void check_references(const TokenStream& s, const RawTess& raw) {
   }
 }
 
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
-// Geometry helpers (local, so the importer depends on nothing but the data layout)
+// Reader
+
+ImportedCells read_neper_tess(const std::string& path, double length_scale) {
+  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
+    Diagnostic d;
+    d.file = path;
+    d.key = "grains.tess_unit";
+    std::ostringstream v;
+    v << length_scale;
+    d.value = v.str();
+    d.unit = "m (length)";
+    d.range = "> 0";
+    d.message = "expected a positive length scale for the .tess coordinates";
+    throw InputError(std::move(d));
+  }
+  TokenStream s = tokenise(path);
+  const RawTess raw = parse(s);
+  check_references(s, raw);
+
+  ImportedCells cells;
+  cells.origin.file = path;
+  cells.vertices.reserve(raw.vertices.size());
+  for (const auto& v : raw.vertices) cells.vertices.push_back(*v * length_scale);
+
+  cells.face_offsets.assign(1, 0);
+  cells.origin.face_lines.reserve(raw.faces.size());
+  for (const auto& f : raw.faces) {
+    for (const IdRef& r : f->vertices)
+      cells.face_vertices.push_back(static_cast<std::uint32_t>(r.id - 1));
+    cells.face_offsets.push_back(static_cast<std::uint32_t>(cells.face_vertices.size()));
+    cells.origin.face_lines.push_back(f->id_token.line);
+  }
+
+  cells.polyhedron_offsets.assign(1, 0);
+  cells.origin.polyhedron_lines.reserve(raw.polyhedra.size());
+  for (const auto& p : raw.polyhedra) {
+    for (const IdRef& r : p->faces) {
+      cells.polyhedron_faces.push_back(
+          SignedFace{static_cast<std::uint32_t>(std::llabs(r.id) - 1), r.id > 0});
+      cells.origin.polyhedron_face_lines.push_back(r.token.line);
+    }
+    cells.polyhedron_offsets.push_back(static_cast<std::uint32_t>(cells.polyhedron_faces.size()));
+    cells.origin.polyhedron_lines.push_back(p->id_token.line);
+  }
+
+  cells.seeds.reserve(raw.seeds.size());
+  cells.weights.reserve(raw.seeds.size());
+  for (const auto& seed : raw.seeds) {
+    cells.seeds.push_back(seed->position * length_scale);
+    cells.weights.push_back(seed->weight * length_scale);
+  }
+  cells.domain_type = raw.domain_type;
+  return cells;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writer
+
+namespace {
+
+// The writer's own geometry helpers, so that what it writes depends on the data layout only.
 
 /// Newell normal of a vertex loop, not normalised (its length is twice the area).
 Eigen::Vector3d loop_normal(const std::vector<Eigen::Vector3d>& x,
@@ -456,38 +525,6 @@ Eigen::Vector3d loop_centre(const std::vector<Eigen::Vector3d>& x,
   return c / static_cast<double>(loop.size());
 }
 
-/// Mean of the distinct vertices of grain g: inside the grain when it is convex.
-Eigen::Vector3d grain_vertex_mean(const Tessellation& t, std::size_t g) {
-  std::set<std::uint32_t> ids;
-  for (std::uint32_t f : t.grain(g)) {
-    for (std::uint32_t v : t.face(f)) ids.insert(v);
-  }
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::uint32_t v : ids) c += t.vertices[v];
-  return ids.empty() ? c : Eigen::Vector3d(c / static_cast<double>(ids.size()));
-}
-
-/// Volume and volume centroid of grain g from its faces, fanned from each face's first vertex.
-std::pair<double, Eigen::Vector3d> grain_volume(const Tessellation& t, std::size_t g) {
-  const Eigen::Vector3d r = grain_vertex_mean(t, g);
-  double volume = 0.0;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  for (std::uint32_t f : t.grain(g)) {
-    const auto loop = t.face(f);
-    const double sign = t.outward(f, g) ? 1.0 : -1.0;
-    const Eigen::Vector3d a = t.vertices[loop[0]] - r;
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
-      const Eigen::Vector3d b = t.vertices[loop[k]] - r;
-      const Eigen::Vector3d c = t.vertices[loop[k + 1]] - r;
-      const double v = sign * a.dot(b.cross(c)) / 6.0;
-      volume += v;
-      moment += v * (a + b + c) / 4.0;
-    }
-  }
-  const Eigen::Vector3d centroid = volume != 0.0 ? Eigen::Vector3d(r + moment / volume) : r;
-  return {volume, centroid};
-}
-
 struct BoundingBox {
   Eigen::Vector3d lo;
   Eigen::Vector3d hi;
@@ -503,210 +540,6 @@ BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& x) {
   if (x.empty()) b.lo = b.hi = Eigen::Vector3d::Zero();
   return b;
 }
-
-/// Cosine above which a face normal counts as aligned with an axis.
-constexpr double axis_cosine = 1.0 - 1e-6;
-
-/// True when face f has outward normal along `sign` * axis and all its vertices at `level`.
-bool on_side(const Tessellation& t, std::size_t f, const Eigen::Vector3d& n, int axis, double sign,
-             double level, double tol) {
-  if (sign * n[axis] < axis_cosine) return false;
-  for (std::uint32_t v : t.face(f)) {
-    if (std::abs(t.vertices[v][axis] - level) > tol) return false;
-  }
-  return true;
-}
-
-/// Tags the boundary faces and fills domain, domain_planes and domain_volume.
-void tag_boundary(Tessellation& t, const std::string& domain_type) {
-  const BoundingBox box = bounding_box(t.vertices);
-  const Eigen::Vector3d extent = box.hi - box.lo;
-  const double tol = 1e-9 * std::max(extent.maxCoeff(), std::numeric_limits<double>::min());
-
-  struct Side {
-    int axis;
-    double sign;
-    Boundary tag;
-  };
-  const Side sides[] = {{0, -1.0, Boundary::x_min},
-                        {0, 1.0, Boundary::x_max},
-                        {1, -1.0, Boundary::y_min},
-                        {1, 1.0, Boundary::y_max}};
-  auto side_of = [&](std::size_t f, const Eigen::Vector3d& n) -> std::optional<Boundary> {
-    for (const Side& s : sides) {
-      const double level = s.sign < 0 ? box.lo[s.axis] : box.hi[s.axis];
-      if (on_side(t, f, n, s.axis, s.sign, level, tol)) return s.tag;
-    }
-    return std::nullopt;
-  };
-
-  std::vector<Eigen::Vector3d> normals(t.face_count(), Eigen::Vector3d::Zero());
-  bool all_sides_axis_aligned = true;
-  for (std::size_t f = 0; f < t.face_count(); ++f) {
-    t.face_boundary[f] = Boundary::interior;
-    if (t.shared(f)) continue;
-    const Eigen::Vector3d n = loop_normal(t.vertices, t.face(f));
-    normals[f] = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : n;
-    if (on_side(t, f, normals[f], 2, -1.0, box.lo.z(), tol)) {
-      t.face_boundary[f] = Boundary::bottom;
-    } else if (on_side(t, f, normals[f], 2, 1.0, box.hi.z(), tol)) {
-      t.face_boundary[f] = Boundary::top;
-    } else {
-      t.face_boundary[f] = Boundary::lateral;
-      if (!side_of(f, normals[f])) all_sides_axis_aligned = false;
-    }
-  }
-  const bool is_box = domain_type == "cube" || domain_type == "box" || all_sides_axis_aligned;
-  if (is_box) {
-    for (std::size_t f = 0; f < t.face_count(); ++f) {
-      if (t.face_boundary[f] != Boundary::lateral) continue;
-      if (auto tag = side_of(f, normals[f])) t.face_boundary[f] = *tag;
-    }
-  }
-
-  // Distinct planes of the boundary faces.
-  t.domain_planes.clear();
-  for (std::size_t f = 0; f < t.face_count(); ++f) {
-    if (t.shared(f) || normals[f].norm() == 0.0) continue;
-    const double offset = normals[f].dot(loop_centre(t.vertices, t.face(f)));
-    bool merged = false;
-    for (const Plane& p : t.domain_planes) {
-      if ((p.normal - normals[f]).norm() < 1e-6 && std::abs(p.offset - offset) < 1e3 * tol &&
-          p.tag == t.face_boundary[f]) {
-        merged = true;
-        break;
-      }
-    }
-    if (!merged) t.domain_planes.push_back({normals[f], offset, t.face_boundary[f]});
-  }
-
-  if (is_box) {
-    t.domain.kind = DomainKind::box;
-    t.domain.box_size = extent;
-  } else {
-    t.domain.kind = DomainKind::cylinder;
-    t.domain.diameter = std::max(extent.x(), extent.y());
-    t.domain.height = extent.z();
-    t.domain.facets =
-        static_cast<int>(std::count_if(t.domain_planes.begin(), t.domain_planes.end(),
-                                       [](const Plane& p) { return p.tag == Boundary::lateral; }));
-  }
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// Reader
-
-Tessellation read_neper_tess(const std::string& path, double length_scale) {
-  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
-    Diagnostic d;
-    d.file = path;
-    d.key = "grains.tess_unit";
-    std::ostringstream v;
-    v << length_scale;
-    d.value = v.str();
-    d.unit = "m (length)";
-    d.range = "> 0";
-    d.message = "expected a positive length scale for the .tess coordinates";
-    throw InputError(std::move(d));
-  }
-  TokenStream s = tokenise(path);
-  const RawTess raw = parse(s);
-  check_references(s, raw);
-
-  Tessellation t;
-  t.vertices.reserve(raw.vertices.size());
-  for (const auto& v : raw.vertices) t.vertices.push_back(*v * length_scale);
-
-  const std::size_t nf = raw.faces.size();
-  const std::size_t ng = raw.polyhedra.size();
-  t.face_offsets.assign(1, 0);
-  for (const auto& f : raw.faces) {
-    for (const IdRef& r : f->vertices)
-      t.face_vertices.push_back(static_cast<std::uint32_t>(r.id - 1));
-    t.face_offsets.push_back(static_cast<std::uint32_t>(t.face_vertices.size()));
-  }
-
-  // Front: the polyhedron listing the face with a positive sign; back: the one listing it negative.
-  t.face_front.assign(nf, -1);
-  t.face_back.assign(nf, -1);
-  t.face_boundary.assign(nf, Boundary::interior);
-  std::vector<std::vector<std::uint32_t>> grain_faces(ng);
-  for (std::size_t g = 0; g < ng; ++g) {
-    const RawPolyhedron& p = *raw.polyhedra[g];
-    for (const IdRef& r : p.faces) {
-      const std::size_t f = static_cast<std::size_t>(std::llabs(r.id) - 1);
-      std::int32_t& slot = r.id > 0 ? t.face_front[f] : t.face_back[f];
-      const std::int32_t other = r.id > 0 ? t.face_back[f] : t.face_front[f];
-      if (other == static_cast<std::int32_t>(g) || slot == static_cast<std::int32_t>(g)) {
-        s.fail(r.token, "expected each face once per polyhedron: polyhedron " + p.id_token.text +
-                            " lists face " + std::to_string(f + 1) + " twice");
-      }
-      if (slot >= 0) {
-        s.fail(r.token, "expected face " + std::to_string(f + 1) +
-                            " with the opposite sign: polyhedron " + std::to_string(slot + 1) +
-                            " already lists it with this sign");
-      }
-      slot = static_cast<std::int32_t>(g);
-      grain_faces[g].push_back(static_cast<std::uint32_t>(f));
-    }
-  }
-  for (std::size_t f = 0; f < nf; ++f) {
-    if (t.face_front[f] < 0 && t.face_back[f] < 0) {
-      s.fail(raw.faces[f]->id_token,
-             "expected face " + std::to_string(f + 1) + " to belong to a polyhedron");
-    }
-    if (t.face_front[f] < 0) std::swap(t.face_front[f], t.face_back[f]);
-  }
-  t.grain_face_offsets.assign(1, 0);
-  for (auto& faces : grain_faces) {
-    std::sort(faces.begin(), faces.end());
-    t.grain_faces.insert(t.grain_faces.end(), faces.begin(), faces.end());
-    t.grain_face_offsets.push_back(static_cast<std::uint32_t>(t.grain_faces.size()));
-  }
-
-  // Orientation: CCW seen from outside the front grain, checked against its vertex mean.
-  std::vector<Eigen::Vector3d> centres(ng);
-  for (std::size_t g = 0; g < ng; ++g) centres[g] = grain_vertex_mean(t, g);
-  for (std::size_t f = 0; f < nf; ++f) {
-    const auto loop = t.face(f);
-    const Eigen::Vector3d n = loop_normal(t.vertices, loop);
-    const Eigen::Vector3d out = loop_centre(t.vertices, loop) - centres[t.face_front[f]];
-    if (n.dot(out) < 0.0) {
-      std::reverse(t.face_vertices.begin() + t.face_offsets[f] + 1,
-                   t.face_vertices.begin() + t.face_offsets[f + 1]);
-    }
-  }
-
-  // Volumes, seeds and weights.
-  t.seeds.resize(ng);
-  t.weights.assign(ng, 0.0);
-  t.domain_volume = 0.0;
-  for (std::size_t g = 0; g < ng; ++g) {
-    const auto [volume, centroid] = grain_volume(t, g);
-    if (!(volume > 0.0)) {
-      s.fail(raw.polyhedra[g]->id_token, "expected polyhedron " + raw.polyhedra[g]->id_token.text +
-                                             " to enclose a positive volume");
-    }
-    t.domain_volume += volume;
-    t.seeds[g] = centroid;
-  }
-  if (!raw.seeds.empty()) {
-    for (std::size_t g = 0; g < ng; ++g) {
-      t.seeds[g] = raw.seeds[g]->position * length_scale;
-      t.weights[g] = raw.seeds[g]->weight * length_scale;
-    }
-  }
-
-  tag_boundary(t, raw.domain_type);
-  return t;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Writer
-
-namespace {
 
 /// A group of boundary faces on one plane: one Neper domain face.
 struct DomainFace {
@@ -1000,4 +833,4 @@ void write_neper_tess(const Tessellation& t, const std::string& path, double len
   if (!out) throw std::runtime_error("cannot write Neper file " + path + ": write failed");
 }
 
-}  // namespace gbm::geometry
+}  // namespace gbm::io
