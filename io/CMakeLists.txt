@@ -1,9 +1,16 @@
-# Input and output: scene parsing and validation with units, HDF5/XDMF writers.
+# Input and output: scene parsing and validation with units, the Neper .tess format, HDF5/XDMF
+# writers.
 add_library(gbm_io
   units.cpp
   scene.cpp
+  scene_reader.cpp
+  scene_specimen.cpp
+  scene_material.cpp
+  scene_solver.cpp
+  scene_protocol.cpp
   scene_edit.cpp
   default_scene.cpp
+  neper_tess.cpp
   geometry_writer.cpp
   results.cpp
   json.cpp
