@@ -139,6 +139,35 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
                      display(contact.residual_friction, dimensions::angle),
                      display(contact.friction, dimensions::angle))});
   }
+
+  // Quasi-static limits (docs/limits.md): damping and the platen rate per cycle. The same checks
+  // run again when a run starts (solver, protocols).
+  if (scene.solver.mode == solver::Mode::quasi_static) {
+    const toml::node* damping = root["solver"]["damping"].node();
+    if (scene.solver.damping >= 0 && scene.solver.damping < solver::min_quasi_static_damping) {
+      reader.report({damping != nullptr ? &damping->source() : nullptr, "solver.damping",
+                     damping != nullptr ? reader.written(*damping) : "", "",
+                     ">= 0.01 and < 1 in quasi-static mode",
+                     "without damping a quasi-static model never settles; use mode = \"dynamic\" "
+                     "for an undamped model"});
+    }
+    const bool ucs = scene.protocol == Scene::Protocol::ucs;
+    const protocols::AdaptiveRate& a = ucs ? scene.ucs.adaptive : scene.brazilian.adaptive;
+    const double fixed = ucs ? scene.ucs.strain_rate : scene.brazilian.strain_rate;
+    const double displacement =
+        ucs ? scene.ucs.displacement_per_cycle : scene.brazilian.displacement_per_cycle;
+    const char* key = a.on ? "max_strain_rate" : "strain_rate";
+    const double rate = a.on ? a.max_strain_rate : fixed;
+    if ((a.on || !(displacement > 0)) && rate > protocols::max_quasi_static_rate) {
+      const toml::node* node = root["protocol"][key].node();
+      reader.report(
+          {node != nullptr ? &node->source() : nullptr, std::string("protocol.") + key,
+           node != nullptr ? reader.written(*node) : "", dimension_name(dimensions::rate),
+           fmt::format("<= {:g} per cycle in quasi-static mode", protocols::max_quasi_static_rate),
+           "faster than this the platens outrun the relaxation and the response is dynamic, not "
+           "quasi-static (docs/limits.md)"});
+    }
+  }
 }
 
 /// Reads the sections in order, then checks them against each other.

@@ -852,3 +852,27 @@ TEST_CASE("a line of 1e5 bad values is diagnosed in linear time and listed in pa
     CHECK_THAT(what, Catch::Contains("more problems (the first 200 are listed)"));
   }
 }
+
+TEST_CASE("The scene refuses the quasi-static limits of docs/limits.md, with their lines",
+          "[io][fast]") {
+  auto problems = [](const std::string& text) {
+    try {
+      gbm::io::parse_scene(text, "limits.toml");
+    } catch (const gbm::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string damped0 = problems("[solver]\ndamping = 0\n");
+  CHECK(damped0.find("limits.toml:2:11: solver.damping = 0") != std::string::npos);
+  CHECK(damped0.find(">= 0.01 and < 1 in quasi-static mode") != std::string::npos);
+  CHECK(problems("[solver]\nmode = \"dynamic\"\ndamping = 0\n").empty());
+  CHECK(problems("[solver]\ndamping = 0.02\n").empty());
+  const std::string fast = problems("[protocol]\nmax_strain_rate = \"2e-4 1/s\"\n");
+  CHECK(fast.find("limits.toml:2:19: protocol.max_strain_rate") != std::string::npos);
+  CHECK(fast.find("<= 0.0001 per cycle in quasi-static mode") != std::string::npos);
+  const std::string fixed =
+      problems("[protocol]\nrate_control = \"fixed\"\nstrain_rate = \"1e-3 1/s\"\n");
+  CHECK(fixed.find("limits.toml:3:15: protocol.strain_rate") != std::string::npos);
+  CHECK(problems("[protocol]\nrate_control = \"fixed\"\nstrain_rate = \"1e-4 1/s\"\n").empty());
+}
