@@ -29,6 +29,7 @@ add_executable(gbm_tests
   io/test_results.cpp
   io/test_json.cpp
   io/test_scene_edit.cpp
+  io/test_scene_fuzz.cpp
   apps/test_tessellate_command.cpp
   apps/test_run_command.cpp
   apps/test_calibrate_command.cpp
