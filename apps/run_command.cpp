@@ -2,6 +2,7 @@
 /// `gbm run`: a laboratory test from a scene, written as it runs.
 
 #include "apps/run_command.hpp"
+#include "apps/build_progress.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -155,8 +156,13 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                       int threads, bool progress) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  BuildProgress building(progress, fmt::format("{} grains", scene.specimen.grains.count));
+  geometry::TessellationReport tess_report;
+  tess_report.progress = [&building](const std::string& stage) { building(stage); };
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen, &tess_report);
+  building("zoning");
   const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  building("model");
   model::Model m = model::build_model(mesh, scene.material);
   solver::Settings settings = scene.solver;
   if (threads >= 0) settings.threads = threads;

@@ -2,6 +2,7 @@
 /// `gbm tessellate`.
 
 #include "apps/tessellate_command.hpp"
+#include "apps/build_progress.hpp"
 
 #include <chrono>
 
@@ -18,9 +19,12 @@ std::string run_tessellate(const io::Scene& scene, const std::string& out_dir,
                            const std::string& build) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  BuildProgress building(true, fmt::format("{} grains", scene.specimen.grains.count));
   geometry::TessellationReport report;
+  report.progress = [&building](const std::string& stage) { building(stage); };
   const geometry::Tessellation t = geometry::tessellate(scene.specimen, &report);
   const auto tessellated = clock::now();
+  building("zoning");
   const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
   const geometry::ZoneQuality quality = geometry::zone_quality(mesh);
   const auto zoned = clock::now();

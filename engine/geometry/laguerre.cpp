@@ -378,6 +378,10 @@ SeedSet generate_seeds(const GrainSpec& spec, const ConvexDomain& domain,
   int iterations = 0;
   std::vector<double> squared(n);
   for (int it = 0; it <= m.iterations; ++it) {
+    if (report && report->progress) {
+      report->progress("morphology iteration " + std::to_string(it) + "/" +
+                       std::to_string(m.iterations));
+    }
     std::size_t hidden = 0;
     const auto cells = laguerre_cells(seeds, domain, &hidden);
     const CellMeasures measures = measure_cells(cells);

@@ -562,7 +562,12 @@ double mean_equivalent_diameter(const Tessellation& t) {
 Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   TessellationReport local;
   TessellationReport& r = report ? *report : local;
+  auto progress = std::move(r.progress);
   r = TessellationReport{};
+  r.progress = progress;
+  auto stage = [&](const std::string& what) {
+    if (r.progress) r.progress(what);
+  };
   Tessellation t;
   std::vector<Plane> planes;
   const bool imported = spec.grains.imported_cells != nullptr;
@@ -582,6 +587,7 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     const ConvexDomain domain = make_convex_domain(spec.domain);
     SeedSet seeds = generate_seeds(spec.grains, domain, &r);
     order_along_curve(seeds, domain);
+    stage("cells");
     t = assemble(laguerre_cells(seeds, domain), seeds, domain);
     r.hidden_seeds = spec.grains.count - t.grain_count();  // seeds with no cell in the domain
     t.domain = spec.domain;
@@ -596,6 +602,7 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   r.before_regularisation = edge_face_stats(t);
   r.regularisation_length = spec.grains.regularisation * mean_equivalent_diameter(t);
   if (r.regularisation_length > 0) {
+    stage("regularisation");
     const RegularisationResult reg = regularise(t, r.regularisation_length, planes);
     r.collapsed_edges = reg.collapsed;
     r.rejected_collapses = reg.rejected;

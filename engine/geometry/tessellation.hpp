@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -130,6 +131,10 @@ EdgeFaceStats edge_face_stats(const Tessellation& t);
 
 /// What building a tessellation did.
 struct TessellationReport {
+  /// Called (when set) as each stage of a tessellation starts: "morphology iteration 3/40",
+  /// "cells", "regularisation". Kept when tessellate() resets the rest of the report; how a
+  /// long build shows progress.
+  std::function<void(const std::string& stage)> progress;
   std::size_t seeds = 0;
   std::size_t hidden_seeds = 0;  ///< seeds whose Laguerre cell is empty in the domain
   int iterations = 0;            ///< morphology optimisation iterations run

@@ -464,3 +464,26 @@ TEST_CASE("Laguerre optimisation of 2000 grains reaches the morphology targets",
   CHECK(m.sphericity_mean > q.sphericity_mean);
   CHECK(std::abs(m.diameq_sd - 0.35) < std::abs(q.diameq_sd - 0.35));
 }
+
+TEST_CASE("tessellate reports each stage to a progress callback, and keeps it",
+          "[geometry][fast]") {
+  gbm::geometry::SpecimenSpec spec;
+  spec.domain.diameter = 0.01;
+  spec.domain.height = 0.02;
+  spec.domain.facets = 24;
+  spec.grains.count = 40;
+  spec.grains.morphology.iterations = 3;
+  std::vector<std::string> stages;
+  gbm::geometry::TessellationReport report;
+  report.progress = [&stages](const std::string& s) { stages.push_back(s); };
+  gbm::geometry::tessellate(spec, &report);
+  const std::vector<std::string> expected{"morphology iteration 0/3",
+                                          "morphology iteration 1/3",
+                                          "morphology iteration 2/3",
+                                          "morphology iteration 3/3",
+                                          "cells",
+                                          "regularisation"};
+  CHECK(stages == expected);
+  CHECK(report.progress);  // still set after the report was filled
+  CHECK(report.iterations == 3);
+}
