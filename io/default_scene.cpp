@@ -39,7 +39,7 @@ mode = "fan"
 
 # Material calibrated to the paper's Table 1 by gbm calibrate, on small specimens and then on the
 # default ones (docs/protocols.md), with the adaptive rate, damping 0.7 and the measured mass
-# bound; with this scene's adaptive rate it gives E 11.90 GPa, Poisson 0.258, UCS 51.29 MPa and
+# bound; with this scene's adaptive rate it gives E 11.90 GPa, Poisson 0.258, UCS 51.41 MPa and
 # (brazilian.toml) a Brazilian strength of 3.13 MPa. The paper's own
 # Table 2 values were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
 # Grain material: linear elastic.
