@@ -151,6 +151,13 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
                      "without damping a quasi-static model never settles; use mode = \"dynamic\" "
                      "for an undamped model"});
     }
+    const toml::node* safety = root["solver"]["safety"].node();
+    if (scene.solver.safety > solver::max_quasi_static_safety && scene.solver.safety <= 1) {
+      reader.report({safety != nullptr ? &safety->source() : nullptr, "solver.safety",
+                     safety != nullptr ? reader.written(*safety) : "", "",
+                     "> 0 and <= 0.5 in quasi-static mode",
+                     "above 0.5 the scaled masses allow omega dt > 2 and the cycle runs away"});
+    }
     const bool ucs = scene.protocol == Scene::Protocol::ucs;
     const protocols::AdaptiveRate& a = ucs ? scene.ucs.adaptive : scene.brazilian.adaptive;
     const double fixed = ucs ? scene.ucs.strain_rate : scene.brazilian.strain_rate;

@@ -13,6 +13,10 @@ enum class Mode { quasi_static, dynamic };
 /// (docs/limits.md).
 inline constexpr double min_quasi_static_damping = 0.01;
 
+/// The largest safety factor a quasi-static model accepts: its masses give omega_max dt = 4 safety
+/// at most, and central differences are stable up to 2 (docs/limits.md).
+inline constexpr double max_quasi_static_safety = 0.5;
+
 /// How quasi-static mass scaling bounds the largest eigenvalue of M^-1 K (grid_point.hpp).
 enum class MassBound {
   worst_case,  ///< 4 max(k / m), the bound that holds for any assembly (masses m = 2 k)

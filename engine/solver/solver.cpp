@@ -232,6 +232,11 @@ void Solver::Impl::validate() const {
         "undamped model");
   check(settings.safety > 0 && settings.safety <= 1, "solver.safety", settings.safety,
         "dimensionless", "> 0 and <= 1", "the time-step safety factor must lie in (0, 1]");
+  // Quasi-static masses give omega_max dt = 4 safety at most; central differences need <= 2
+  // (docs/limits.md: the default specimen runs away at 0.8 by cycle 15, the small one at 0.6).
+  check(settings.mode != Mode::quasi_static || settings.safety <= max_quasi_static_safety,
+        "solver.safety", settings.safety, "dimensionless", "> 0 and <= 0.5 in quasi-static mode",
+        "above 0.5 the scaled masses allow omega dt > 2 and the cycle runs away");
   check(settings.runaway_fraction > 0 && std::isfinite(settings.runaway_fraction),
         "solver.runaway_fraction", settings.runaway_fraction, "dimensionless", "> 0",
         "the runaway limit must be a positive fraction of the shortest zone edge");

@@ -868,6 +868,10 @@ TEST_CASE("The scene refuses the quasi-static limits of docs/limits.md, with the
   CHECK(damped0.find(">= 0.01 and < 1 in quasi-static mode") != std::string::npos);
   CHECK(problems("[solver]\nmode = \"dynamic\"\ndamping = 0\n").empty());
   CHECK(problems("[solver]\ndamping = 0.02\n").empty());
+  const std::string unsafe = problems("[solver]\nsafety = 0.8\n");
+  CHECK(unsafe.find("limits.toml:2:10: solver.safety = 0.8") != std::string::npos);
+  CHECK(unsafe.find("> 0 and <= 0.5 in quasi-static mode") != std::string::npos);
+  CHECK(problems("[solver]\nsafety = 0.5\n").empty());
   const std::string fast = problems("[protocol]\nmax_strain_rate = \"2e-4 1/s\"\n");
   CHECK(fast.find("limits.toml:2:19: protocol.max_strain_rate") != std::string::npos);
   CHECK(fast.find("<= 0.0001 per cycle in quasi-static mode") != std::string::npos);
