@@ -33,6 +33,9 @@
 #include "engine/core/diagnostics.hpp"
 
 namespace gbm::io {
+
+using geometry::loop_centre;
+using geometry::loop_normal;
 namespace {
 
 using geometry::Boundary;
@@ -505,25 +508,6 @@ ImportedCells read_neper_tess(const std::string& path, double length_scale) {
 // Writer
 
 namespace {
-
-// The writer's own geometry helpers, so that what it writes depends on the data layout only.
-
-/// Newell normal of a vertex loop, not normalised (its length is twice the area).
-Eigen::Vector3d loop_normal(const std::vector<Eigen::Vector3d>& x,
-                            std::span<const std::uint32_t> loop) {
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < loop.size(); ++k) {
-    n += x[loop[k]].cross(x[loop[(k + 1) % loop.size()]]);
-  }
-  return n;
-}
-
-Eigen::Vector3d loop_centre(const std::vector<Eigen::Vector3d>& x,
-                            std::span<const std::uint32_t> loop) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::uint32_t v : loop) c += x[v];
-  return c / static_cast<double>(loop.size());
-}
 
 struct BoundingBox {
   Eigen::Vector3d lo;

@@ -85,23 +85,6 @@ void check_layout(const ImportedCells& c) {
 // ---------------------------------------------------------------------------------------------
 // Geometry helpers
 
-/// Newell normal of a vertex loop, not normalised (its length is twice the area).
-Eigen::Vector3d loop_normal(const std::vector<Eigen::Vector3d>& x,
-                            std::span<const std::uint32_t> loop) {
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < loop.size(); ++k) {
-    n += x[loop[k]].cross(x[loop[(k + 1) % loop.size()]]);
-  }
-  return n;
-}
-
-Eigen::Vector3d loop_centre(const std::vector<Eigen::Vector3d>& x,
-                            std::span<const std::uint32_t> loop) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::uint32_t v : loop) c += x[v];
-  return c / static_cast<double>(loop.size());
-}
-
 /// Mean of the distinct vertices of grain g: inside the grain when it is convex.
 Eigen::Vector3d grain_vertex_mean(const Tessellation& t, std::size_t g) {
   std::set<std::uint32_t> ids;
@@ -329,6 +312,23 @@ Tessellation build_tessellation(const ImportedCells& cells) {
 
   tag_boundary(t, cells.domain_type);
   return t;
+}
+
+/// Newell normal of a vertex loop, not normalised (its length is twice the area).
+Eigen::Vector3d loop_normal(const std::vector<Eigen::Vector3d>& x,
+                            std::span<const std::uint32_t> loop) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    n += x[loop[k]].cross(x[loop[(k + 1) % loop.size()]]);
+  }
+  return n;
+}
+
+Eigen::Vector3d loop_centre(const std::vector<Eigen::Vector3d>& x,
+                            std::span<const std::uint32_t> loop) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::uint32_t v : loop) c += x[v];
+  return c / static_cast<double>(loop.size());
 }
 
 }  // namespace gbm::geometry

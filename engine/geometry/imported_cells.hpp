@@ -67,4 +67,12 @@ struct ImportedCells {
   }
 };
 
+/// Newell normal of the vertex loop `loop` of points `x`, not normalised (its length is twice the
+/// loop's area).
+Eigen::Vector3d loop_normal(const std::vector<Eigen::Vector3d>& x,
+                            std::span<const std::uint32_t> loop);
+/// Mean of the loop's vertices.
+Eigen::Vector3d loop_centre(const std::vector<Eigen::Vector3d>& x,
+                            std::span<const std::uint32_t> loop);
+
 }  // namespace gbm::geometry

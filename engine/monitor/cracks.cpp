@@ -13,7 +13,6 @@ namespace gbm::monitor {
 std::size_t CrackCatalogue::update(const model::Model& m, double axial_strain) {
   const auto& c = m.contacts;
   if (seen_.size() < c.size()) seen_.resize(c.size(), 0);
-  const auto& p = m.points;
   std::vector<Crack> fresh;
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (seen_[i] || c.failure_cycle[i] < 0) continue;
@@ -27,13 +26,7 @@ std::size_t CrackCatalogue::update(const model::Model& m, double axial_strain) {
     k.cycle = c.failure_cycle[i];
     k.time = c.failure_time[i];
     k.mode = c.state[i];
-    Eigen::Vector3d b = c.w0[i] * Eigen::Vector3d(p.x[c.b0[i]], p.y[c.b0[i]], p.z[c.b0[i]]);
-    if (c.b1[i] != model::invalid_id)
-      b += c.w1[i] * Eigen::Vector3d(p.x[c.b1[i]], p.y[c.b1[i]], p.z[c.b1[i]]);
-    if (c.b2[i] != model::invalid_id)
-      b += c.w2[i] * Eigen::Vector3d(p.x[c.b2[i]], p.y[c.b2[i]], p.z[c.b2[i]]);
-    const Eigen::Vector3d mid = 0.5 * (b + Eigen::Vector3d(p.x[c.a[i]], p.y[c.a[i]], p.z[c.a[i]]));
-    k.position = {mid.x(), mid.y(), mid.z()};
+    k.position = contact_midpoint(m, i);
     k.normal = m.contact_normal(i);
     k.area = c.area[i];
     k.axial_strain = axial_strain;
@@ -46,6 +39,18 @@ std::size_t CrackCatalogue::update(const model::Model& m, double axial_strain) {
     cracks_.push_back(k);
   }
   return fresh.size();
+}
+
+std::array<double, 3> contact_midpoint(const model::Model& m, std::size_t i) {
+  const auto& c = m.contacts;
+  const auto& p = m.points;
+  Eigen::Vector3d b = c.w0[i] * Eigen::Vector3d(p.x[c.b0[i]], p.y[c.b0[i]], p.z[c.b0[i]]);
+  if (c.b1[i] != model::invalid_id)
+    b += c.w1[i] * Eigen::Vector3d(p.x[c.b1[i]], p.y[c.b1[i]], p.z[c.b1[i]]);
+  if (c.b2[i] != model::invalid_id)
+    b += c.w2[i] * Eigen::Vector3d(p.x[c.b2[i]], p.y[c.b2[i]], p.z[c.b2[i]]);
+  const Eigen::Vector3d mid = 0.5 * (b + Eigen::Vector3d(p.x[c.a[i]], p.y[c.a[i]], p.z[c.a[i]]));
+  return {mid.x(), mid.y(), mid.z()};
 }
 
 std::vector<double> damage(std::span<const double> counts) {

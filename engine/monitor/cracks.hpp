@@ -45,6 +45,9 @@ class CrackCatalogue {
   std::size_t shear_ = 0;
 };
 
+/// Mid-point (m) of sub-contact i's two sides: A's grid point and B's weighted point.
+std::array<double, 3> contact_midpoint(const model::Model& m, std::size_t i);
+
 /// Damage D (Eq. 3) after each of `counts` (cumulative crack counts), relative to the last one:
 /// D_i = counts_i / counts_last; all zero when no crack formed.
 std::vector<double> damage(std::span<const double> counts);

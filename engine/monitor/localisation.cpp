@@ -3,6 +3,8 @@
 
 #include "engine/monitor/localisation.hpp"
 
+#include "engine/monitor/cracks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -137,18 +139,8 @@ Localisation localisation(std::span<const Point> cracks, std::span<const Point> 
 }
 
 std::vector<Point> crack_sites(const model::Model& m) {
-  const auto& c = m.contacts;
-  const auto& p = m.points;
-  std::vector<Point> sites(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    Eigen::Vector3d b = c.w0[i] * Eigen::Vector3d(p.x[c.b0[i]], p.y[c.b0[i]], p.z[c.b0[i]]);
-    if (c.b1[i] != model::invalid_id)
-      b += c.w1[i] * Eigen::Vector3d(p.x[c.b1[i]], p.y[c.b1[i]], p.z[c.b1[i]]);
-    if (c.b2[i] != model::invalid_id)
-      b += c.w2[i] * Eigen::Vector3d(p.x[c.b2[i]], p.y[c.b2[i]], p.z[c.b2[i]]);
-    const Eigen::Vector3d mid = 0.5 * (b + Eigen::Vector3d(p.x[c.a[i]], p.y[c.a[i]], p.z[c.a[i]]));
-    sites[i] = {mid.x(), mid.y(), mid.z()};
-  }
+  std::vector<Point> sites(m.contacts.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = contact_midpoint(m, i);
   return sites;
 }
 
