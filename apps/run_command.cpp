@@ -216,6 +216,8 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("localisation_even_share", or_null(l.valid, l.even_share));
     summary.emplace_back("localisation_index", or_null(l.valid, l.index));
     summary.emplace_back("localisation_band_angle_to_axis_deg", or_null(l.valid, l.angle_to_axis));
+    summary.emplace_back("localisation_rotated_share", or_null(l.valid, l.rotated_share));
+    summary.emplace_back("localisation_planarity", or_null(l.valid, l.planarity));
     summary.emplace_back("localisation_band_normal_x", or_null(l.valid, l.band.normal[0]));
     summary.emplace_back("localisation_band_normal_y", or_null(l.valid, l.band.normal[1]));
     summary.emplace_back("localisation_band_normal_z", or_null(l.valid, l.band.normal[2]));
@@ -225,6 +227,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("localisation_pre_peak_index", or_null(lp.valid, lp.index));
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
     summary.emplace_back("relaxation_cycles", static_cast<std::int64_t>(r.relaxation_cycles));
+    summary.emplace_back("servo_cycle", static_cast<std::int64_t>(r.servo_cycle));
     cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
     summary.emplace_back("properties_valid", p.valid);

@@ -30,12 +30,29 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   }
   const bool ucs = scene.protocol == Scene::Protocol::ucs;
   if (ucs) {
-    reader.check_keys(
-        t, path,
-        {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
-         "displacement_per_cycle", "ratio_target", "crack_target", "ratio_interval",
-         "platen_friction", "stop_fraction", "strain_limit", "record_interval", "max_cycles",
-         "snapshots", "gauge_end_offset", "post_peak", "relax_ratio", "relax_cycles"});
+    reader.check_keys(t, path,
+                      {"kind",
+                       "rate_control",
+                       "max_strain_rate",
+                       "min_strain_rate",
+                       "strain_rate",
+                       "displacement_per_cycle",
+                       "ratio_target",
+                       "crack_target",
+                       "ratio_interval",
+                       "platen_friction",
+                       "stop_fraction",
+                       "strain_limit",
+                       "record_interval",
+                       "max_cycles",
+                       "snapshots",
+                       "gauge_end_offset",
+                       "post_peak",
+                       "relax_ratio",
+                       "relax_cycles",
+                       "lateral_rate",
+                       "lateral_response",
+                       "lateral_limit"});
   } else {
     reader.check_keys(t, path,
                       {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
@@ -161,8 +178,28 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                           {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
                           "> 0 and <= 1 m"},
                          scene.ucs.gauges.end_offset);
-    if (const auto post = reader.read_choice(t, path, "post_peak", {"continue", "relax"}))
-      scene.ucs.post_peak_relax = *post == 1;
+    if (const auto post =
+            reader.read_choice(t, path, "post_peak", {"continue", "relax", "lateral"})) {
+      scene.ucs.post_peak =
+          std::array{protocols::PostPeak::keep_loading, protocols::PostPeak::relax,
+                     protocols::PostPeak::lateral}[*post];
+    }
+    reader.read_quantity(
+        t, path, "lateral_rate",
+        {dimensions::rate,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
+         "> 0 and < 0.01 1/s (per cycle quasi-static)"},
+        scene.ucs.lateral_rate);
+    reader.read_quantity(
+        t, path, "lateral_response",
+        {dimensions::dimensionless, {.lower = 1.0, .upper = 1e6}, ">= 1 and <= 1e6 cycles"},
+        scene.ucs.lateral_response);
+    reader.read_quantity(
+        t, path, "lateral_limit",
+        {dimensions::dimensionless,
+         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+         "> 0 and < 1"},
+        scene.ucs.lateral_limit);
     reader.read_quantity(
         t, path, "relax_ratio",
         {dimensions::dimensionless,

@@ -198,6 +198,16 @@ Gauges place_gauges(const model::Model& m, const GaugeSpec& spec) {
   return g;
 }
 
+double lateral_strain(const model::Model& m, const Gauges& g) {
+  const auto& p = m.points;
+  double sum = 0.0;
+  for (const auto& pair : g.lateral) {
+    const double d = std::hypot(p.x[pair.b] - p.x[pair.a], p.y[pair.b] - p.y[pair.a]);
+    sum += -(d - pair.length0) / pair.length0;
+  }
+  return sum / static_cast<double>(std::max<std::size_t>(g.lateral.size(), 1));
+}
+
 GaugeReading read_gauges(const model::Model& m, const Gauges& g) {
   const auto& p = m.points;
   GaugeReading r;
@@ -206,11 +216,7 @@ GaugeReading read_gauges(const model::Model& m, const Gauges& g) {
     r.axial_strain += -(dz - pair.length0) / pair.length0;
   }
   r.axial_strain /= static_cast<double>(std::max<std::size_t>(g.axial.size(), 1));
-  for (const auto& pair : g.lateral) {
-    const double d = std::hypot(p.x[pair.b] - p.x[pair.a], p.y[pair.b] - p.y[pair.a]);
-    r.lateral_strain += -(d - pair.length0) / pair.length0;
-  }
-  r.lateral_strain /= static_cast<double>(std::max<std::size_t>(g.lateral.size(), 1));
+  r.lateral_strain = lateral_strain(m, g);
   r.volumetric_strain = r.axial_strain + 2.0 * r.lateral_strain;
   double sum = 0.0;
   for (const std::uint32_t k : g.region_zones) sum += m.zones.volume0[k] * m.zones.szz[k];

@@ -74,4 +74,8 @@ struct GaugeReading {
 
 GaugeReading read_gauges(const model::Model& m, const Gauges& g);
 
+/// The lateral strain alone (compression positive), as read_gauges gives it: cheap enough for a
+/// servo to read every few cycles.
+double lateral_strain(const model::Model& m, const Gauges& g);
+
 }  // namespace gbm::monitor

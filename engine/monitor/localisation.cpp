@@ -134,6 +134,28 @@ Localisation localisation(std::span<const Point> cracks, std::span<const Point> 
   l.even_share = band_share(sites, l.band.normal, l.band.offset, width);
   if (!(l.even_share > 0.0)) return l;
   l.index = l.band.share / l.even_share;
+  // The cracks turned about the vertical line through the sites' centroid.
+  double cx = 0.0, cy = 0.0;
+  for (const Point& p : sites) {
+    cx += p[0];
+    cy += p[1];
+  }
+  cx /= static_cast<double>(sites.size());
+  cy /= static_cast<double>(sites.size());
+  constexpr int turns = 36;
+  std::vector<Point> turned(cracks.size());
+  double sum = 0.0;
+  for (int k = 0; k < turns; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / turns;
+    const double c = std::cos(a), s = std::sin(a);
+    for (std::size_t i = 0; i < cracks.size(); ++i) {
+      const double x = cracks[i][0] - cx, y = cracks[i][1] - cy;
+      turned[i] = {cx + c * x - s * y, cy + s * x + c * y, cracks[i][2]};
+    }
+    sum += band_share(turned, l.band.normal, l.band.offset, width);
+  }
+  l.rotated_share = sum / turns;
+  l.planarity = l.rotated_share > 0.0 ? l.band.share / l.rotated_share : 0.0;
   l.valid = true;
   return l;
 }

@@ -17,6 +17,13 @@
 ///   1 / (the band's share of the specimen): on a 50 x 100 mm cylinder with 8 mm bands, about 6
 ///   for a plane at 30 degrees to the axis (the band holds 2 w / h = 16 % of the volume), 12.5
 ///   across the axis, 5 along it.
+/// - planarity: the band's share of the cracks, divided by the mean share that the cracks turned
+///   about the specimen's axis (the vertical line through the sites' centroid) by 0, 10, ...,
+///   350 degrees leave in that same band. A cloud that is axisymmetric, such as cracks gathered in
+///   the core of the specimen, fills the band of any orientation about the axis alike and scores
+///   1 however high its index; a planar fracture zone scores above 1, since turned copies of it
+///   leave the band. The index says how concentrated the cracks are, the planarity whether they
+///   form a plane.
 /// - The width used by the UCS protocol is two equivalent grain diameters,
 ///   d = (6 V / (pi grains))^(1/3), V the specimen's volume.
 ///
@@ -49,6 +56,8 @@ struct Localisation {
   double even_share = 0;     ///< share of the sites in the cracks' densest band
   double index = 0;          ///< band.share / even_share (0 when invalid)
   double angle_to_axis = 0;  ///< angle between the band's plane and the z axis (degrees)
+  double rotated_share = 0;  ///< mean share of the turned cracks in the band (DEFINITIONS)
+  double planarity = 0;      ///< band.share / rotated_share (0 when invalid)
   bool valid = false;        ///< false for fewer than 20 cracks or no sites
 };
 

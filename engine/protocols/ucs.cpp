@@ -3,7 +3,9 @@
 
 #include "engine/protocols/ucs.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <span>
 
 #include <fmt/format.h>
@@ -44,9 +46,45 @@ void validate(const UcsSpec& s) {
   }
   check_value(d, s.relax_ratio > 0 && s.relax_ratio < 1, "protocol.relax_ratio", s.relax_ratio,
               "dimensionless", "> 0 and < 1", "the ratio to relax to past the peak");
+  check_value(d, s.lateral_rate > 0 && s.lateral_rate < 1e-2, "protocol.lateral_rate",
+              s.lateral_rate, "rate (1/s; per cycle in quasi-static mode)", "> 0 and < 0.01",
+              "the rate at which the lateral servo lets the specimen expand");
+  check_value(d, s.lateral_response >= 1 && s.lateral_response <= 1e6, "protocol.lateral_response",
+              s.lateral_response, "cycles", ">= 1 and <= 1e6", "the lateral servo's time constant");
+  check_value(d, s.lateral_limit > 0 && s.lateral_limit < 1, "protocol.lateral_limit",
+              s.lateral_limit, "dimensionless", "> 0 and < 1",
+              "the lateral expansion at which a servo-controlled test stops");
   check_value(d, s.relax_cycles >= 1, "protocol.relax_cycles", static_cast<double>(s.relax_cycles),
               "cycles", ">= 1", "the cycles one relaxation may take");
   if (!d.empty()) throw InputError(std::move(d));
+}
+
+/// One record under the lateral servo (UcsSpec::lateral_rate): in chunks of `sample` cycles the
+/// platens move at (target - expansion) / response, clamped to [-100, 1] x `fastest`, and the
+/// target grows at `lateral_rate`. `speed` is the closure speed in force (m per unit time).
+/// @return the closure over the record (m)
+double run_servo_record(solver::Solver& solver, const model::Model& m,
+                        const monitor::Gauges& gauges, RateController& rate, const UcsSpec& spec,
+                        long n, long sample, double fastest, double& target, double& speed,
+                        const std::function<void(double)>& drive) {
+  const double response = spec.lateral_response * solver.time_step();
+  double closure = 0.0;
+  for (long done = 0; done < n;) {
+    const long k = std::min(sample, n - done);
+    const double expansion = -monitor::lateral_strain(m, gauges);
+    const double strain_rate =
+        std::clamp((target - expansion) / response, -100.0 * fastest, fastest);
+    speed = strain_rate * gauges.height;
+    drive(speed);
+    const double t0 = solver.time();
+    solver.cycle(k);
+    const double dt = solver.time() - t0;
+    closure += speed * dt;
+    target += spec.lateral_rate * dt;
+    rate.sample(solver.max_ratio());
+    done += k;
+  }
+  return closure;
 }
 
 }  // namespace
@@ -113,15 +151,27 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   std::vector<double> row(c_count, 0.0);
   double peak = 0;
   bool peak_passed = false;
-  double relaxed_time = 0.0;  // time spent with the platens stopped (post_peak_relax)
+  double relaxed_time = 0.0;  // time spent with the platens stopped (PostPeak::relax)
+  // The lateral servo (PostPeak::lateral): on once the specimen dilates or passes its peak.
+  bool servo = false;
+  double servo_target = 0.0;  // the lateral expansion it aims at (positive)
+  const long servo_sample = std::min(spec.adaptive.sample_interval, spec.record_interval);
+  const double fastest =
+      spec.adaptive.on ? spec.adaptive.max_strain_rate : platen_speed / gauges.height;
+  // Axial and lateral strain of the records, for the onset of dilatancy over the last few.
+  constexpr std::size_t dilatancy_records = 5;
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
     const double closure_before = closure;
-    const double added = run_record(solver, rate, n, spec.record_interval, gauges.height,
-                                    platen_speed, drive_platens);
+    const double added = servo
+                             ? run_servo_record(solver, m, gauges, rate, spec, n, servo_sample,
+                                                fastest, servo_target, platen_speed, drive_platens)
+                             : run_record(solver, rate, n, spec.record_interval, gauges.height,
+                                          platen_speed, drive_platens);
     // A fixed rate's closure is its speed times the time, as one product.
-    closure = spec.adaptive.on ? closure + added : platen_speed * (solver.time() - relaxed_time);
+    closure =
+        spec.adaptive.on || servo ? closure + added : platen_speed * (solver.time() - relaxed_time);
     const double record_rate =
         (closure - closure_before) / (solver.time() - time_before) / gauges.height;
     const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
@@ -165,11 +215,30 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       r.stop_reason = "strain limit";
       break;
     }
+    if (servo && -row[c_lateral] >= spec.lateral_limit) {
+      r.stop_reason = "lateral limit";
+      break;
+    }
     if (solver.cycles() >= spec.max_cycles) {
       r.stop_reason = "cycle limit";
       break;
     }
-    if (spec.post_peak_relax && g.axial_stress < 0.99 * peak &&
+    if (spec.post_peak == PostPeak::lateral && !servo && catalogue.size() > 0) {
+      const std::size_t k = r.series[c_axial].size();
+      bool dilating = false;
+      if (k > dilatancy_records) {
+        const double axial = g.axial_strain - r.series[c_axial][k - 1 - dilatancy_records];
+        const double expansion =
+            -(g.lateral_strain - r.series[c_lateral][k - 1 - dilatancy_records]);
+        dilating = axial > 0 && expansion > 0.5 * axial;
+      }
+      if (dilating || g.axial_stress < 0.99 * peak) {
+        servo = true;
+        servo_target = -g.lateral_strain;
+        r.servo_cycle = solver.cycles();
+      }
+    }
+    if (spec.post_peak == PostPeak::relax && g.axial_stress < 0.99 * peak &&
         solver.max_ratio() > spec.relax_ratio) {
       // Past the peak and out of balance: hold the platens while the model settles.
       const double before_relax = solver.time();

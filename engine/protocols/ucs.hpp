@@ -32,6 +32,15 @@
 
 namespace gbm::protocols {
 
+/// Control past the peak. keep_loading: the platens keep closing at the loading rate. relax:
+/// after every record past the peak (stress below 99 % of it) whose unbalanced-force ratio is
+/// above relax_ratio, the platens stop until the model has relaxed. lateral: from the onset of
+/// dilatancy (a record whose lateral expansion grows by more than half its axial shortening) or
+/// the first record past the peak, whichever comes first, a servo moves the platens so that the
+/// lateral expansion grows at lateral_rate; the platens back off when the specimen dilates
+/// faster, as a laboratory's circumferential-strain control does on a class II rock.
+enum class PostPeak { keep_loading, relax, lateral };
+
 struct UcsSpec {
   /// Adaptive loading rate (protocol.hpp), on by default; off: the rate is fixed.
   AdaptiveRate adaptive;
@@ -47,12 +56,20 @@ struct UcsSpec {
   long max_cycles = 5'000'000;
   std::vector<double> snapshot_fractions = {0.5, 1.0};  ///< of peak, pre-peak; the end is added
   monitor::GaugeSpec gauges;
-  /// Past the peak (stress below 99 % of it), after every record whose unbalanced-force ratio is
-  /// above relax_ratio: stop the platens and relax the model until the ratio is below relax_ratio
-  /// (or relax_cycles have run), then go on. Off: the platens keep moving (the default).
-  bool post_peak_relax = false;
+  /// What drives the platens past the peak (docs/protocols.md, "Past the peak").
+  PostPeak post_peak = PostPeak::keep_loading;
+  /// relax: the ratio to relax to, and the most cycles one relaxation may take.
   double relax_ratio = 0.01;
   long relax_cycles = 20'000;
+  /// lateral: the rate at which the servo lets the lateral expansion grow (1/s; per cycle in
+  /// quasi-static mode), and the servo's time constant (cycles): the platens move at
+  /// (target - measured expansion) / (lateral_response x dt), between -100 x and +1 x the
+  /// loading's largest rate.
+  double lateral_rate = 2e-8;
+  double lateral_response = 100;
+  /// lateral: stop once the lateral expansion passes this (the platen strain need not grow under
+  /// the servo, so strain_limit may never be reached).
+  double lateral_limit = 0.005;
 };
 
 struct UcsResult {
@@ -68,8 +85,9 @@ struct UcsResult {
   /// equivalent grain diameters wide; and the same for the cracks up to the peak.
   monitor::Localisation localisation;
   monitor::Localisation localisation_pre_peak;
-  long relaxation_cycles = 0;  ///< cycles spent relaxing with the platens stopped (post_peak_relax)
-  std::string stop_reason;     ///< "post-peak", "strain limit" or "cycle limit"
+  long relaxation_cycles = 0;  ///< cycles spent relaxing with the platens stopped (relax)
+  long servo_cycle = -1;       ///< the cycle at which the lateral servo took over (-1: never)
+  std::string stop_reason;     ///< "post-peak", "strain limit", "lateral limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
   /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.

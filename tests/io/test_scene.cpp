@@ -323,6 +323,35 @@ TEST_CASE("the adaptive loading rate's keys map into the protocols and are range
   }
 }
 
+TEST_CASE("the post-peak control keys map into the UCS and are range-checked", "[io][fast]") {
+  using gbm::protocols::PostPeak;
+  CHECK(parse_scene("", "d.toml").ucs.post_peak == PostPeak::keep_loading);
+  CHECK(parse_scene("[protocol]\npost_peak = \"relax\"\n", "r.toml").ucs.post_peak ==
+        PostPeak::relax);
+  const Scene u = parse_scene(
+      "[protocol]\npost_peak = \"lateral\"\nlateral_rate = \"3e-8 1/s\"\n"
+      "lateral_response = 250\nlateral_limit = 0.003\n",
+      "lateral.toml");
+  CHECK(u.ucs.post_peak == PostPeak::lateral);
+  CHECK(u.ucs.lateral_rate == Approx(3e-8));
+  CHECK(u.ucs.lateral_response == Approx(250));
+  CHECK(u.ucs.lateral_limit == Approx(0.003));
+  SECTION("an unknown control") {
+    check_problem(problem_of("[protocol]\npost_peak = \"servo\"\n"), "protocol.post_peak", 2,
+                  false);
+  }
+  SECTION("a lateral rate of zero") {
+    check_problem(problem_of("[protocol]\nlateral_rate = 0\n"), "protocol.lateral_rate", 2);
+  }
+  SECTION("a lateral rate that is not a rate") {
+    check_problem(problem_of("[protocol]\nlateral_rate = \"1 mm\"\n"), "protocol.lateral_rate", 2);
+  }
+  SECTION("a response below one cycle") {
+    check_problem(problem_of("[protocol]\nlateral_response = 0.5\n"), "protocol.lateral_response",
+                  2, false);
+  }
+}
+
 TEST_CASE("an empty scene takes every default", "[io][fast]") {
   const Scene scene = parse_scene("", "empty.toml");
   CHECK(scene.name == "default");

@@ -46,6 +46,17 @@ TEST_CASE("localisation: an even spread scores near 1, a fracture zone far above
     // band holds w 2 r / (pi r^2) = 20 % of the cylinder.
     CHECK(l.even_share == Approx(0.2).margin(0.02));
     CHECK(l.angle_to_axis < 10.0);
+    CHECK(l.planarity == Approx(1.0).margin(0.1));
+  }
+
+  SECTION("cracks gathered in the core: concentrated, but not a plane") {
+    // Half the cracks within r / 2 of the axis, half spread evenly.
+    std::vector<Point> cracks = cylinder(10000, r, h, rng);
+    for (const Point& p : cylinder(10000, 0.5 * r, h, rng)) cracks.push_back(p);
+    const auto l = localisation(cracks, sites, width);
+    REQUIRE(l.valid);
+    CHECK(l.index > 1.3);
+    CHECK(l.planarity == Approx(1.0).margin(0.1));
   }
 
   SECTION("a shear zone inclined at 30 degrees to the axis, with scatter around it") {
@@ -71,6 +82,8 @@ TEST_CASE("localisation: an even spread scores near 1, a fracture zone far above
     // The band holds 2 w / h = 16 % of the sites: 0.75 / 0.16.
     CHECK(l.even_share == Approx(0.16).margin(0.015));
     CHECK(l.index > 4.0);
+    // Turned about the axis the zone leaves its band.
+    CHECK(l.planarity > 2.5);
     // The reported share is what the band holds.
     CHECK(band_share(cracks, l.band.normal, l.band.offset, width) ==
           Approx(l.band.share).margin(0.03));

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -160,7 +161,7 @@ TEST_CASE("Post-peak relaxation: the platens stop while the model settles, the r
   auto run = [&](bool relax) {
     model::Model m = model::build_model(mesh, scene.material);
     protocols::UcsSpec spec = scene.ucs;
-    spec.post_peak_relax = relax;
+    spec.post_peak = relax ? protocols::PostPeak::relax : protocols::PostPeak::keep_loading;
     spec.relax_cycles = 5000;
     Recorder rec;
     return std::make_pair(protocols::run_ucs(m, &mesh, scene.solver, spec, rec), rec.rows);
@@ -179,4 +180,55 @@ TEST_CASE("Post-peak relaxation: the platens stop while the model settles, the r
   CHECK(relaxed_rows.back()[c_closure] <
         relaxed_rows.back()[c_cycle] / plain_rows.back()[c_cycle] * plain_rows.back()[c_closure]);
   CHECK(relaxed.stop_reason == "post-peak");
+}
+
+TEST_CASE(
+    "Lateral-strain control: the same rise until the specimen dilates, then the lateral expansion "
+    "grows at the servo's rate and the platens back off as it fails",
+    "[protocols][slow]") {
+  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  auto run = [&](protocols::PostPeak post) {
+    model::Model m = model::build_model(mesh, scene.material);
+    protocols::UcsSpec spec = scene.ucs;
+    spec.post_peak = post;
+    Recorder rec;
+    return std::make_pair(protocols::run_ucs(m, &mesh, scene.solver, spec, rec), rec.rows);
+  };
+  const auto [plain, plain_rows] = run(protocols::PostPeak::keep_loading);
+  const auto [servo, rows] = run(protocols::PostPeak::lateral);
+  CHECK(plain.servo_cycle == -1);
+  REQUIRE(servo.servo_cycle > 0);
+  const std::size_t c_cycle = 0, c_closure = 2, c_lateral = 5, c_stress = 7;
+  // Identical records up to the one at which the servo took over.
+  std::size_t on = 0;
+  while (on < rows.size() && rows[on][c_cycle] < static_cast<double>(servo.servo_cycle)) ++on;
+  REQUIRE(on < rows.size());
+  REQUIRE(on < plain_rows.size());
+  for (std::size_t i = 0; i <= on; ++i) REQUIRE(rows[i] == plain_rows[i]);
+  // The servo took over at the onset of dilatancy or just past the peak, with some cracks.
+  const double stress_at_switch = rows[on][c_stress];
+  CHECK(stress_at_switch > 0.9 * servo.properties.peak);
+  // While it holds the specimen (from 500 cycles after the switch to the last record before the
+  // final collapse, the highest stress after the switch), the lateral expansion grows at the
+  // servo's rate: the proportional servo lags its target by a steady error, so the rate is
+  // within a factor 1.5 of it.
+  std::size_t top = on;
+  for (std::size_t i = on; i < rows.size(); ++i)
+    if (rows[i][c_stress] >= rows[top][c_stress]) top = i;
+  std::size_t from = on;
+  while (from < top && rows[from][c_cycle] < rows[on][c_cycle] + 500) ++from;
+  INFO("switch at cycle " << servo.servo_cycle << ", " << stress_at_switch * 1e-6
+                          << " MPa; held to cycle " << rows[top][c_cycle]);
+  REQUIRE(rows[top][c_cycle] - rows[from][c_cycle] >= 1000);
+  const double rate =
+      -(rows[top][c_lateral] - rows[from][c_lateral]) / (rows[top][c_cycle] - rows[from][c_cycle]);
+  CHECK(rate > scene.ucs.lateral_rate / 1.5);
+  CHECK(rate < scene.ucs.lateral_rate * 1.5);
+  // In the collapse the platens back off: the closure falls from its largest value.
+  double most = 0;
+  for (const auto& row : rows) most = std::max(most, row[c_closure]);
+  CHECK(rows.back()[c_closure] < 0.95 * most);
+  CHECK(servo.stop_reason == "post-peak");
 }
