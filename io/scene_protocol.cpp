@@ -52,7 +52,8 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                        "relax_cycles",
                        "lateral_rate",
                        "lateral_response",
-                       "lateral_limit"});
+                       "lateral_limit",
+                       "lateral_from"});
   } else {
     reader.check_keys(t, path,
                       {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
@@ -200,6 +201,10 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
          {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
          "> 0 and < 1"},
         scene.ucs.lateral_limit);
+    reader.read_quantity(
+        t, path, "lateral_from",
+        {dimensions::pressure, {.lower = 0.0, .upper = 1e10}, ">= 0 and <= 10 GPa"},
+        scene.ucs.lateral_from);
     reader.read_quantity(
         t, path, "relax_ratio",
         {dimensions::dimensionless,

@@ -54,6 +54,9 @@ void validate(const UcsSpec& s) {
   check_value(d, s.lateral_limit > 0 && s.lateral_limit < 1, "protocol.lateral_limit",
               s.lateral_limit, "dimensionless", "> 0 and < 1",
               "the lateral expansion at which a servo-controlled test stops");
+  check_value(d, s.lateral_from >= 0 && std::isfinite(s.lateral_from), "protocol.lateral_from",
+              s.lateral_from, "pressure (Pa)", ">= 0",
+              "the axial stress at which the lateral servo takes over (0: automatic)");
   check_value(d, s.relax_cycles >= 1, "protocol.relax_cycles", static_cast<double>(s.relax_cycles),
               "cycles", ">= 1", "the cycles one relaxation may take");
   if (!d.empty()) throw InputError(std::move(d));
@@ -223,16 +226,24 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       r.stop_reason = "cycle limit";
       break;
     }
-    if (spec.post_peak == PostPeak::lateral && !servo && catalogue.size() > 0) {
-      const std::size_t k = r.series[c_axial].size();
-      bool dilating = false;
-      if (k > dilatancy_records) {
-        const double axial = g.axial_strain - r.series[c_axial][k - 1 - dilatancy_records];
-        const double expansion =
-            -(g.lateral_strain - r.series[c_lateral][k - 1 - dilatancy_records]);
-        dilating = axial > 0 && expansion > 0.5 * axial;
+    if (spec.post_peak == PostPeak::lateral && !servo) {
+      // At the chosen stress, or (automatic) at the onset of dilatancy or past the peak once
+      // something has cracked.
+      bool take_over = false;
+      if (spec.lateral_from > 0) {
+        take_over = g.axial_stress >= spec.lateral_from;
+      } else if (catalogue.size() > 0) {
+        const std::size_t k = r.series[c_axial].size();
+        bool dilating = false;
+        if (k > dilatancy_records) {
+          const double axial = g.axial_strain - r.series[c_axial][k - 1 - dilatancy_records];
+          const double expansion =
+              -(g.lateral_strain - r.series[c_lateral][k - 1 - dilatancy_records]);
+          dilating = axial > 0 && expansion > 0.5 * axial;
+        }
+        take_over = dilating || g.axial_stress < 0.99 * peak;
       }
-      if (dilating || g.axial_stress < 0.99 * peak) {
+      if (take_over) {
         servo = true;
         servo_target = -g.lateral_strain;
         r.servo_cycle = solver.cycles();

@@ -70,6 +70,10 @@ struct UcsSpec {
   /// lateral: stop once the lateral expansion passes this (the platen strain need not grow under
   /// the servo, so strain_limit may never be reached).
   double lateral_limit = 0.005;
+  /// lateral: the axial stress (Pa) at which the servo takes over, as a laboratory switches at a
+  /// chosen load (a specimen that never reaches it is loaded as without the servo); 0: at the
+  /// onset of dilatancy or the peak (PostPeak).
+  double lateral_from = 0;
 };
 
 struct UcsResult {

@@ -330,12 +330,13 @@ TEST_CASE("the post-peak control keys map into the UCS and are range-checked", "
         PostPeak::relax);
   const Scene u = parse_scene(
       "[protocol]\npost_peak = \"lateral\"\nlateral_rate = \"3e-8 1/s\"\n"
-      "lateral_response = 250\nlateral_limit = 0.003\n",
+      "lateral_response = 250\nlateral_limit = 0.003\nlateral_from = \"30 MPa\"\n",
       "lateral.toml");
   CHECK(u.ucs.post_peak == PostPeak::lateral);
   CHECK(u.ucs.lateral_rate == Approx(3e-8));
   CHECK(u.ucs.lateral_response == Approx(250));
   CHECK(u.ucs.lateral_limit == Approx(0.003));
+  CHECK(u.ucs.lateral_from == Approx(30e6));
   SECTION("an unknown control") {
     check_problem(problem_of("[protocol]\npost_peak = \"servo\"\n"), "protocol.post_peak", 2,
                   false);
@@ -345,6 +346,9 @@ TEST_CASE("the post-peak control keys map into the UCS and are range-checked", "
   }
   SECTION("a lateral rate that is not a rate") {
     check_problem(problem_of("[protocol]\nlateral_rate = \"1 mm\"\n"), "protocol.lateral_rate", 2);
+  }
+  SECTION("a switch stress that is not a stress") {
+    check_problem(problem_of("[protocol]\nlateral_from = \"30 mm\"\n"), "protocol.lateral_from", 2);
   }
   SECTION("a response below one cycle") {
     check_problem(problem_of("[protocol]\nlateral_response = 0.5\n"), "protocol.lateral_response",

@@ -232,3 +232,23 @@ TEST_CASE(
   CHECK(rows.back()[c_closure] < 0.95 * most);
   CHECK(servo.stop_reason == "post-peak");
 }
+
+TEST_CASE("Lateral-strain control from a chosen stress takes over at the first record above it",
+          "[protocols][slow]") {
+  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
+  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  protocols::UcsSpec spec = scene.ucs;
+  spec.post_peak = protocols::PostPeak::lateral;
+  spec.lateral_from = 30e6;
+  Recorder rec;
+  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, scene.solver, spec, rec);
+  const std::size_t c_cycle = 0, c_stress = 7;
+  std::size_t first = 0;
+  while (first < rec.rows.size() && rec.rows[first][c_stress] < spec.lateral_from) ++first;
+  REQUIRE(first < rec.rows.size());
+  CHECK(r.servo_cycle == static_cast<long>(rec.rows[first][c_cycle]));
+  // Under the servo from 30 MPa the specimen still reaches a peak well above it.
+  CHECK(r.properties.peak > 40e6);
+}
