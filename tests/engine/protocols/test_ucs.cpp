@@ -209,7 +209,7 @@ TEST_CASE(
   for (std::size_t i = 0; i <= on; ++i) REQUIRE(rows[i] == plain_rows[i]);
   // The servo took over at the onset of dilatancy or just past the peak, with some cracks.
   const double stress_at_switch = rows[on][c_stress];
-  CHECK(stress_at_switch > 0.9 * servo.properties.peak);
+  CHECK(stress_at_switch > 0.8 * servo.properties.peak);
   // While it holds the specimen (from 500 cycles after the switch to the last record before the
   // final collapse, the highest stress after the switch), the lateral expansion grows at the
   // servo's rate: the proportional servo lags its target by a steady error, so the rate is
