@@ -21,6 +21,12 @@ const QuantityRule loading_rate{
     {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
     "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"};
 
+/// A dimensionless fraction strictly between 0 and 1 (targets, stop fractions, limits).
+const QuantityRule open_fraction{
+    dimensions::dimensionless,
+    {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+    "> 0 and < 1"};
+
 }  // namespace
 
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
@@ -106,12 +112,8 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
       }
     }
   }
-  const bool has_target = reader.read_quantity(
-      t, path, "ratio_target",
-      {dimensions::dimensionless,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-       "> 0 and < 1"},
-      ratio_target);
+  const bool has_target =
+      reader.read_quantity(t, path, "ratio_target", open_fraction, ratio_target);
   double crack_target = 0;
   const bool has_crack_target = reader.read_quantity(
       t, path, "crack_target",
@@ -122,18 +124,8 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   const bool has_ratio_interval = reader.read_integer(
       t, path, "ratio_interval", {1, 1000000, ">= 1 and <= record_interval"}, ratio_interval);
   const bool has_friction = reader.read_boolean(t, path, "platen_friction", friction);
-  const bool has_stop = reader.read_quantity(
-      t, path, "stop_fraction",
-      {dimensions::dimensionless,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-       "> 0 and < 1"},
-      stop);
-  const bool has_limit = reader.read_quantity(
-      t, path, "strain_limit",
-      {dimensions::dimensionless,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-       "> 0 and < 1"},
-      limit);
+  const bool has_stop = reader.read_quantity(t, path, "stop_fraction", open_fraction, stop);
+  const bool has_limit = reader.read_quantity(t, path, "strain_limit", open_fraction, limit);
   const bool has_interval = reader.read_integer(t, path, "record_interval",
                                                 {1, 1000000, ">= 1 and <= 1000000"}, interval);
   const bool has_max = reader.read_integer(t, path, "max_cycles",
@@ -185,32 +177,17 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
           std::array{protocols::PostPeak::keep_loading, protocols::PostPeak::relax,
                      protocols::PostPeak::lateral}[*post];
     }
-    reader.read_quantity(
-        t, path, "lateral_rate",
-        {dimensions::rate,
-         {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-         "> 0 and < 0.01 1/s (per cycle quasi-static)"},
-        scene.ucs.lateral_rate);
+    reader.read_quantity(t, path, "lateral_rate", loading_rate, scene.ucs.lateral_rate);
     reader.read_quantity(
         t, path, "lateral_response",
         {dimensions::dimensionless, {.lower = 1.0, .upper = 1e6}, ">= 1 and <= 1e6 cycles"},
         scene.ucs.lateral_response);
-    reader.read_quantity(
-        t, path, "lateral_limit",
-        {dimensions::dimensionless,
-         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-         "> 0 and < 1"},
-        scene.ucs.lateral_limit);
+    reader.read_quantity(t, path, "lateral_limit", open_fraction, scene.ucs.lateral_limit);
     reader.read_quantity(
         t, path, "lateral_from",
         {dimensions::pressure, {.lower = 0.0, .upper = 1e10}, ">= 0 and <= 10 GPa"},
         scene.ucs.lateral_from);
-    reader.read_quantity(
-        t, path, "relax_ratio",
-        {dimensions::dimensionless,
-         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-         "> 0 and < 1"},
-        scene.ucs.relax_ratio);
+    reader.read_quantity(t, path, "relax_ratio", open_fraction, scene.ucs.relax_ratio);
     std::int64_t relax_cycles = 0;
     if (reader.read_integer(t, path, "relax_cycles", {1, 100'000'000, ">= 1 and <= 1e8"},
                             relax_cycles)) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/diagnostics.hpp"
@@ -37,6 +38,19 @@ double at(const std::vector<double>& x, const std::vector<double>& y, double lev
       return y[i - 1] + (level - x[i - 1]) / (x[i] - x[i - 1]) * (y[i] - y[i - 1]);
   }
   return y.back();
+}
+
+/// The small UCS scene and its zoned mesh.
+struct SmallUcs {
+  io::Scene scene;
+  geometry::Mesh mesh;
+};
+
+SmallUcs small_ucs() {
+  io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  return {std::move(scene), std::move(mesh)};
 }
 
 }  // namespace
@@ -155,9 +169,9 @@ TEST_CASE(
 
 TEST_CASE("Post-peak relaxation: the platens stop while the model settles, the rise is unchanged",
           "[protocols][slow]") {
-  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
-  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
-  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  const SmallUcs small = small_ucs();
+  const io::Scene& scene = small.scene;
+  const geometry::Mesh& mesh = small.mesh;
   auto run = [&](bool relax) {
     model::Model m = model::build_model(mesh, scene.material);
     protocols::UcsSpec spec = scene.ucs;
@@ -186,9 +200,9 @@ TEST_CASE(
     "Lateral-strain control: the same rise until the specimen dilates, then the lateral expansion "
     "grows at the servo's rate and the platens back off as it fails",
     "[protocols][slow]") {
-  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
-  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
-  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  const SmallUcs small = small_ucs();
+  const io::Scene& scene = small.scene;
+  const geometry::Mesh& mesh = small.mesh;
   auto run = [&](protocols::PostPeak post) {
     model::Model m = model::build_model(mesh, scene.material);
     protocols::UcsSpec spec = scene.ucs;
@@ -235,9 +249,9 @@ TEST_CASE(
 
 TEST_CASE("Lateral-strain control from a chosen stress takes over at the first record above it",
           "[protocols][slow]") {
-  const io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
-  const geometry::Tessellation t = geometry::tessellate(scene.specimen);
-  const geometry::Mesh mesh = geometry::zone_tessellation(t, scene.specimen.zoning);
+  const SmallUcs small = small_ucs();
+  const io::Scene& scene = small.scene;
+  const geometry::Mesh& mesh = small.mesh;
   model::Model m = model::build_model(mesh, scene.material);
   protocols::UcsSpec spec = scene.ucs;
   spec.post_peak = protocols::PostPeak::lateral;
