@@ -228,6 +228,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
     summary.emplace_back("relaxation_cycles", static_cast<std::int64_t>(r.relaxation_cycles));
     summary.emplace_back("servo_cycle", static_cast<std::int64_t>(r.servo_cycle));
+    summary.emplace_back("servo_handbacks", static_cast<std::int64_t>(r.servo_handbacks));
     cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
     summary.emplace_back("properties_valid", p.valid);

@@ -37,11 +37,11 @@ iterations = 40
 [zoning]
 mode = "fan"
 
-# Material calibrated to the paper's Table 1 by gbm calibrate, on small specimens and then on the
-# default ones (docs/protocols.md), with the adaptive rate, damping 0.7 and the measured mass
-# bound; with this scene's adaptive rate it gives E 11.90 GPa, Poisson 0.258, UCS 51.41 MPa and
-# (brazilian.toml) a Brazilian strength of 3.13 MPa. The paper's own
-# Table 2 values were: grain E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa.
+# Material calibrated to the paper's Table 1 (docs/protocols.md, "Calibration"), with the
+# adaptive rate, damping 0.7, the measured mass bound and the strengths scattered over grain
+# boundaries; with this scene it gives E 11.89 GPa, Poisson 0.262, UCS 51.05 MPa and
+# (brazilian.toml) a Brazilian strength of 3.54 MPa. The paper's own Table 2 values were: grain
+# E 12 GPa, Kn 40 GPa/mm, Ks 20 GPa/mm, T 7.6 MPa, c 31.2 MPa, the same on every sub-contact.
 # Grain material: linear elastic.
 [material.grain]
 young = "13.0391 GPa"
@@ -49,13 +49,17 @@ poisson = 0.27
 density = "2188 kg/m3"
 
 # Sub-contacts between grains: springs per unit area, tension cut-off, Coulomb slip with cohesion.
+# T and c are means: on each grain boundary both are scaled by one factor of mean 1 and standard
+# deviation 0.3 (seeded), so that weak boundaries break first and the failure localises.
 [material.contact]
 normal_stiffness = "43.4635 GPa/mm"
 shear_stiffness = "21.7318 GPa/mm"
-tensile_strength = "4.2191 MPa"
-cohesion = "20.3566 MPa"
+tensile_strength = "4.3668 MPa"
+cohesion = "28.9 MPa"
 friction = "27 deg"
 residual_friction = "6 deg"
+strength_scatter = 0.3
+strength_seed = 1
 
 # The mechanical cycle (docs/solver.md): quasi-static with mass scaling to the measured largest
 # eigenvalue, local damping 0.7; all cores; no body force; contact search between grains that were
@@ -76,9 +80,11 @@ contact_gap = "0.05 mm"
 
 # The laboratory test that `gbm run` runs (docs/protocols.md): uniaxial compression between
 # frictionless platens at an adaptive rate (fast while the specimen is elastic, slower as it
-# cracks, 5e-8 per cycle where cracks run away: within 1 % of a fixed 5e-8 per cycle in 40 %
-# of its cycles), stopped below 70 % of the peak or at 2 % strain; a record every 100 cycles;
-# snapshots at 50 % and 100 % of the peak and at the end; the axial gauges 10 mm from the ends.
+# cracks, 5e-8 per cycle where cracks run away), from 40 MPa under a servo on the lateral strain
+# that follows the specimen down its post-peak branch (the lateral expansion grows at 2e-8 per
+# cycle), stopped below 70 % of the peak, at 2 % strain or at 0.5 % lateral expansion; a record
+# every 100 cycles; snapshots at 50 % and 100 % of the peak and at the end; the axial gauges 10 mm
+# from the ends.
 [protocol]
 kind = "ucs"
 rate_control = "adaptive"
@@ -93,6 +99,11 @@ strain_limit = 0.02
 record_interval = 100
 snapshots = [0.5, 1.0]
 gauge_end_offset = "10 mm"
+post_peak = "lateral"
+lateral_from = "40 MPa"
+lateral_rate = "2e-8 1/s"
+lateral_response = 100
+lateral_limit = 0.005
 )toml";
 }
 

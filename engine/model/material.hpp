@@ -6,6 +6,7 @@
 /// micro-parameters (its Table 2), where the calibration started.
 
 #include <cstdint>
+#include <numbers>
 
 namespace gbm::model {
 
@@ -19,16 +20,20 @@ struct GrainMaterial {
 
 /// Sub-contact (grain interface) material: springs with a Coulomb slip law and tension cut-off.
 struct ContactMaterial {
-  double normal_stiffness = 43.4635e12;            ///< Kn (Pa/m); 43.4635 GPa/mm
-  double shear_stiffness = 21.7318e12;             ///< Ks (Pa/m)
-  double tensile_strength = 4.2191e6;              ///< T (Pa)
-  double cohesion = 20.3566e6;                     ///< c (Pa)
-  double friction = 0.47123889803846897;           ///< phi (rad); 27 deg
-  double residual_friction = 0.10471975511965977;  ///< phi_r (rad); 6 deg
+  double normal_stiffness = 43.4635e12;  ///< Kn (Pa/m); 43.4635 GPa/mm
+  double shear_stiffness = 21.7318e12;   ///< Ks (Pa/m)
+  double tensile_strength = 4.3668e6;    ///< T (Pa), the mean over faces
+  double cohesion = 28.9e6;              ///< c (Pa), the mean over faces
+  /// Angles as the scene reader converts "27 deg" (27 x pi / 180), to the last bit: a scene that
+  /// omits them then runs exactly as the built-in scene that states them.
+  double friction = 27.0 * (std::numbers::pi / 180.0);          ///< phi (rad)
+  double residual_friction = 6.0 * (std::numbers::pi / 180.0);  ///< phi_r (rad)
   /// Scatter of the strengths over grain boundaries: T and c of every tessellation face are
   /// multiplied by one factor drawn from a normal distribution of mean 1 and this standard
-  /// deviation, cut to [max(0, 1 - 3 sd), 1 + 3 sd]. 0: every face has T and c (the default).
-  double strength_scatter = 0.0;
+  /// deviation, cut to [max(0, 1 - 3 sd), 1 + 3 sd]. 0: every face has T and c. The default
+  /// 0.3 is what lets the default specimen fail along a fracture (docs/protocols.md, "Failure
+  /// and localisation"); T and c above are calibrated with it.
+  double strength_scatter = 0.3;
   std::uint64_t strength_seed = 1;  ///< seed of the factors
   bool operator==(const ContactMaterial&) const = default;
 };
@@ -40,7 +45,7 @@ struct Material {
 };
 
 /// The paper's Table 2 micro-parameters: grain E 12 GPa, nu 0.27; Kn 40 GPa/mm, Ks 20 GPa/mm;
-/// T 7.6 MPa, c 31.2 MPa, phi 27 deg, phi_r 6 deg.
+/// T 7.6 MPa, c 31.2 MPa, phi 27 deg, phi_r 6 deg; no scatter.
 inline Material table2_material() {
   Material m;
   m.grain.young = 12.0e9;
@@ -48,6 +53,7 @@ inline Material table2_material() {
   m.contact.shear_stiffness = 20.0e12;
   m.contact.tensile_strength = 7.6e6;
   m.contact.cohesion = 31.2e6;
+  m.contact.strength_scatter = 0.0;  // the paper gives every sub-contact the same strengths
   return m;
 }
 

@@ -92,6 +92,42 @@ double run_servo_record(solver::Solver& solver, const model::Model& m,
 
 }  // namespace
 
+ServoTrigger lateral_trigger(std::span<const double> axial_strain,
+                             std::span<const double> lateral_strain, double stress, double peak,
+                             bool cracked) {
+  if (!cracked) return ServoTrigger::none;
+  constexpr std::size_t records = 5;  // the span of the dilatancy test
+  const std::size_t k = std::min(axial_strain.size(), lateral_strain.size());
+  if (k > records) {
+    const double axial = axial_strain[k - 1] - axial_strain[k - 1 - records];
+    const double expansion = -(lateral_strain[k - 1] - lateral_strain[k - 1 - records]);
+    if (axial > 0 && expansion > 0.5 * axial) return ServoTrigger::dilatancy;
+  }
+  return stress < 0.99 * peak ? ServoTrigger::dip : ServoTrigger::none;
+}
+
+bool LateralSwitch::update(std::span<const double> axial_strain,
+                           std::span<const double> lateral_strain, double stress, double peak,
+                           bool cracked) {
+  if (on_ && trigger_ == ServoTrigger::dip && stress > peak_at_switch_) {
+    on_ = false;
+    trigger_ = ServoTrigger::none;
+    ++handbacks_;
+  }
+  if (!on_) {
+    if (from_ > 0) {
+      if (stress >= from_) trigger_ = ServoTrigger::stress;
+    } else {
+      trigger_ = lateral_trigger(axial_strain, lateral_strain, stress, peak, cracked);
+    }
+    if (trigger_ != ServoTrigger::none) {
+      on_ = true;
+      peak_at_switch_ = peak;
+    }
+  }
+  return on_;
+}
+
 std::vector<std::pair<std::string, std::string>> ucs_columns() {
   return {{"cycle", ""},
           {"time", "s"},
@@ -158,11 +194,10 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   // The lateral servo (PostPeak::lateral): on once the specimen dilates or passes its peak.
   bool servo = false;
   double servo_target = 0.0;  // the lateral expansion it aims at (positive)
+  LateralSwitch lateral_switch(spec.lateral_from);
   const long servo_sample = std::min(spec.adaptive.sample_interval, spec.record_interval);
   const double fastest =
       spec.adaptive.on ? spec.adaptive.max_strain_rate : platen_speed / gauges.height;
-  // Axial and lateral strain of the records, for the onset of dilatancy over the last few.
-  constexpr std::size_t dilatancy_records = 5;
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
@@ -226,28 +261,17 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       r.stop_reason = "cycle limit";
       break;
     }
-    if (spec.post_peak == PostPeak::lateral && !servo) {
-      // At the chosen stress, or (automatic) at the onset of dilatancy or past the peak once
-      // something has cracked.
-      bool take_over = false;
-      if (spec.lateral_from > 0) {
-        take_over = g.axial_stress >= spec.lateral_from;
-      } else if (catalogue.size() > 0) {
-        const std::size_t k = r.series[c_axial].size();
-        bool dilating = false;
-        if (k > dilatancy_records) {
-          const double axial = g.axial_strain - r.series[c_axial][k - 1 - dilatancy_records];
-          const double expansion =
-              -(g.lateral_strain - r.series[c_lateral][k - 1 - dilatancy_records]);
-          dilating = axial > 0 && expansion > 0.5 * axial;
-        }
-        take_over = dilating || g.axial_stress < 0.99 * peak;
-      }
-      if (take_over) {
-        servo = true;
+    if (spec.post_peak == PostPeak::lateral) {
+      const bool was = servo;
+      servo = lateral_switch.update(r.series[c_axial], r.series[c_lateral], g.axial_stress, peak,
+                                    catalogue.size() > 0);
+      if (servo && !was) {
         servo_target = -g.lateral_strain;
         r.servo_cycle = solver.cycles();
+      } else if (!servo && was) {
+        r.servo_cycle = -1;  // handed back: the dip was not the peak
       }
+      r.servo_handbacks = lateral_switch.handbacks();
     }
     if (spec.post_peak == PostPeak::relax && g.axial_stress < 0.99 * peak &&
         solver.max_ratio() > spec.relax_ratio) {

@@ -19,6 +19,7 @@
 ///   and 1), through a SnapshotLadder, and at the end.
 /// Units: SI; in quasi-static mode time is in cycles (dt = 1), so a rate is per cycle.
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,46 @@ namespace gbm::protocols {
 /// dilatancy (a record whose lateral expansion grows by more than half its axial shortening) or
 /// the first record past the peak, whichever comes first, a servo moves the platens so that the
 /// lateral expansion grows at lateral_rate; the platens back off when the specimen dilates
-/// faster, as a laboratory's circumferential-strain control does on a class II rock.
+/// faster, as a laboratory's circumferential-strain control does on a class II rock. A servo
+/// that took over at a dip is handed back to the loading rate if the stress then passes the
+/// peak before the dip: the dip was a burst of cracks on the way up, not the peak.
 enum class PostPeak { keep_loading, relax, lateral };
+
+/// Why the lateral servo took over: the stress lateral_from reached, or (automatic) dilatancy or
+/// a dip below the peak.
+enum class ServoTrigger { none, stress, dilatancy, dip };
+
+/// The automatic take-over rule, on the records so far (the last one included): dilatancy when
+/// over the last `dilatancy_records` records the lateral expansion grew by more than half the
+/// axial shortening; a dip when the last stress is below 99 % of `peak`, the largest so far.
+/// Nothing before the first crack (`cracked` false): a blip of an intact specimen is elastic.
+ServoTrigger lateral_trigger(std::span<const double> axial_strain,
+                             std::span<const double> lateral_strain, double stress, double peak,
+                             bool cracked);
+
+/// When the lateral servo drives (PostPeak::lateral), decided after every record. With
+/// `lateral_from` > 0 it takes over at the first record at or above that stress; with 0 at
+/// lateral_trigger's dilatancy or dip. A take-over at a dip is handed back when the stress then
+/// climbs past the peak it had when it took over: the dip was a burst of cracks on the way up.
+/// Any other take-over holds to the end.
+class LateralSwitch {
+ public:
+  explicit LateralSwitch(double lateral_from) : from_(lateral_from) {}
+  /// The records so far (the last one included), the last stress, the peak so far (the last
+  /// stress included) and whether anything has cracked. @return whether the servo drives now
+  bool update(std::span<const double> axial_strain, std::span<const double> lateral_strain,
+              double stress, double peak, bool cracked);
+  bool on() const { return on_; }
+  ServoTrigger trigger() const { return trigger_; }
+  long handbacks() const { return handbacks_; }
+
+ private:
+  double from_;
+  bool on_ = false;
+  ServoTrigger trigger_ = ServoTrigger::none;
+  double peak_at_switch_ = 0.0;
+  long handbacks_ = 0;
+};
 
 struct UcsSpec {
   /// Adaptive loading rate (protocol.hpp), on by default; off: the rate is fixed.
@@ -56,8 +95,9 @@ struct UcsSpec {
   long max_cycles = 5'000'000;
   std::vector<double> snapshot_fractions = {0.5, 1.0};  ///< of peak, pre-peak; the end is added
   monitor::GaugeSpec gauges;
-  /// What drives the platens past the peak (docs/protocols.md, "Past the peak").
-  PostPeak post_peak = PostPeak::keep_loading;
+  /// What drives the platens past the peak (docs/protocols.md, "Failure and localisation"): by
+  /// default the lateral servo, from lateral_from.
+  PostPeak post_peak = PostPeak::lateral;
   /// relax: the ratio to relax to, and the most cycles one relaxation may take.
   double relax_ratio = 0.01;
   long relax_cycles = 20'000;
@@ -72,8 +112,9 @@ struct UcsSpec {
   double lateral_limit = 0.005;
   /// lateral: the axial stress (Pa) at which the servo takes over, as a laboratory switches at a
   /// chosen load (a specimen that never reaches it is loaded as without the servo); 0: at the
-  /// onset of dilatancy or the peak (PostPeak).
-  double lateral_from = 0;
+  /// onset of dilatancy or the peak (PostPeak). The default, 40 MPa, is 78 % of the default
+  /// material's UCS: set it to about 0.8 of the expected UCS of another rock.
+  double lateral_from = 40e6;
 };
 
 struct UcsResult {
@@ -91,6 +132,7 @@ struct UcsResult {
   monitor::Localisation localisation_pre_peak;
   long relaxation_cycles = 0;  ///< cycles spent relaxing with the platens stopped (relax)
   long servo_cycle = -1;       ///< the cycle at which the lateral servo took over (-1: never)
+  long servo_handbacks = 0;    ///< servo take-overs at a dip that the stress then climbed past
   std::string stop_reason;     ///< "post-peak", "strain limit", "lateral limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,

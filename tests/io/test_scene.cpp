@@ -117,8 +117,13 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(contact.normal_stiffness == Approx(43.4635e12));
   CHECK(contact.normal_stiffness == Approx(material_defaults.contact.normal_stiffness));
   CHECK(contact.shear_stiffness == Approx(21.7318e12));
-  CHECK(contact.tensile_strength == Approx(4.2191e6));
-  CHECK(contact.cohesion == Approx(20.3566e6));
+  CHECK(contact.tensile_strength == Approx(4.3668e6));
+  CHECK(contact.tensile_strength == Approx(material_defaults.contact.tensile_strength));
+  CHECK(contact.cohesion == Approx(28.9e6));
+  CHECK(contact.cohesion == Approx(material_defaults.contact.cohesion));
+  CHECK(contact.strength_scatter == 0.3);
+  CHECK(contact.strength_scatter == material_defaults.contact.strength_scatter);
+  CHECK(contact.strength_seed == material_defaults.contact.strength_seed);
   CHECK(contact.friction == Approx(27.0 * degree));
   CHECK(contact.friction == Approx(material_defaults.contact.friction));
   CHECK(contact.residual_friction == Approx(6.0 * degree));
@@ -154,6 +159,13 @@ TEST_CASE("the default scene parses and equals the struct defaults", "[io][fast]
   CHECK(scene.ucs.max_cycles == ucs_defaults.max_cycles);
   CHECK(scene.ucs.snapshot_fractions == ucs_defaults.snapshot_fractions);
   CHECK(scene.ucs.gauges.end_offset == Approx(ucs_defaults.gauges.end_offset));
+  CHECK(scene.ucs.post_peak == gbm::protocols::PostPeak::lateral);
+  CHECK(scene.ucs.post_peak == ucs_defaults.post_peak);
+  CHECK(scene.ucs.lateral_from == Approx(40e6));
+  CHECK(scene.ucs.lateral_from == ucs_defaults.lateral_from);
+  CHECK(scene.ucs.lateral_rate == ucs_defaults.lateral_rate);
+  CHECK(scene.ucs.lateral_response == ucs_defaults.lateral_response);
+  CHECK(scene.ucs.lateral_limit == ucs_defaults.lateral_limit);
   const auto& a = scene.ucs.adaptive;
   CHECK(a.on);
   CHECK(a.on == ucs_defaults.adaptive.on);
@@ -191,6 +203,10 @@ TEST_CASE("apps/scenes/ucs.toml is the built-in default scene's test", "[io][fas
   CHECK(u.ucs.record_interval == d.ucs.record_interval);
   CHECK(u.ucs.snapshot_fractions == d.ucs.snapshot_fractions);
   CHECK(u.ucs.gauges.end_offset == d.ucs.gauges.end_offset);
+  CHECK(u.ucs.post_peak == d.ucs.post_peak);
+  CHECK(u.ucs.lateral_from == d.ucs.lateral_from);
+  CHECK(u.ucs.lateral_rate == d.ucs.lateral_rate);
+  CHECK(u.ucs.lateral_limit == d.ucs.lateral_limit);
 }
 
 TEST_CASE("the [solver] section maps into the solver settings", "[io][fast]") {
@@ -325,7 +341,9 @@ TEST_CASE("the adaptive loading rate's keys map into the protocols and are range
 
 TEST_CASE("the post-peak control keys map into the UCS and are range-checked", "[io][fast]") {
   using gbm::protocols::PostPeak;
-  CHECK(parse_scene("", "d.toml").ucs.post_peak == PostPeak::keep_loading);
+  CHECK(parse_scene("", "d.toml").ucs.post_peak == PostPeak::lateral);
+  CHECK(parse_scene("[protocol]\npost_peak = \"continue\"\n", "c.toml").ucs.post_peak ==
+        PostPeak::keep_loading);
   CHECK(parse_scene("[protocol]\npost_peak = \"relax\"\n", "r.toml").ucs.post_peak ==
         PostPeak::relax);
   const Scene u = parse_scene(
@@ -861,6 +879,7 @@ TEST_CASE("Every scene shipped in apps/scenes is valid", "[io][fast]") {
         Approx(table2.contact.tensile_strength).epsilon(1e-12));
   CHECK(t2.material.contact.cohesion == Approx(table2.contact.cohesion).epsilon(1e-12));
   CHECK(t2.material.contact.friction == Approx(table2.contact.friction).epsilon(1e-12));
+  CHECK(t2.material.contact.strength_scatter == table2.contact.strength_scatter);
 }
 
 TEST_CASE("a line of 1e5 bad values is diagnosed in linear time and listed in part", "[io][fast]") {
@@ -912,4 +931,38 @@ TEST_CASE("The scene refuses the quasi-static limits of docs/limits.md, with the
       problems("[protocol]\nrate_control = \"fixed\"\nstrain_rate = \"1e-3 1/s\"\n");
   CHECK(fixed.find("limits.toml:3:15: protocol.strain_rate") != std::string::npos);
   CHECK(problems("[protocol]\nrate_control = \"fixed\"\nstrain_rate = \"1e-4 1/s\"\n").empty());
+}
+
+TEST_CASE("the built-in default scene's values are the struct defaults to the last bit",
+          "[io][fast]") {
+  // `gbm run` with no scene parses the default text; a scene file that omits a key takes the
+  // struct default. A brittle peak follows the last bits, so the two must be the same numbers.
+  const Scene d = gbm::io::default_scene();
+  const gbm::model::Material m;
+  CHECK(d.material.grain.young == m.grain.young);
+  CHECK(d.material.grain.poisson == m.grain.poisson);
+  CHECK(d.material.grain.density == m.grain.density);
+  CHECK(d.material.contact.normal_stiffness == m.contact.normal_stiffness);
+  CHECK(d.material.contact.shear_stiffness == m.contact.shear_stiffness);
+  CHECK(d.material.contact.tensile_strength == m.contact.tensile_strength);
+  CHECK(d.material.contact.cohesion == m.contact.cohesion);
+  CHECK(d.material.contact.friction == m.contact.friction);
+  CHECK(d.material.contact.residual_friction == m.contact.residual_friction);
+  CHECK(d.material == m);
+  const gbm::protocols::UcsSpec u;
+  CHECK(d.ucs.strain_rate == u.strain_rate);
+  CHECK(d.ucs.adaptive.max_strain_rate == u.adaptive.max_strain_rate);
+  CHECK(d.ucs.adaptive.min_strain_rate == u.adaptive.min_strain_rate);
+  CHECK(d.ucs.adaptive.crack_target == u.adaptive.crack_target);
+  CHECK(d.ucs.adaptive.ratio_target == u.adaptive.ratio_target);
+  CHECK(d.ucs.gauges.end_offset == u.gauges.end_offset);
+  CHECK(d.ucs.lateral_from == u.lateral_from);
+  CHECK(d.ucs.lateral_rate == u.lateral_rate);
+  CHECK(d.ucs.lateral_limit == u.lateral_limit);
+  const gbm::solver::Settings s;
+  CHECK(d.solver.damping == s.damping);
+  CHECK(d.solver.skin == s.skin);
+  CHECK(d.solver.contact_gap == s.contact_gap);
+  CHECK(d.specimen.domain.diameter == gbm::io::Scene{}.specimen.domain.diameter);
+  CHECK(d.specimen.domain.height == gbm::io::Scene{}.specimen.domain.height);
 }

@@ -28,6 +28,7 @@ TEST_CASE("A model built from a mesh has one bonded sub-contact per interface pa
           "[model][fast]") {
   const geometry::Mesh mesh = small_mesh();
   model::Material material;
+  material.contact.strength_scatter = 0;  // every sub-contact has T and c (scatter: below)
   const model::Model m = model::build_model(mesh, material);
   REQUIRE(m.consistent());
   CHECK(m.points.size() == mesh.points.size());

@@ -261,8 +261,9 @@ TEST_CASE("Extremes: a 1 mm and a 10 m specimen", "[protocols][extremes][slow]")
 }
 
 TEST_CASE("Extremes: one grain, and 20,000 grains", "[protocols][extremes][slow]") {
-  // One grain: the elastic grain between frictionless platens, E exactly, no cracks.
-  const io::Scene one = scene_with({{"grains.count", "1"}});
+  // One grain: the elastic grain between frictionless platens, E exactly, no cracks; loaded to
+  // the strain limit at the loading rate (the lateral servo would take over at 40 MPa).
+  const io::Scene one = scene_with({{"grains.count", "1"}, {"protocol.post_peak", "\"continue\""}});
   const protocols::UcsResult r = ucs(one, 200000);
   CHECK(r.stop_reason == "strain limit");
   CHECK(r.cracks_tensile + r.cracks_shear == 0);

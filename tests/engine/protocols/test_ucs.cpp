@@ -207,6 +207,7 @@ TEST_CASE(
     model::Model m = model::build_model(mesh, scene.material);
     protocols::UcsSpec spec = scene.ucs;
     spec.post_peak = post;
+    spec.lateral_from = 0;  // automatic
     Recorder rec;
     return std::make_pair(protocols::run_ucs(m, &mesh, scene.solver, spec, rec), rec.rows);
   };
@@ -221,9 +222,19 @@ TEST_CASE(
   REQUIRE(on < rows.size());
   REQUIRE(on < plain_rows.size());
   for (std::size_t i = 0; i <= on; ++i) REQUIRE(rows[i] == plain_rows[i]);
-  // The servo took over at the onset of dilatancy or just past the peak, with some cracks.
+  // The servo took over at the onset of dilatancy (over the last five records the lateral
+  // expansion grew by more than half the axial shortening) or just past the peak, with some
+  // cracks, late on the rising branch: with strengths scattered, the onset of dilatancy comes
+  // at 0.68 of the peak on this specimen.
+  const std::size_t c_axial = 4;
   const double stress_at_switch = rows[on][c_stress];
-  CHECK(stress_at_switch > 0.8 * servo.properties.peak);
+  CHECK(stress_at_switch > 0.5 * servo.properties.peak);
+  REQUIRE(on >= 5);
+  double peak_before = 0;
+  for (std::size_t i = 0; i < on; ++i) peak_before = std::max(peak_before, rows[i][c_stress]);
+  const double shortening = rows[on][c_axial] - rows[on - 5][c_axial];
+  const double expansion = -(rows[on][c_lateral] - rows[on - 5][c_lateral]);
+  CHECK((expansion > 0.5 * shortening || stress_at_switch < 0.99 * peak_before));
   // While it holds the specimen (from 500 cycles after the switch to the last record before the
   // final collapse, the highest stress after the switch), the lateral expansion grows at the
   // servo's rate: the proportional servo lags its target by a steady error, so the rate is
@@ -265,4 +276,94 @@ TEST_CASE("Lateral-strain control from a chosen stress takes over at the first r
   CHECK(r.servo_cycle == static_cast<long>(rec.rows[first][c_cycle]));
   // Under the servo from 30 MPa the specimen still reaches a peak well above it.
   CHECK(r.properties.peak > 40e6);
+}
+
+TEST_CASE(
+    "The lateral servo's automatic trigger: dilatancy over five records, a dip below the "
+    "peak, nothing before the first crack",
+    "[protocols]") {
+  using protocols::ServoTrigger;
+  // Six records of an elastic rise: the lateral strain grows at 0.25 of the axial.
+  std::vector<double> axial, lateral;
+  for (int i = 0; i < 6; ++i) {
+    axial.push_back(1e-4 * i);
+    lateral.push_back(-0.25e-4 * i);
+  }
+  CHECK(protocols::lateral_trigger(axial, lateral, 50e6, 50e6, true) == ServoTrigger::none);
+  // A dip: 1 % below the peak is not yet one, just past it is; before any crack it is elastic.
+  CHECK(protocols::lateral_trigger(axial, lateral, 0.991 * 50e6, 50e6, true) == ServoTrigger::none);
+  CHECK(protocols::lateral_trigger(axial, lateral, 0.989 * 50e6, 50e6, true) == ServoTrigger::dip);
+  CHECK(protocols::lateral_trigger(axial, lateral, 0.9 * 50e6, 50e6, false) == ServoTrigger::none);
+  // Dilatancy: over the last five records the expansion grew by more than half the shortening
+  // (an apparent Poisson's ratio above 0.5), whatever the stress does.
+  lateral.back() = lateral[0] - 0.51 * (axial.back() - axial[0]);
+  CHECK(protocols::lateral_trigger(axial, lateral, 50e6, 50e6, true) == ServoTrigger::dilatancy);
+  lateral.back() = lateral[0] - 0.49 * (axial.back() - axial[0]);
+  CHECK(protocols::lateral_trigger(axial, lateral, 50e6, 50e6, true) == ServoTrigger::none);
+  // Fewer than six records: no dilatancy test yet.
+  const std::vector<double> a5(axial.begin() + 1, axial.end());
+  std::vector<double> l5(a5.size(), 0.0);
+  l5.back() = -a5.back();
+  CHECK(protocols::lateral_trigger(a5, l5, 50e6, 50e6, true) == ServoTrigger::none);
+}
+
+TEST_CASE(
+    "The lateral servo's switch: a take-over at a dip is handed back when the stress climbs "
+    "past the old peak; a take-over at dilatancy or at lateral_from holds",
+    "[protocols][fast]") {
+  using protocols::LateralSwitch;
+  using protocols::ServoTrigger;
+  // Records of an elastic rise (lateral strain 0.25 of the axial), stress 1 MPa per record.
+  std::vector<double> axial, lateral, stress;
+  double peak = 0;
+  auto record = [&](LateralSwitch& s, double sigma, double expansion_ratio = 0.25) {
+    const double a = axial.empty() ? 0.0 : axial.back() + 1e-4;
+    const double l = lateral.empty() ? 0.0 : lateral.back() - expansion_ratio * 1e-4;
+    axial.push_back(a);
+    lateral.push_back(l);
+    stress.push_back(sigma);
+    peak = std::max(peak, sigma);
+    return s.update(axial, lateral, sigma, peak, true);
+  };
+  auto reset = [&] {
+    axial.clear();
+    lateral.clear();
+    stress.clear();
+    peak = 0;
+  };
+  SECTION("a burst on the way up") {
+    LateralSwitch s(0.0);
+    for (int k = 1; k <= 10; ++k) CHECK_FALSE(record(s, k * 1e6));
+    CHECK(record(s, 9.8e6));  // a 2 % dip: the servo takes over
+    CHECK(s.trigger() == ServoTrigger::dip);
+    CHECK(record(s, 9.9e6));         // still below the old peak: held
+    CHECK(record(s, 10e6));          // at it: held
+    CHECK_FALSE(record(s, 10.5e6));  // past it: handed back
+    CHECK(s.handbacks() == 1);
+    CHECK(s.trigger() == ServoTrigger::none);
+    for (int k = 11; k <= 20; ++k) CHECK_FALSE(record(s, k * 1e6));
+    CHECK(record(s, 19.7e6));  // the real peak: taken over again and held as it falls
+    for (int k = 1; k <= 5; ++k) CHECK(record(s, (19.7 - k) * 1e6));
+    CHECK(s.handbacks() == 1);
+  }
+  reset();
+  SECTION("dilatancy holds past the peak") {
+    LateralSwitch s(0.0);
+    for (int k = 1; k <= 10; ++k) CHECK_FALSE(record(s, k * 1e6));
+    for (int k = 0; k < 4; ++k) record(s, (11 + k) * 1e6, 0.6);
+    CHECK(record(s, 15e6, 0.6));  // five records of apparent Poisson's ratio 0.6
+    CHECK(s.trigger() == ServoTrigger::dilatancy);
+    CHECK(record(s, 16e6));  // the stress still rises under the servo: held
+    CHECK(s.handbacks() == 0);
+  }
+  reset();
+  SECTION("lateral_from takes over at the first record at or above it, and holds") {
+    LateralSwitch s(5e6);
+    for (int k = 1; k <= 4; ++k) CHECK_FALSE(record(s, k * 1e6));
+    CHECK(record(s, 5e6));
+    CHECK(s.trigger() == ServoTrigger::stress);
+    CHECK(record(s, 4.9e6));
+    CHECK(record(s, 6e6));
+    CHECK(s.handbacks() == 0);
+  }
 }
