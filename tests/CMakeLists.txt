@@ -13,6 +13,7 @@ add_executable(gbm_tests
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
   engine/solver/test_contact_search.cpp
+  engine/solver/test_corrosion.cpp
   engine/monitor/test_gauges.cpp
   engine/monitor/test_cracks.cpp
   engine/monitor/test_derived.cpp
@@ -39,6 +40,7 @@ add_executable(gbm_tests
   kernels/test_contact_pass.cpp
   kernels/test_point_pass.cpp
   kernels/test_contact_law.cpp
+  kernels/test_corrosion.cpp
   kernels/test_grid_point.cpp
   kernels/test_proximity.cpp
   verification/test_elastic.cpp

@@ -1,0 +1,94 @@
+/// @file corrosion.cpp
+/// Stress corrosion over a model's sub-contacts: thresholds, rates, strength loss and the next
+/// failure (corrosion.hpp).
+
+#include "engine/solver/corrosion.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "engine/core/diagnostics.hpp"
+
+namespace gbm::solver {
+namespace {
+
+void check(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
+           const std::string& unit, const std::string& range, const std::string& message) {
+  if (ok) return;
+  std::ostringstream v;
+  v << value;
+  d.push_back(Diagnostic{"", 0, 0, key, v.str(), unit, range, message});
+}
+
+bool intact(const model::Model& m, std::uint32_t i) {
+  return m.contacts.state[i] == model::ContactState::intact;
+}
+
+}  // namespace
+
+Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(spec) {
+  std::vector<Diagnostic> d;
+  const kernels::CorrosionLaw& l = spec.law;
+  check(d, l.b1_tension >= 0 && std::isfinite(l.b1_tension), "corrosion.b1_tension", l.b1_tension,
+        "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
+  check(d, l.b1_shear >= 0 && std::isfinite(l.b1_shear), "corrosion.b1_shear", l.b1_shear,
+        "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
+  check(d, std::isfinite(l.b2_tension), "corrosion.b2_tension", l.b2_tension,
+        "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
+  check(d, std::isfinite(l.b2_shear), "corrosion.b2_shear", l.b2_shear, "inverse stress (1/Pa)",
+        "finite", "the exponent's factor must be a number");
+  check(d, spec.threshold_fraction >= 0 && spec.threshold_fraction <= 1,
+        "corrosion.threshold_fraction", spec.threshold_fraction, "dimensionless", ">= 0 and <= 1",
+        "the threshold is a fraction of the initial strength");
+  check(d, spec.threshold_tension >= 0 && std::isfinite(spec.threshold_tension),
+        "corrosion.threshold_tension", spec.threshold_tension, "pressure (Pa)", ">= 0",
+        "a threshold stress cannot be negative");
+  check(d, spec.threshold_shear >= 0 && std::isfinite(spec.threshold_shear),
+        "corrosion.threshold_shear", spec.threshold_shear, "pressure (Pa)", ">= 0",
+        "a threshold stress cannot be negative");
+  if (!d.empty()) throw InputError(std::move(d));
+  const std::size_t n = m.contacts.size();
+  s0_tension_.resize(n);
+  s0_shear_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s0_tension_[i] = spec.threshold_tension > 0
+                         ? spec.threshold_tension
+                         : spec.threshold_fraction * m.contacts.tensile_strength0[i];
+    s0_shear_[i] = spec.threshold_shear > 0 ? spec.threshold_shear
+                                            : spec.threshold_fraction * m.contacts.cohesion0[i];
+  }
+}
+
+kernels::ReactionStress Corrosion::stress(const model::Model& m, std::uint32_t i) const {
+  const auto& c = m.contacts;
+  const double shear = std::sqrt(c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]);
+  return kernels::reaction_stress(c.sn[i], shear, c.tan_friction[i]);
+}
+
+void Corrosion::rates(const model::Model& m, std::span<double> rate) const {
+  const auto n = static_cast<std::uint32_t>(m.contacts.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    rate[i] = intact(m, i)
+                  ? kernels::degradation_rate(spec_.law, stress(m, i), s0_tension_[i], s0_shear_[i])
+                  : 0.0;
+  }
+}
+
+void Corrosion::apply(model::Model& m, std::span<const double> rate, double dt) {
+  kernels::corrode(m.contacts.tensile_strength, m.contacts.cohesion, rate, dt);
+}
+
+NextFailure Corrosion::next_failure(const model::Model& m, std::span<const double> rate) const {
+  NextFailure next;
+  const auto n = static_cast<std::uint32_t>(m.contacts.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!intact(m, i) || !(rate[i] > 0.0)) continue;
+    const double t = kernels::time_to_failure(stress(m, i), m.contacts.tensile_strength[i],
+                                              m.contacts.cohesion[i], rate[i]);
+    if (t < next.time) next = {i, t};
+  }
+  return next;
+}
+
+}  // namespace gbm::solver

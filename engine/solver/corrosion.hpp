@@ -1,0 +1,64 @@
+#pragma once
+/// @file corrosion.hpp
+/// Stress corrosion over a model's sub-contacts (docs/corrosion.md): the degradation law of
+/// kernels/corrosion.hpp applied to every intact sub-contact from the stresses the model holds.
+/// The time integrators (adaptive and event) are built on these three operations: the rates from
+/// the last equilibrium's stresses, the strengths lowered over a step of real time, and the
+/// earliest time at which a falling strength meets its stress.
+///
+/// Only intact (bonded) sub-contacts corrode; broken and unbonded ones have no strength to lose
+/// and get rate 0. The thresholds are fixed per sub-contact when the Corrosion is made: a
+/// fraction of its initial strength in each mode (T0 for tension, c0 for shear), or absolute
+/// stresses.
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "engine/model/model.hpp"
+#include "kernels/corrosion.hpp"
+
+namespace gbm::solver {
+
+struct CorrosionSpec {
+  kernels::CorrosionLaw law;
+  /// Threshold s0 of each mode as a fraction of the sub-contact's initial strength in that mode
+  /// (the paper's 0.4), used where the absolute threshold below is 0.
+  double threshold_fraction = 0.4;
+  double threshold_tension = 0.0;  ///< absolute s0 in tension (Pa); 0: threshold_fraction x T0
+  double threshold_shear = 0.0;    ///< absolute s0 in shear (Pa); 0: threshold_fraction x c0
+};
+
+/// The earliest failure by corrosion: which sub-contact, and after how long (s).
+struct NextFailure {
+  std::uint32_t sub_contact = model::invalid_id;  ///< invalid_id: none is corroding
+  double time = std::numeric_limits<double>::infinity();
+};
+
+class Corrosion {
+ public:
+  /// Fixes the thresholds from the model's initial strengths. @throws InputError for a negative
+  /// B1, a non-finite B2 or threshold, or a fraction outside [0, 1], naming the key.
+  Corrosion(const model::Model& m, const CorrosionSpec& spec);
+
+  /// v_D (Pa/s) of every sub-contact from the model's current stresses; 0 where not intact.
+  /// `rate` has one entry per sub-contact.
+  void rates(const model::Model& m, std::span<double> rate) const;
+  /// Lowers T and c of every sub-contact by rate x dt (never below 0).
+  static void apply(model::Model& m, std::span<const double> rate, double dt);
+  /// The intact sub-contact whose falling strength meets its stress first, at these rates; ties
+  /// go to the lowest id.
+  NextFailure next_failure(const model::Model& m, std::span<const double> rate) const;
+
+  double threshold_tension(std::uint32_t i) const { return s0_tension_[i]; }
+  double threshold_shear(std::uint32_t i) const { return s0_shear_[i]; }
+  const CorrosionSpec& spec() const { return spec_; }
+
+ private:
+  kernels::ReactionStress stress(const model::Model& m, std::uint32_t i) const;
+  CorrosionSpec spec_;
+  std::vector<double> s0_tension_, s0_shear_;
+};
+
+}  // namespace gbm::solver
