@@ -82,6 +82,7 @@ class FolderObserver : public protocols::Observer {
       rows.sub_contact.push_back(c.sub_contact);
       rows.cycle.push_back(c.cycle);
       rows.time.push_back(c.time);
+      rows.real_time.push_back(c.real_time);
       rows.mode.push_back(static_cast<std::uint8_t>(c.mode));
       rows.x.push_back(c.position[0]);
       rows.y.push_back(c.position[1]);

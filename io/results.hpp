@@ -11,7 +11,8 @@
 ///   length (one entry per record), in the column order of the constructor (attribute `order` on
 ///   /series lists the names comma-separated).
 /// - /cracks/: extendible 1-D datasets, one entry per broken sub-contact, in the order they broke:
-///   `sub_contact` (uint32), `cycle` (int64), `time` (float64, s), `mode` (uint8: 1 = tension,
+///   `sub_contact` (uint32), `cycle` (int64), `time` (float64, s: mechanical), `real_time`
+///   (float64, s: the creep clock, 0 in a test without one), `mode` (uint8: 1 = tension,
 ///   2 = shear), `x`, `y`, `z` (float64, m: the crack centre when it broke), `nx`, `ny`, `nz`
 ///   (unit normal), `area` (float64, m2), `axial_strain` (float64: the test's strain when it
 ///   broke).
@@ -48,6 +49,7 @@ struct CrackRows {
   std::vector<std::uint32_t> sub_contact;
   std::vector<std::int64_t> cycle;
   std::vector<double> time;
+  std::vector<double> real_time;
   std::vector<std::uint8_t> mode;
   std::vector<double> x, y, z;
   std::vector<double> nx, ny, nz;

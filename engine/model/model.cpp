@@ -39,7 +39,7 @@ bool Model::consistent() const {
   if (!same_length(c.size(), c.a, c.b0, c.b1, c.b2, c.w0, c.w1, c.w2, c.area, c.nx, c.ny, c.nz,
                    c.sn, c.tx, c.ty, c.tz, c.gap, c.tensile_strength, c.cohesion, c.tan_friction,
                    c.tan_residual, c.tensile_strength0, c.cohesion0, c.state, c.failure_cycle,
-                   c.failure_time, c.face)) {
+                   c.failure_time, c.failure_real_time, c.face)) {
     return false;
   }
   const auto& cf = contact_faces;
@@ -105,9 +105,26 @@ std::size_t Model::bytes() const {
     b += bytes_of(*v);
   for (const auto* v : {&z.n0, &z.n1, &z.n2, &z.n3, &z.grain}) b += bytes_of(*v);
   const auto& c = contacts;
-  for (const auto* v : {&c.w0, &c.w1, &c.w2, &c.area, &c.nx, &c.ny, &c.nz, &c.sn, &c.tx, &c.ty,
-                        &c.tz, &c.gap, &c.tensile_strength, &c.cohesion, &c.tan_friction,
-                        &c.tan_residual, &c.tensile_strength0, &c.cohesion0, &c.failure_time}) {
+  for (const auto* v : {&c.w0,
+                        &c.w1,
+                        &c.w2,
+                        &c.area,
+                        &c.nx,
+                        &c.ny,
+                        &c.nz,
+                        &c.sn,
+                        &c.tx,
+                        &c.ty,
+                        &c.tz,
+                        &c.gap,
+                        &c.tensile_strength,
+                        &c.cohesion,
+                        &c.tan_friction,
+                        &c.tan_residual,
+                        &c.tensile_strength0,
+                        &c.cohesion0,
+                        &c.failure_time,
+                        &c.failure_real_time}) {
     b += bytes_of(*v);
   }
   for (const auto* v : {&c.a, &c.b0, &c.b1, &c.b2, &c.face}) b += bytes_of(*v);
@@ -226,6 +243,7 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
   c.state.assign(nc, ContactState::intact);
   c.failure_cycle.assign(nc, -1);
   c.failure_time.assign(nc, std::nan(""));
+  c.failure_real_time.assign(nc, std::nan(""));
   auto& cf = m.contact_faces;
   cf.contact_offsets = mesh.pair_offsets;
   cf.triangle_offsets.push_back(0);

@@ -76,7 +76,10 @@ struct SubContactStore {
   std::vector<ContactState> state;
   std::vector<std::int64_t> failure_cycle;  ///< cycle of failure, -1 while intact
   std::vector<double> failure_time;         ///< model time of failure (s), NaN while intact
-  std::vector<std::uint32_t> face;          ///< tessellation face, invalid_id for search-made ones
+  /// Real (corrosion) time of failure (s), the clock of a creep test apart from the mechanical
+  /// time of the relaxations (Solver::set_real_time); 0 in a test without one; NaN while intact.
+  std::vector<double> failure_real_time;
+  std::vector<std::uint32_t> face;  ///< tessellation face, invalid_id for search-made ones
   std::size_t size() const { return a.size(); }
 };
 

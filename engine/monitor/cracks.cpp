@@ -25,6 +25,7 @@ std::size_t CrackCatalogue::update(const model::Model& m, double axial_strain) {
     k.sub_contact = static_cast<std::uint32_t>(i);
     k.cycle = c.failure_cycle[i];
     k.time = c.failure_time[i];
+    k.real_time = c.failure_real_time[i];
     k.mode = c.state[i];
     k.position = contact_midpoint(m, i);
     k.normal = m.contact_normal(i);

@@ -20,7 +20,8 @@ namespace gbm::monitor {
 struct Crack {
   std::uint32_t sub_contact = 0;
   std::int64_t cycle = 0;
-  double time = 0;
+  double time = 0;       ///< mechanical time (s)
+  double real_time = 0;  ///< real (corrosion) time (s); 0 in a test without a creep clock
   model::ContactState mode = model::ContactState::broken_tension;
   std::array<double, 3> position{};  ///< (m)
   std::array<double, 3> normal{};    ///< unit normal, A to B

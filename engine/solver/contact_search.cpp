@@ -70,6 +70,7 @@ void for_each_column(model::SubContactStore& c, Visit&& visit) {
   visit(c.state);
   visit(c.failure_cycle);
   visit(c.failure_time);
+  visit(c.failure_real_time);
   visit(c.face);
 }
 
@@ -305,6 +306,7 @@ SearchResult ContactSearch::search(model::Model& m) {
       c.state.push_back(model::ContactState::unbonded);
       c.failure_cycle.push_back(-1);
       c.failure_time.push_back(std::nan(""));
+      c.failure_real_time.push_back(std::nan(""));
       c.face.push_back(model::invalid_id);
       ++result.created;
     }

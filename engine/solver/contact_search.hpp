@@ -47,7 +47,7 @@
 ///   sub-contact has, and faces of the grain turned away add nothing (one third of every
 ///   triangle around a polyhedron corner would count all faces meeting there), sn = ts = 0, T = c =
 ///   T0 = c0 = 0, tan_friction = tan_residual = tan(material residual friction), state unbonded,
-///   failure_cycle -1, failure_time NaN, face invalid_id.
+///   failure_cycle -1, failure_time and failure_real_time NaN, face invalid_id.
 /// - Retirement (done before the new sub-contacts are made, so a retired one never blocks a new
 ///   one): a sub-contact that is not intact (Retirement::not_intact; Retirement::search_made
 ///   limits this to face == invalid_id), whose normal stress is exactly 0 and whose gap

@@ -73,6 +73,7 @@ struct Solver::Impl {
   std::vector<BoundaryCondition> conditions;
   double dt = 1.0;
   double time = 0.0;
+  double real_time = 0.0;  // the creep clock (set_real_time)
   long cycle = 0;
   double max_ratio = 0.0;
   double mean_ratio = 0.0;
@@ -947,9 +948,10 @@ void Solver::Impl::check_stage() {
           contact_event[i] == static_cast<std::uint8_t>(kernels::ContactEvent::broke_tension)
               ? model::ContactState::broken_tension
               : model::ContactState::broken_shear;
-      failures.push_back({static_cast<std::uint32_t>(i), cycle, time, mode});
+      failures.push_back({static_cast<std::uint32_t>(i), cycle, time, real_time, mode});
       m.contacts.failure_cycle[i] = cycle;
       m.contacts.failure_time[i] = time;
+      m.contacts.failure_real_time[i] = real_time;
     }
   }
 }
@@ -1037,6 +1039,19 @@ double Solver::time_step() const {
 }
 double Solver::time() const {
   return impl_->time;
+}
+double Solver::real_time() const {
+  return impl_->real_time;
+}
+void Solver::set_real_time(double t) {
+  if (!std::isfinite(t) || t < impl_->real_time) {
+    std::ostringstream v, now;
+    v << t;
+    now << impl_->real_time;
+    throw InputError(Diagnostic{"", 0, 0, "real_time", v.str(), "time (s)", ">= " + now.str(),
+                                "the real-time clock does not run back"});
+  }
+  impl_->real_time = t;
 }
 long Solver::cycles() const {
   return impl_->cycle;

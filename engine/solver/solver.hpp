@@ -57,7 +57,8 @@ struct SolveResult {
 struct Failure {
   std::uint32_t sub_contact = 0;
   long cycle = 0;
-  double time = 0;
+  double time = 0;       ///< mechanical time (s)
+  double real_time = 0;  ///< real (corrosion) time (s): Solver::real_time() when it failed
   model::ContactState mode = model::ContactState::broken_tension;
 };
 
@@ -100,7 +101,14 @@ class Solver {
   /// with: 4 (worst case) or the measured value with its margin (Settings::mass_bound).
   double eigenvalue_bound() const;
   double time_step() const;
+  /// Mechanical time: the sum of the time steps cycled (s; one per cycle in quasi-static mode).
   double time() const;
+  /// Real time: the clock of a creep test, apart from the mechanical time of the cycles that
+  /// relax the model; set by the time integrator, 0 until then. Every failure carries both.
+  double real_time() const;
+  /// Sets the real time (s). @throws InputError for a non-finite value or one below the current
+  /// real time (the clock does not run back).
+  void set_real_time(double t);
   long cycles() const;
   double max_ratio() const;
   double mean_ratio() const;

@@ -257,6 +257,7 @@ TEST_CASE("results: records survive a process that ends without closing", "[io][
       c.sub_contact = {7};
       c.cycle = {99};
       c.time = {1.5};
+      c.real_time = {0.0};
       c.mode = {2};
       c.x = c.y = c.z = {0.25};
       c.nx = c.ny = {0.0};
@@ -306,6 +307,7 @@ CrackRows cracks(std::size_t first, std::size_t n) {
     r.sub_contact.push_back(static_cast<std::uint32_t>(4000000000u + k));
     r.cycle.push_back((std::int64_t{1} << 40) + static_cast<std::int64_t>(k));
     r.time.push_back(0.001 * d);
+    r.real_time.push_back(1e4 + d);
     r.mode.push_back(static_cast<std::uint8_t>(1 + k % 2));
     r.x.push_back(1 + d);
     r.y.push_back(2 + d);
@@ -346,6 +348,7 @@ TEST_CASE("results: crack batches are appended in order", "[io][results][fast]")
       {"sub_contact", as_doubles(expected.sub_contact), "", H5T_INTEGER, 4, false},
       {"cycle", as_doubles(expected.cycle), "", H5T_INTEGER, 8, true},
       {"time", expected.time, "s", H5T_FLOAT, 8, false},
+      {"real_time", expected.real_time, "s", H5T_FLOAT, 8, false},
       {"mode", as_doubles(expected.mode), "", H5T_INTEGER, 1, false},
       {"x", expected.x, "m", H5T_FLOAT, 8, false},
       {"y", expected.y, "m", H5T_FLOAT, 8, false},

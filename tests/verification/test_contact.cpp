@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/diagnostics.hpp"
 #include "engine/geometry/specimen.hpp"
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
@@ -82,6 +83,11 @@ TEST_CASE("Two bonded cubes in tension break at the tensile strength",
       {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
       {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, 0.0}};
   solver::Solver s(m, solver::Settings{}, conditions);
+  // The real-time clock of a creep test runs apart from the cycles: every failure carries it.
+  CHECK(s.real_time() == 0.0);
+  s.set_real_time(1234.5);
+  CHECK_THROWS_AS(s.set_real_time(1000.0), InputError);  // it does not run back
+  CHECK_THROWS_AS(s.set_real_time(std::nan("")), InputError);
   double peak = 0.0, previous = 0.0, largest_step = 0.0;
   long peak_cycle = 0;
   const double velocity = 1.0e-9;
@@ -115,6 +121,8 @@ TEST_CASE("Two bonded cubes in tension break at the tensile strength",
     CHECK(f.cycle >= peak_cycle);
     CHECK(f.cycle <= peak_cycle + 100);
     CHECK(f.time == Approx(static_cast<double>(f.cycle)));  // dt = 1 in quasi-static mode
+    CHECK(f.real_time == 1234.5);
+    CHECK(m.contacts.failure_real_time[f.sub_contact] == 1234.5);
     ++seen[f.sub_contact];
     CHECK(m.contacts.failure_cycle[f.sub_contact] == f.cycle);
     CHECK(m.contacts.state[f.sub_contact] == model::ContactState::broken_tension);

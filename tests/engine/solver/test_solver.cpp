@@ -141,7 +141,7 @@ TEST_CASE("Cycling is bit-identical for the serial executor, 1, 2 and 3 threads"
     Eigen::Vector3d top = Eigen::Vector3d::Zero();
   };
   auto run = [](bool serial, int threads) {
-    Run r{small_model(300)};
+    Run r{small_model(300), {}, 0, Eigen::Vector3d::Zero()};
     solver::Settings settings;
     settings.serial = serial;
     settings.threads = threads;
