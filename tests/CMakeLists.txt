@@ -45,6 +45,7 @@ add_executable(gbm_tests
   kernels/test_proximity.cpp
   verification/test_elastic.cpp
   verification/test_contact.cpp
+  verification/test_creep.cpp
   regression/test_small_scenes.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor

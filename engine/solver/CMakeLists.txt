@@ -1,4 +1,4 @@
 # The mechanical cycle as a oneTBB flow graph (and a serial executor). The only target that uses TBB.
-add_library(gbm_solver solver.cpp step_graph.cpp contact_search.cpp corrosion.cpp)
+add_library(gbm_solver solver.cpp step_graph.cpp contact_search.cpp corrosion.cpp creep.cpp)
 target_include_directories(gbm_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gbm_solver PUBLIC gbm_model gbm_kernels PRIVATE TBB::tbb)

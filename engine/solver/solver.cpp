@@ -1068,6 +1068,37 @@ double Solver::mean_ratio() const {
 const std::vector<Failure>& Solver::failures() const {
   return impl_->failures;
 }
+void Solver::break_sub_contact(std::uint32_t i, model::ContactState mode) {
+  auto& c = impl_->m.contacts;
+  if (i >= c.size() || c.state[i] != model::ContactState::intact ||
+      (mode != model::ContactState::broken_tension && mode != model::ContactState::broken_shear)) {
+    throw InputError(Diagnostic{"", 0, 0, "sub_contact", std::to_string(i), "",
+                                "an intact sub-contact, broken in tension or shear",
+                                "only an intact sub-contact can be broken"});
+  }
+  // As the contact law breaks one (kernels/contact_law.hpp).
+  c.state[i] = mode;
+  c.tensile_strength[i] = 0.0;
+  c.cohesion[i] = 0.0;
+  c.tan_friction[i] = c.tan_residual[i];
+  if (mode == model::ContactState::broken_tension || c.sn[i] < 0) {
+    c.sn[i] = 0.0;
+    c.tx[i] = c.ty[i] = c.tz[i] = 0.0;
+  } else {
+    const double t = std::sqrt(c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]);
+    const double limit = c.sn[i] * c.tan_friction[i];
+    if (t > limit) {
+      const double f = limit / t;
+      c.tx[i] *= f;
+      c.ty[i] *= f;
+      c.tz[i] *= f;
+    }
+  }
+  impl_->failures.push_back({i, impl_->cycle, impl_->time, impl_->real_time, mode});
+  c.failure_cycle[i] = impl_->cycle;
+  c.failure_time[i] = impl_->time;
+  c.failure_real_time[i] = impl_->real_time;
+}
 std::string Solver::graph_dot() const {
   return impl_->graph->dot();
 }

@@ -128,6 +128,12 @@ class Solver {
   long contact_searches() const;
   /// Failures so far, in the order they happened (within a cycle, by sub-contact id).
   const std::vector<Failure>& failures() const;
+  /// Breaks an intact sub-contact in `mode` (broken_tension or broken_shear) now, as the contact
+  /// law would (T = c = 0, residual friction; an open crack carries nothing, a closed one at most
+  /// its residual friction), and records the failure at the current cycle, time and real time.
+  /// The event creep integrator breaks the sub-contact whose strength meets its stress this way.
+  /// @throws InputError for an id out of range, a sub-contact not intact, or another mode.
+  void break_sub_contact(std::uint32_t i, model::ContactState mode);
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.
   void set_velocity(geometry::Boundary tag, int component, double velocity);
   /// Drives one velocity component of one grid point from the next cycle on, whatever its tags:
