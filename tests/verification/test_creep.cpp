@@ -197,3 +197,43 @@ TEST_CASE("Creep settings out of range are refused by key", "[verification][cree
   cs.window = -1;
   refused(cs, "creep.window");
 }
+
+TEST_CASE("Adaptive creep capped per step converges on the event time as the cap tightens",
+          "[verification][creep][fast]") {
+  auto adaptive = [](double max_loss) {
+    Pulled p(1);
+    solver::Solver s(p.m, p.settings, p.conditions);
+    p.pull(s, 0.6);
+    const solver::Corrosion corrosion(p.m, {law});
+    solver::CreepSettings cs;
+    cs.max_loss = max_loss;
+    solver::Creep creep(s, p.m, corrosion, cs);
+    int steps = 0;
+    while (s.failures().empty() && steps < 5000) {
+      creep.step();
+      ++steps;
+    }
+    REQUIRE_FALSE(s.failures().empty());
+    return std::make_pair(s.failures().front().real_time, steps);
+  };
+  Pulled p(1);
+  solver::Solver s(p.m, p.settings, p.conditions);
+  p.pull(s, 0.6);
+  const solver::Corrosion corrosion(p.m, {law});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::event;
+  const double exact = solver::Creep(s, p.m, corrosion, cs).step().dt;
+  double previous_error = HUGE_VAL;
+  for (const double cap : {0.1, 0.03, 0.01}) {
+    const auto [t, steps] = adaptive(cap);
+    const double error = t / exact - 1;
+    INFO("max_loss " << cap << ": failed at " << t << " s (" << error * 100 << " %) in " << steps
+                     << " steps; event " << exact << " s");
+    // Late by at most one step, and a step loses at most `cap` of the strength T.
+    CHECK(error >= -1e-9);
+    CHECK(t - exact <=
+          cap * p.strength / (law.b1_tension * std::exp(law.b2_tension * 0.6 * p.strength)) * 1.05);
+    CHECK(error <= previous_error);
+    previous_error = error;
+  }
+}
