@@ -11,15 +11,16 @@
 #include "engine/core/diagnostics.hpp"
 
 namespace gbm::solver {
-namespace {
 
-void check(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
-           const std::string& unit, const std::string& range, const std::string& message) {
+void check_setting(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
+                   const std::string& unit, const std::string& range, const std::string& message) {
   if (ok) return;
   std::ostringstream v;
   v << value;
   d.push_back(Diagnostic{"", 0, 0, key, v.str(), unit, range, message});
 }
+
+namespace {
 
 bool intact(const model::Model& m, std::uint32_t i) {
   return m.contacts.state[i] == model::ContactState::intact;
@@ -30,23 +31,24 @@ bool intact(const model::Model& m, std::uint32_t i) {
 Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(spec) {
   std::vector<Diagnostic> d;
   const kernels::CorrosionLaw& l = spec.law;
-  check(d, l.b1_tension >= 0 && std::isfinite(l.b1_tension), "corrosion.b1_tension", l.b1_tension,
-        "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
-  check(d, l.b1_shear >= 0 && std::isfinite(l.b1_shear), "corrosion.b1_shear", l.b1_shear,
-        "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
-  check(d, std::isfinite(l.b2_tension), "corrosion.b2_tension", l.b2_tension,
-        "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
-  check(d, std::isfinite(l.b2_shear), "corrosion.b2_shear", l.b2_shear, "inverse stress (1/Pa)",
-        "finite", "the exponent's factor must be a number");
-  check(d, spec.threshold_fraction >= 0 && spec.threshold_fraction <= 1,
-        "corrosion.threshold_fraction", spec.threshold_fraction, "dimensionless", ">= 0 and <= 1",
-        "the threshold is a fraction of the initial strength");
-  check(d, spec.threshold_tension >= 0 && std::isfinite(spec.threshold_tension),
-        "corrosion.threshold_tension", spec.threshold_tension, "pressure (Pa)", ">= 0",
-        "a threshold stress cannot be negative");
-  check(d, spec.threshold_shear >= 0 && std::isfinite(spec.threshold_shear),
-        "corrosion.threshold_shear", spec.threshold_shear, "pressure (Pa)", ">= 0",
-        "a threshold stress cannot be negative");
+  check_setting(d, l.b1_tension >= 0 && std::isfinite(l.b1_tension), "corrosion.b1_tension",
+                l.b1_tension, "stress rate (Pa/s)", ">= 0",
+                "a degradation rate cannot be negative");
+  check_setting(d, l.b1_shear >= 0 && std::isfinite(l.b1_shear), "corrosion.b1_shear", l.b1_shear,
+                "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
+  check_setting(d, std::isfinite(l.b2_tension), "corrosion.b2_tension", l.b2_tension,
+                "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
+  check_setting(d, std::isfinite(l.b2_shear), "corrosion.b2_shear", l.b2_shear,
+                "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
+  check_setting(d, spec.threshold_fraction >= 0 && spec.threshold_fraction <= 1,
+                "corrosion.threshold_fraction", spec.threshold_fraction, "dimensionless",
+                ">= 0 and <= 1", "the threshold is a fraction of the initial strength");
+  check_setting(d, spec.threshold_tension >= 0 && std::isfinite(spec.threshold_tension),
+                "corrosion.threshold_tension", spec.threshold_tension, "pressure (Pa)", ">= 0",
+                "a threshold stress cannot be negative");
+  check_setting(d, spec.threshold_shear >= 0 && std::isfinite(spec.threshold_shear),
+                "corrosion.threshold_shear", spec.threshold_shear, "pressure (Pa)", ">= 0",
+                "a threshold stress cannot be negative");
   if (!d.empty()) throw InputError(std::move(d));
   const std::size_t n = m.contacts.size();
   s0_tension_.resize(n);
@@ -60,7 +62,7 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
   }
 }
 
-kernels::ReactionStress Corrosion::stress(const model::Model& m, std::uint32_t i) const {
+kernels::ReactionStress Corrosion::reaction(const model::Model& m, std::size_t i) {
   const auto& c = m.contacts;
   const double shear = std::sqrt(c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]);
   return kernels::reaction_stress(c.sn[i], shear, c.tan_friction[i]);
@@ -69,9 +71,9 @@ kernels::ReactionStress Corrosion::stress(const model::Model& m, std::uint32_t i
 void Corrosion::rates(const model::Model& m, std::span<double> rate) const {
   const auto n = static_cast<std::uint32_t>(m.contacts.size());
   for (std::uint32_t i = 0; i < n; ++i) {
-    rate[i] = intact(m, i)
-                  ? kernels::degradation_rate(spec_.law, stress(m, i), s0_tension_[i], s0_shear_[i])
-                  : 0.0;
+    rate[i] = intact(m, i) ? kernels::degradation_rate(spec_.law, reaction(m, i), s0_tension_[i],
+                                                       s0_shear_[i])
+                           : 0.0;
   }
 }
 
@@ -79,15 +81,23 @@ void Corrosion::apply(model::Model& m, std::span<const double> rate, double dt) 
   kernels::corrode(m.contacts.tensile_strength, m.contacts.cohesion, rate, dt);
 }
 
-NextFailure Corrosion::next_failure(const model::Model& m, std::span<const double> rate) const {
-  NextFailure next;
-  const auto n = static_cast<std::uint32_t>(m.contacts.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (!intact(m, i) || !(rate[i] > 0.0)) continue;
-    const double t = kernels::time_to_failure(stress(m, i), m.contacts.tensile_strength[i],
-                                              m.contacts.cohesion[i], rate[i]);
-    if (t < next.time) next = {i, t};
+void Corrosion::failure_times(const model::Model& m, std::span<const double> rate,
+                              std::span<double> time) const {
+  const auto& c = m.contacts;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    time[i] = intact(m, static_cast<std::uint32_t>(i)) && rate[i] > 0.0
+                  ? kernels::time_to_failure(reaction(m, i), c.tensile_strength[i], c.cohesion[i],
+                                             rate[i])
+                  : std::numeric_limits<double>::infinity();
   }
+}
+
+NextFailure Corrosion::next_failure(const model::Model& m, std::span<const double> rate) const {
+  std::vector<double> time(m.contacts.size());
+  failure_times(m, rate, time);
+  NextFailure next;
+  for (std::size_t i = 0; i < time.size(); ++i)
+    if (time[i] < next.time) next = {static_cast<std::uint32_t>(i), time[i]};
   return next;
 }
 

@@ -14,12 +14,20 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "engine/core/diagnostics.hpp"
 
 #include "engine/model/model.hpp"
 #include "kernels/corrosion.hpp"
 
 namespace gbm::solver {
+
+/// Adds a Diagnostic for a setting `key` (value printed as written by <<) unless `ok`: the check
+/// of the corrosion and creep settings.
+void check_setting(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
+                   const std::string& unit, const std::string& range, const std::string& message);
 
 struct CorrosionSpec {
   kernels::CorrosionLaw law;
@@ -47,16 +55,22 @@ class Corrosion {
   void rates(const model::Model& m, std::span<double> rate) const;
   /// Lowers T and c of every sub-contact by rate x dt (never below 0).
   static void apply(model::Model& m, std::span<const double> rate, double dt);
+  /// The time (s) after which each sub-contact's falling strengths meet its stresses at these
+  /// rates (kernels::time_to_failure); infinite where it is not intact or does not corrode.
+  void failure_times(const model::Model& m, std::span<const double> rate,
+                     std::span<double> time) const;
   /// The intact sub-contact whose falling strength meets its stress first, at these rates; ties
   /// go to the lowest id.
   NextFailure next_failure(const model::Model& m, std::span<const double> rate) const;
+
+  /// The reaction-site stresses of sub-contact i from the model's held stresses.
+  static kernels::ReactionStress reaction(const model::Model& m, std::size_t i);
 
   double threshold_tension(std::uint32_t i) const { return s0_tension_[i]; }
   double threshold_shear(std::uint32_t i) const { return s0_shear_[i]; }
   const CorrosionSpec& spec() const { return spec_; }
 
  private:
-  kernels::ReactionStress stress(const model::Model& m, std::uint32_t i) const;
   CorrosionSpec spec_;
   std::vector<double> s0_tension_, s0_shear_;
 };

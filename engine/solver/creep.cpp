@@ -14,24 +14,10 @@
 namespace gbm::solver {
 namespace {
 
-void check(std::vector<Diagnostic>& d, bool ok, const std::string& key, double value,
-           const std::string& unit, const std::string& range, const std::string& message) {
-  if (ok) return;
-  std::ostringstream v;
-  v << value;
-  d.push_back(Diagnostic{"", 0, 0, key, v.str(), unit, range, message});
-}
-
-kernels::ReactionStress reaction(const model::Model& m, std::size_t i) {
-  const auto& c = m.contacts;
-  const double shear = std::sqrt(c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]);
-  return kernels::reaction_stress(c.sn[i], shear, c.tan_friction[i]);
-}
-
 /// The mode in which a sub-contact whose strengths fall at the same rate meets its stress first:
 /// the one with the smaller margin.
 model::ContactState failing_mode(const model::Model& m, std::size_t i) {
-  const kernels::ReactionStress s = reaction(m, i);
+  const kernels::ReactionStress s = Corrosion::reaction(m, i);
   const auto& c = m.contacts;
   const double tension_margin = s.tension > 0 ? c.tensile_strength[i] - s.tension : HUGE_VAL;
   const double shear_margin = s.shear > 0 ? c.cohesion[i] - s.shear : HUGE_VAL;
@@ -48,30 +34,34 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
       corrosion_(corrosion),
       settings_(settings),
       dt_(settings.first_step),
-      rate_(m.contacts.size(), 0.0) {
+      rate_(m.contacts.size(), 0.0),
+      time_(m.contacts.size(), 0.0) {
   std::vector<Diagnostic> d;
   const CreepSettings& s = settings;
-  check(d, s.min_step > 0 && std::isfinite(s.min_step), "creep.min_step", s.min_step, "time (s)",
-        "> 0", "the shortest creep step must be positive");
-  check(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "creep.max_step", s.max_step,
-        "time (s)", ">= creep.min_step", "the longest creep step must not be below the shortest");
-  check(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "creep.first_step",
-        s.first_step, "time (s)", ">= creep.min_step and <= creep.max_step",
-        "the first creep step must lie between the bounds");
-  check(d, s.shrink > 0 && s.shrink < 1, "creep.shrink", s.shrink, "dimensionless", "> 0 and < 1",
-        "the step must shrink when out of balance");
-  check(d, s.grow > 1 && std::isfinite(s.grow), "creep.grow", s.grow, "dimensionless", "> 1",
-        "the step must grow when in balance");
-  check(d, s.ratio_threshold > 0 && s.ratio_threshold < 1, "creep.ratio_threshold",
-        s.ratio_threshold, "dimensionless", "> 0 and < 1", "Eq. 9's ratio is a fraction");
-  check(d, s.max_loss >= 0 && s.max_loss < 1, "creep.max_loss", s.max_loss, "dimensionless",
-        ">= 0 and < 1", "0 turns the cap off; 1 would allow the whole strength in one step");
-  check(d, s.window >= 0 && s.window <= 10, "creep.window", s.window, "dimensionless",
-        ">= 0 and <= 10", "the window is relative to the time of the next failure");
-  check(d, s.relax_ratio > 0 && s.relax_ratio < 1, "creep.relax_ratio", s.relax_ratio,
-        "dimensionless", "> 0 and < 1", "the relaxation's ratio target is a fraction");
-  check(d, s.relax_cycles >= 2, "creep.relax_cycles", static_cast<double>(s.relax_cycles), "cycles",
-        ">= 2", "a relaxation needs a cycle to meet the new strengths and one to measure");
+  check_setting(d, s.min_step > 0 && std::isfinite(s.min_step), "creep.min_step", s.min_step,
+                "time (s)", "> 0", "the shortest creep step must be positive");
+  check_setting(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "creep.max_step",
+                s.max_step, "time (s)", ">= creep.min_step",
+                "the longest creep step must not be below the shortest");
+  check_setting(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "creep.first_step",
+                s.first_step, "time (s)", ">= creep.min_step and <= creep.max_step",
+                "the first creep step must lie between the bounds");
+  check_setting(d, s.shrink > 0 && s.shrink < 1, "creep.shrink", s.shrink, "dimensionless",
+                "> 0 and < 1", "the step must shrink when out of balance");
+  check_setting(d, s.grow > 1 && std::isfinite(s.grow), "creep.grow", s.grow, "dimensionless",
+                "> 1", "the step must grow when in balance");
+  check_setting(d, s.ratio_threshold > 0 && s.ratio_threshold < 1, "creep.ratio_threshold",
+                s.ratio_threshold, "dimensionless", "> 0 and < 1", "Eq. 9's ratio is a fraction");
+  check_setting(d, s.max_loss >= 0 && s.max_loss < 1, "creep.max_loss", s.max_loss, "dimensionless",
+                ">= 0 and < 1",
+                "0 turns the cap off; 1 would allow the whole strength in one step");
+  check_setting(d, s.window >= 0 && s.window <= 10, "creep.window", s.window, "dimensionless",
+                ">= 0 and <= 10", "the window is relative to the time of the next failure");
+  check_setting(d, s.relax_ratio > 0 && s.relax_ratio < 1, "creep.relax_ratio", s.relax_ratio,
+                "dimensionless", "> 0 and < 1", "the relaxation's ratio target is a fraction");
+  check_setting(d, s.relax_cycles >= 2, "creep.relax_cycles", static_cast<double>(s.relax_cycles),
+                "cycles", ">= 2",
+                "a relaxation needs a cycle to meet the new strengths and one to measure");
   if (!d.empty()) throw InputError(std::move(d));
 }
 
@@ -94,24 +84,21 @@ CreepStep Creep::step() {
   corrosion_.rates(m_, rate_);
   s.corroding = std::any_of(rate_.begin(), rate_.end(), [](double r) { return r > 0.0; });
   if (settings_.integrator == CreepIntegrator::event) {
-    const NextFailure next = corrosion_.next_failure(m_, rate_);
-    if (next.sub_contact == model::invalid_id) {
+    corrosion_.failure_times(m_, rate_, time_);
+    const auto first = std::min_element(time_.begin(), time_.end());
+    if (first == time_.end() || std::isinf(*first)) {
       s.dt = std::numeric_limits<double>::infinity();
       s.real_time = solver_.real_time();
       s.corroding = false;
       return s;
     }
-    s.dt = next.time;
+    s.dt = *first;
     // Every sub-contact whose own time falls within the window breaks in this step.
-    const double limit = next.time * (1 + settings_.window);
+    const double limit = s.dt * (1 + settings_.window);
     std::vector<std::pair<std::uint32_t, model::ContactState>> breaking;
-    const auto& c = m_.contacts;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      if (c.state[i] != model::ContactState::intact || !(rate_[i] > 0)) continue;
-      const double t =
-          kernels::time_to_failure(reaction(m_, i), c.tensile_strength[i], c.cohesion[i], rate_[i]);
-      if (t <= limit) breaking.emplace_back(static_cast<std::uint32_t>(i), failing_mode(m_, i));
-    }
+    for (std::size_t i = 0; i < time_.size(); ++i)
+      if (time_[i] <= limit)
+        breaking.emplace_back(static_cast<std::uint32_t>(i), failing_mode(m_, i));
     Corrosion::apply(m_, rate_, s.dt);
     solver_.set_real_time(solver_.real_time() + s.dt);
     for (const auto& [i, mode] : breaking) solver_.break_sub_contact(i, mode);

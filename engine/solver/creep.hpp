@@ -79,7 +79,8 @@ class Creep {
   const Corrosion& corrosion_;
   CreepSettings settings_;
   double dt_;
-  std::vector<double> rate_;
+  std::vector<double> rate_;  ///< v_D of each sub-contact (Pa/s)
+  std::vector<double> time_;  ///< its time to failure at that rate (s; event)
 };
 
 }  // namespace gbm::solver

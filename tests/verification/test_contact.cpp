@@ -15,6 +15,7 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
+#include "tests/support/shapes.hpp"
 
 using namespace gbm;
 
@@ -23,31 +24,8 @@ namespace {
 using geometry::Boundary;
 using solver::Drive;
 
-/// The paper's cube edge (m).
-constexpr double edge = 0.0025;
-
-/// The eight corners of the box [lo, hi] as an explicit polyhedron.
-geometry::ConvexPolyhedronSpec box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  geometry::ConvexPolyhedronSpec p;
-  for (int k = 0; k < 8; ++k) {
-    p.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
-                            k & 4 ? hi.z() : lo.z());
-  }
-  return p;
-}
-
-/// Two cubes of edge `edge` stacked in z (grain 0 below, grain 1 above), bonded on their shared
-/// face, zoned as `zoning` says.
-model::Model two_cubes(const model::Material& material, const geometry::ZoningSpec& zoning) {
-  geometry::SpecimenSpec spec;
-  spec.domain.kind = geometry::DomainKind::polyhedra;
-  spec.domain.polyhedra = {box({-edge / 2, -edge / 2, 0.0}, {edge / 2, edge / 2, edge}),
-                           box({-edge / 2, -edge / 2, edge}, {edge / 2, edge / 2, 2 * edge})};
-  spec.grains.regularisation = 0.0;
-  spec.zoning = zoning;
-  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
-                            material);
-}
+constexpr double edge = test::cube_edge;
+using test::two_cubes;
 
 /// The paper's material with nu = 0: a uniaxial or shear load then needs no lateral restraint.
 model::Material paper_material() {

@@ -19,6 +19,7 @@
 #include "engine/solver/corrosion.hpp"
 #include "engine/solver/creep.hpp"
 #include "engine/solver/solver.hpp"
+#include "tests/support/shapes.hpp"
 
 using namespace gbm;
 
@@ -27,27 +28,10 @@ namespace {
 using geometry::Boundary;
 using solver::Drive;
 
-constexpr double edge = 0.0025;
-
-geometry::ConvexPolyhedronSpec box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  geometry::ConvexPolyhedronSpec p;
-  for (int k = 0; k < 8; ++k) {
-    p.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
-                            k & 4 ? hi.z() : lo.z());
-  }
-  return p;
-}
-
 model::Model two_cubes() {
-  geometry::SpecimenSpec spec;
-  spec.domain.kind = geometry::DomainKind::polyhedra;
-  spec.domain.polyhedra = {box({-edge / 2, -edge / 2, 0.0}, {edge / 2, edge / 2, edge}),
-                           box({-edge / 2, -edge / 2, edge}, {edge / 2, edge / 2, 2 * edge})};
-  spec.grains.regularisation = 0.0;
   model::Material material;
   material.grain.poisson = 0.0;  // no lateral restraint from the fixed platens
-  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
-                            material);
+  return test::two_cubes(material);
 }
 
 /// The paper's UCS-specimen constants, B1 1.8e-3 MPa/s and B2 3.5e-8 1/Pa, in both modes.

@@ -16,23 +16,16 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
 #include "kernels/tetrahedron.hpp"
+#include "tests/support/shapes.hpp"
 
 using namespace gbm;
 
 namespace {
 
+using test::box;
+
 using geometry::Boundary;
 using solver::Drive;
-
-/// The eight corners of the box [lo, hi] as an explicit polyhedron.
-geometry::ConvexPolyhedronSpec box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  geometry::ConvexPolyhedronSpec p;
-  for (int k = 0; k < 8; ++k) {
-    p.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
-                            k & 4 ? hi.z() : lo.z());
-  }
-  return p;
-}
 
 /// The model of explicit polyhedra, zoned as `zoning` says.
 model::Model polyhedra_model(std::vector<geometry::ConvexPolyhedronSpec> polyhedra,

@@ -19,26 +19,19 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/solver/contact_search.hpp"
+#include "tests/support/shapes.hpp"
 
 using namespace gbm;
 
 namespace {
+
+using test::box;
 
 constexpr double mm = 1.0e-3;
 constexpr double edge = 1.0 * mm;    // cube edge
 constexpr double skin = 0.02 * mm;   // skin distance
 constexpr double gap = 0.03 * mm;    // detection gap
 constexpr double apart = 0.05 * mm;  // initial distance between separate cubes
-
-/// The box [lo, hi] as an explicit polyhedron.
-geometry::ConvexPolyhedronSpec box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  geometry::ConvexPolyhedronSpec p;
-  for (int k = 0; k < 8; ++k) {
-    p.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
-                            k & 4 ? hi.z() : lo.z());
-  }
-  return p;
-}
 
 struct Specimen {
   geometry::Mesh mesh;
