@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   int run_threads = -1;
   bool quiet = false;
   auto* run =
-      app.add_subcommand("run", "run the scene's laboratory test ([protocol]: ucs, brazilian)");
+      app.add_subcommand("run", "run the scene's laboratory test ([protocol]: ucs, brazilian, creep)");
   run->add_option("scene", run_scene_path, "scene file (TOML); the built-in default when omitted");
   run->add_option("--out", run_out, "run folder: results.h5, series.csv, XDMF, summary.json")
       ->capture_default_str();

@@ -9,6 +9,9 @@ figures into DIR (default RUN_DIR), printing the path of every file written, one
 
 - protocol "ucs":       stress_strain.png, cracks.png, specimen.png, fracture.png
 - protocol "brazilian": load_displacement.png, cracks.png, specimen.png
+- protocol "creep":     creep.png (the paper's Figs. 10-11: strains, damage, strain rates and
+                        cracks by mode against real time, from the end of the load-up),
+                        cracks.png, specimen.png
 - any other protocol:   series.png (every column against the record index), cracks.png and
                         specimen.png
 
@@ -297,7 +300,7 @@ def _line_style(n):
 
 
 def _title(run, what):
-    proto = {"ucs": "UCS", "brazilian": "Brazilian"}.get(run.protocol, run.protocol or "test")
+    proto = {"ucs": "UCS", "brazilian": "Brazilian", "creep": "Creep"}.get(run.protocol, run.protocol or "test")
     scene = run.scene_name or os.path.basename(os.path.dirname(os.path.abspath(run.path)))
     return f"{scene} \u2014 {proto}: {what}"
 
@@ -778,6 +781,122 @@ def plot_fracture(run, summary, out_dir, written):
     _save(fig, out_dir, "fracture.png", written)
 
 
+def _window_rates(t, e, end, window=1.25):
+    """Secant strain rates over windows in log time from both ends (monitor::creep_curve)."""
+    ts, rs = [], []
+    for i in range(len(t)):
+        if not (t[i] > 0) or t[i] >= end:
+            continue
+        to = t[i] + (window - 1) * min(t[i], end - t[i])
+        j = int(np.searchsorted(t, to, side="left"))
+        if j >= len(t) or t[j] > end or j <= i:
+            continue
+        ts.append(t[i])
+        rs.append((e[j] - e[i]) / (t[j] - t[i]))
+    return np.array(ts), np.array(rs)
+
+
+def plot_creep(run, summary, out_dir, written):
+    """Strains, damage, strain rates and cracks against real time (the paper's Figs. 10-11)."""
+    phase = run.col("phase")
+    hold = phase >= 1
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5), layout="constrained")
+    (a, b), (c, d) = axes
+    if not hold.any():
+        for ax in axes.flat:
+            _note(ax, "no creep step recorded")
+        _save(fig, out_dir, "creep.png", written)
+        return
+    t0 = run.col("real_time")[hold][0] - run.col("dt")[hold][0]
+    t = run.col("real_time")[hold] - t0
+    hours = t / 3600.0
+    ea, el = run.col("axial_strain")[hold], run.col("lateral_strain")[hold]
+    ev = run.col("volumetric_strain")[hold]
+    failed = bool(summary.get("failed", False))
+    tf = _number(summary, "time_to_failure_s")
+    end = tf if failed and math.isfinite(tf) else float(t[-1])
+    # Creep strain: the change since the end of the load-up (its strains are in the title), so
+    # that strains of 1e-5 over 1e-3 read.
+    da, dl, dv = ea - ea[0], el - el[0], ev - ev[0]
+    k, unit = _strain_scale(da, dl, dv)
+    _plot(a, hours, da * k, color="tab:red", lw=1.6, label=r"axial $\Delta\varepsilon_a$")
+    _plot(a, hours, dl * k, color="tab:blue", lw=1.6, label=r"lateral $\Delta\varepsilon_l$")
+    _plot(a, hours, dv * k, color="tab:green", lw=1.6,
+          label=r"volumetric $\Delta\varepsilon_v$")
+    a.axhline(0.0, color="0.3", lw=0.8)
+    a.set_xlabel("real time (h)")
+    a.set_ylabel(f"strain since the load-up ({unit}, compression positive)")
+    if failed and len(da) > 2:
+        # The failing step runs away; the scale is that of the creep before it.
+        before = np.concatenate([da[:-1], dl[:-1], dv[:-1]]) * k
+        lo, hi = float(np.nanmin(before)), float(np.nanmax(before))
+        pad = 0.15 * (hi - lo) if hi > lo else 1.0
+        a.set_ylim(lo - pad, hi + pad)
+    a.text(0.98, 0.97, f"at the load-up: axial {ea[0]:.3e}, lateral {el[0]:.3e}", ha="right", va="top",
+           transform=a.transAxes, fontsize=9, color="0.3")
+    target = _number(summary, "target_stress_MPa")
+    head = f"held at {target:.1f} MPa" if math.isfinite(target) else "creep"
+    if failed and math.isfinite(tf):
+        head += f": failed after {tf:.3g} s ({tf / 3600:.3g} h)"
+        for ax in (a, b, d):
+            ax.axvline(tf / 3600.0, color="0.3", lw=0.9, ls="--")
+    else:
+        head += f": no failure in {end:.3g} s"
+    a.set_title(head)
+    a.legend(loc="best")
+    # Damage: the paper's D = cracks so far / cracks at the end.
+    cracks = run.col("cracks_tensile")[hold] + run.col("cracks_shear")[hold]
+    total = cracks[-1] if len(cracks) and cracks[-1] > 0 else 1.0
+    _plot(b, hours, cracks / total, color="k", lw=1.6, label="damage D")
+    b.set_xlabel("real time (h)")
+    b.set_ylabel("damage D (cracks / cracks at the end)")
+    b.set_ylim(0, 1.05)
+    b2 = b.twinx()
+    _plot(b2, hours, run.col("cracks_tensile")[hold], color="tab:orange", lw=1.2,
+          label="tensile cracks")
+    _plot(b2, hours, run.col("cracks_shear")[hold], color="tab:purple", lw=1.2,
+          label="shear cracks")
+    b2.set_ylabel("cracks")
+    hb, lb = b.get_legend_handles_labels()
+    h2, l2 = b2.get_legend_handles_labels()
+    b.legend(hb + h2, lb + l2, loc="upper left")
+    b.set_title("damage and cracks by mode")
+    # Strain rates over windows in log time.
+    ok = t < end if failed else np.ones_like(t, dtype=bool)
+    for e, col, name in ((ea, "tab:red", "axial"), (-el, "tab:blue", "lateral")):
+        rt, rr = _window_rates(t[ok], e[ok], end)
+        pos = rr > 0
+        if pos.any():
+            c.loglog(rt[pos], rr[pos], color=col, lw=1.4, label=f"{name} strain rate")
+    for key, col in (("min_axial_strain_rate_per_s", "tab:red"),
+                     ("min_lateral_strain_rate_per_s", "tab:blue")):
+        v = _number(summary, key)
+        if math.isfinite(v) and v > 0:
+            c.axhline(v, color=col, lw=0.8, ls=":")
+    v = _number(summary, "min_axial_strain_rate_per_s")
+    c.set_title(f"strain rates (minimum axial {v:.3g} 1/s)" if math.isfinite(v)
+                else "strain rates")
+    c.set_xlabel("real time (s)")
+    c.set_ylabel("strain rate (1/s)")
+    if c.get_legend_handles_labels()[0]:
+        c.legend(loc="best")
+    else:
+        _note(c, "no positive strain rate")
+    # The creep step and the relaxation cycles.
+    _plot(d, hours, run.col("dt")[hold], color="0.2", lw=1.0, label="creep step dt (s)")
+    d.set_yscale("log")
+    d.set_xlabel("real time (h)")
+    d.set_ylabel("creep step dt (s)")
+    d2 = d.twinx()
+    _plot(d2, hours, run.col("step_cycles")[hold], color="tab:cyan", lw=0.8,
+          label="relaxation cycles")
+    d2.set_ylabel("relaxation cycles per step")
+    integ = summary.get("integrator", "")
+    d.set_title(f"{integ} integrator: {int(hold.sum()):,} steps")
+    fig.suptitle(_title(run, "creep"))
+    _save(fig, out_dir, "creep.png", written)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Plot the results.h5 of a gbm run folder.")
     p.add_argument("run_dir", metavar="RUN_DIR", help="run folder holding results.h5")
@@ -802,6 +921,8 @@ def main(argv=None):
         plot_fracture(run, _summary(args.run_dir), out, written)
     elif run.protocol == "brazilian":
         plot_load_displacement(run, out, written)
+    elif run.protocol == "creep":
+        plot_creep(run, _summary(args.run_dir), out, written)
     else:
         print(f"plot_results: warning: protocol \"{run.protocol}\" unknown; "
               "plotting the raw series", file=sys.stderr)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/protocols/brazilian.hpp"
+#include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
 #include "io/results.hpp"
 
@@ -51,15 +53,20 @@ class ScopeTimer {
 /// Streams a protocol's output into the run folder, and times it.
 class FolderObserver : public protocols::Observer {
  public:
-  /// @param stress, tensile, shear the record columns of the stress and the two crack counts
-  FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress, std::size_t stress,
-                 std::size_t tensile, std::size_t shear)
-      : w_(w),
-        m_(m),
-        progress_(progress),
-        stress_column_(stress),
-        tensile_column_(tensile),
-        shear_column_(shear) {}
+  /// @param columns the protocol's record columns: the progress line shows the cycle, the real
+  ///   time (a creep test's), the stress and the crack count
+  FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress,
+                 const std::vector<std::pair<std::string, std::string>>& columns)
+      : w_(w), m_(m), progress_(progress) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const std::string& name = columns[i].first;
+      if (name == "cycle") cycle_column_ = i;
+      if (name == "real_time") real_time_column_ = i;
+      if (name == "axial_stress" || name == "tensile_stress") stress_column_ = i;
+      if (name == "cracks_tensile") tensile_column_ = i;
+      if (name == "cracks_shear") shear_column_ = i;
+    }
+  }
 
   /// Seconds spent writing records, cracks and snapshots.
   double output_seconds() const { return output_s_; }
@@ -69,8 +76,10 @@ class FolderObserver : public protocols::Observer {
     w_.append(row);
     ++records_;
     if (progress_ && records_ % 20 == 0) {
-      std::cerr << fmt::format("gbm run: cycle {:.0f}, stress {:.3f} MPa, cracks {:.0f}\n", row[0],
-                               row[stress_column_] * 1e-6,
+      std::cerr << fmt::format("gbm run: cycle {:.0f}, ", row[cycle_column_]);
+      if (real_time_column_ < row.size())
+        std::cerr << fmt::format("real time {:.4g} s, ", row[real_time_column_]);
+      std::cerr << fmt::format("stress {:.3f} MPa, cracks {:.0f}\n", row[stress_column_] * 1e-6,
                                row[tensile_column_] + row[shear_column_]);
     }
   }
@@ -139,7 +148,8 @@ class FolderObserver : public protocols::Observer {
   io::ResultsWriter& w_;
   const model::Model& m_;
   bool progress_;
-  std::size_t stress_column_, tensile_column_, shear_column_;
+  std::size_t cycle_column_ = 0, real_time_column_ = SIZE_MAX, stress_column_ = 0,
+              tensile_column_ = 0, shear_column_ = 0;
   std::size_t records_ = 0;
   double output_s_ = 0;
 };
@@ -170,19 +180,16 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   const auto built = clock::now();
 
   const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
-  const auto columns = ucs ? protocols::ucs_columns() : protocols::brazilian_columns();
-  std::size_t stress_column = 0, tensile_column = 0, shear_column = 0;
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i].first == (ucs ? "axial_stress" : "tensile_stress")) stress_column = i;
-    if (columns[i].first == "cracks_tensile") tensile_column = i;
-    if (columns[i].first == "cracks_shear") shear_column = i;
-  }
-  io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build,
-                           ucs ? "ucs" : "brazilian");
-  FolderObserver observer(writer, m, progress, stress_column, tensile_column, shear_column);
+  const bool creep = scene.protocol == io::Scene::Protocol::creep;
+  const auto columns = ucs     ? protocols::ucs_columns()
+                       : creep ? protocols::creep_columns()
+                               : protocols::brazilian_columns();
+  const std::string protocol = ucs ? "ucs" : creep ? "creep" : "brazilian";
+  io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build, protocol);
+  FolderObserver observer(writer, m, progress, columns);
   std::vector<std::pair<std::string, io::SummaryValue>> summary;
   summary.emplace_back("scene", scene.name);
-  summary.emplace_back("protocol", std::string(ucs ? "ucs" : "brazilian"));
+  summary.emplace_back("protocol", protocol);
   summary.emplace_back("build", build);
   summary.emplace_back("grains", static_cast<std::int64_t>(t.grain_count()));
   summary.emplace_back("zones", static_cast<std::int64_t>(m.zones.size()));
@@ -233,6 +240,44 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
     summary.emplace_back("properties_valid", p.valid);
+  } else if (creep) {
+    const protocols::CreepResult r =
+        protocols::run_creep(m, &mesh, settings, scene.creep, observer);
+    const auto or_null = [](bool valid, double v) {
+      return valid ? v : std::numeric_limits<double>::quiet_NaN();
+    };
+    const solver::CreepSettings& i = scene.creep.integrator;
+    summary.emplace_back("failed", r.failed);
+    summary.emplace_back("time_to_failure_s", or_null(r.failed, r.time_to_failure));
+    summary.emplace_back("target_stress_MPa", r.target * 1e-6);
+    summary.emplace_back("target_fraction_of_ucs",
+                         or_null(scene.creep.ucs > 0, r.target / scene.creep.ucs));
+    summary.emplace_back("min_axial_strain_rate_per_s", or_null(r.axial.valid, r.axial.min_rate));
+    summary.emplace_back("min_axial_strain_rate_time_s",
+                         or_null(r.axial.valid, r.axial.min_rate_time));
+    summary.emplace_back("min_lateral_strain_rate_per_s",
+                         or_null(r.lateral.valid, r.lateral.min_rate));
+    summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
+    summary.emplace_back("tertiary_creep_start_s", or_null(r.axial.valid, r.axial.tertiary_start));
+    summary.emplace_back("strain_at_load_up", r.strain_at_load_up);
+    summary.emplace_back("lateral_strain_at_load_up", r.lateral_at_load_up);
+    summary.emplace_back("cracks_at_load_up", static_cast<std::int64_t>(r.cracks_at_load_up));
+    summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
+    summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
+    summary.emplace_back("creep_steps", static_cast<std::int64_t>(r.creep_steps));
+    summary.emplace_back("forced_breakages", static_cast<std::int64_t>(r.forced));
+    summary.emplace_back("unconverged_relaxations", static_cast<std::int64_t>(r.unconverged));
+    summary.emplace_back("load_cycles", static_cast<std::int64_t>(r.load_cycles));
+    summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    summary.emplace_back("real_time_s", r.real_time);
+    summary.emplace_back(
+        "integrator",
+        std::string(i.integrator == solver::CreepIntegrator::event ? "event" : "adaptive"));
+    summary.emplace_back("window", i.window);
+    summary.emplace_back("max_loss", i.max_loss);
+    summary.emplace_back("relax_ratio", i.relax_ratio);
+    cycles = r.cycles;
+    summary.emplace_back("stop_reason", r.stop_reason);
   } else {
     const protocols::BrazilianResult r =
         protocols::run_brazilian(m, &mesh, settings, scene.brazilian, observer);

@@ -8,6 +8,7 @@ add_library(gbm_io
   scene_material.cpp
   scene_solver.cpp
   scene_protocol.cpp
+  scene_corrosion.cpp
   scene_edit.cpp
   default_scene.cpp
   neper_tess.cpp

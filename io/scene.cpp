@@ -159,6 +159,7 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
                      "above 0.5 the scaled masses allow omega dt > 2 and the cycle runs away"});
     }
     const bool ucs = scene.protocol == Scene::Protocol::ucs;
+    if (scene.protocol == Scene::Protocol::creep) return;  // its load rate is checked when read
     const protocols::AdaptiveRate& a = ucs ? scene.ucs.adaptive : scene.brazilian.adaptive;
     const double fixed = ucs ? scene.ucs.strain_rate : scene.brazilian.strain_rate;
     const double displacement =
@@ -186,8 +187,9 @@ Scene read_scene_text(std::string_view text, const std::string& source, fs::path
   scene.text = std::string(text);
   const toml::table root = reader.parse();
 
-  reader.check_keys(root, "",
-                    {"scene", "specimen", "grains", "zoning", "material", "solver", "protocol"});
+  reader.check_keys(
+      root, "",
+      {"scene", "specimen", "grains", "zoning", "material", "solver", "protocol", "corrosion"});
   ReadFacts facts;
   if (const toml::table* t = reader.section(root, "", "scene")) read_scene(reader, *t, scene);
   if (const toml::table* t = reader.section(root, "", "specimen")) read_specimen(reader, *t, scene);
@@ -198,6 +200,15 @@ Scene read_scene_text(std::string_view text, const std::string& source, fs::path
     read_material(reader, *t, scene, facts);
   if (const toml::table* t = reader.section(root, "", "solver")) read_solver(reader, *t, scene);
   if (const toml::table* t = reader.section(root, "", "protocol")) read_protocol(reader, *t, scene);
+  if (const toml::node* corrosion = root.get("corrosion")) {
+    if (scene.protocol != Scene::Protocol::creep) {
+      reader.report({&corrosion->source(), "corrosion", "", "", "a [protocol] of kind \"creep\"",
+                     "[corrosion] acts only in a creep test: set [protocol] kind = \"creep\" or "
+                     "remove the section"});
+    } else if (const toml::table* t = reader.section(root, "", "corrosion")) {
+      read_corrosion(reader, *t, scene);
+    }
+  }
   check_combinations(reader, root, scene, facts);
   reader.throw_problems();
   return scene;

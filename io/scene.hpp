@@ -13,6 +13,7 @@
 #include "engine/geometry/specimen.hpp"
 #include "engine/model/material.hpp"
 #include "engine/protocols/brazilian.hpp"
+#include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
 #include "engine/solver/settings.hpp"
 
@@ -26,9 +27,11 @@ struct Scene {
   model::Material material;
   solver::Settings solver;  ///< [solver]
   /// [protocol] kind: the laboratory test `gbm run` performs.
-  enum class Protocol { ucs, brazilian } protocol = Protocol::ucs;
+  enum class Protocol { ucs, brazilian, creep } protocol = Protocol::ucs;
   protocols::UcsSpec ucs;              ///< [protocol] keys when kind = "ucs"
   protocols::BrazilianSpec brazilian;  ///< [protocol] keys when kind = "brazilian"
+  /// [protocol] keys when kind = "creep", with the [corrosion] section (accepted only then).
+  protocols::CreepSpec creep;
 };
 
 /// The built-in default scene: Yunnan sandstone (paper Table 2), 50 mm x 100 mm cylinder,

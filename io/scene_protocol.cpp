@@ -3,6 +3,7 @@
 
 #include "io/scene_sections.hpp"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -31,8 +32,13 @@ const QuantityRule open_fraction{
 
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "protocol";
-  if (const auto kind = reader.read_choice(t, path, "kind", {"ucs", "brazilian"})) {
-    scene.protocol = *kind == 0 ? Scene::Protocol::ucs : Scene::Protocol::brazilian;
+  if (const auto kind = reader.read_choice(t, path, "kind", {"ucs", "brazilian", "creep"})) {
+    scene.protocol =
+        std::array{Scene::Protocol::ucs, Scene::Protocol::brazilian, Scene::Protocol::creep}[*kind];
+  }
+  if (scene.protocol == Scene::Protocol::creep) {
+    read_creep_protocol(reader, t, scene);
+    return;
   }
   const bool ucs = scene.protocol == Scene::Protocol::ucs;
   if (ucs) {

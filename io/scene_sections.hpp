@@ -45,7 +45,15 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene);
 
 // scene_protocol.cpp
 
-/// [protocol]: the keys of the kind it names (UCS or Brazilian).
+/// [protocol]: the keys of the kind it names (UCS, Brazilian or creep).
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene);
+
+// scene_corrosion.cpp
+
+/// [protocol] of kind "creep".
+void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene);
+/// [corrosion]: the degradation law, its thresholds and the time integrator (creep only; the
+/// caller reports the section in a scene of another kind).
+void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene);
 
 }  // namespace gbm::io::detail

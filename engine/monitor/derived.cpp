@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace gbm::monitor {
 
@@ -80,6 +81,51 @@ bool past_peak(std::span<const double> stress, double fraction) {
   double peak = 0;
   for (const double s : stress) peak = std::max(peak, s);
   return peak > 0 && stress.back() < fraction * peak;
+}
+
+CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
+                       double window, double band) {
+  CreepCurve c;
+  const std::size_t n = std::min(time.size(), strain.size());
+  struct Window {
+    double start, rate;
+  };
+  std::vector<Window> w;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(time[i] > 0)) continue;
+    if (time[i] >= end) break;
+    // The window is a fixed fraction of the time since the start or of the time left to the
+    // end, whichever is shorter: log time from both ends.
+    const double to = time[i] + (window - 1) * std::min(time[i], end - time[i]);
+    const std::size_t j = static_cast<std::size_t>(
+        std::lower_bound(time.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                         time.begin() + static_cast<std::ptrdiff_t>(n), to) -
+        time.begin());
+    if (j >= n || time[j] > end) continue;
+    w.push_back({time[i], (strain[j] - strain[i]) / (time[j] - time[i])});
+  }
+  c.windows = w.size();
+  std::size_t at = w.size();
+  for (std::size_t k = 0; k < w.size(); ++k)
+    if (w[k].rate > 0 && (at == w.size() || w[k].rate < w[at].rate)) at = k;
+  if (at == w.size()) return c;
+  c.valid = true;
+  c.min_rate = w[at].rate;
+  c.min_rate_time = w[at].start;
+  const double limit = band * c.min_rate;
+  std::size_t first = at;
+  for (std::size_t k = 0; k <= at; ++k) {
+    if (w[k].rate <= limit) {
+      first = k;
+      break;
+    }
+  }
+  std::size_t last = at;
+  for (std::size_t k = at; k < w.size(); ++k)
+    if (w[k].rate <= limit) last = k;
+  c.primary_end = w[first].start;
+  c.tertiary_start = last + 1 < w.size() ? w[last + 1].start : end;
+  return c;
 }
 
 }  // namespace gbm::monitor

@@ -31,6 +31,33 @@ CompressionProperties compression_properties(std::span<const double> stress,
                                              std::span<const double> axial,
                                              std::span<const double> lateral);
 
+/// What a creep curve (strain against real time at constant stress) shows, the paper's Fig. 10:
+/// - strain rates over windows in log time, from the start and from the end: the rate at record
+///   i is the secant slope from t_i to the first record at or after
+///   t_i + (window - 1) min(t_i, end - t_i) (records with 0 < t_i < end only), so that a curve
+///   sampled at very uneven steps (the event integrator's) reads as smoothly as one sampled
+///   evenly, and the acceleration before a failure is resolved as finely as the deceleration
+///   after the load-up;
+/// - the minimum of those rates over the windows that end before the failure (the whole curve
+///   when it did not fail), and when it happened;
+/// - the phases: primary (decelerating) creep ends at the first window whose rate is within
+///   `band` x the minimum; tertiary (accelerating) creep starts after the last window past the
+///   minimum whose rate is still within it. Secondary creep lies between.
+struct CreepCurve {
+  double min_rate = 0;        ///< minimum strain rate (1/s); positive strain grows
+  double min_rate_time = 0;   ///< start of its window (s)
+  double primary_end = 0;     ///< (s)
+  double tertiary_start = 0;  ///< (s)
+  std::size_t windows = 0;    ///< windows the minimum was taken over
+  bool valid = false;         ///< at least one window with a positive rate
+};
+
+/// @param time real time of each record (s), non-decreasing, 0 at the start of the hold
+/// @param strain the strain (axial: compression-positive; lateral: pass its negative) per record
+/// @param end the last time that counts (s): the failure, or the last record
+CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
+                       double window = 1.25, double band = 2.0);
+
 /// Whether the test is past its peak: the last stress is below `fraction` of the peak so far.
 bool past_peak(std::span<const double> stress, double fraction);
 

@@ -69,7 +69,9 @@ CreepStep Creep::relax(CreepStep s, std::size_t before) {
   // One cycle first: the contact law meets the lowered strengths even in a model already in
   // balance, which solve() would leave without cycling.
   solver_.cycle(1);
-  const SolveResult r = solver_.solve(settings_.relax_ratio, settings_.relax_cycles - 1);
+  const long cap = settings_.relax_cycles - 1;
+  const SolveResult r = relaxation_ ? relaxation_(settings_.relax_ratio, cap)
+                                    : solver_.solve(settings_.relax_ratio, cap);
   s.cycles = r.cycles + 1;
   s.converged = r.converged;
   s.max_ratio = r.max_ratio;

@@ -23,6 +23,7 @@
 /// load they shed, and any further failures are the contact law's.
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 
 #include "engine/model/model.hpp"
@@ -70,6 +71,13 @@ class Creep {
   CreepStep step();
   /// The adaptive integrator's next dt (s).
   double next_dt() const { return dt_; }
+  /// How the model is relaxed after a step, after the one cycle that meets the lowered strengths:
+  /// `relax(ratio, max_cycles)` cycles until the max ratio is below `ratio` or `max_cycles` have
+  /// run. By default Solver::solve; a protocol that holds a load with a servo passes its own,
+  /// which moves the platens between chunks of cycles and counts as converged only once the load
+  /// is held too.
+  using Relaxation = std::function<SolveResult(double ratio, long max_cycles)>;
+  void set_relaxation(Relaxation relax) { relaxation_ = std::move(relax); }
 
  private:
   /// Relaxes after a step; `before` is the failure count when the step began.
@@ -81,6 +89,7 @@ class Creep {
   double dt_;
   std::vector<double> rate_;  ///< v_D of each sub-contact (Pa/s)
   std::vector<double> time_;  ///< its time to failure at that rate (s; event)
+  Relaxation relaxation_;
 };
 
 }  // namespace gbm::solver

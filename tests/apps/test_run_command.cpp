@@ -80,11 +80,43 @@ TEST_CASE("gbm scene and gbm run refuse a specimen no tessellation can zone, bef
   text.replace(text.find("diameter = \"8 mm\""), 17, "diameter = \"1 nm\"");
   text.replace(text.find("height = \"16 mm\""), 16, "height = \"10 m\"");
   write_file(scene, text);
-  for (const std::string command :
+  for (const std::string& command :
        {"scene " + quoted(scene), "run --quiet " + quoted(scene) + " --out " + quoted(dir.path)}) {
     INFO(command);
     const Run r = run_cli(command, dir);
     CHECK(r.code == 2);
     CHECK(r.err.find("specimen.height = 10 m (diameter 1e-09 m)") != std::string::npos);
   }
+}
+
+TEST_CASE("gbm run performs a creep test and writes its time to failure", "[apps][creep]") {
+  TempDir dir;
+  const fs::path out = dir.path / "run";
+  const Run r = run_cli("run " + quoted(fs::path(GBM_SCENES) / "creep-small.toml") + " --out " +
+                            quoted(out) + " --quiet",
+                        dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* file : {"results.h5", "series.csv", "summary.json", "snapshot_load_up.xdmf",
+                           "snapshot_before_failure.xdmf", "snapshot_end.xdmf"}) {
+    INFO(file);
+    CHECK(fs::exists(out / file));
+  }
+  const std::string summary = read_file(out / "summary.json");
+  CHECK(summary.find("\"protocol\": \"creep\"") != std::string::npos);
+  CHECK(summary.find("\"failed\": true") != std::string::npos);
+  CHECK(summary.find("\"integrator\": \"event\"") != std::string::npos);
+  for (const char* key :
+       {"time_to_failure_s", "min_axial_strain_rate_per_s", "min_lateral_strain_rate_per_s",
+        "strain_at_load_up", "cracks_tensile", "cracks_shear", "creep_steps", "cycles", "wall_s"}) {
+    INFO(key);
+    CHECK(std::isfinite(json_number(summary, key)));
+  }
+  // A time to failure between the first step and the 100 h limit, reached by steps.
+  CHECK(json_number(summary, "time_to_failure_s") > 1.0);
+  CHECK(json_number(summary, "time_to_failure_s") < 3.6e5);
+  CHECK(json_number(summary, "creep_steps") > 10);
+  CHECK(json_number(summary, "strain_at_load_up") > 1e-3);
+  // One record per 500 load-up cycles and one per creep step.
+  CHECK(static_cast<double>(csv_rows(out / "series.csv")) > json_number(summary, "creep_steps"));
 }

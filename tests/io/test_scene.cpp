@@ -966,3 +966,88 @@ TEST_CASE("the built-in default scene's values are the struct defaults to the la
   CHECK(d.specimen.domain.diameter == gbm::io::Scene{}.specimen.domain.diameter);
   CHECK(d.specimen.domain.height == gbm::io::Scene{}.specimen.domain.height);
 }
+
+TEST_CASE("A creep scene maps its load, its corrosion and its integrator into the spec",
+          "[io][fast]") {
+  const Scene s = parse_scene(
+      "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\nstress_fraction = 0.85\n"
+      "load_rate = \"2e-7 1/s\"\nhold_tolerance = 2e-3\nmax_time = \"100 h\"\n"
+      "snapshot_times = [\"1 h\", \"1e5 s\"]\n"
+      "[corrosion]\nb1_tension = \"1.8e-3 MPa/s\"\nb2 = \"3.5e-8 1/Pa\"\nb1_shear = \"2e-3 "
+      "MPa/s\"\n"
+      "threshold_fraction = 0.5\nintegrator = \"event\"\nwindow = 0.01\nrelax_cycles = 5000\n",
+      "creep.toml");
+  REQUIRE(s.protocol == Scene::Protocol::creep);
+  const gbm::protocols::CreepSpec& c = s.creep;
+  CHECK(c.ucs == Approx(52e6));
+  CHECK(gbm::protocols::creep_target(c) == Approx(0.85 * 52e6));
+  CHECK(c.load_rate == Approx(2e-7));
+  CHECK(c.hold_tolerance == Approx(2e-3));
+  CHECK(c.max_time == Approx(3.6e5));
+  REQUIRE(c.snapshot_times.size() == 2);
+  CHECK(c.snapshot_times[0] == Approx(3600));
+  // B1 in Pa/s, B2 in 1/Pa: a shared key sets both modes, a mode's own key one.
+  CHECK(c.corrosion.law.b1_tension == Approx(1.8e3));
+  CHECK(c.corrosion.law.b1_shear == Approx(2e3));
+  CHECK(c.corrosion.law.b2_tension == Approx(3.5e-8));
+  CHECK(c.corrosion.law.b2_shear == Approx(3.5e-8));
+  CHECK(c.corrosion.threshold_fraction == Approx(0.5));
+  CHECK(c.integrator.integrator == gbm::solver::CreepIntegrator::event);
+  CHECK(c.integrator.window == Approx(0.01));
+  CHECK(c.integrator.relax_cycles == 5000);
+  // An absolute target.
+  CHECK(gbm::protocols::creep_target(
+            parse_scene("[protocol]\nkind = \"creep\"\nstress = \"40 MPa\"\n", "a.toml").creep) ==
+        Approx(40e6));
+}
+
+TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "[io][fast]") {
+  const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n";
+  SECTION("[corrosion] without a creep protocol") {
+    check_problem(problem_of("[corrosion]\nb1 = \"1 MPa/s\"\n"), "corrosion", 1, false, true,
+                  false);
+  }
+  SECTION("a negative B1") {
+    check_problem(problem_of(creep + "[corrosion]\nb1 = \"-1 MPa/s\"\n"), "corrosion.b1", 5);
+  }
+  SECTION("a B1 that is not a stress rate") {
+    check_problem(problem_of(creep + "[corrosion]\nb1 = \"1 MPa\"\n"), "corrosion.b1", 5);
+  }
+  SECTION("a B2 that is not an inverse stress") {
+    check_problem(problem_of(creep + "[corrosion]\nb2 = \"3.5e-8 1/s\"\n"), "corrosion.b2", 5);
+  }
+  SECTION("a shared and a per-mode B1") {
+    check_problem(problem_of(creep + "[corrosion]\nb1 = \"1 MPa/s\"\nb1_tension = \"1 MPa/s\"\n"),
+                  "corrosion.b1_tension", 6, false, false);
+  }
+  SECTION("a threshold fraction above 1") {
+    check_problem(problem_of(creep + "[corrosion]\nthreshold_fraction = 1.5\n"),
+                  "corrosion.threshold_fraction", 5, false);
+  }
+  SECTION("an unknown integrator") {
+    check_problem(problem_of(creep + "[corrosion]\nintegrator = \"euler\"\n"),
+                  "corrosion.integrator", 5, false);
+  }
+  SECTION("a negative window") {
+    check_problem(problem_of(creep + "[corrosion]\nwindow = -0.1\n"), "corrosion.window", 5, false);
+  }
+  SECTION("an unknown key") {
+    check_problem(problem_of(creep + "[corrosion]\nb3 = 1\n"), "corrosion.b3", 5, false, false);
+  }
+  SECTION("a target stress at the UCS") {
+    check_problem(problem_of(creep + "stress = \"52 MPa\"\n"), "protocol.stress", 4);
+  }
+  SECTION("a target fraction of 1") {
+    check_problem(problem_of(creep + "stress_fraction = 1\n"), "protocol.stress_fraction", 4,
+                  false);
+  }
+  SECTION("no target at all") {
+    const auto d = problems_of("[protocol]\nkind = \"creep\"\n");
+    REQUIRE(d.size() == 1);
+    CHECK(d[0].key == "protocol.ucs");
+  }
+  SECTION("a UCS key in a creep protocol is fine, a UCS-test key is not") {
+    check_problem(problem_of(creep + "post_peak = \"lateral\"\n"), "protocol.post_peak", 4, false,
+                  false);
+  }
+}

@@ -58,3 +58,41 @@ TEST_CASE("A series too short for the moduli is not valid", "[monitor][fast]") {
   const std::vector<double> falling{5, 4, 3}, strain{0, 1e-4, 2e-4};
   CHECK_FALSE(monitor::compression_properties(falling, strain, strain).valid);
 }
+
+TEST_CASE("A creep curve gives its minimum strain rate and its three phases", "[monitor][fast]") {
+  // Primary (a saturating term), secondary (a steady rate r) and tertiary (a term that runs away
+  // at tf) creep, sampled at log-spaced times as the event integrator's steps fall.
+  const double tf = 1e5, tau = 1e3, A = 1e-4, r = 1e-10, B = 0.025;
+  const auto strain = [&](double t) {
+    return 3e-3 + A * (1 - std::exp(-t / tau)) + r * t + B / (tf - t) - B / tf;
+  };
+  std::vector<double> t{0.0}, e{strain(0)};
+  for (double x = 1; x < 0.999 * tf; x *= 1.02) {
+    t.push_back(x);
+    e.push_back(strain(x));
+  }
+  const monitor::CreepCurve c = monitor::creep_curve(t, e, tf);
+  REQUIRE(c.valid);
+  // The true minimum of A/tau exp(-t/tau) + r + B/(tf-t)^2 lies near t = 2e4, at about 1.04 r.
+  CHECK(c.min_rate == Approx(1.04 * r).epsilon(0.15));
+  CHECK(c.min_rate_time > 5e3);
+  CHECK(c.min_rate_time < 5e4);
+  CHECK(c.primary_end < c.min_rate_time);
+  CHECK(c.primary_end > tau);
+  CHECK(c.tertiary_start > c.min_rate_time);
+  CHECK(c.tertiary_start < tf);
+  // Where the rate has doubled from the minimum: B/(tf-t)^2 = r at t = tf - sqrt(B/r).
+  CHECK(c.tertiary_start == Approx(tf - std::sqrt(B / r)).epsilon(0.1));
+
+  // A curve that never accelerates has no tertiary phase before its end.
+  std::vector<double> flat;
+  for (const double x : t) flat.push_back(3e-3 + A * (1 - std::exp(-x / tau)) + r * x);
+  const monitor::CreepCurve d = monitor::creep_curve(t, flat, t.back());
+  REQUIRE(d.valid);
+  CHECK(d.min_rate == Approx(r).epsilon(0.05));
+  CHECK(d.tertiary_start == t.back());
+
+  // No positive rate, no curve.
+  const std::vector<double> zero(t.size(), 1e-3);
+  CHECK_FALSE(monitor::creep_curve(t, zero, t.back()).valid);
+}

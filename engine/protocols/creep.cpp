@@ -1,0 +1,408 @@
+/// @file creep.cpp
+/// Uniaxial creep: servo load-up to a target stress, then the hold under stress corrosion.
+
+#include "engine/protocols/creep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/solver/solver.hpp"
+
+namespace gbm::protocols {
+
+namespace {
+
+enum Column : std::size_t {
+  c_phase,
+  c_step,
+  c_cycle,
+  c_time,
+  c_real_time,
+  c_dt,
+  c_axial,
+  c_lateral,
+  c_volumetric,
+  c_stress,
+  c_platen_stress,
+  c_platen_strain,
+  c_broken,
+  c_tensile,
+  c_shear,
+  c_axial_rate,
+  c_lateral_rate,
+  c_ratio,
+  c_step_cycles,
+  c_forced,
+  c_count
+};
+
+void validate(const CreepSpec& s, const model::Model& m) {
+  std::vector<Diagnostic> d;
+  check_value(d, s.stress >= 0 && std::isfinite(s.stress), "protocol.stress", s.stress,
+              "pressure (Pa)", ">= 0 (0: stress_fraction x ucs)", "the held axial stress");
+  if (!(s.stress > 0)) {
+    check_value(d, s.stress_fraction > 0 && s.stress_fraction < 1, "protocol.stress_fraction",
+                s.stress_fraction, "dimensionless", "> 0 and < 1",
+                "the held stress as a fraction of the UCS: at or above it the specimen fails "
+                "during the load-up");
+    check_value(d, s.ucs > 0 && std::isfinite(s.ucs), "protocol.ucs", s.ucs, "pressure (Pa)", "> 0",
+                "the specimen's UCS, measured by a UCS test of the same scene, is needed "
+                "for a target given as a fraction (or give protocol.stress)");
+  } else if (s.ucs > 0) {
+    check_value(d, s.stress < s.ucs, "protocol.stress", s.stress, "pressure (Pa)",
+                "> 0 and < protocol.ucs",
+                "a held stress at or above the UCS fails during the load-up");
+  }
+  check_value(d, s.load_rate > 0 && s.load_rate < 1e-2, "protocol.load_rate", s.load_rate,
+              "rate (1/s; per cycle in quasi-static mode)", "> 0 and < 0.01",
+              "the load-up's fastest platen strain rate");
+  check_value(d, s.load_response >= 1 && s.load_response <= 1e6, "protocol.load_response",
+              s.load_response, "cycles", ">= 1 and <= 1e6", "the servo's time constant");
+  check_value(d, s.hold_tolerance > 0 && s.hold_tolerance < 0.1, "protocol.hold_tolerance",
+              s.hold_tolerance, "dimensionless", "> 0 and < 0.1",
+              "the relative stress error within which the load counts as held");
+  check_value(d, s.load_cycles >= 1, "protocol.load_cycles", static_cast<double>(s.load_cycles),
+              "cycles", ">= 1", "the most cycles the load-up may take");
+  check_value(d, s.record_interval >= 10, "protocol.record_interval",
+              static_cast<double>(s.record_interval), "cycles", ">= 10",
+              "load-up cycles between records");
+  check_value(d, s.fail_drop > s.hold_tolerance && s.fail_drop < 1, "protocol.fail_drop",
+              s.fail_drop, "dimensionless", "> hold_tolerance and < 1",
+              "the stress shortfall at which the servo can no longer hold the load");
+  check_value(d, s.creep_strain_limit > 0 && s.creep_strain_limit < 1,
+              "protocol.creep_strain_limit", s.creep_strain_limit, "dimensionless", "> 0 and < 1",
+              "the axial creep strain at which the specimen has failed");
+  check_value(d, s.lateral_limit > 0 && s.lateral_limit < 1, "protocol.lateral_limit",
+              s.lateral_limit, "dimensionless", "> 0 and < 1",
+              "the lateral expansion at which the specimen has failed");
+  check_value(d, s.max_time > 0 && std::isfinite(s.max_time), "protocol.max_time", s.max_time,
+              "time (s)", "> 0", "the longest real time of the hold");
+  check_value(d, s.max_steps >= 1, "protocol.max_steps", static_cast<double>(s.max_steps), "steps",
+              ">= 1", "the most creep steps");
+  check_value(d, s.max_cycles >= 1, "protocol.max_cycles", static_cast<double>(s.max_cycles),
+              "cycles", ">= 1", "the most cycles of the whole test");
+  for (const double t : s.snapshot_times)
+    check_value(d, t >= 0 && std::isfinite(t), "protocol.snapshot_times", t, "time (s)", ">= 0",
+                "snapshots are taken at real times of the hold");
+  // An absolute threshold at or above every strength would never let anything corrode.
+  const auto& c = m.contacts;
+  double t_max = 0, c_max = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.state[i] != model::ContactState::intact) continue;
+    t_max = std::max(t_max, c.tensile_strength0[i]);
+    c_max = std::max(c_max, c.cohesion0[i]);
+  }
+  const solver::CorrosionSpec& k = s.corrosion;
+  if (k.threshold_tension > 0)
+    check_value(d, k.threshold_tension < t_max, "corrosion.threshold_tension", k.threshold_tension,
+                "pressure (Pa)", "< the largest tensile strength, " + std::to_string(t_max) + " Pa",
+                "a tensile threshold above every strength: nothing corrodes in tension");
+  if (k.threshold_shear > 0)
+    check_value(d, k.threshold_shear < c_max, "corrosion.threshold_shear", k.threshold_shear,
+                "pressure (Pa)", "< the largest cohesion, " + std::to_string(c_max) + " Pa",
+                "a shear threshold above every cohesion: nothing corrodes in shear");
+  if (!d.empty()) throw InputError(std::move(d));
+}
+
+/// The platens and the servo that drives them towards a target platen stress.
+class Servo {
+ public:
+  Servo(solver::Solver& solver, const monitor::Gauges& g, double target, double modulus,
+        const CreepSpec& spec)
+      : solver_(solver), g_(g), target_(target), modulus_(modulus), spec_(spec) {}
+
+  /// Platen stress of the last measuring cycle (Pa, compression-positive).
+  double stress() const {
+    using geometry::Boundary;
+    return 0.5 *
+           (solver_.boundary_force(Boundary::bottom).z() -
+            solver_.boundary_force(Boundary::top).z()) /
+           g_.cross_section;
+  }
+  double error() const { return (target_ - stress()) / target_; }
+  bool holding() const { return std::abs(error()) <= tolerance_; }
+  /// The relative stress error within which the load counts as held.
+  void set_tolerance(double tolerance) { tolerance_ = tolerance; }
+  double closure() const { return closure_; }
+  double platen_strain() const { return closure_ / g_.height; }
+
+  /// Cycles `n` cycles in chunks, setting the platen speed from the stress before each.
+  void run(long n) {
+    for (long done = 0; done < n;) {
+      const long k = std::min(chunk, n - done);
+      drive();
+      const double t0 = solver_.time();
+      solver_.cycle(k);
+      closure_ += speed_ * (solver_.time() - t0);
+      done += k;
+    }
+  }
+
+  /// Cycles until the ratio is below `ratio` and the load is held, or `max_cycles` have run
+  /// (checked at the end of every chunk). With a `failing` check (the hold), it also stops, not
+  /// converged, at the first chunk at which failing() is true.
+  solver::SolveResult settle(double ratio, long max_cycles,
+                             const std::function<bool(long)>& failing = {}) {
+    solver::SolveResult r;
+    while (r.cycles < max_cycles) {
+      const long k = std::min(chunk, max_cycles - r.cycles);
+      run(k);
+      r.cycles += k;
+      r.max_ratio = solver_.max_ratio();
+      r.mean_ratio = solver_.mean_ratio();
+      if (r.max_ratio < ratio && holding()) {
+        r.converged = true;
+        break;
+      }
+      if (failing && failing(r.cycles)) break;
+    }
+    return r;
+  }
+
+  /// Stops the platens (before a step that measures nothing).
+  void stop() {
+    speed_ = 0.0;
+    set_speed();
+  }
+
+ private:
+  static constexpr long chunk = 10;
+
+  void drive() {
+    const double response = spec_.load_response * solver_.time_step();
+    const double rate =
+        std::clamp((target_ - stress()) / (modulus_ * response), -spec_.load_rate, spec_.load_rate);
+    speed_ = rate * g_.height;
+    set_speed();
+  }
+  void set_speed() {
+    solver_.set_velocity(geometry::Boundary::top, 2, -0.5 * speed_);
+    solver_.set_velocity(geometry::Boundary::bottom, 2, 0.5 * speed_);
+  }
+
+  solver::Solver& solver_;
+  const monitor::Gauges& g_;
+  double target_;
+  double modulus_;
+  const CreepSpec& spec_;
+  double speed_ = 0.0;
+  double closure_ = 0.0;
+  double tolerance_ = 0.0;
+};
+
+}  // namespace
+
+double creep_target(const CreepSpec& spec) {
+  return spec.stress > 0 ? spec.stress : spec.stress_fraction * spec.ucs;
+}
+
+std::vector<std::pair<std::string, std::string>> creep_columns() {
+  return {{"phase", ""},
+          {"step", ""},
+          {"cycle", ""},
+          {"time", "s"},
+          {"real_time", "s"},
+          {"dt", "s"},
+          {"axial_strain", ""},
+          {"lateral_strain", ""},
+          {"volumetric_strain", ""},
+          {"axial_stress", "Pa"},
+          {"platen_stress", "Pa"},
+          {"platen_strain", ""},
+          {"broken_fraction", ""},
+          {"cracks_tensile", ""},
+          {"cracks_shear", ""},
+          {"axial_strain_rate", "1/s"},
+          {"lateral_strain_rate", "1/s"},
+          {"max_ratio", ""},
+          {"step_cycles", ""},
+          {"forced", ""}};
+}
+
+CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                      const CreepSpec& spec, Observer& observer) {
+  validate(spec, m);
+  // Corrosion and the integrator check their own settings before any cycling.
+  const solver::Corrosion corrosion(m, spec.corrosion);
+  using geometry::Boundary;
+  using solver::Drive;
+  const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);
+  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, 2, Drive::velocity, 0.0},
+                                                    {Boundary::bottom, 2, Drive::velocity, 0.0}};
+  solver::Solver solver(m, settings, conditions, mesh);
+  solver::Creep creep(solver, m, corrosion, spec.integrator);
+  const double target = creep_target(spec);
+  Servo servo(solver, gauges, target, m.material.grain.young, spec);
+
+  CreepResult r;
+  r.target = target;
+  r.series.assign(c_count, {});
+  monitor::CrackCatalogue catalogue;
+  std::vector<double> row(c_count, 0.0);
+  const double sub_contacts = static_cast<double>(std::max<std::size_t>(m.contacts.size(), 1));
+  monitor::GaugeReading last{};
+  auto record = [&](int phase, long step, double dt, long step_cycles, std::size_t forced) {
+    const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
+    const std::size_t before = catalogue.size();
+    catalogue.update(m, g.axial_strain);
+    row[c_phase] = phase;
+    row[c_step] = static_cast<double>(step);
+    row[c_cycle] = static_cast<double>(solver.cycles());
+    row[c_time] = solver.time();
+    row[c_real_time] = solver.real_time();
+    row[c_dt] = dt;
+    row[c_axial] = g.axial_strain;
+    row[c_lateral] = g.lateral_strain;
+    row[c_volumetric] = g.volumetric_strain;
+    row[c_stress] = g.axial_stress;
+    row[c_platen_stress] = servo.stress();
+    row[c_platen_strain] = servo.platen_strain();
+    row[c_broken] = static_cast<double>(catalogue.size()) / sub_contacts;
+    row[c_tensile] = static_cast<double>(catalogue.tensile());
+    row[c_shear] = static_cast<double>(catalogue.shear());
+    const bool timed = phase == 1 && dt > 0 && std::isfinite(dt);
+    row[c_axial_rate] = timed ? (g.axial_strain - last.axial_strain) / dt : 0.0;
+    row[c_lateral_rate] = timed ? -(g.lateral_strain - last.lateral_strain) / dt : 0.0;
+    row[c_ratio] = solver.max_ratio();
+    row[c_step_cycles] = static_cast<double>(step_cycles);
+    row[c_forced] = static_cast<double>(forced);
+    for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
+    if (catalogue.size() > before) observer.cracks(std::span(catalogue.cracks()).subspan(before));
+    observer.record(row);
+    last = g;
+    return g;
+  };
+  auto snapshot = [&](const std::string& name, const std::string& label) {
+    Snapshot s =
+        Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
+    s.name = name;
+    s.label = label;
+    observer.snapshot(s, catalogue.cracks());
+  };
+
+  // Load-up: the servo to the target, no corrosion. It settles to a tenth of the hold's
+  // tolerance, so that the hold starts at the target: a load-up that stopped at the edge of the
+  // tolerance would go on closing in on the target during the hold, and the strain (and the
+  // cracks) that this adds would read as creep.
+  const double relax_ratio = spec.integrator.relax_ratio;
+  servo.set_tolerance(0.1 * spec.hold_tolerance);
+  bool loaded = false;
+  while (solver.cycles() < spec.load_cycles && solver.cycles() < spec.max_cycles) {
+    const long n = std::min({spec.record_interval, spec.load_cycles - solver.cycles(),
+                             spec.max_cycles - solver.cycles()});
+    const solver::SolveResult s = servo.settle(relax_ratio, n);
+    record(0, 0, 0.0, s.cycles, 0);
+    if (s.converged) {
+      loaded = true;
+      break;
+    }
+  }
+  r.load_cycles = solver.cycles();
+  r.strain_at_load_up = last.axial_strain;
+  r.lateral_at_load_up = last.lateral_strain;
+  r.cracks_at_load_up = catalogue.size();
+  snapshot("load_up", "end of the load-up");
+  if (!loaded) {
+    r.stop_reason = "load-up did not settle";
+    r.failed = false;
+  }
+
+  // Hold: creep steps, each relaxed under the servo.
+  servo.set_tolerance(spec.hold_tolerance);
+  // A relaxation stops early once the specimen has failed: the strains are past their limits, or,
+  // after the servo has had time to respond, the stress is still more than fail_drop short.
+  const double closure_at_load_up = servo.closure();
+  auto failing = [&](long cycles) {
+    if (servo.error() > spec.fail_drop && cycles >= 2 * static_cast<long>(spec.load_response))
+      return true;
+    if ((servo.closure() - closure_at_load_up) / gauges.height > spec.creep_strain_limit)
+      return true;
+    return -monitor::lateral_strain(m, gauges) > spec.lateral_limit;
+  };
+  creep.set_relaxation([&servo, &failing](double ratio, long max_cycles) {
+    return servo.settle(ratio, max_cycles, failing);
+  });
+  std::optional<Snapshot> previous;  // the state after the last step: "before failure"
+  std::size_t next_snapshot = 0;
+  std::vector<double> times = spec.snapshot_times;
+  std::sort(times.begin(), times.end());
+  const double t0 = solver.real_time();
+  long step = 0;
+  while (loaded) {
+    if (step >= spec.max_steps) {
+      r.stop_reason = "step limit";
+      break;
+    }
+    if (solver.cycles() >= spec.max_cycles) {
+      r.stop_reason = "cycle limit";
+      break;
+    }
+    if (solver.real_time() - t0 >= spec.max_time) {
+      r.stop_reason = "time limit";
+      break;
+    }
+    previous = Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
+    const solver::CreepStep s = creep.step();
+    if (!s.corroding && !std::isfinite(s.dt)) {
+      r.stop_reason = "no corrosion";
+      break;
+    }
+    ++step;
+    r.forced += static_cast<long>(s.forced);
+    if (!s.converged) ++r.unconverged;
+    const monitor::GaugeReading g = record(1, step, s.dt, s.cycles, s.forced);
+    while (next_snapshot < times.size() && solver.real_time() - t0 >= times[next_snapshot]) {
+      snapshot("t_" + std::to_string(static_cast<long long>(times[next_snapshot])),
+               "real time " + std::to_string(times[next_snapshot]) + " s");
+      ++next_snapshot;
+    }
+    std::string why;
+    if (!s.converged && servo.error() > spec.fail_drop) why = "the servo cannot hold the load";
+    if (g.axial_strain - r.strain_at_load_up > spec.creep_strain_limit ||
+        (servo.closure() - closure_at_load_up) / gauges.height > spec.creep_strain_limit)
+      why = "axial creep strain limit";
+    if (-g.lateral_strain > spec.lateral_limit) why = "lateral limit";
+    if (!why.empty()) {
+      r.failed = true;
+      r.time_to_failure = solver.real_time() - t0;
+      r.stop_reason = "failure: " + why;
+      break;
+    }
+  }
+  r.creep_steps = step;
+  r.cycles = solver.cycles();
+  r.real_time = solver.real_time();
+  r.cracks_tensile = catalogue.tensile();
+  r.cracks_shear = catalogue.shear();
+  {
+    // The creep curves from the end of the load-up.
+    std::vector<double> t, axial, expansion;
+    for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
+      if (r.series[c_phase][i] < 1) continue;
+      t.push_back(r.series[c_real_time][i] - t0);
+      axial.push_back(r.series[c_axial][i]);
+      expansion.push_back(-r.series[c_lateral][i]);
+    }
+    const double end = r.failed ? r.time_to_failure : (t.empty() ? 0.0 : t.back());
+    // The failing step itself is the runaway, not part of the curve whose minimum is sought.
+    if (r.failed && !t.empty()) {
+      t.pop_back();
+      axial.pop_back();
+      expansion.pop_back();
+    }
+    r.axial = monitor::creep_curve(t, axial, end);
+    r.lateral = monitor::creep_curve(t, expansion, end);
+  }
+  if (r.failed && previous) {
+    previous->name = "before_failure";
+    previous->label = "the last step before failure";
+    observer.snapshot(*previous, catalogue.cracks());
+  }
+  snapshot("end", "end of the test (" + r.stop_reason + ")");
+  return r;
+}
+
+}  // namespace gbm::protocols

@@ -1,0 +1,117 @@
+#pragma once
+/// @file creep.hpp
+/// Uniaxial creep (DESIGN section 10; docs/protocols.md, "Creep"): the specimen, axis z, is loaded
+/// between two platens to a target axial stress and held there while its sub-contacts corrode
+/// (engine/solver/corrosion.hpp) over real time (engine/solver/creep.hpp).
+///
+/// - Load-up: a servo drives the platens (the grid points tagged top and bottom, each at half the
+///   closure speed) so that the platen stress (the mean of the two platen forces over the
+///   initial cross-section) reaches the target: the platen strain rate is
+///   (target - stress) / (E x load_response x dt), clamped to [-load_rate, load_rate], with E the
+///   specimen's secant modulus so far (the grains' Young's modulus before the first record). No
+///   corrosion acts. The load-up ends once the stress is within a tenth of hold_tolerance of the
+///   target and the unbalanced-force ratio is below the integrator's relax_ratio (so that the
+///   hold starts at the target, not at the edge of its tolerance).
+/// - Hold: creep steps of the chosen integrator, each followed by a relaxation in which the same
+///   servo keeps the stress within hold_tolerance of the target (the relaxation counts as
+///   converged only when both the ratio and the stress are there).
+/// - Failure: the servo can no longer hold the load (a relaxation that ended without converging
+///   with the stress more than fail_drop below the target; a relaxation stops early once the
+///   stress has stayed that far short for 2 load_response cycles), or the axial creep strain
+///   since the end of the load-up (of the gauges or of the platens) passes creep_strain_limit, or
+///   the lateral expansion passes lateral_limit. The time
+///   to failure is the real time of that step: near failure the steps shrink so fast that which of
+///   these fires first moves it by a negligible amount (docs/protocols.md).
+/// - It stops at failure, at max_time of real time, after max_steps creep steps, at max_cycles,
+///   or when nothing corrodes any more (the event integrator has no next failure).
+/// - Records: one per `record_interval` cycles of the load-up, then one per creep step (see
+///   creep_columns()). Snapshots: the end of the load-up ("load_up"), the first step at or after
+///   each of snapshot_times, the step before failure ("before_failure") and the end.
+/// Units: SI; real time in s; in quasi-static mode mechanical time is in cycles (dt = 1).
+
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/monitor/derived.hpp"
+#include "engine/monitor/gauges.hpp"
+#include "engine/protocols/protocol.hpp"
+#include "engine/solver/corrosion.hpp"
+#include "engine/solver/creep.hpp"
+#include "engine/solver/settings.hpp"
+
+namespace gbm::protocols {
+
+struct CreepSpec {
+  /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
+  /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.
+  double stress = 0.0;
+  double stress_fraction = 0.8;
+  double ucs = 0.0;
+  /// Load-up: the fastest platen strain rate (1/s; per cycle in quasi-static mode), the servo's
+  /// time constant (cycles), the relative stress error within which the load counts as held, and
+  /// the most cycles the load-up may take.
+  double load_rate = 4e-7;
+  double load_response = 200;
+  double hold_tolerance = 1e-3;
+  long load_cycles = 1'000'000;
+  long record_interval = 500;  ///< load-up cycles between records
+  /// Corrosion and its time integrator.
+  solver::CorrosionSpec corrosion;
+  solver::CreepSettings integrator;
+  /// Failure.
+  double fail_drop = 0.05;            ///< the stress shortfall of a servo that can no longer hold
+  double creep_strain_limit = 0.005;  ///< axial creep strain at which the specimen has failed
+  double lateral_limit = 0.005;       ///< lateral expansion at which the specimen has failed
+  /// Limits.
+  double max_time = 3.6e5;  ///< real time (s): the lab stopped its 70 % test after 100 h
+  long max_steps = 1'000'000;
+  long max_cycles = 200'000'000;
+  std::vector<double> snapshot_times;  ///< real times (s) of extra snapshots
+  monitor::GaugeSpec gauges;
+};
+
+/// The target stress of a spec (Pa).
+double creep_target(const CreepSpec& spec);
+
+struct CreepResult {
+  bool failed = false;
+  double time_to_failure = 0;     ///< real time of the failing step (s); 0 when it did not fail
+  double target = 0;              ///< the held stress (Pa)
+  double strain_at_load_up = 0;   ///< axial strain at the end of the load-up
+  double lateral_at_load_up = 0;  ///< lateral strain then
+  std::size_t cracks_at_load_up = 0;
+  std::size_t cracks_tensile = 0;
+  std::size_t cracks_shear = 0;
+  long load_cycles = 0;  ///< cycles of the load-up
+  long creep_steps = 0;
+  long cycles = 0;              ///< all cycles
+  long forced = 0;              ///< sub-contacts broken by the event integrator
+  long unconverged = 0;         ///< relaxations that ran out of cycles
+  double real_time = 0;         ///< the clock at the end (s)
+  monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
+  monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
+  std::string stop_reason;      ///< "failure: <why>", "time limit", "step limit", "cycle limit",
+                                ///< "no corrosion"
+  /// Columns recorded, in order (creep_columns()).
+  std::vector<std::vector<double>> series;
+};
+
+/// Column names and units of the creep records: phase (0 load-up, 1 hold), step, cycle, time
+/// (mechanical), real_time, dt, axial_strain, lateral_strain, volumetric_strain, axial_stress
+/// (region), platen_stress, platen_strain, broken_fraction (broken sub-contacts of all),
+/// cracks_tensile, cracks_shear, axial_strain_rate and lateral_strain_rate (over the step; the
+/// lateral one of the expansion), max_ratio, step_cycles, forced.
+std::vector<std::pair<std::string, std::string>> creep_columns();
+
+/// Runs the test on `m` (its zoned mesh is needed when settings.contact_search is on).
+/// @throws InputError for impossible spec values (a target above the UCS or below zero, a negative
+///   B1, a threshold above a strength, an integrator setting out of range), before any cycling;
+///   solver::SolverError when cycling fails.
+CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                      const CreepSpec& spec, Observer& observer);
+
+}  // namespace gbm::protocols

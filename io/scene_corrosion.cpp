@@ -1,0 +1,197 @@
+/// @file scene_corrosion.cpp
+/// The creep test's scene keys: [protocol] of kind "creep" (the load and its hold) and
+/// [corrosion] (the degradation law, its thresholds and the time integrator).
+
+#include "io/scene_sections.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace gbm::io::detail {
+namespace {
+
+constexpr Dimension stress_rate = dimensions::pressure / dimensions::time;              // Pa/s
+constexpr Dimension inverse_stress = dimensions::dimensionless / dimensions::pressure;  // 1/Pa
+
+const QuantityRule open_fraction{
+    dimensions::dimensionless,
+    {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
+    "> 0 and < 1"};
+
+const QuantityRule positive_time{
+    dimensions::time, {.lower = 0.0, .lower_inclusive = false, .upper = 1e12}, "> 0 and <= 1e12 s"};
+
+/// Reads an integer key into a long.
+void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
+               std::string_view key, const IntegerRule& rule, long& out) {
+  std::int64_t v = 0;
+  if (reader.read_integer(t, path, key, rule, v)) out = static_cast<long>(v);
+}
+
+}  // namespace
+
+void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
+  constexpr std::string_view path = "protocol";
+  protocols::CreepSpec& c = scene.creep;
+  reader.check_keys(
+      t, path,
+      {"kind", "stress", "stress_fraction", "ucs", "load_rate", "load_response", "hold_tolerance",
+       "load_cycles", "record_interval", "fail_drop", "creep_strain_limit", "lateral_limit",
+       "max_time", "max_steps", "max_cycles", "snapshot_times", "gauge_end_offset"});
+  const QuantityRule stress{dimensions::pressure,
+                            {.lower = 0.0, .lower_inclusive = false, .upper = 1e10},
+                            "> 0 and <= 10 GPa"};
+  reader.read_quantity(t, path, "stress", stress, c.stress);
+  reader.read_quantity(t, path, "stress_fraction", open_fraction, c.stress_fraction);
+  reader.read_quantity(t, path, "ucs", stress, c.ucs);
+  if (t.contains("stress") && t.contains("stress_fraction")) {
+    const toml::node* node = t.get("stress_fraction");
+    reader.report({&node->source(), "protocol.stress_fraction", reader.written(*node), "", "",
+                   "give either stress or stress_fraction (of ucs), not both"});
+  }
+  if (const toml::node* node = t.get("stress"); node && c.ucs > 0 && c.stress >= c.ucs) {
+    reader.report({&node->source(), "protocol.stress", reader.written(*node),
+                   dimension_name(dimensions::pressure),
+                   "> 0 and < ucs = " + display(c.ucs, dimensions::pressure),
+                   "a held stress at or above the UCS fails during the load-up"});
+  }
+  if (!t.contains("stress") && !t.contains("ucs")) {
+    reader.report({&t.source(), "protocol.ucs", "", dimension_name(dimensions::pressure), "> 0",
+                   "a creep test needs its target: protocol.ucs (the specimen's UCS, measured "
+                   "by a UCS test of the same scene) with stress_fraction, or protocol.stress"});
+  }
+  reader.read_quantity(t, path, "load_rate",
+                       {dimensions::rate,
+                        {.lower = 0.0, .lower_inclusive = false, .upper = 1e-4},
+                        "> 0 and <= 1e-4 1/s (per cycle in quasi-static mode)"},
+                       c.load_rate);
+  reader.read_quantity(
+      t, path, "load_response",
+      {dimensions::dimensionless, {.lower = 1.0, .upper = 1e6}, ">= 1 and <= 1e6 cycles"},
+      c.load_response);
+  reader.read_quantity(
+      t, path, "hold_tolerance",
+      {dimensions::dimensionless,
+       {.lower = 0.0, .lower_inclusive = false, .upper = 0.1, .upper_inclusive = false},
+       "> 0 and < 0.1"},
+      c.hold_tolerance);
+  read_long(reader, t, path, "load_cycles", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.load_cycles);
+  read_long(reader, t, path, "record_interval", {10, 1'000'000, ">= 10 and <= 1e6"},
+            c.record_interval);
+  reader.read_quantity(t, path, "fail_drop", open_fraction, c.fail_drop);
+  reader.read_quantity(t, path, "creep_strain_limit", open_fraction, c.creep_strain_limit);
+  reader.read_quantity(t, path, "lateral_limit", open_fraction, c.lateral_limit);
+  reader.read_quantity(t, path, "max_time", positive_time, c.max_time);
+  read_long(reader, t, path, "max_steps", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.max_steps);
+  read_long(reader, t, path, "max_cycles", {1, 1'000'000'000'000, ">= 1 and <= 1e12"},
+            c.max_cycles);
+  reader.read_quantity(t, path, "gauge_end_offset",
+                       {dimensions::length,
+                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                        "> 0 and <= 1 m"},
+                       c.gauges.end_offset);
+  if (const toml::node* node = t.get("snapshot_times")) {
+    const std::string full = "protocol.snapshot_times";
+    const toml::array* array = node->as_array();
+    if (array == nullptr) {
+      reader.report({&node->source(), full, reader.written(*node), "", "an array of real times",
+                     "expected an array such as [\"1e4 s\", \"1 d\"]"});
+    } else {
+      std::vector<double> times;
+      const QuantityRule rule{
+          dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s"};
+      bool ok = true;
+      for (std::size_t i = 0; i < array->size(); ++i) {
+        double v = 0;
+        ok = reader.to_quantity(*array->get(i), element_path(full, i), rule, v) && ok;
+        times.push_back(v);
+      }
+      if (ok) c.snapshot_times = times;
+    }
+  }
+}
+
+void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
+  constexpr std::string_view path = "corrosion";
+  solver::CorrosionSpec& k = scene.creep.corrosion;
+  solver::CreepSettings& s = scene.creep.integrator;
+  reader.check_keys(t, path,
+                    {"b1",
+                     "b2",
+                     "b1_tension",
+                     "b2_tension",
+                     "b1_shear",
+                     "b2_shear",
+                     "threshold_fraction",
+                     "threshold_tension",
+                     "threshold_shear",
+                     "integrator",
+                     "first_step",
+                     "min_step",
+                     "max_step",
+                     "shrink",
+                     "grow",
+                     "ratio_threshold",
+                     "max_loss",
+                     "window",
+                     "relax_ratio",
+                     "relax_cycles"});
+  const QuantityRule b1{
+      stress_rate, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 Pa/s (e.g. \"1.8e-3 MPa/s\")"};
+  const QuantityRule b2{inverse_stress,
+                        {.lower = 0.0, .upper = 1e-3},
+                        ">= 0 and <= 1e-3 1/Pa (e.g. \"3.5e-8 1/Pa\")"};
+  // b1 and b2 set both modes, as the paper's UCS specimen does; the per-mode keys override them.
+  double v = 0;
+  if (reader.read_quantity(t, path, "b1", b1, v)) k.law.b1_tension = k.law.b1_shear = v;
+  if (reader.read_quantity(t, path, "b2", b2, v)) k.law.b2_tension = k.law.b2_shear = v;
+  for (const auto& [shared, own] : {std::pair{"b1", "b1_tension"}, std::pair{"b1", "b1_shear"},
+                                    std::pair{"b2", "b2_tension"}, std::pair{"b2", "b2_shear"}}) {
+    if (t.contains(shared) && t.contains(own)) {
+      const toml::node* node = t.get(own);
+      reader.report({&node->source(), std::string("corrosion.") + own, reader.written(*node), "",
+                     "", fmt::format("give either {} (both modes) or {}, not both", shared, own)});
+    }
+  }
+  reader.read_quantity(t, path, "b1_tension", b1, k.law.b1_tension);
+  reader.read_quantity(t, path, "b2_tension", b2, k.law.b2_tension);
+  reader.read_quantity(t, path, "b1_shear", b1, k.law.b1_shear);
+  reader.read_quantity(t, path, "b2_shear", b2, k.law.b2_shear);
+  reader.read_quantity(t, path, "threshold_fraction",
+                       {dimensions::dimensionless, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1"},
+                       k.threshold_fraction);
+  const QuantityRule threshold{dimensions::pressure,
+                               {.lower = 0.0, .upper = 1e10},
+                               ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)"};
+  reader.read_quantity(t, path, "threshold_tension", threshold, k.threshold_tension);
+  reader.read_quantity(t, path, "threshold_shear", threshold, k.threshold_shear);
+  if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event"}))
+    s.integrator = *i == 0 ? solver::CreepIntegrator::adaptive : solver::CreepIntegrator::event;
+  reader.read_quantity(t, path, "first_step", positive_time, s.first_step);
+  reader.read_quantity(t, path, "min_step", positive_time, s.min_step);
+  reader.read_quantity(t, path, "max_step", positive_time, s.max_step);
+  reader.read_quantity(t, path, "shrink", open_fraction, s.shrink);
+  reader.read_quantity(t, path, "grow",
+                       {dimensions::dimensionless,
+                        {.lower = 1.0, .lower_inclusive = false, .upper = 10.0},
+                        "> 1 and <= 10"},
+                       s.grow);
+  reader.read_quantity(t, path, "ratio_threshold", open_fraction, s.ratio_threshold);
+  reader.read_quantity(t, path, "max_loss",
+                       {dimensions::dimensionless,
+                        {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
+                        ">= 0 and < 1 (0: off)"},
+                       s.max_loss);
+  reader.read_quantity(t, path, "window",
+                       {dimensions::dimensionless, {.lower = 0.0, .upper = 10.0}, ">= 0 and <= 10"},
+                       s.window);
+  reader.read_quantity(t, path, "relax_ratio", open_fraction, s.relax_ratio);
+  read_long(reader, t, path, "relax_cycles", {2, 100'000'000, ">= 2 and <= 1e8"}, s.relax_cycles);
+  // Bounds that depend on each other are checked by the integrator before any cycling.
+}
+
+}  // namespace gbm::io::detail

@@ -1,0 +1,183 @@
+// Tests of engine/protocols/creep: the small creep specimen of apps/scenes/creep-small.toml.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/protocols/creep.hpp"
+#include "io/scene.hpp"
+
+using namespace gbm;
+
+namespace {
+
+struct Recorder : protocols::Observer {
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> snapshots;
+  void record(std::span<const double> row) override { rows.emplace_back(row.begin(), row.end()); }
+  void snapshot(const protocols::Snapshot& s, std::span<const monitor::Crack>) override {
+    snapshots.push_back(s.name);
+  }
+};
+
+/// The column index of `name`.
+std::size_t column(const std::string& name) {
+  const auto c = protocols::creep_columns();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i].first == name) return i;
+  FAIL("no column " << name);
+  return 0;
+}
+
+struct SmallCreep {
+  io::Scene scene;
+  geometry::Mesh mesh;
+  protocols::CreepResult run(const protocols::CreepSpec& spec, Recorder& rec, int threads = 2) {
+    model::Model m = model::build_model(mesh, scene.material);
+    solver::Settings settings = scene.solver;
+    settings.threads = threads;
+    return protocols::run_creep(m, &mesh, settings, spec, rec);
+  }
+};
+
+SmallCreep& small_creep() {
+  static SmallCreep s = [] {
+    io::Scene scene = io::load_scene(GBM_SCENES "/creep-small.toml");
+    geometry::Mesh mesh =
+        geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+    return SmallCreep{std::move(scene), std::move(mesh)};
+  }();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("A creep test loads to its target, holds it and fails later at a higher stress",
+          "[creep]") {
+  SmallCreep& s = small_creep();
+  std::vector<double> times;
+  for (const double f : {0.75, 0.8, 0.85}) {
+    protocols::CreepSpec spec = s.scene.creep;
+    spec.stress_fraction = f;
+    Recorder rec;
+    const protocols::CreepResult r = s.run(spec, rec);
+    INFO("fraction " << f << ": " << r.stop_reason);
+    REQUIRE(r.failed);
+    REQUIRE(r.stop_reason.rfind("failure", 0) == 0);
+    times.push_back(r.time_to_failure);
+    // The load-up reached the target without corrosion (real time 0), then the servo held it at
+    // every step but the failing one.
+    const std::size_t phase = column("phase"), stress = column("platen_stress"),
+                      real = column("real_time");
+    std::size_t held = 0;
+    for (std::size_t i = 0; i + 1 < rec.rows.size(); ++i) {
+      const auto& row = rec.rows[i];
+      if (row[phase] == 0) CHECK(row[real] == 0);
+      if (row[phase] == 1) {
+        ++held;
+        CHECK(std::abs(row[stress] / r.target - 1) <= s.scene.creep.hold_tolerance + 1e-12);
+      }
+    }
+    CHECK(held + 1 == static_cast<std::size_t>(r.creep_steps));
+    CHECK(r.strain_at_load_up > 0);
+    CHECK(r.cracks_tensile > r.cracks_shear);  // tensile cracking dominates, as in the paper
+    CHECK(std::find(rec.snapshots.begin(), rec.snapshots.end(), "before_failure") !=
+          rec.snapshots.end());
+  }
+  // Time to failure falls with the stress.
+  CHECK(times[0] > times[1]);
+  CHECK(times[1] > times[2]);
+}
+
+TEST_CASE("Without corrosion a held specimen does not creep", "[creep]") {
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.corrosion.law = {};  // B1 = 0 in both modes
+  SECTION("event: nothing ever fails, the test stops at once") {
+    Recorder rec;
+    const protocols::CreepResult r = s.run(spec, rec);
+    CHECK(r.stop_reason == "no corrosion");
+    CHECK_FALSE(r.failed);
+    CHECK(r.creep_steps == 0);
+    CHECK(r.real_time == 0);
+  }
+  SECTION("adaptive: the clock runs, the strain and the cracks do not change") {
+    spec.integrator.integrator = solver::CreepIntegrator::adaptive;
+    spec.max_time = 1e4;
+    Recorder rec;
+    const protocols::CreepResult r = s.run(spec, rec);
+    CHECK(r.stop_reason == "time limit");
+    CHECK_FALSE(r.failed);
+    CHECK(r.real_time >= 1e4);
+    // The load-up ends at a ratio of 1e-3, not at exact equilibrium: the first relaxations of
+    // the hold finish its settling and may break a few sub-contacts that were at their strength.
+    // After that nothing breaks.
+    const std::size_t cracks = r.cracks_tensile + r.cracks_shear;
+    CHECK(cracks <= r.cracks_at_load_up + r.cracks_at_load_up / 100);
+    const std::size_t step = column("step"), tensile = column("cracks_tensile"),
+                      shear = column("cracks_shear");
+    for (const auto& row : rec.rows)
+      if (row[step] >= 10) CHECK(row[tensile] + row[shear] == static_cast<double>(cracks));
+    // The strain moves only as far as the servo's tolerance on the stress lets it.
+    const std::size_t axial = column("axial_strain");
+    for (const auto& row : rec.rows)
+      if (row[column("phase")] == 1)
+        CHECK(row[axial] == Approx(r.strain_at_load_up).epsilon(2 * s.scene.creep.hold_tolerance));
+  }
+}
+
+TEST_CASE("A creep test is bit-identical at 1 and 2 threads", "[creep]") {
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 0.85;
+  Recorder one, two;
+  const protocols::CreepResult a = s.run(spec, one, 1);
+  const protocols::CreepResult b = s.run(spec, two, 2);
+  CHECK(a.time_to_failure == b.time_to_failure);
+  CHECK(a.cycles == b.cycles);
+  REQUIRE(one.rows.size() == two.rows.size());
+  for (std::size_t i = 0; i < one.rows.size(); ++i) CHECK(one.rows[i] == two.rows[i]);
+}
+
+TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") {
+  SmallCreep& s = small_creep();
+  const auto refused = [&](protocols::CreepSpec spec, const std::string& key) {
+    Recorder rec;
+    try {
+      s.run(spec, rec);
+    } catch (const InputError& e) {
+      CHECK(rec.rows.empty());
+      return std::string(e.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 1.0;
+  CHECK(refused(spec, "protocol.stress_fraction"));
+  spec = s.scene.creep;
+  spec.stress = 80e6;  // above the UCS of 71 MPa
+  CHECK(refused(spec, "protocol.stress"));
+  spec = s.scene.creep;
+  spec.stress = -1e6;
+  CHECK(refused(spec, "protocol.stress"));
+  spec = s.scene.creep;
+  spec.ucs = 0;
+  CHECK(refused(spec, "protocol.ucs"));
+  spec = s.scene.creep;
+  spec.corrosion.law.b1_tension = -1;
+  CHECK(refused(spec, "b1"));
+  spec = s.scene.creep;
+  spec.corrosion.threshold_tension = 1e9;  // above every tensile strength
+  CHECK(refused(spec, "corrosion.threshold_tension"));
+  spec = s.scene.creep;
+  spec.integrator.window = -0.1;
+  CHECK(refused(spec, "creep.window"));
+}
