@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/calibrate_command.hpp"
+#include "apps/calibrate_creep_command.hpp"
 #include "apps/run_command.hpp"
 #include "apps/study_command.hpp"
 #include "apps/tessellate_command.hpp"
@@ -63,8 +64,8 @@ int main(int argc, char** argv) {
   std::string run_out = "out/run";
   int run_threads = -1;
   bool quiet = false;
-  auto* run =
-      app.add_subcommand("run", "run the scene's laboratory test ([protocol]: ucs, brazilian, creep)");
+  auto* run = app.add_subcommand(
+      "run", "run the scene's laboratory test ([protocol]: ucs, brazilian, creep)");
   run->add_option("scene", run_scene_path, "scene file (TOML); the built-in default when omitted");
   run->add_option("--out", run_out, "run folder: results.h5, series.csv, XDMF, summary.json")
       ->capture_default_str();
@@ -104,6 +105,27 @@ int main(int argc, char** argv) {
   calibrate->add_option("--bts", target_bts_mpa, "target Brazilian strength (MPa)")
       ->capture_default_str();
   calibrate->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
+  std::string creep_scene = "apps/scenes/creep-small.toml";
+  std::string creep_out = "out/calibration-creep";
+  gbm::protocols::CreepCalibrationSpec creep_spec;
+  auto* cal_creep = calibrate->add_subcommand(
+      "creep",
+      "fit the corrosion constants B1 and B2 to the lab's times to failure (event "
+      "integrator)");
+  cal_creep->add_option("--scene", creep_scene, "creep scene whose levels are run")
+      ->capture_default_str();
+  cal_creep->add_option("--out", creep_out, "folder for calibration-creep.csv and corrosion.toml")
+      ->capture_default_str();
+  cal_creep
+      ->add_option("--rounds", creep_spec.max_evaluations,
+                   "most values of B2 tried (each runs every level)")
+      ->capture_default_str();
+  cal_creep
+      ->add_option("--tolerance", creep_spec.tolerance,
+                   "stop once every level is within this factor of the lab's time")
+      ->capture_default_str();
+  cal_creep->add_option("--b2", creep_spec.b2, "first B2 (1/Pa)")->capture_default_str();
+  cal_creep->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
 
   gbm::apps::StudyOptions study_options;
   auto* study = app.add_subcommand(
@@ -140,6 +162,12 @@ int main(int argc, char** argv) {
     } else if (*run) {
       const auto s = scene_from(run_scene_path);
       std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet) << std::flush;
+    } else if (*calibrate && *cal_creep) {
+      const auto s = scene_from(creep_scene);
+      // The first runs use the scene's B1 (any B1 does: the times scale as 1/B1).
+      if (s.creep.corrosion.law.b1_tension > 0) creep_spec.b1 = s.creep.corrosion.law.b1_tension;
+      std::cout << gbm::apps::run_calibrate_creep(s, creep_spec, creep_out, cal_threads)
+                << std::flush;
     } else if (*calibrate) {
       targets.young = target_e_gpa * 1e9;
       targets.ucs = target_ucs_mpa * 1e6;

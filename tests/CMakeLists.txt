@@ -23,6 +23,7 @@ add_executable(gbm_tests
   engine/protocols/test_extremes.cpp
   engine/protocols/test_brazilian.cpp
   engine/protocols/test_creep.cpp
+  engine/protocols/test_creep_calibration.cpp
   engine/protocols/test_calibration.cpp
   io/test_units.cpp
   io/test_scene.cpp

@@ -138,3 +138,38 @@ TEST_CASE("gbm calibrate checks every stage's scenes before the first run", "[ap
   CHECK(t.code == 2);
   CHECK(t.err.find("calibrate.bts") != std::string::npos);
 }
+
+TEST_CASE("gbm calibrate creep fits B1 to the lab's times and logs every run", "[apps][creep]") {
+  TempDir dir;
+  const fs::path out = dir.path / "cal";
+  // One value of B2 (the paper's): B1 alone is fitted, in closed form from the four runs.
+  const Run r =
+      run_cli("calibrate creep --scene " + quoted(fs::path(GBM_SCENES) / "creep-small.toml") +
+                  " --out " + quoted(out) + " --rounds 1",
+              dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(fs::exists(out / "corrosion.toml"));
+  CHECK(read_file(out / "corrosion.toml").find("[corrosion]") != std::string::npos);
+  CHECK(json_number(r.out, "evaluations") == 1);
+  CHECK(json_number(r.out, "runs") == 4);
+  CHECK(json_number(r.out, "b2_per_Pa") == Approx(3.5e-8));
+  // The paper's B1 makes this specimen fail far too soon: the fit lowers it.
+  CHECK(json_number(r.out, "b1_MPa_per_s") < 1.8e-3);
+  CHECK(json_number(r.out, "worst_factor") > 1.0);
+  std::ifstream csv(out / "calibration-creep.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) rows += line.empty() ? 0 : 1;
+  CHECK(rows == 4);
+}
+
+TEST_CASE("gbm calibrate creep refuses a scene that is not a creep test", "[apps][fast]") {
+  TempDir dir;
+  const Run r =
+      run_cli("calibrate creep --scene " + quoted(fs::path(GBM_SCENES) / "ucs-small.toml") +
+                  " --out " + quoted(dir.path / "cal"),
+              dir);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("protocol.kind") != std::string::npos);
+}
