@@ -5,6 +5,7 @@
 #include "apps/build_progress.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -259,6 +260,12 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                          or_null(r.lateral.valid, r.lateral.min_rate));
     summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
     summary.emplace_back("tertiary_creep_start_s", or_null(r.axial.valid, r.axial.tertiary_start));
+    summary.emplace_back("loading",
+                         std::string(std::array{"compression", "tension",
+                                                "shear"}[static_cast<int>(scene.creep.loading)]));
+    summary.emplace_back("precracked_sub_contacts", static_cast<std::int64_t>(r.precracked));
+    summary.emplace_back("load_peak_MPa", r.load_peak * 1e-6);
+    summary.emplace_back("failed_in_load_up", r.failed_in_load_up);
     summary.emplace_back("strain_at_load_up", r.strain_at_load_up);
     summary.emplace_back("lateral_strain_at_load_up", r.lateral_at_load_up);
     summary.emplace_back("cracks_at_load_up", static_cast<std::int64_t>(r.cracks_at_load_up));

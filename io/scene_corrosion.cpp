@@ -4,6 +4,7 @@
 
 #include "io/scene_sections.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -37,11 +38,17 @@ void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
 void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "protocol";
   protocols::CreepSpec& c = scene.creep;
-  reader.check_keys(
-      t, path,
-      {"kind", "stress", "stress_fraction", "ucs", "load_rate", "load_response", "hold_tolerance",
-       "load_cycles", "record_interval", "fail_drop", "creep_strain_limit", "lateral_limit",
-       "max_time", "max_steps", "max_cycles", "snapshot_times", "gauge_end_offset"});
+  reader.check_keys(t, path,
+                    {"kind", "loading", "precrack_width", "stress", "stress_fraction", "ucs",
+                     "load_rate", "load_response", "hold_tolerance", "load_cycles",
+                     "record_interval", "fail_drop", "creep_strain_limit", "lateral_limit",
+                     "max_time", "max_steps", "max_cycles", "snapshot_times", "gauge_end_offset"});
+  if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
+    c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
+                           protocols::CreepLoading::shear}[*l];
+  reader.read_quantity(t, path, "precrack_width",
+                       {dimensions::length, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1 m"},
+                       c.precrack_width);
   const QuantityRule stress{dimensions::pressure,
                             {.lower = 0.0, .lower_inclusive = false, .upper = 1e10},
                             "> 0 and <= 10 GPa"};

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/monitor/localisation.hpp"
 #include "engine/solver/solver.hpp"
 
 namespace gbm::protocols {
@@ -56,6 +57,9 @@ void validate(const CreepSpec& s, const model::Model& m) {
                 "> 0 and < protocol.ucs",
                 "a held stress at or above the UCS fails during the load-up");
   }
+  check_value(d, s.precrack_width >= 0 && std::isfinite(s.precrack_width),
+              "protocol.precrack_width", s.precrack_width, "length (m)", ">= 0",
+              "the width of the notch broken before the load-up");
   check_value(d, s.load_rate > 0 && s.load_rate < 1e-2, "protocol.load_rate", s.load_rate,
               "rate (1/s; per cycle in quasi-static mode)", "> 0 and < 0.01",
               "the load-up's fastest platen strain rate");
@@ -107,20 +111,48 @@ void validate(const CreepSpec& s, const model::Model& m) {
   if (!d.empty()) throw InputError(std::move(d));
 }
 
+/// How the platens load: the driven component, its sense and the specimen's size.
+struct Frame {
+  int component = 2;  ///< z, or x in shear
+  double sense = -1;  ///< the top platen moves at sense x speed / 2: -1 closes (compression)
+  double height = 0;  ///< z extent (m): strain = closure / height
+  double area = 0;    ///< the loaded area (m2)
+};
+
+Frame frame_of(const model::Model& m, const CreepSpec& spec, const monitor::Gauges* gauges) {
+  Frame f;
+  f.component = spec.loading == CreepLoading::shear ? 0 : 2;
+  f.sense = spec.loading == CreepLoading::compression ? -1.0 : 1.0;
+  if (gauges != nullptr) {
+    f.height = gauges->height;
+    f.area = gauges->cross_section;
+    return f;
+  }
+  // The two blocks: the xy extent of the specimen and its height.
+  const auto& p = m.points;
+  const auto [x0, x1] = std::minmax_element(p.x0.begin(), p.x0.end());
+  const auto [y0, y1] = std::minmax_element(p.y0.begin(), p.y0.end());
+  const auto [z0, z1] = std::minmax_element(p.z0.begin(), p.z0.end());
+  f.height = *z1 - *z0;
+  f.area = (*x1 - *x0) * (*y1 - *y0);
+  return f;
+}
+
 /// The platens and the servo that drives them towards a target platen stress.
 class Servo {
  public:
-  Servo(solver::Solver& solver, const monitor::Gauges& g, double target, double modulus,
+  Servo(solver::Solver& solver, const Frame& f, double target, double modulus,
         const CreepSpec& spec)
-      : solver_(solver), g_(g), target_(target), modulus_(modulus), spec_(spec) {}
+      : solver_(solver), g_(f), target_(target), modulus_(modulus), spec_(spec) {}
 
-  /// Platen stress of the last measuring cycle (Pa, compression-positive).
+  /// Platen stress of the last measuring cycle (Pa; positive in the sense of the loading).
   double stress() const {
     using geometry::Boundary;
-    return 0.5 *
-           (solver_.boundary_force(Boundary::bottom).z() -
-            solver_.boundary_force(Boundary::top).z()) /
-           g_.cross_section;
+    const int c = g_.component;
+    return 0.5 * g_.sense *
+           (solver_.boundary_force(Boundary::top)[c] -
+            solver_.boundary_force(Boundary::bottom)[c]) /
+           g_.area;
   }
   double error() const { return (target_ - stress()) / target_; }
   bool holding() const { return std::abs(error()) <= tolerance_; }
@@ -128,6 +160,7 @@ class Servo {
   void set_tolerance(double tolerance) { tolerance_ = tolerance; }
   double closure() const { return closure_; }
   double platen_strain() const { return closure_ / g_.height; }
+  double target() const { return target_; }
 
   /// Cycles `n` cycles in chunks, setting the platen speed from the stress before each.
   void run(long n) {
@@ -179,12 +212,12 @@ class Servo {
     set_speed();
   }
   void set_speed() {
-    solver_.set_velocity(geometry::Boundary::top, 2, -0.5 * speed_);
-    solver_.set_velocity(geometry::Boundary::bottom, 2, 0.5 * speed_);
+    solver_.set_velocity(geometry::Boundary::top, g_.component, 0.5 * g_.sense * speed_);
+    solver_.set_velocity(geometry::Boundary::bottom, g_.component, -0.5 * g_.sense * speed_);
   }
 
   solver::Solver& solver_;
-  const monitor::Gauges& g_;
+  Frame g_;
   double target_;
   double modulus_;
   const CreepSpec& spec_;
@@ -229,23 +262,54 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   const solver::Corrosion corrosion(m, spec.corrosion);
   using geometry::Boundary;
   using solver::Drive;
-  const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);
-  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, 2, Drive::velocity, 0.0},
-                                                    {Boundary::bottom, 2, Drive::velocity, 0.0}};
+  // The uniaxial test reads the paper's gauges; the two-block tests the platens only.
+  const bool compression = spec.loading == CreepLoading::compression;
+  const std::optional<monitor::Gauges> gauges =
+      compression ? std::optional(monitor::place_gauges(m, spec.gauges)) : std::nullopt;
+  const Frame frame = frame_of(m, spec, gauges ? &*gauges : nullptr);
+  const int c = frame.component;
+  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, c, Drive::velocity, 0.0},
+                                                    {Boundary::bottom, c, Drive::velocity, 0.0}};
+  if (spec.loading == CreepLoading::shear) {
+    for (const Boundary b : {Boundary::top, Boundary::bottom}) {
+      conditions.push_back({b, 1, Drive::fixed, 0.0});
+      conditions.push_back({b, 2, Drive::fixed, 0.0});
+    }
+  }
   solver::Solver solver(m, settings, conditions, mesh);
   solver::Creep creep(solver, m, corrosion, spec.integrator);
   const double target = creep_target(spec);
-  Servo servo(solver, gauges, target, m.material.grain.young, spec);
+  Servo servo(solver, frame, target, m.material.grain.young, spec);
 
   CreepResult r;
   r.target = target;
   r.series.assign(c_count, {});
+  if (spec.precrack_width > 0) {
+    // The notch: broken before anything moves, the first entries of the crack catalogue.
+    const std::vector<monitor::Point> sites = monitor::crack_sites(m);
+    const double x_min = *std::min_element(m.points.x0.begin(), m.points.x0.end());
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      if (m.contacts.state[i] != model::ContactState::intact) continue;
+      if (sites[i][0] - x_min <= spec.precrack_width) {
+        solver.break_sub_contact(static_cast<std::uint32_t>(i),
+                                 model::ContactState::broken_tension);
+        ++r.precracked;
+      }
+    }
+  }
   monitor::CrackCatalogue catalogue;
   std::vector<double> row(c_count, 0.0);
   const double sub_contacts = static_cast<double>(std::max<std::size_t>(m.contacts.size(), 1));
   monitor::GaugeReading last{};
+  auto read = [&] {
+    if (gauges) return monitor::read_gauges(m, *gauges);
+    monitor::GaugeReading g;
+    g.axial_strain = servo.platen_strain();
+    g.axial_stress = servo.stress();
+    return g;
+  };
   auto record = [&](int phase, long step, double dt, long step_cycles, std::size_t forced) {
-    const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
+    const monitor::GaugeReading g = read();
     const std::size_t before = catalogue.size();
     catalogue.update(m, g.axial_strain);
     row[c_phase] = phase;
@@ -295,8 +359,16 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
                              spec.max_cycles - solver.cycles()});
     const solver::SolveResult s = servo.settle(relax_ratio, n);
     record(0, 0, 0.0, s.cycles, 0);
+    r.load_peak = std::max(r.load_peak, servo.stress());
     if (s.converged) {
       loaded = true;
+      break;
+    }
+    if (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
+        catalogue.size() > r.precracked) {
+      // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
+      // target is above the specimen's strength.
+      r.failed_in_load_up = true;
       break;
     }
   }
@@ -305,10 +377,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   r.lateral_at_load_up = last.lateral_strain;
   r.cracks_at_load_up = catalogue.size();
   snapshot("load_up", "end of the load-up");
-  if (!loaded) {
-    r.stop_reason = "load-up did not settle";
-    r.failed = false;
-  }
+  if (!loaded)
+    r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
 
   // Hold: creep steps, each relaxed under the servo.
   servo.set_tolerance(spec.hold_tolerance);
@@ -318,9 +388,9 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   auto failing = [&](long cycles) {
     if (servo.error() > spec.fail_drop && cycles >= 2 * static_cast<long>(spec.load_response))
       return true;
-    if ((servo.closure() - closure_at_load_up) / gauges.height > spec.creep_strain_limit)
+    if ((servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
       return true;
-    return -monitor::lateral_strain(m, gauges) > spec.lateral_limit;
+    return gauges && -monitor::lateral_strain(m, *gauges) > spec.lateral_limit;
   };
   creep.set_relaxation([&servo, &failing](double ratio, long max_cycles) {
     return servo.settle(ratio, max_cycles, failing);
@@ -362,7 +432,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     std::string why;
     if (!s.converged && servo.error() > spec.fail_drop) why = "the servo cannot hold the load";
     if (g.axial_strain - r.strain_at_load_up > spec.creep_strain_limit ||
-        (servo.closure() - closure_at_load_up) / gauges.height > spec.creep_strain_limit)
+        (servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
       why = "axial creep strain limit";
     if (-g.lateral_strain > spec.lateral_limit) why = "lateral limit";
     if (!why.empty()) {

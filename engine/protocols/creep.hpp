@@ -2,7 +2,10 @@
 /// @file creep.hpp
 /// Uniaxial creep (DESIGN section 10; docs/protocols.md, "Creep"): the specimen, axis z, is loaded
 /// between two platens to a target axial stress and held there while its sub-contacts corrode
-/// (engine/solver/corrosion.hpp) over real time (engine/solver/creep.hpp).
+/// (engine/solver/corrosion.hpp) over real time (engine/solver/creep.hpp). The same protocol
+/// pulls or shears the paper's two blocks (CreepLoading): then the stress is the platen force
+/// over the specimen's xy extent, the strains are the platens' (no gauges), and a target above
+/// the specimen's strength makes it a short-term strength test (failure during the load-up).
 ///
 /// - Load-up: a servo drives the platens (the grid points tagged top and bottom, each at half the
 ///   closure speed) so that the platen stress (the mean of the two platen forces over the
@@ -45,7 +48,16 @@
 
 namespace gbm::protocols {
 
+/// How the platens load the specimen: compression along z (the uniaxial creep test), tension
+/// along z, or shear along x with z and y held (the paper's two-block tests, Figs. 7-9).
+enum class CreepLoading { compression, tension, shear };
+
 struct CreepSpec {
+  CreepLoading loading = CreepLoading::compression;
+  /// A notch before the load-up: every intact sub-contact whose centre lies within this distance
+  /// (m) of the specimen's lowest x is broken in tension (T = c = 0), as the paper's two-block
+  /// tension test's 0.2 mm pre-existing crack. 0: none.
+  double precrack_width = 0.0;
   /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
   /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.
   double stress = 0.0;
@@ -87,6 +99,11 @@ struct CreepResult {
   std::size_t cracks_tensile = 0;
   std::size_t cracks_shear = 0;
   long load_cycles = 0;  ///< cycles of the load-up
+  double load_peak = 0;  ///< the largest platen stress of the load-up (Pa)
+  /// The load-up broke the specimen (the stress fell fail_drop below its peak before the target
+  /// was held): load_peak is then its short-term strength.
+  bool failed_in_load_up = false;
+  std::size_t precracked = 0;  ///< sub-contacts of the notch
   long creep_steps = 0;
   long cycles = 0;              ///< all cycles
   long forced = 0;              ///< sub-contacts broken by the event integrator
@@ -94,8 +111,9 @@ struct CreepResult {
   double real_time = 0;         ///< the clock at the end (s)
   monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
   monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
-  std::string stop_reason;      ///< "failure: <why>", "time limit", "step limit", "cycle limit",
-                                ///< "no corrosion"
+  /// "failure: <why>", "failure during the load-up", "load-up did not settle", "time limit",
+  /// "step limit", "cycle limit" or "no corrosion"
+  std::string stop_reason;
   /// Columns recorded, in order (creep_columns()).
   std::vector<std::vector<double>> series;
 };

@@ -181,3 +181,69 @@ TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") 
   spec.integrator.window = -0.1;
   CHECK(refused(spec, "creep.window"));
 }
+
+namespace {
+
+/// The two-block tension scene, zoned coarsely (81 sub-contacts on the face) to run in seconds.
+struct TwoBlock {
+  io::Scene scene;
+  geometry::Mesh mesh;
+  protocols::CreepResult run(const protocols::CreepSpec& spec) {
+    model::Model m = model::build_model(mesh, scene.material);
+    Recorder rec;
+    return protocols::run_creep(m, &mesh, scene.solver, spec, rec);
+  }
+};
+
+TwoBlock& two_block() {
+  static TwoBlock s = [] {
+    io::Scene scene = io::load_scene(GBM_SCENES "/two-block-tension.toml");
+    scene.specimen.zoning.max_edge = 0.6e-3;
+    scene.solver.threads = 2;
+    geometry::Mesh mesh =
+        geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+    return TwoBlock{std::move(scene), std::move(mesh)};
+  }();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("A notch lowers the two blocks' tensile strength", "[creep]") {
+  TwoBlock& s = two_block();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress = 20e6;  // above the strength: the load-up breaks the blocks
+  const protocols::CreepResult notched = s.run(spec);
+  CHECK(notched.failed_in_load_up);
+  CHECK(notched.stop_reason == "failure during the load-up");
+  CHECK(notched.precracked > 0);
+  CHECK(notched.precracked < 81 / 4);
+  spec.precrack_width = 0;
+  const protocols::CreepResult intact = s.run(spec);
+  CHECK(intact.failed_in_load_up);
+  CHECK(intact.precracked == 0);
+  // Without the notch the platens pull the face apart evenly and it holds the sub-contacts'
+  // tensile strength, 7.6 MPa (to the overshoot of the last record).
+  CHECK(intact.load_peak > notched.load_peak);
+  CHECK(intact.load_peak == Approx(7.6e6).epsilon(0.01));
+}
+
+TEST_CASE("Two blocks held in tension fail by corrosion, sooner at a higher load and as 1/B1",
+          "[creep]") {
+  TwoBlock& s = two_block();
+  const protocols::CreepSpec base = s.scene.creep;  // 2.2 MPa, B1t = 4.3e-4 MPa/s
+  const protocols::CreepResult r = s.run(base);
+  REQUIRE(r.failed);
+  CHECK(r.cracks_shear == 0);
+  // The most stressed sub-contact loses T0 - s of its strength at about B1: at most T0 / B1.
+  const double v = base.corrosion.law.b1_tension;
+  CHECK(r.time_to_failure < 7.6e6 / v);
+  CHECK(r.time_to_failure > (7.6e6 - r.load_peak * 4) / v);
+  protocols::CreepSpec higher = base;
+  higher.stress = 3.0e6;
+  CHECK(s.run(higher).time_to_failure < r.time_to_failure);
+  // The event integrator's times scale exactly as 1/B1.
+  protocols::CreepSpec faster = base;
+  faster.corrosion.law.b1_tension *= 2;
+  CHECK(s.run(faster).time_to_failure == 0.5 * r.time_to_failure);
+}
