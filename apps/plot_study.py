@@ -30,7 +30,10 @@ HEADINGS = {
     "strain_at_peak": "strain at peak", "cracks_tensile_pre_peak": "tensile cracks to peak",
     "cracks_shear_pre_peak": "shear cracks to peak", "localisation_index": "localisation index",
     "bts_MPa": "BTS", "closure_at_peak_mm": "closure at peak", "cracks_tensile": "tensile cracks",
-    "cracks_shear": "shear cracks",
+    "cracks_shear": "shear cracks", "time_to_failure_s": "time to failure",
+    "min_axial_strain_rate_per_s": "minimum axial strain rate",
+    "min_lateral_strain_rate_per_s": "minimum lateral strain rate",
+    "strain_at_load_up": "strain at load-up", "creep_steps": "creep steps",
 }
 COSTS = (("cycles", "cycles"), ("wall_s", "wall time"), ("peak_rss_MiB", "memory"))
 

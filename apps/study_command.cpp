@@ -51,6 +51,13 @@ const std::vector<Figure> ucs_figures{{"ucs_MPa", "UCS (MPa)"},
                                       {"cracks_tensile_pre_peak", "tensile cracks to peak"},
                                       {"cracks_shear_pre_peak", "shear cracks to peak"},
                                       {"localisation_index", "localisation"}};
+const std::vector<Figure> creep_figures{{"time_to_failure_s", "time to failure (s)"},
+                                        {"min_axial_strain_rate_per_s", "min axial rate (1/s)"},
+                                        {"min_lateral_strain_rate_per_s", "min lateral rate (1/s)"},
+                                        {"strain_at_load_up", "strain at load-up"},
+                                        {"cracks_tensile", "tensile cracks"},
+                                        {"cracks_shear", "shear cracks"},
+                                        {"creep_steps", "creep steps"}};
 const std::vector<Figure> brazilian_figures{{"bts_MPa", "BTS (MPa)"},
                                             {"closure_at_peak_mm", "closure at peak (mm)"},
                                             {"cracks_tensile", "tensile cracks"},
@@ -133,7 +140,9 @@ std::string gather(const fs::path& dir, const std::string& exe_note) {
   const std::string knob = study.at("knob");
   const std::string reference = study.at("reference");
   const std::string protocol = study.at("protocol");
-  const auto& results = protocol == "brazilian" ? brazilian_figures : ucs_figures;
+  const auto& results = protocol == "brazilian" ? brazilian_figures
+                        : protocol == "creep"   ? creep_figures
+                                                : ucs_figures;
   std::vector<Row> rows;
   std::size_t ref = 0;
   const auto& values = study.at("values");
@@ -302,7 +311,9 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
     std::string text = io::set_scene_key(base, o.knob, o.values[i], label);
     const io::Scene s = io::parse_scene(text, label);
     geometry::check_size(s.specimen, geometry::physical_memory(), label);
-    const std::string p = s.protocol == io::Scene::Protocol::brazilian ? "brazilian" : "ucs";
+    const std::string p = s.protocol == io::Scene::Protocol::brazilian ? "brazilian"
+                          : s.protocol == io::Scene::Protocol::creep   ? "creep"
+                                                                       : "ucs";
     if (!protocol.empty() && p != protocol)
       refuse(o.knob, o.values[i], "one protocol per study", "the sweep changes the protocol");
     protocol = p;

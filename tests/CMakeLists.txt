@@ -55,6 +55,7 @@ target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_SCENES="${PROJECT_SOURCE_DIR}/apps/scenes"
+  GBM_APPS="${PROJECT_SOURCE_DIR}/apps"
   GBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GBM_CLI="$<TARGET_FILE:gbm>")
 add_dependencies(gbm_tests gbm)

@@ -164,3 +164,32 @@ TEST_CASE("gbm study --slurm writes a job array and its gathering step", "[apps]
   CHECK(g.code == 0);
   CHECK(read_file(out / "study.csv").find("no summary.json") != std::string::npos);
 }
+
+TEST_CASE("gbm study runs a creep ladder, and the ladder and creep plots draw it",
+          "[apps][creep]") {
+  TempDir dir;
+  const fs::path out = dir.path / "ladder";
+  const Run r = run_cli("study " + quoted(fs::path(GBM_SCENES) / "creep-small.toml") +
+                            " --knob protocol.stress_fraction --values 0.8,0.95 --threads 2 "
+                            "--jobs 2 --out " +
+                            quoted(out),
+                        dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // The table has the creep results: the time to failure falls with the stress.
+  CHECK(r.out.find("time to failure (s)") != std::string::npos);
+  const std::string low = read_file(out / "runs" / "00" / "summary.json");
+  const std::string high = read_file(out / "runs" / "01" / "summary.json");
+  CHECK(json_number(low, "time_to_failure_s") > json_number(high, "time_to_failure_s"));
+  if (!fs::exists("/usr/bin/python3")) return;
+  const std::string python = "/usr/bin/python3 ";
+  const std::string ladder = python + quoted(fs::path(GBM_APPS) / "plot_ladder.py") + " " +
+                             quoted(out) + " > " + quoted(dir.path / "ladder.txt") + " 2>&1";
+  CHECK(std::system(ladder.c_str()) == 0);
+  CHECK(fs::file_size(out / "ladder.png") > 10000);
+  const std::string creep = python + quoted(fs::path(GBM_APPS) / "plot_results.py") + " " +
+                            quoted(out / "runs" / "00") + " > " + quoted(dir.path / "plot.txt") +
+                            " 2>&1";
+  CHECK(std::system(creep.c_str()) == 0);
+  CHECK(fs::file_size(out / "runs" / "00" / "creep.png") > 10000);
+}
