@@ -113,8 +113,21 @@ CreepStep Creep::step() {
     const auto& c = m_.contacts;
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (!(rate_[i] > 0)) continue;
-      const double strength = std::min(c.tensile_strength[i], c.cohesion[i]);
-      if (strength > 0) dt = std::min(dt, settings_.max_loss * strength / rate_[i]);
+      // The strength of the mode (or modes) that corrode: T and c fall together, and a
+      // sub-contact that corrodes in shear only may have lost its T long ago without harm
+      // (capping on min(T, c) held such a model to steps of hundredths of a second).
+      const kernels::ReactionStress r = Corrosion::reaction(m_, i);
+      const auto id = static_cast<std::uint32_t>(i);
+      const kernels::CorrosionLaw& law = corrosion_.spec().law;
+      const bool tension =
+          law.b1_tension > 0 && r.tension > 0 && r.tension >= corrosion_.threshold_tension(id);
+      const bool shear =
+          law.b1_shear > 0 && r.shear > 0 && r.shear >= corrosion_.threshold_shear(id);
+      double strength = HUGE_VAL;
+      if (tension) strength = std::min(strength, c.tensile_strength[i]);
+      if (shear) strength = std::min(strength, c.cohesion[i]);
+      if (strength > 0 && std::isfinite(strength))
+        dt = std::min(dt, settings_.max_loss * strength / rate_[i]);
     }
     dt = std::max(dt, settings_.min_step);
   }

@@ -10,7 +10,8 @@
 ///   multiplied by `shrink` when the unbalanced-force ratio after the relaxation is above
 ///   `ratio_threshold`, by `grow` when it is below, and clamped to [min_step, max_step]. With
 ///   `max_loss` > 0, dt is also cut so that no sub-contact loses more than that fraction of its
-///   current T (or c) in one step.
+///   current strength in the mode that corrodes (T in tension, c in shear, the smaller when
+///   both) in one step.
 /// - event (ours): between breakages the stresses are constant, so each strength falls linearly
 ///   and the time at which it meets its stress is known (kernels/corrosion.hpp). A step jumps to
 ///   the earliest such time t1, lowers every strength by v_D t1, breaks the sub-contact that meets
