@@ -115,7 +115,7 @@ def main(argv=None):
         d.semilogy([f * ucs[0] for f, _ in lab], [t for _, t in lab], "s--", color="tab:orange",
                    mfc="none", label="laboratory")
         d.axhline(3.6e5, color="tab:orange", lw=0.8, ls=":")
-        d.annotate("lab: no failure in 100 h at 70 %", (0.70 * ucs[0], 3.6e5), fontsize=8,
+        d.annotate("lab: no failure in 100 h at 70 %", (0.80 * ucs[0], 3.6e5), fontsize=8,
                    color="tab:orange", va="bottom")
     d.legend(loc="best")
     d.set_xlabel("creep stress (MPa)")

@@ -64,7 +64,7 @@ TEST_CASE("A creep test loads to its target, holds it and fails later at a highe
           "[creep]") {
   SmallCreep& s = small_creep();
   std::vector<double> times;
-  for (const double f : {0.75, 0.8, 0.85}) {
+  for (const double f : {0.8, 0.9, 0.95}) {
     protocols::CreepSpec spec = s.scene.creep;
     spec.stress_fraction = f;
     Recorder rec;
@@ -95,6 +95,14 @@ TEST_CASE("A creep test loads to its target, holds it and fails later at a highe
   // Time to failure falls with the stress.
   CHECK(times[0] > times[1]);
   CHECK(times[1] > times[2]);
+  // With the constants fitted to the lab (creep-small.toml), 70 % holds for the lab's 100 h.
+  protocols::CreepSpec low = s.scene.creep;
+  low.stress_fraction = 0.7;
+  Recorder rec;
+  const protocols::CreepResult r = s.run(low, rec);
+  CHECK_FALSE(r.failed);
+  CHECK(r.stop_reason == "time limit");
+  CHECK(r.real_time >= 3.6e5);
 }
 
 TEST_CASE("Without corrosion a held specimen does not creep", "[creep]") {
