@@ -198,7 +198,19 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                        s.window);
   reader.read_quantity(t, path, "relax_ratio", open_fraction, s.relax_ratio);
   read_long(reader, t, path, "relax_cycles", {2, 100'000'000, ">= 2 and <= 1e8"}, s.relax_cycles);
-  // Bounds that depend on each other are checked by the integrator before any cycling.
+  // The adaptive steps' bounds against each other (the integrator checks them again before any
+  // cycling, for specs built in code).
+  auto order = [&](const char* key, bool ok, const std::string& range, const char* message) {
+    const toml::node* node = t.get(key);
+    if (node != nullptr && !ok)
+      reader.report({&node->source(), std::string("corrosion.") + key, reader.written(*node),
+                     dimension_name(dimensions::time), range, message});
+  };
+  order("max_step", s.max_step >= s.min_step,
+        ">= min_step = " + display(s.min_step, dimensions::time),
+        "the longest creep step must not be below the shortest");
+  order("first_step", s.first_step >= s.min_step && s.first_step <= s.max_step,
+        ">= min_step and <= max_step", "the first creep step must lie between the bounds");
 }
 
 }  // namespace gbm::io::detail

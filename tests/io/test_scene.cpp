@@ -1034,6 +1034,10 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
   SECTION("an unknown key") {
     check_problem(problem_of(creep + "[corrosion]\nb3 = 1\n"), "corrosion.b3", 5, false, false);
   }
+  SECTION("a first step above the longest") {
+    check_problem(problem_of(creep + "[corrosion]\nmax_step = \"10 s\"\nfirst_step = \"20 s\"\n"),
+                  "corrosion.first_step", 6);
+  }
   SECTION("a target stress at the UCS") {
     check_problem(problem_of(creep + "stress = \"52 MPa\"\n"), "protocol.stress", 4);
   }
