@@ -101,25 +101,10 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
                         "> 0 and <= 1 m"},
                        c.gauges.end_offset);
-  if (const toml::node* node = t.get("snapshot_times")) {
-    const std::string full = "protocol.snapshot_times";
-    const toml::array* array = node->as_array();
-    if (array == nullptr) {
-      reader.report({&node->source(), full, reader.written(*node), "", "an array of real times",
-                     "expected an array such as [\"1e4 s\", \"1 d\"]"});
-    } else {
-      std::vector<double> times;
-      const QuantityRule rule{
-          dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s"};
-      bool ok = true;
-      for (std::size_t i = 0; i < array->size(); ++i) {
-        double v = 0;
-        ok = reader.to_quantity(*array->get(i), element_path(full, i), rule, v) && ok;
-        times.push_back(v);
-      }
-      if (ok) c.snapshot_times = times;
-    }
-  }
+  reader.read_quantity_array(
+      t, path, "snapshot_times",
+      {dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s (real times)"},
+      "[\"1e4 s\", \"1 d\"]", c.snapshot_times);
 }
 
 void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {

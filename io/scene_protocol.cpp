@@ -199,26 +199,11 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                             relax_cycles)) {
       scene.ucs.relax_cycles = static_cast<long>(relax_cycles);
     }
-    if (const toml::node* node = t.get("snapshots")) {
-      const std::string full = child_path(path, "snapshots");
-      const toml::array* array = node->as_array();
-      if (array == nullptr) {
-        reader.report({&node->source(), full, reader.written(*node), "",
-                       "an array of fractions in (0, 1]", "expected an array such as [0.5, 1.0]"});
-      } else {
-        std::vector<double> fractions;
-        const QuantityRule rule{dimensions::dimensionless,
+    reader.read_quantity_array(t, path, "snapshots",
+                               {dimensions::dimensionless,
                                 {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                                "> 0 and <= 1 (fractions of the peak)"};
-        bool ok = true;
-        for (std::size_t i = 0; i < array->size(); ++i) {
-          double f = 0;
-          ok = reader.to_quantity(*array->get(i), element_path(full, i), rule, f) && ok;
-          fractions.push_back(f);
-        }
-        if (ok) scene.ucs.snapshot_fractions = fractions;
-      }
-    }
+                                "> 0 and <= 1 (fractions of the peak)"},
+                               "[0.5, 1.0]", scene.ucs.snapshot_fractions);
   } else {
     apply(scene.brazilian);
     check_adaptive(scene.brazilian);

@@ -391,6 +391,29 @@ bool SceneReader::read_string(const toml::table& table, std::string_view path, s
   return false;
 }
 
+bool SceneReader::read_quantity_array(const toml::table& table, std::string_view path,
+                                      std::string_view key, const QuantityRule& rule,
+                                      const std::string& example, std::vector<double>& out) {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) return false;
+  const std::string full = child_path(path, key);
+  const toml::array* array = node->as_array();
+  if (array == nullptr) {
+    report({&node->source(), full, written(*node), "", "an array: " + rule.range,
+            "expected an array such as " + example});
+    return false;
+  }
+  std::vector<double> values;
+  bool ok = true;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    double v = 0;
+    ok = to_quantity(*array->get(i), element_path(full, i), rule, v) && ok;
+    values.push_back(v);
+  }
+  if (ok) out = std::move(values);
+  return ok;
+}
+
 bool SceneReader::read_boolean(const toml::table& table, std::string_view path,
                                std::string_view key, bool& out) {
   const toml::node* node = table.get(key);

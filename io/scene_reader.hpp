@@ -145,6 +145,13 @@ class SceneReader {
   bool read_boolean(const toml::table& table, std::string_view path, std::string_view key,
                     bool& out);
 
+  /// Reads an array of quantities, each checked against `rule`; `example` shows the expected
+  /// form in the message when the value is not an array. `out` is written only when every
+  /// element is valid.
+  bool read_quantity_array(const toml::table& table, std::string_view path, std::string_view key,
+                           const QuantityRule& rule, const std::string& example,
+                           std::vector<double>& out);
+
   /// Reads a string that must be one of `choices`; returns its index.
   std::optional<std::size_t> read_choice(const toml::table& table, std::string_view path,
                                          std::string_view key,

@@ -1034,6 +1034,12 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
   SECTION("an unknown key") {
     check_problem(problem_of(creep + "[corrosion]\nb3 = 1\n"), "corrosion.b3", 5, false, false);
   }
+  SECTION("snapshot times that are not an array, or not times") {
+    check_problem(problem_of(creep + "snapshot_times = \"1 h\"\n"), "protocol.snapshot_times", 4,
+                  false);
+    check_problem(problem_of(creep + "snapshot_times = [\"1 h\", \"2 mm\"]\n"),
+                  "protocol.snapshot_times[1]", 4);
+  }
   SECTION("a first step above the longest") {
     check_problem(problem_of(creep + "[corrosion]\nmax_step = \"10 s\"\nfirst_step = \"20 s\"\n"),
                   "corrosion.first_step", 6);
