@@ -276,6 +276,13 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("unconverged_relaxations", static_cast<std::int64_t>(r.unconverged));
     summary.emplace_back("load_cycles", static_cast<std::int64_t>(r.load_cycles));
     summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
+    summary.emplace_back("hold_cycles", static_cast<std::int64_t>(r.hold_cycles));
+    summary.emplace_back("hold_work_whole_cycles", r.hold_work);
+    summary.emplace_back(
+        "mean_active_fraction",
+        r.hold_cycles > 0 ? r.hold_work / static_cast<double>(r.hold_cycles) : 0.0);
+    summary.emplace_back("largest_active_fraction", r.largest_active_fraction);
+    summary.emplace_back("relaxation", std::string(i.local ? "local" : "whole"));
     summary.emplace_back("real_time_s", r.real_time);
     summary.emplace_back(
         "integrator",

@@ -39,10 +39,26 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   constexpr std::string_view path = "protocol";
   protocols::CreepSpec& c = scene.creep;
   reader.check_keys(t, path,
-                    {"kind", "loading", "precrack_width", "stress", "stress_fraction", "ucs",
-                     "load_rate", "load_response", "hold_tolerance", "load_cycles",
-                     "record_interval", "fail_drop", "creep_strain_limit", "lateral_limit",
-                     "max_time", "max_steps", "max_cycles", "snapshot_times", "gauge_end_offset"});
+                    {"kind",
+                     "loading",
+                     "precrack_width",
+                     "stress",
+                     "stress_fraction",
+                     "ucs",
+                     "load_rate",
+                     "load_response",
+                     "hold_tolerance",
+                     "hold_deadband",
+                     "load_cycles",
+                     "record_interval",
+                     "fail_drop",
+                     "creep_strain_limit",
+                     "lateral_limit",
+                     "max_time",
+                     "max_steps",
+                     "max_cycles",
+                     "snapshot_times",
+                     "gauge_end_offset"});
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];
@@ -86,6 +102,11 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
        {.lower = 0.0, .lower_inclusive = false, .upper = 0.1, .upper_inclusive = false},
        "> 0 and < 0.1"},
       c.hold_tolerance);
+  reader.read_quantity(t, path, "hold_deadband",
+                       {dimensions::dimensionless,
+                        {.lower = 0.0, .upper = 0.1, .upper_inclusive = false},
+                        ">= 0 and < hold_tolerance"},
+                       c.hold_deadband);
   read_long(reader, t, path, "load_cycles", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.load_cycles);
   read_long(reader, t, path, "record_interval", {10, 1'000'000, ">= 10 and <= 1e6"},
             c.record_interval);
@@ -131,7 +152,11 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "max_loss",
                      "window",
                      "relax_ratio",
-                     "relax_cycles"});
+                     "relax_cycles",
+                     "relaxation",
+                     "wake_fraction",
+                     "ring",
+                     "sweep_cycles"});
   const QuantityRule b1{
       stress_rate, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 Pa/s (e.g. \"1.8e-3 MPa/s\")"};
   const QuantityRule b2{inverse_stress,
@@ -183,6 +208,17 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                        s.window);
   reader.read_quantity(t, path, "relax_ratio", open_fraction, s.relax_ratio);
   read_long(reader, t, path, "relax_cycles", {2, 100'000'000, ">= 2 and <= 1e8"}, s.relax_cycles);
+  if (const auto i = reader.read_choice(t, path, "relaxation", {"local", "whole"}))
+    s.local = *i == 0;
+  reader.read_quantity(t, path, "wake_fraction",
+                       {dimensions::dimensionless,
+                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                        "> 0 and <= 1 (of relax_ratio)"},
+                       s.wake_fraction);
+  long ring = s.ring;
+  read_long(reader, t, path, "ring", {0, 64, "0 to 64 layers"}, ring);
+  s.ring = static_cast<int>(ring);
+  read_long(reader, t, path, "sweep_cycles", {0, 1'000'000, "0 to 1e6 cycles"}, s.sweep_cycles);
   // The adaptive steps' bounds against each other (the integrator checks them again before any
   // cycling, for specs built in code).
   auto order = [&](const char* key, bool ok, const std::string& range, const char* message) {

@@ -92,6 +92,41 @@ struct PointSummary {
   std::array<std::array<double, 3>, boundary_tags> reaction{};  ///< per tag: force of the boundary
 };
 
+/// The force on grid point i: its zone force, its sub-contacts' forces in entry order, gravity;
+/// with Measure, `applied` gets the magnitudes the ratio normalises by.
+template <bool Measure>
+inline void gather_force(const PointPassView& v, std::size_t i, bool gravity, double (&force)[3],
+                         double& applied) noexcept {
+  force[0] = v.zone_fx[i];
+  force[1] = v.zone_fy[i];
+  force[2] = v.zone_fz[i];
+  applied = 0.0;
+  if constexpr (Measure) applied = v.zone_applied[i];
+  for (std::uint32_t k = v.contact_offsets[i]; k < v.contact_offsets[i + 1]; ++k) {
+    const std::uint32_t entry = v.contact_entries[k];
+    const std::uint32_t contact = entry / 4;
+    const double fcx = v.contact_fx[contact], fcy = v.contact_fy[contact],
+                 fcz = v.contact_fz[contact];
+    // A twin pair: -F on side A (slot 0), +F on side B; others: their signed weight.
+    const double sign = entry % 4 == 0 ? -1.0 : 1.0;
+    const bool twin = contact < v.twin_contacts;
+    const double w = twin ? sign : v.entry_weight[k];
+    force[0] += w * fcx;
+    force[1] += w * fcy;
+    force[2] += w * fcz;
+    if constexpr (Measure) applied += std::abs(w) * v.contact_magnitude[contact];
+  }
+  if (gravity) {
+    const double m = v.real_mass[i];
+    force[0] += v.gravity_x * m;
+    force[1] += v.gravity_y * m;
+    force[2] += v.gravity_z * m;
+    if constexpr (Measure)
+      applied += m * std::sqrt(v.gravity_x * v.gravity_x + v.gravity_y * v.gravity_y +
+                               v.gravity_z * v.gravity_z);
+  }
+}
+
 /// Grid points [begin, end), one step.
 template <bool Measure>
 inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
@@ -100,32 +135,9 @@ inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
   const bool gravity = v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0;
   double max_step2 = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    double force[3] = {v.zone_fx[i], v.zone_fy[i], v.zone_fz[i]};
-    double applied = 0.0;
-    if constexpr (Measure) applied = v.zone_applied[i];
-    for (std::uint32_t k = v.contact_offsets[i]; k < v.contact_offsets[i + 1]; ++k) {
-      const std::uint32_t entry = v.contact_entries[k];
-      const std::uint32_t contact = entry / 4;
-      const double fcx = v.contact_fx[contact], fcy = v.contact_fy[contact],
-                   fcz = v.contact_fz[contact];
-      // A twin pair: -F on side A (slot 0), +F on side B; others: their signed weight.
-      const double sign = entry % 4 == 0 ? -1.0 : 1.0;
-      const bool twin = contact < v.twin_contacts;
-      const double w = twin ? sign : v.entry_weight[k];
-      force[0] += w * fcx;
-      force[1] += w * fcy;
-      force[2] += w * fcz;
-      if constexpr (Measure) applied += std::abs(w) * v.contact_magnitude[contact];
-    }
-    if (gravity) {
-      const double m = v.real_mass[i];
-      force[0] += v.gravity_x * m;
-      force[1] += v.gravity_y * m;
-      force[2] += v.gravity_z * m;
-      if constexpr (Measure)
-        applied += m * std::sqrt(v.gravity_x * v.gravity_x + v.gravity_y * v.gravity_y +
-                                 v.gravity_z * v.gravity_z);
-    }
+    double force[3];
+    double applied;
+    gather_force<Measure>(v, i, gravity, force, applied);
     const std::uint8_t drives[3] = {v.drive_x[i], v.drive_y[i], v.drive_z[i]};
     double* x[3] = {&v.x[i], &v.y[i], &v.z[i]};
     double* vel[3] = {&v.vx[i], &v.vy[i], &v.vz[i]};
@@ -181,6 +193,59 @@ inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
   }
   out.max_step = std::sqrt(max_step2);
   return out;
+}
+
+/// Grid points [begin, end) measured without a step: the unbalanced force, the sums and the
+/// reactions of point_pass<true>, with positions, velocities and increments left as they are (the
+/// solver's local relaxation measures the grid points at rest outside its active set with it).
+inline PointSummary point_balance(const PointPassView& v, std::size_t begin,
+                                  std::size_t end) noexcept {
+  PointSummary out;
+  const bool gravity = v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    double force[3];
+    double applied;
+    gather_force<true>(v, i, gravity, force, applied);
+    const std::uint8_t drives[3] = {v.drive_x[i], v.drive_y[i], v.drive_z[i]};
+    for (int d = 0; d < 3; ++d) {
+      if (drives[d] == 0) continue;
+      const double f = force[d];
+      force[d] = 0.0;
+      (d == 0 ? v.reaction_x : d == 1 ? v.reaction_y : v.reaction_z)[i] = -f;
+      const std::uint8_t bits = v.boundary[i];
+      for (int tag = 1; tag < boundary_tags; ++tag) {
+        if (bits & (1u << tag)) out.reaction[tag][d] -= f;
+      }
+    }
+    v.fx[i] = force[0];
+    v.fy[i] = force[1];
+    v.fz[i] = force[2];
+    const double magnitude =
+        std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
+    out.max_unbalanced = std::max(out.max_unbalanced, magnitude);
+    out.sum_unbalanced += magnitude;
+    out.sum_applied += applied;
+    if (!std::isfinite(magnitude) && out.bad_point == std::numeric_limits<std::uint32_t>::max()) {
+      out.bad_point = static_cast<std::uint32_t>(i);
+      out.bad_force = {force[0], force[1], force[2]};
+    }
+  }
+  return out;
+}
+
+/// Adds the summary of a later range to `into`: the first bad point stays, maxima and sums
+/// combine (in call order, so a fixed order of ranges gives fixed sums).
+inline void merge(PointSummary& into, const PointSummary& s) noexcept {
+  if (into.bad_point == std::numeric_limits<std::uint32_t>::max()) {
+    into.bad_point = s.bad_point;
+    into.bad_force = s.bad_force;
+  }
+  into.max_step = std::max(into.max_step, s.max_step);
+  into.max_unbalanced = std::max(into.max_unbalanced, s.max_unbalanced);
+  into.sum_unbalanced += s.sum_unbalanced;
+  into.sum_applied += s.sum_applied;
+  for (int tag = 0; tag < boundary_tags; ++tag)
+    for (int d = 0; d < 3; ++d) into.reaction[tag][d] += s.reaction[tag][d];
 }
 
 /// The columns point_pass moves over all grid points. The prescribed velocities and reactions

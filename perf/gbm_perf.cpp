@@ -4,7 +4,9 @@
 /// counts, throughput, and the machine's memory bandwidth from a triad loop for reference.
 /// `gbm-perf cycle`: mechanical cycles of the bonded default cylinder between platens, at 1 thread
 /// and at --threads N; cycles per second, ns per zone and per sub-contact, bytes moved per cycle
-/// and the fraction of the triad bandwidth roofline reached.
+/// and the fraction of the triad bandwidth roofline reached. `gbm-perf creep`: a creep scene to
+/// failure (or a step cap) with either integrator and relaxation: load-up and hold times, creep
+/// steps, cycles, the hold's work and active-set sizes, peak memory.
 
 #include <sys/resource.h>
 
@@ -14,6 +16,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <string>
 #include <thread>
 #include <utility>
@@ -25,6 +28,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/protocols/creep.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
 
@@ -387,6 +391,99 @@ int relax_benchmark(int grains, const gbm::solver::Settings& settings, double ra
   return 0;
 }
 
+/// Creep of a scene (apps/scenes/creep-80.toml by default: the default specimen at 80 %) to
+/// failure or to `max_steps` creep steps, with the chosen integrator and relaxation. Times the
+/// set-up, the load-up and the hold apart; the hold's work in whole-model cycles (zones cycled /
+/// all zones) and its active-set sizes show what the local relaxation saves.
+int creep_benchmark(const std::string& path, int threads, const std::string& integrator,
+                    const std::string& relaxation, long max_steps, double fraction) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  auto since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
+  gbm::io::Scene scene = gbm::io::load_scene(path);
+  auto& spec = scene.creep;
+  if (integrator == "event") spec.integrator.integrator = gbm::solver::CreepIntegrator::event;
+  if (integrator == "adaptive") spec.integrator.integrator = gbm::solver::CreepIntegrator::adaptive;
+  if (relaxation == "local") spec.integrator.local = true;
+  if (relaxation == "whole") spec.integrator.local = false;
+  if (max_steps > 0) spec.max_steps = max_steps;
+  if (fraction > 0) spec.stress_fraction = fraction;
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+  gbm::solver::Settings settings = scene.solver;
+  settings.threads = threads;
+  std::size_t bytes = 0;
+  {
+    gbm::model::Model copy = m;
+    gbm::solver::Solver s(copy, settings, {});
+    bytes = s.bytes_per_cycle(false);
+  }
+  const double setup_s = since(start);
+  struct Clock : gbm::protocols::Observer {
+    clock::time_point loaded{};
+    bool seen = false;
+    void snapshot(const gbm::protocols::Snapshot& s,
+                  std::span<const gbm::monitor::Crack>) override {
+      if (s.name == "load_up" && !seen) {
+        loaded = clock::now();
+        seen = true;
+      }
+    }
+  } observer;
+  const auto run_start = clock::now();
+  const gbm::protocols::CreepResult r =
+      gbm::protocols::run_creep(m, &mesh, settings, spec, observer);
+  const double run_s = since(run_start);
+  const double load_s =
+      observer.seen ? std::chrono::duration<double>(observer.loaded - run_start).count() : run_s;
+  const double hold_s = run_s - load_s;
+  const double zones = static_cast<double>(m.zones.size());
+  const double bandwidth = triad_bandwidth(threads);
+  const double hold_bytes_per_s =
+      hold_s > 0 ? static_cast<double>(bytes) * r.hold_work / hold_s : 0;
+  std::cout
+      << "{\n"
+      << fmt::format("  \"benchmark\": \"creep\",\n  \"scene\": \"{}\",\n", path)
+      << fmt::format("  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n",
+                     m.grains.size(), m.zones.size(), m.contacts.size())
+      << fmt::format("  \"threads\": {},\n  \"stress_fraction\": {},\n", threads,
+                     spec.stress_fraction)
+      << fmt::format("  \"integrator\": \"{}\",\n  \"relaxation\": \"{}\",\n",
+                     spec.integrator.integrator == gbm::solver::CreepIntegrator::event ? "event"
+                                                                                       : "adaptive",
+                     spec.integrator.local ? "local" : "whole")
+      << fmt::format("  \"failed\": {},\n  \"time_to_failure_s\": {:.6g},\n",
+                     r.failed ? "true" : "false", r.time_to_failure)
+      << fmt::format("  \"real_time_s\": {:.6g},\n  \"stop_reason\": \"{}\",\n", r.real_time,
+                     r.stop_reason)
+      << fmt::format("  \"creep_steps\": {},\n  \"load_cycles\": {},\n  \"hold_cycles\": {},\n",
+                     r.creep_steps, r.load_cycles, r.hold_cycles)
+      << fmt::format("  \"hold_work_whole_cycles\": {:.1f},\n", r.hold_work)
+      << fmt::format(
+             "  \"mean_active_fraction\": {:.4f},\n  \"largest_active_fraction\": {:.4f},\n",
+             r.hold_cycles > 0 ? r.hold_work / static_cast<double>(r.hold_cycles) : 0.0,
+             r.largest_active_fraction)
+      << fmt::format("  \"setup_s\": {:.2f},\n  \"load_up_s\": {:.2f},\n  \"hold_s\": {:.2f},\n",
+                     setup_s, load_s, hold_s)
+      << fmt::format("  \"wall_s\": {:.2f},\n", since(start))
+      << fmt::format("  \"load_up_cycles_per_s\": {:.1f},\n",
+                     load_s > 0 ? static_cast<double>(r.load_cycles) / load_s : 0.0)
+      << fmt::format("  \"hold_cycles_per_s\": {:.1f},\n",
+                     hold_s > 0 ? static_cast<double>(r.hold_cycles) / hold_s : 0.0)
+      << fmt::format("  \"hold_zones_per_s\": {:.4g},\n",
+                     hold_s > 0 ? r.hold_work * zones / hold_s : 0.0)
+      << fmt::format("  \"bytes_per_cycle\": {},\n", bytes)
+      << fmt::format("  \"hold_bytes_per_s\": {:.4g},\n", hold_bytes_per_s)
+      << fmt::format("  \"triad_GBps\": {:.2f},\n", bandwidth)
+      << fmt::format("  \"hold_bandwidth_ratio\": {:.3f},\n",
+                     bandwidth > 0 ? hold_bytes_per_s / (bandwidth * 1e9) : 0.0)
+      << fmt::format("  \"peak_rss_mib\": {:.1f}\n", peak_rss_mib()) << "}\n";
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"gbm-perf: benchmarks printing JSON"};
   app.require_subcommand(1);
@@ -434,6 +531,21 @@ int main(int argc, char** argv) {
   rel->add_option("--rate", relax_rate, "platen strain per cycle")->capture_default_str();
   rel->add_option("--load", relax_load, "loading cycles")->capture_default_str();
   rel->add_option("--threads", relax_settings.threads, "threads")->capture_default_str();
+  auto* creep = app.add_subcommand("creep", "creep of a scene to failure: load-up, hold, work");
+  std::string creep_scene = "apps/scenes/creep-80.toml", creep_integrator, creep_relaxation;
+  long creep_steps = 0;
+  double creep_fraction = 0;
+  creep->add_option("--scene", creep_scene, "creep scene")->capture_default_str();
+  creep->add_option("--threads", threads, "threads")->capture_default_str();
+  creep->add_option("--integrator", creep_integrator, "event or adaptive (default: the scene's)")
+      ->check(CLI::IsMember({"event", "adaptive"}));
+  creep->add_option("--relaxation", creep_relaxation, "local or whole (default: the scene's)")
+      ->check(CLI::IsMember({"local", "whole"}));
+  creep->add_option("--max-steps", creep_steps, "stop after this many creep steps (0: the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  creep
+      ->add_option("--stress-fraction", creep_fraction, "held fraction of the UCS (0: the scene's)")
+      ->check(CLI::Range(0.0, 1.0));
   auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
   eig->add_option("--grains", grains, "number of grains")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -441,6 +553,9 @@ int main(int argc, char** argv) {
     if (measured) relax_settings.mass_bound = gbm::solver::MassBound::measured;
     return relax_benchmark(grains, relax_settings, relax_rate, relax_load);
   }
+  if (*creep)
+    return creep_benchmark(creep_scene, threads, creep_integrator, creep_relaxation, creep_steps,
+                           creep_fraction);
   if (*eig) {
     gbm::io::Scene scene = gbm::io::default_scene();
     scene.specimen.grains.count = grains;

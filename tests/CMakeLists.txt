@@ -12,6 +12,7 @@ add_executable(gbm_tests
   engine/geometry/test_estimate.cpp
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
+  engine/solver/test_local_relaxation.cpp
   engine/solver/test_contact_search.cpp
   engine/solver/test_corrosion.cpp
   engine/monitor/test_gauges.cpp

@@ -37,6 +37,8 @@ enum Column : std::size_t {
   c_ratio,
   c_step_cycles,
   c_forced,
+  c_step_work,
+  c_active_fraction,
   c_count
 };
 
@@ -73,6 +75,10 @@ void validate(const CreepSpec& s, const model::Model& m) {
   check_value(d, s.record_interval >= 10, "protocol.record_interval",
               static_cast<double>(s.record_interval), "cycles", ">= 10",
               "load-up cycles between records");
+  check_value(d, s.hold_deadband >= 0 && s.hold_deadband < s.hold_tolerance,
+              "protocol.hold_deadband", s.hold_deadband, "dimensionless",
+              ">= 0 and < hold_tolerance",
+              "the platens must move before the stress leaves its tolerance");
   check_value(d, s.fail_drop > s.hold_tolerance && s.fail_drop < 1, "protocol.fail_drop",
               s.fail_drop, "dimensionless", "> hold_tolerance and < 1",
               "the stress shortfall at which the servo can no longer hold the load");
@@ -158,6 +164,8 @@ class Servo {
   bool holding() const { return std::abs(error()) <= tolerance_; }
   /// The relative stress error within which the load counts as held.
   void set_tolerance(double tolerance) { tolerance_ = tolerance; }
+  /// The relative stress error within which the platens stand still (0: they always move).
+  void set_deadband(double deadband) { deadband_ = deadband; }
   double closure() const { return closure_; }
   double platen_strain() const { return closure_ / g_.height; }
   double target() const { return target_; }
@@ -206,8 +214,10 @@ class Servo {
 
   void drive() {
     const double response = spec_.load_response * solver_.time_step();
-    const double rate =
-        std::clamp((target_ - stress()) / (modulus_ * response), -spec_.load_rate, spec_.load_rate);
+    const double rate = std::abs(error()) <= deadband_
+                            ? 0.0
+                            : std::clamp((target_ - stress()) / (modulus_ * response),
+                                         -spec_.load_rate, spec_.load_rate);
     speed_ = rate * g_.height;
     set_speed();
   }
@@ -224,6 +234,7 @@ class Servo {
   double speed_ = 0.0;
   double closure_ = 0.0;
   double tolerance_ = 0.0;
+  double deadband_ = 0.0;
 };
 
 }  // namespace
@@ -252,7 +263,9 @@ std::vector<std::pair<std::string, std::string>> creep_columns() {
           {"lateral_strain_rate", "1/s"},
           {"max_ratio", ""},
           {"step_cycles", ""},
-          {"forced", ""}};
+          {"forced", ""},
+          {"step_work", ""},
+          {"active_fraction", ""}};
 }
 
 CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
@@ -308,7 +321,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     g.axial_stress = servo.stress();
     return g;
   };
-  auto record = [&](int phase, long step, double dt, long step_cycles, std::size_t forced) {
+  auto record = [&](int phase, long step, double dt, long step_cycles, std::size_t forced,
+                    double work, double active) {
     const monitor::GaugeReading g = read();
     const std::size_t before = catalogue.size();
     catalogue.update(m, g.axial_strain);
@@ -333,6 +347,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     row[c_ratio] = solver.max_ratio();
     row[c_step_cycles] = static_cast<double>(step_cycles);
     row[c_forced] = static_cast<double>(forced);
+    row[c_step_work] = work;
+    row[c_active_fraction] = active;
     for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
     if (catalogue.size() > before) observer.cracks(std::span(catalogue.cracks()).subspan(before));
     observer.record(row);
@@ -358,7 +374,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     const long n = std::min({spec.record_interval, spec.load_cycles - solver.cycles(),
                              spec.max_cycles - solver.cycles()});
     const solver::SolveResult s = servo.settle(relax_ratio, n);
-    record(0, 0, 0.0, s.cycles, 0);
+    record(0, 0, 0.0, s.cycles, 0, static_cast<double>(s.cycles), 1.0);
     r.load_peak = std::max(r.load_peak, servo.stress());
     if (s.converged) {
       loaded = true;
@@ -380,8 +396,11 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   if (!loaded)
     r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
 
-  // Hold: creep steps, each relaxed under the servo.
+  // Hold: creep steps, each relaxed under the servo. The platens stand still while the stress is
+  // within hold_deadband, so that a breakage far from them leaves them (and the grains they
+  // drive) at rest for the local relaxation.
   servo.set_tolerance(spec.hold_tolerance);
+  servo.set_deadband(spec.hold_deadband);
   // A relaxation stops early once the specimen has failed: the strains are past their limits, or,
   // after the servo has had time to respond, the stress is still more than fail_drop short.
   const double closure_at_load_up = servo.closure();
@@ -423,7 +442,13 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     ++step;
     r.forced += static_cast<long>(s.forced);
     if (!s.converged) ++r.unconverged;
-    const monitor::GaugeReading g = record(1, step, s.dt, s.cycles, s.forced);
+    const double zones = static_cast<double>(solver.zone_count());
+    r.hold_cycles += s.cycles;
+    r.hold_work += s.zone_cycles / zones;
+    const double active = static_cast<double>(s.largest_active_zones) / zones;
+    r.largest_active_fraction = std::max(r.largest_active_fraction, active);
+    const monitor::GaugeReading g =
+        record(1, step, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
     while (next_snapshot < times.size() && solver.real_time() - t0 >= times[next_snapshot]) {
       snapshot("t_" + std::to_string(static_cast<long long>(times[next_snapshot])),
                "real time " + std::to_string(times[next_snapshot]) + " s");

@@ -69,6 +69,10 @@ struct CreepSpec {
   double load_rate = 4e-7;
   double load_response = 200;
   double hold_tolerance = 1e-3;
+  /// Relative stress error within which the platens stand still during the hold (a fraction of
+  /// the target, below hold_tolerance): a breakage far from them then leaves them, and the grains
+  /// they drive, at rest for the local relaxation. 0: they always move.
+  double hold_deadband = 1e-4;
   long load_cycles = 1'000'000;
   long record_interval = 500;  ///< load-up cycles between records
   /// Corrosion and its time integrator.
@@ -105,12 +109,17 @@ struct CreepResult {
   bool failed_in_load_up = false;
   std::size_t precracked = 0;  ///< sub-contacts of the notch
   long creep_steps = 0;
-  long cycles = 0;              ///< all cycles
-  long forced = 0;              ///< sub-contacts broken by the event integrator
-  long unconverged = 0;         ///< relaxations that ran out of cycles
-  double real_time = 0;         ///< the clock at the end (s)
-  monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
-  monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
+  long cycles = 0;       ///< all cycles
+  long forced = 0;       ///< sub-contacts broken by the event integrator
+  long unconverged = 0;  ///< relaxations that ran out of cycles
+  long hold_cycles = 0;  ///< cycles of the creep steps' relaxations
+  /// Their work in whole-model cycles: zones cycled / all zones, summed (the local relaxation's
+  /// saving is hold_cycles / hold_work).
+  double hold_work = 0;
+  double largest_active_fraction = 0;  ///< the largest active set of any step / all zones
+  double real_time = 0;                ///< the clock at the end (s)
+  monitor::CreepCurve axial;           ///< the axial creep curve (from the end of the load-up)
+  monitor::CreepCurve lateral;         ///< the lateral one (expansion counted positive)
   /// "failure: <why>", "failure during the load-up", "load-up did not settle", "time limit",
   /// "step limit", "cycle limit" or "no corrosion"
   std::string stop_reason;
@@ -122,7 +131,9 @@ struct CreepResult {
 /// (mechanical), real_time, dt, axial_strain, lateral_strain, volumetric_strain, axial_stress
 /// (region), platen_stress, platen_strain, broken_fraction (broken sub-contacts of all),
 /// cracks_tensile, cracks_shear, axial_strain_rate and lateral_strain_rate (over the step; the
-/// lateral one of the expansion), max_ratio, step_cycles, forced.
+/// lateral one of the expansion), max_ratio, step_cycles, forced, step_work (the step's cycles in
+/// whole-model cycles: zones cycled / all zones) and active_fraction (its largest active set / all
+/// zones; 1 for whole-model relaxations and the load-up).
 std::vector<std::pair<std::string, std::string>> creep_columns();
 
 /// Runs the test on `m` (its zoned mesh is needed when settings.contact_search is on).

@@ -62,19 +62,48 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
   check_setting(d, s.relax_cycles >= 2, "creep.relax_cycles", static_cast<double>(s.relax_cycles),
                 "cycles", ">= 2",
                 "a relaxation needs a cycle to meet the new strengths and one to measure");
+  check_setting(d, s.wake_fraction > 0 && s.wake_fraction <= 1, "creep.wake_fraction",
+                s.wake_fraction, "dimensionless", "> 0 and <= 1",
+                "a grain wakes at a fraction of the relaxation's ratio target");
+  check_setting(d, s.sweep_cycles >= 0, "creep.sweep_cycles", static_cast<double>(s.sweep_cycles),
+                "cycles", ">= 0", "the sweep is a number of whole-model cycles");
+  check_setting(d, s.ring >= 0 && s.ring <= 64, "creep.ring", s.ring, "layers", "0 to 64",
+                "the ring is a number of face-neighbour layers");
   if (!d.empty()) throw InputError(std::move(d));
 }
 
 CreepStep Creep::relax(CreepStep s, std::size_t before) {
-  // One cycle first: the contact law meets the lowered strengths even in a model already in
-  // balance, which solve() would leave without cycling.
+  // The first cycle runs over the whole model (set_local, or whole-model cycles): the contact law
+  // meets the lowered strengths everywhere, even in a model already in balance, which solve()
+  // would leave without cycling. Then only what is out of balance is cycled, when local.
+  LocalRelaxation local;
+  if (settings_.local) {
+    local.wake_ratio = settings_.wake_fraction * settings_.relax_ratio;
+    local.ring = settings_.ring;
+  }
+  solver_.set_local(local);
+  const LocalStats before_stats = solver_.local_stats();
   solver_.cycle(1);
   const long cap = settings_.relax_cycles - 1;
   const SolveResult r = relaxation_ ? relaxation_(settings_.relax_ratio, cap)
                                     : solver_.solve(settings_.relax_ratio, cap);
-  s.cycles = r.cycles + 1;
+  const std::size_t largest = solver_.local_stats().largest_active_zones;
+  solver_.set_local({});
+  // The sweep: whole-model cycles under the same load, a fixed number (ratio target 0).
+  long sweep = 0;
+  double ratio = r.max_ratio;
+  if (settings_.local && settings_.sweep_cycles > 0 && r.converged) {
+    const SolveResult w = relaxation_ ? relaxation_(0.0, settings_.sweep_cycles)
+                                      : solver_.solve(0.0, settings_.sweep_cycles);
+    sweep = w.cycles;
+    ratio = w.max_ratio;
+  }
+  const LocalStats after = solver_.local_stats();
+  s.zone_cycles = after.zone_cycles - before_stats.zone_cycles;
+  s.largest_active_zones = largest;  // of the local part
+  s.cycles = r.cycles + 1 + sweep;
   s.converged = r.converged;
-  s.max_ratio = r.max_ratio;
+  s.max_ratio = ratio;
   s.failures = solver_.failures().size() - before;
   s.real_time = solver_.real_time();
   return s;

@@ -50,6 +50,16 @@ struct CreepSettings {
   // both
   double relax_ratio = 1e-3;   ///< the relaxation after a step stops below this max ratio...
   long relax_cycles = 20'000;  ///< ...or after this many cycles
+  /// Local relaxation (Solver::set_local): cycle only the grains out of balance after a step, with
+  /// `ring` layers of neighbours; a grain is out of balance while one of its grid points has an
+  /// unbalanced force above wake_fraction x relax_ratio x the mean applied force. Off: every
+  /// relaxation cycles the whole model.
+  bool local = true;
+  double wake_fraction = 1.0;  ///< (0, 1]
+  int ring = 1;                ///< 0 to 64
+  /// Whole-model cycles after each local relaxation, so that the far field, whose unbalanced
+  /// forces stay below the wake ratio, follows the damage (0: none).
+  long sweep_cycles = 20;
 };
 
 /// What one creep step did.
@@ -62,6 +72,9 @@ struct CreepStep {
   bool converged = false;    ///< the relaxation reached relax_ratio
   double max_ratio = 0;      ///< after the relaxation
   bool corroding = true;     ///< some intact sub-contact has a positive rate
+  /// Zones cycled in the relaxation, summed over its cycles (cycles x all zones when whole).
+  double zone_cycles = 0;
+  std::size_t largest_active_zones = 0;  ///< the largest active set of the relaxation (zones)
 };
 
 class Creep {

@@ -65,6 +65,39 @@ std::vector<std::uint32_t> group_blocks(const std::vector<std::uint32_t>& offset
   return blocks;
 }
 
+/// Runs of consecutive ids from a sorted list, grouped in chunks of about block_size counted
+/// items (offsets: a CSR list of the items of each id); a run never crosses a chunk. The local
+/// relaxation's passes work chunk by chunk, each over its runs.
+struct Runs {
+  std::vector<std::uint32_t> first, last;  ///< [first, last) of each run
+  std::vector<std::uint32_t> chunks{0};    ///< first run of every chunk, then the run count
+  std::size_t count = 0;                   ///< the items counted
+  std::size_t chunk_count() const { return chunks.size() - 1; }
+};
+
+Runs make_runs(const std::vector<std::uint32_t>& ids, const std::vector<std::uint32_t>& offsets) {
+  Runs r;
+  std::size_t weight = 0;
+  for (const std::uint32_t id : ids) {
+    if (!r.first.empty() && r.last.back() == id && weight < block_size) {
+      r.last.back() = id + 1;
+    } else {
+      if (weight >= block_size) {
+        r.chunks.push_back(static_cast<std::uint32_t>(r.first.size()));
+        weight = 0;
+      }
+      r.first.push_back(id);
+      r.last.push_back(id + 1);
+    }
+    const std::size_t n = offsets[id + 1] - offsets[id];
+    weight += n;
+    r.count += n;
+  }
+  if (r.chunks.back() != r.first.size())
+    r.chunks.push_back(static_cast<std::uint32_t>(r.first.size()));
+  return r;
+}
+
 }  // namespace
 
 struct Solver::Impl {
@@ -119,6 +152,18 @@ struct Solver::Impl {
   double moved_bound = 0.0;
   std::unique_ptr<tbb::task_arena> arena;
   std::unique_ptr<StepGraph> graph;
+
+  // Local relaxation (set_local)
+  LocalRelaxation local;
+  bool local_enabled = false;              // wake_ratio > 0 and no contact search
+  bool local_now = false;                  // this cycle runs over the active set
+  double mean_applied = 0.0;               // of the last measuring cycle (N)
+  std::vector<std::uint8_t> grain_active;  // 1: cycled (all 1 while whole-model cycles run)
+  std::vector<std::uint32_t> face_grain_a, face_grain_b;
+  std::vector<std::uint32_t> neighbour_offsets, neighbours;  // grains sharing a face
+  Runs active_grains, idle_grains, active_faces;
+  std::vector<std::uint8_t> local_zone_bad, local_face_event;  // per chunk
+  LocalStats local_stats;
 
   Impl(model::Model& model, const Settings& s, std::vector<BoundaryCondition> c)
       : m(model), settings(s), conditions(std::move(c)) {
@@ -182,6 +227,10 @@ struct Solver::Impl {
   kernels::FaceContactView face_view(const PassColumns& s);
   kernels::PointContactView general_view(const PassColumns& s);
   kernels::PointPassView point_view();
+  void setup_local();
+  /// After a measuring cycle with the local relaxation on: the new active set (LocalRelaxation).
+  void update_active();
+  void set_whole();
   void zone_stage();
   void contact_stage();
   void point_stage();
@@ -326,6 +375,7 @@ void Solver::Impl::setup() {
     }
   }
   point_blocks.assign(block_count(np), kernels::PointSummary{});
+  grain_active.assign(ng, 1);  // whole-model cycles until set_local
 
   // Runaway: no grid point may move more than a fraction of the shortest zone edge in one step.
   double shortest = std::numeric_limits<double>::infinity();
@@ -861,6 +911,18 @@ kernels::PointPassView Solver::Impl::point_view() {
 void Solver::Impl::zone_stage() {
   const kernels::ZonePassView view = zone_view(state());
   const bool with_norms = measure;
+  if (local_now) {
+    const Runs& r = active_grains;
+    for_each_block(r.chunk_count(), [&](std::size_t b) {
+      bool bad = false;
+      for (std::uint32_t k = r.chunks[b]; k < r.chunks[b + 1]; ++k) {
+        bad |= with_norms ? kernels::zone_pass<true>(view, r.first[k], r.last[k])
+                          : kernels::zone_pass<false>(view, r.first[k], r.last[k]);
+      }
+      local_zone_bad[b] = bad;
+    });
+    return;
+  }
   for_each_block(zone_blocks.size() - 1, [&](std::size_t b) {
     zone_block_bad[b] = with_norms
                             ? kernels::zone_pass<true>(view, zone_blocks[b], zone_blocks[b + 1])
@@ -871,6 +933,21 @@ void Solver::Impl::zone_stage() {
 void Solver::Impl::contact_stage() {
   const std::size_t face_block_count = face_blocks.size() - 1;
   const bool with_norms = measure;
+  if (local_now) {
+    // The faces with a grain in the active set; there are no search-made sub-contacts (the
+    // local relaxation is off with contact search).
+    const kernels::FaceContactView view = face_view(state());
+    const Runs& r = active_faces;
+    for_each_block(r.chunk_count(), [&](std::size_t b) {
+      std::uint8_t any = 0;
+      for (std::uint32_t k = r.chunks[b]; k < r.chunks[b + 1]; ++k) {
+        any |= with_norms ? kernels::face_contact_pass<true>(view, r.first[k], r.last[k])
+                          : kernels::face_contact_pass<false>(view, r.first[k], r.last[k]);
+      }
+      local_face_event[b] = any;
+    });
+    return;
+  }
   if (twin_contacts > 0) {
     const kernels::FaceContactView view = face_view(state());
     for_each_block(face_block_count, [&](std::size_t b) {
@@ -895,6 +972,26 @@ void Solver::Impl::contact_stage() {
 void Solver::Impl::point_stage() {
   const kernels::PointPassView view = point_view();
   const bool sums = measure;
+  if (local_now) {
+    // The active grains step; on a measuring cycle the grains at rest are measured too.
+    const Runs& a = active_grains;
+    const Runs& idle = idle_grains;
+    const std::size_t na = a.chunk_count();
+    const auto& offsets = m.grains.point_offsets;
+    for_each_block(na + (sums ? idle.chunk_count() : 0), [&](std::size_t b) {
+      kernels::PointSummary out;
+      const Runs& r = b < na ? a : idle;
+      const std::size_t chunk = b < na ? b : b - na;
+      for (std::uint32_t k = r.chunks[chunk]; k < r.chunks[chunk + 1]; ++k) {
+        const std::size_t begin = offsets[r.first[k]], end = offsets[r.last[k]];
+        kernels::merge(out, b >= na ? kernels::point_balance(view, begin, end)
+                            : sums  ? kernels::point_pass<true>(view, begin, end)
+                                    : kernels::point_pass<false>(view, begin, end));
+      }
+      point_blocks[b] = out;
+    });
+    return;
+  }
   for_blocks(0, m.points.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {
     point_blocks[b] = sums ? kernels::point_pass<true>(view, begin, end)
                            : kernels::point_pass<false>(view, begin, end);
@@ -919,10 +1016,7 @@ void Solver::Impl::check_stage() {
     largest_step = std::max(largest_step, block.max_step);
   }
   moved_bound += largest_step;
-  for (std::size_t b = 0; b < zone_block_bad.size(); ++b) {
-    if (!zone_block_bad[b]) continue;
-    const std::size_t first = m.grains.zone_offsets[zone_blocks[b]];
-    const std::size_t last = m.grains.zone_offsets[zone_blocks[b + 1]];
+  auto check_zones = [&](std::size_t first, std::size_t last) {
     for (std::size_t z = first; z < last; ++z) {
       if (zone_status[z]) {
         throw SolverError("cycle " + std::to_string(cycle) + ": zone " + std::to_string(z) +
@@ -930,18 +1024,8 @@ void Solver::Impl::check_stage() {
                           " is inverted or degenerate");
       }
     }
-  }
-  const std::size_t face_block_count = face_blocks.size() - 1;
-  for (std::size_t b = 0; b < contact_block_event.size(); ++b) {
-    if (!contact_block_event[b]) continue;
-    std::size_t first = 0, last = 0;
-    if (b < face_block_count) {
-      first = m.contact_faces.contact_offsets[face_blocks[b]];
-      last = m.contact_faces.contact_offsets[face_blocks[b + 1]];
-    } else {
-      first = twin_contacts + (b - face_block_count) * block_size;
-      last = std::min(m.contacts.size(), first + block_size);
-    }
+  };
+  auto record_failures = [&](std::size_t first, std::size_t last) {
     for (std::size_t i = first; i < last; ++i) {
       if (!contact_event[i]) continue;
       const auto mode =
@@ -952,6 +1036,38 @@ void Solver::Impl::check_stage() {
       m.contacts.failure_cycle[i] = cycle;
       m.contacts.failure_time[i] = time;
       m.contacts.failure_real_time[i] = real_time;
+    }
+  };
+  const auto& zone_offsets = m.grains.zone_offsets;
+  const auto& contact_offsets = m.contact_faces.contact_offsets;
+  if (local_now) {
+    // Chunks in order, runs in order: failures by sub-contact id within a cycle, as below.
+    const Runs& g = active_grains;
+    for (std::size_t b = 0; b < local_zone_bad.size(); ++b) {
+      if (!local_zone_bad[b]) continue;
+      for (std::uint32_t k = g.chunks[b]; k < g.chunks[b + 1]; ++k)
+        check_zones(zone_offsets[g.first[k]], zone_offsets[g.last[k]]);
+    }
+    const Runs& f = active_faces;
+    for (std::size_t b = 0; b < local_face_event.size(); ++b) {
+      if (!local_face_event[b]) continue;
+      for (std::uint32_t k = f.chunks[b]; k < f.chunks[b + 1]; ++k)
+        record_failures(contact_offsets[f.first[k]], contact_offsets[f.last[k]]);
+    }
+    return;
+  }
+  for (std::size_t b = 0; b < zone_block_bad.size(); ++b) {
+    if (zone_block_bad[b])
+      check_zones(zone_offsets[zone_blocks[b]], zone_offsets[zone_blocks[b + 1]]);
+  }
+  const std::size_t face_block_count = face_blocks.size() - 1;
+  for (std::size_t b = 0; b < contact_block_event.size(); ++b) {
+    if (!contact_block_event[b]) continue;
+    if (b < face_block_count) {
+      record_failures(contact_offsets[face_blocks[b]], contact_offsets[face_blocks[b + 1]]);
+    } else {
+      const std::size_t first = twin_contacts + (b - face_block_count) * block_size;
+      record_failures(first, std::min(m.contacts.size(), first + block_size));
     }
   }
 }
@@ -971,9 +1087,137 @@ void Solver::Impl::ratio_stage() {
     }
   }
   const std::size_t n = std::max<std::size_t>(m.points.size(), 1);
-  const double mean_applied = sum_applied / static_cast<double>(n);
+  mean_applied = sum_applied / static_cast<double>(n);
   max_ratio = mean_applied > 0 ? max_unbalanced / mean_applied : 0.0;
   mean_ratio = mean_applied > 0 ? sum_unbalanced / static_cast<double>(n) / mean_applied : 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Local relaxation
+// ---------------------------------------------------------------------------------------------
+
+void Solver::Impl::setup_local() {
+  const std::size_t ng = m.grains.size();
+  const auto& cf = m.contact_faces;
+  const std::size_t nf = cf.size();
+  face_grain_a.assign(nf, model::invalid_id);
+  face_grain_b.assign(nf, model::invalid_id);
+  std::vector<std::vector<std::uint32_t>> adjacent(ng);
+  for (std::size_t f = 0; f < nf; ++f) {
+    std::uint32_t a = model::invalid_id, b = model::invalid_id;
+    if (cf.contact_offsets[f + 1] > cf.contact_offsets[f]) {
+      const std::uint32_t i = cf.contact_offsets[f];
+      a = m.points.grain[m.contacts.a[i]];
+      b = m.points.grain[m.contacts.b0[i]];
+    } else if (cf.triangle_offsets[f + 1] > cf.triangle_offsets[f]) {
+      const std::uint32_t t = cf.triangle_offsets[f];
+      a = m.points.grain[cf.a0[t]];
+      b = m.points.grain[cf.b0[t]];
+    }
+    face_grain_a[f] = a;
+    face_grain_b[f] = b;
+    if (a != model::invalid_id && b != model::invalid_id && a != b) {
+      adjacent[a].push_back(b);
+      adjacent[b].push_back(a);
+    }
+  }
+  neighbour_offsets.assign(1, 0);
+  neighbours.clear();
+  for (auto& list : adjacent) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    neighbours.insert(neighbours.end(), list.begin(), list.end());
+    neighbour_offsets.push_back(static_cast<std::uint32_t>(neighbours.size()));
+  }
+}
+
+void Solver::Impl::set_whole() {
+  local_now = false;
+  grain_active.assign(m.grains.size(), 1);
+  point_blocks.assign(block_count(m.points.size()), kernels::PointSummary{});
+}
+
+void Solver::Impl::update_active() {
+  const std::size_t ng = m.grains.size();
+  const auto& p = m.points;
+  const auto& po = m.grains.point_offsets;
+  const auto& zo = m.grains.zone_offsets;
+  // Out of balance: a grid point whose unbalanced force (stored by this measuring cycle for
+  // every grid point) is above wake_ratio x the mean applied force.
+  const double threshold = local.wake_ratio * mean_applied;
+  const double threshold2 = threshold * threshold;
+  std::vector<std::uint8_t> next(ng, 0);
+  std::vector<std::uint32_t> frontier, grown;
+  for (std::size_t g = 0; g < ng; ++g) {
+    for (std::uint32_t i = po[g]; i < po[g + 1]; ++i) {
+      if (p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i] > threshold2) {
+        next[g] = 1;
+        frontier.push_back(static_cast<std::uint32_t>(g));
+        break;
+      }
+    }
+  }
+  for (int layer = 0; layer < local.ring; ++layer) {
+    grown.clear();
+    for (const std::uint32_t g : frontier) {
+      for (std::uint32_t k = neighbour_offsets[g]; k < neighbour_offsets[g + 1]; ++k) {
+        const std::uint32_t n = neighbours[k];
+        if (!next[n]) {
+          next[n] = 1;
+          grown.push_back(n);
+        }
+      }
+    }
+    frontier.swap(grown);
+  }
+  // A grid point driven at a nonzero velocity (a moving platen) keeps its grain cycling.
+  const std::uint8_t by_velocity = static_cast<std::uint8_t>(Drive::velocity);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if ((drive_x[i] == by_velocity && drive_vx[i] != 0.0) ||
+        (drive_y[i] == by_velocity && drive_vy[i] != 0.0) ||
+        (drive_z[i] == by_velocity && drive_vz[i] != 0.0))
+      next[p.grain[i]] = 1;
+  }
+  std::size_t zones = 0;
+  for (std::size_t g = 0; g < ng; ++g)
+    if (next[g]) zones += zo[g + 1] - zo[g];
+  local_stats.last_active_zones = zones;
+  local_stats.largest_active_zones = std::max(local_stats.largest_active_zones, zones);
+  if (static_cast<double>(zones) >= local.full_fraction * static_cast<double>(m.zones.size())) {
+    // Too much of the model is moving for the lists to pay: whole-model cycles (the grains at
+    // rest join with increments of 0).
+    set_whole();
+    return;
+  }
+  // A grain that leaves the set comes to rest at the state its zones and sub-contacts were last
+  // computed from: this cycle's step undone.
+  for (std::size_t g = 0; g < ng; ++g) {
+    if (!grain_active[g] || next[g]) continue;
+    for (std::uint32_t i = po[g]; i < po[g + 1]; ++i) {
+      m.points.x[i] -= dux[i];
+      m.points.y[i] -= duy[i];
+      m.points.z[i] -= duz[i];
+      dux[i] = duy[i] = duz[i] = 0.0;
+      m.points.vx[i] = m.points.vy[i] = m.points.vz[i] = 0.0;
+    }
+  }
+  grain_active.swap(next);
+  std::vector<std::uint32_t> active, idle, faces;
+  for (std::size_t g = 0; g < ng; ++g)
+    (grain_active[g] ? active : idle).push_back(static_cast<std::uint32_t>(g));
+  for (std::size_t f = 0; f < face_grain_a.size(); ++f) {
+    const std::uint32_t a = face_grain_a[f], b = face_grain_b[f];
+    if ((a != model::invalid_id && grain_active[a]) || (b != model::invalid_id && grain_active[b]))
+      faces.push_back(static_cast<std::uint32_t>(f));
+  }
+  active_grains = make_runs(active, zo);
+  idle_grains = make_runs(idle, po);
+  active_faces = make_runs(faces, m.contact_faces.contact_offsets);
+  local_zone_bad.assign(active_grains.chunk_count(), 0);
+  local_face_event.assign(active_faces.chunk_count(), 0);
+  point_blocks.assign(active_grains.chunk_count() + idle_grains.chunk_count(),
+                      kernels::PointSummary{});
+  local_now = true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1000,14 +1244,56 @@ Solver::Solver(model::Model& model, const Settings& settings,
 Solver::~Solver() = default;
 
 void Solver::cycle(long n) {
+  auto& im = *impl_;
   for (long k = 0; k < n; ++k) {
-    impl_->measure = k == n - 1;
-    if (impl_->settings.serial) {
-      impl_->graph->run_serial();
+    im.measure = k == n - 1;
+    if (im.settings.serial) {
+      im.graph->run_serial();
     } else {
-      impl_->arena->execute([this] { impl_->graph->run_graph(); });
+      im.arena->execute([this] { impl_->graph->run_graph(); });
     }
+    LocalStats& st = im.local_stats;
+    if (im.local_now) {
+      ++st.local_cycles;
+      st.zone_cycles += static_cast<double>(im.active_grains.count);
+    } else {
+      ++st.whole_cycles;
+      st.zone_cycles += static_cast<double>(im.m.zones.size());
+      if (!im.local_enabled) st.largest_active_zones = st.last_active_zones = im.m.zones.size();
+    }
+    if (im.local_enabled && im.measure) im.update_active();
   }
+}
+
+void Solver::set_local(const LocalRelaxation& settings) {
+  std::vector<Diagnostic> d;
+  auto check = [&d](bool ok, const std::string& key, double value, const std::string& range,
+                    const std::string& message) {
+    if (!ok) d.push_back(Diagnostic{"", 0, 0, key, number(value), "dimensionless", range, message});
+  };
+  check(settings.wake_ratio >= 0 && settings.wake_ratio < 1, "local.wake_ratio",
+        settings.wake_ratio, ">= 0 and < 1", "the wake ratio is a fraction of the mean force");
+  check(settings.ring >= 0 && settings.ring <= 64, "local.ring", settings.ring, "0 to 64",
+        "the ring is a number of face-neighbour layers");
+  check(settings.full_fraction > 0 && settings.full_fraction <= 1, "local.full_fraction",
+        settings.full_fraction, "> 0 and <= 1", "the share of the zones is a fraction");
+  if (!d.empty()) throw InputError(std::move(d));
+  auto& im = *impl_;
+  im.local = settings;
+  im.set_whole();
+  im.local_stats.largest_active_zones = 0;
+  im.local_stats.last_active_zones = 0;
+  im.local_enabled =
+      settings.wake_ratio > 0 && !im.search && im.m.contacts.size() == im.twin_contacts;
+  if (im.local_enabled && im.neighbour_offsets.empty()) im.setup_local();
+}
+
+const LocalStats& Solver::local_stats() const {
+  return impl_->local_stats;
+}
+
+std::size_t Solver::zone_count() const {
+  return impl_->m.zones.size();
 }
 
 SolveResult Solver::solve(double ratio_target, long max_cycles) {
@@ -1131,10 +1417,16 @@ void Solver::set_velocity(geometry::Boundary tag, int component, double velocity
   const std::uint8_t bit = static_cast<std::uint8_t>(1u << static_cast<unsigned>(tag));
   auto& drive = im.drive_of(component);
   auto& prescribed = im.velocity_of(component);
+  bool wakes = false;  // a grain at rest set moving
   for (std::size_t p = 0; p < im.m.points.size(); ++p) {
-    if ((im.m.points.boundary[p] & bit) && drive[p] == static_cast<std::uint8_t>(Drive::velocity))
+    if ((im.m.points.boundary[p] & bit) && drive[p] == static_cast<std::uint8_t>(Drive::velocity)) {
       prescribed[p] = velocity;
+      wakes = wakes || (velocity != 0.0 && !im.grain_active[im.m.points.grain[p]]);
+    }
   }
+  // The local relaxation's lists hold only the grains that were moving: whole-model cycles until
+  // the next measuring cycle rebuilds them with this one.
+  if (wakes && im.local_now) im.set_whole();
 }
 
 std::size_t Solver::bytes_per_cycle(bool measured) const {
@@ -1168,6 +1460,7 @@ void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, do
   auto& prescribed = im.velocity_of(component);
   drives[point] = static_cast<std::uint8_t>(drive);
   prescribed[point] = drive == Drive::velocity ? velocity : 0.0;
+  if (im.local_now && !im.grain_active[im.m.points.grain[point]]) im.set_whole();
   if (drive == Drive::free) {
     auto& held = component == 0 ? im.reaction_x : component == 1 ? im.reaction_y : im.reaction_z;
     held[point] = 0.0;

@@ -69,6 +69,39 @@ struct StageTime {
   long runs = 0;       ///< cycles in which it ran
 };
 
+/// Local relaxation (Solver::set_local): after a disturbance that touches a few grains (a
+/// breakage), cycle only the grains out of balance and a ring of neighbours around them, and
+/// measure the whole model on every cycle that measures.
+///
+/// - Every measuring cycle measures every grid point: the grains cycled by point_pass, the ones
+///   at rest by point_balance (their increments are 0, so their zones and the sub-contacts
+///   between them keep their stresses exactly). The ratios, reactions and boundary forces are
+///   therefore the whole model's, as in a whole-model cycle.
+/// - After it, the active set is rebuilt: the grains with a grid point whose unbalanced force is
+///   above wake_ratio x the mean applied force (Eq. 9's normalisation), the grains within `ring`
+///   face-neighbours of them, and every grain with a grid point driven at a nonzero velocity (a
+///   moving platen). A grain that leaves the set is put at rest at the state its stresses were
+///   computed from (its last step undone, velocity 0).
+/// - When the set holds at least full_fraction of the zones, the whole model is cycled instead.
+/// - The first cycle after set_local is a whole-model cycle, so every sub-contact meets its
+///   current strength; later cycles break only sub-contacts in the active set, which are the only
+///   ones whose stresses change.
+/// Off (whole-model cycles) while wake_ratio is 0, and always with contact search.
+struct LocalRelaxation {
+  double wake_ratio = 0.0;     ///< > 0 turns it on
+  int ring = 1;                ///< face-neighbour layers cycled around the grains out of balance
+  double full_fraction = 0.5;  ///< active share of the zones from which whole-model cycles run
+};
+
+/// What the cycles did so far (cumulative), whether the local relaxation was on or not.
+struct LocalStats {
+  long local_cycles = 0;                 ///< cycles over an active set
+  long whole_cycles = 0;                 ///< whole-model cycles
+  double zone_cycles = 0;                ///< zones cycled, summed over those cycles
+  std::size_t largest_active_zones = 0;  ///< the largest active set since set_local (zones)
+  std::size_t last_active_zones = 0;     ///< the active set after the last measuring cycle
+};
+
 /// Thrown when cycling meets a NaN, an inverted zone or a runaway; the message names the item, the
 /// cycle and the values.
 class SolverError : public std::runtime_error {
@@ -134,6 +167,12 @@ class Solver {
   /// The event creep integrator breaks the sub-contact whose strength meets its stress this way.
   /// @throws InputError for an id out of range, a sub-contact not intact, or another mode.
   void break_sub_contact(std::uint32_t i, model::ContactState mode);
+  /// Turns the local relaxation on (settings.wake_ratio > 0) or off (0); see LocalRelaxation.
+  /// Either way the next cycle runs over the whole model. @throws InputError for settings out of
+  /// range.
+  void set_local(const LocalRelaxation& settings);
+  const LocalStats& local_stats() const;
+  std::size_t zone_count() const;
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.
   void set_velocity(geometry::Boundary tag, int component, double velocity);
   /// Drives one velocity component of one grid point from the next cycle on, whatever its tags:

@@ -182,3 +182,51 @@ TEST_CASE("point_pass: gravity acts on the real mass", "[kernels][fast]") {
   CHECK(s.sum_applied == Approx((3.0 + 2.0 + 0.25 * std::sqrt(17.0) + 20.0) +
                                 (2.5 + 2.0 + 0.75 * std::sqrt(17.0) + 40.0)));
 }
+
+TEST_CASE("point_balance measures what point_pass<true> measures and moves nothing",
+          "[kernels][point_pass][fast]") {
+  Points stepped, measured;
+  const PointSummary a = point_pass<true>(stepped.view(), 0, 3);
+  const PointSummary b = point_balance(measured.view(), 0, 3);
+  // The same unbalanced forces, sums and reactions...
+  CHECK(measured.fx == stepped.fx);
+  CHECK(measured.fy == stepped.fy);
+  CHECK(measured.fz == stepped.fz);
+  CHECK(measured.reaction_z == stepped.reaction_z);
+  CHECK(b.max_unbalanced == a.max_unbalanced);
+  CHECK(b.sum_unbalanced == a.sum_unbalanced);
+  CHECK(b.sum_applied == a.sum_applied);
+  CHECK(b.reaction == a.reaction);
+  // ...with positions, velocities and increments left as they were.
+  const Points untouched;
+  CHECK(measured.x == untouched.x);
+  CHECK(measured.z == untouched.z);
+  CHECK(measured.vx == untouched.vx);
+  CHECK(measured.vz == untouched.vz);
+  CHECK(measured.dux == untouched.dux);
+  CHECK(b.max_step == 0.0);
+  CHECK(b.bad_point == std::numeric_limits<std::uint32_t>::max());
+}
+
+TEST_CASE("Summaries of consecutive ranges merge into the summary of their union",
+          "[kernels][point_pass][fast]") {
+  Points whole, parts;
+  const PointSummary all = point_pass<true>(whole.view(), 0, 3);
+  PointSummary merged = point_pass<true>(parts.view(), 0, 2);
+  merge(merged, point_pass<true>(parts.view(), 2, 3));
+  CHECK(merged.max_unbalanced == all.max_unbalanced);
+  CHECK(merged.sum_unbalanced == Approx(all.sum_unbalanced).epsilon(1e-15));
+  CHECK(merged.sum_applied == Approx(all.sum_applied).epsilon(1e-15));
+  CHECK(merged.max_step == all.max_step);
+  for (int tag = 0; tag < boundary_tags; ++tag)
+    for (int d = 0; d < 3; ++d) CHECK(merged.reaction[tag][d] == all.reaction[tag][d]);
+  // The first bad point of the earlier range stays.
+  PointSummary first, later;
+  first.bad_point = 4;
+  later.bad_point = 9;
+  merge(first, later);
+  CHECK(first.bad_point == 4);
+  PointSummary none;
+  merge(none, later);
+  CHECK(none.bad_point == 9);
+}
