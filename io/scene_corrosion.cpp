@@ -41,6 +41,7 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   reader.check_keys(t, path,
                     {"kind",
                      "loading",
+                     "boundary",
                      "precrack_width",
                      "stress",
                      "stress_fraction",
@@ -62,6 +63,8 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];
+  if (const auto b = reader.read_choice(t, path, "boundary", {"platens", "traction"}))
+    c.traction = *b == 1;
   reader.read_quantity(t, path, "precrack_width",
                        {dimensions::length, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1 m"},
                        c.precrack_width);

@@ -7,9 +7,9 @@
 /// need (grid_point.hpp has the equations of damping and integration; these are its functions).
 ///
 /// EQUATIONS, per grid point i and component d
-/// - f = zone force + sum over the gather entries of (signed weight) x (sub-contact force) + m g,
-///   the sub-contact sum in entry order. A twin pair's entries have weight -1 (side A) and +1
-///   (side B); other sub-contacts' entries carry -1 on side A and w_k on side B.
+/// - f = zone force + sum over the gather entries of (signed weight) x (sub-contact force)
+///   + external load + m g, the sub-contact sum in entry order. A twin pair's entries have weight
+///   -1 (side A) and +1 (side B); other sub-contacts' entries carry -1 on side A and w_k on side B.
 /// - Free: f_d = f - alpha |f| sign(v) (damped_force), v += f_d dt / m, du = v dt, x += du.
 /// - Driven (fixed or prescribed velocity): v = prescribed, du = v dt, x += du; the boundary
 /// supplies
@@ -73,6 +73,8 @@ struct PointPassView {
   std::span<const double> drive_vx, drive_vy, drive_vz;  ///< prescribed velocities (m/s)
   std::span<double> reaction_x, reaction_y, reaction_z;  ///< out on Measure cycles (N)
   std::span<const std::uint8_t> boundary;
+  /// External loads on the grid points (N), a traction boundary's share per point; empty: none.
+  std::span<const double> load_x, load_y, load_z;
   // Parameters
   double gravity_x = 0, gravity_y = 0, gravity_z = 0;  ///< (m/s2)
   double dt = 1;
@@ -115,6 +117,13 @@ inline void gather_force(const PointPassView& v, std::size_t i, bool gravity, do
     force[1] += w * fcy;
     force[2] += w * fcz;
     if constexpr (Measure) applied += std::abs(w) * v.contact_magnitude[contact];
+  }
+  if (!v.load_x.empty()) {
+    const double lx = v.load_x[i], ly = v.load_y[i], lz = v.load_z[i];
+    force[0] += lx;
+    force[1] += ly;
+    force[2] += lz;
+    if constexpr (Measure) applied += std::sqrt(lx * lx + ly * ly + lz * lz);
   }
   if (gravity) {
     const double m = v.real_mass[i];
@@ -270,6 +279,7 @@ inline void count_traffic(const PointPassView& v, bool measure, Traffic& t) {
   if (v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0) t.read(v.real_mass);
   for (const auto& c : {v.drive_x, v.drive_y, v.drive_z}) t.read(c);
   if (measure) t.read(v.boundary);
+  for (const auto& c : {v.load_x, v.load_y, v.load_z}) t.read(c);
 }
 
 }  // namespace gbm::kernels

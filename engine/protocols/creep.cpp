@@ -75,6 +75,10 @@ void validate(const CreepSpec& s, const model::Model& m) {
   check_value(d, s.record_interval >= 10, "protocol.record_interval",
               static_cast<double>(s.record_interval), "cycles", ">= 10",
               "load-up cycles between records");
+  check_value(d, !s.traction || s.loading != CreepLoading::compression, "protocol.boundary", 1, "",
+              "\"platens\" for compression",
+              "a traction boundary loads the two-block tests (tension or shear); the uniaxial "
+              "test is loaded by its platens");
   check_value(d, s.hold_deadband >= 0 && s.hold_deadband < s.hold_tolerance,
               "protocol.hold_deadband", s.hold_deadband, "dimensionless",
               ">= 0 and < hold_tolerance",
@@ -151,8 +155,23 @@ class Servo {
         const CreepSpec& spec)
       : solver_(solver), g_(f), target_(target), modulus_(modulus), spec_(spec) {}
 
-  /// Platen stress of the last measuring cycle (Pa; positive in the sense of the loading).
+  /// A traction boundary instead of the top platen: the top face's grid points carry the
+  /// traction times their tributary areas `weights` (m2) in the loading component and sense.
+  /// The load-up then raises the traction by E x load_rate per cycle while the model is near
+  /// balance, and the hold keeps it at the target: a constant load, with no servo.
+  void use_traction(const model::Model& m, std::vector<std::uint32_t> points,
+                    std::vector<double> weights) {
+    traction_ = true;
+    model_ = &m;
+    points_ = std::move(points);
+    weights_ = std::move(weights);
+  }
+  bool traction() const { return traction_; }
+
+  /// Platen stress of the last measuring cycle (Pa; positive in the sense of the loading); the
+  /// applied traction on a traction boundary.
   double stress() const {
+    if (traction_) return applied_;
     using geometry::Boundary;
     const int c = g_.component;
     return 0.5 * g_.sense *
@@ -166,8 +185,21 @@ class Servo {
   void set_tolerance(double tolerance) { tolerance_ = tolerance; }
   /// The relative stress error within which the platens stand still (0: they always move).
   void set_deadband(double deadband) { deadband_ = deadband; }
-  double closure() const { return closure_; }
-  double platen_strain() const { return closure_ / g_.height; }
+  /// Closure of the platens (m; in the sense of the loading); on a traction boundary the mean
+  /// displacement of the loaded face (the bottom is fixed).
+  double closure() const {
+    if (!traction_) return closure_;
+    const auto& p = model_->points;
+    const int c = g_.component;
+    double sum = 0.0;
+    for (const std::uint32_t i : points_) {
+      const double u = c == 0 ? p.x[i] - p.x0[i] : c == 1 ? p.y[i] - p.y0[i] : p.z[i] - p.z0[i];
+      sum += u;
+    }
+    // Tension opens (+z), shear moves +x: the sense of the load.
+    return points_.empty() ? 0.0 : g_.sense * sum / static_cast<double>(points_.size());
+  }
+  double platen_strain() const { return closure() / g_.height; }
   double target() const { return target_; }
 
   /// Cycles `n` cycles in chunks, setting the platen speed from the stress before each.
@@ -213,6 +245,19 @@ class Servo {
   static constexpr long chunk = 10;
 
   void drive() {
+    if (traction_) {
+      // Raise the traction only near balance, so that it stops at the strength while the model
+      // runs away (the short-term strength is the last traction held).
+      if (applied_ < target_ && solver_.max_ratio() < ramp_ratio) {
+        applied_ =
+            std::min(target_, applied_ + modulus_ * spec_.load_rate * chunk * solver_.time_step());
+        Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+        direction[g_.component] = g_.sense;
+        for (std::size_t k = 0; k < points_.size(); ++k)
+          solver_.set_point_load(points_[k], applied_ * weights_[k] * direction);
+      }
+      return;
+    }
     const double response = spec_.load_response * solver_.time_step();
     const double rate = std::abs(error()) <= deadband_
                             ? 0.0
@@ -222,6 +267,7 @@ class Servo {
     set_speed();
   }
   void set_speed() {
+    if (traction_) return;
     solver_.set_velocity(geometry::Boundary::top, g_.component, 0.5 * g_.sense * speed_);
     solver_.set_velocity(geometry::Boundary::bottom, g_.component, -0.5 * g_.sense * speed_);
   }
@@ -235,7 +281,49 @@ class Servo {
   double closure_ = 0.0;
   double tolerance_ = 0.0;
   double deadband_ = 0.0;
+  // Traction boundary
+  static constexpr double ramp_ratio = 1e-2;  ///< the traction rises only below this max ratio
+  bool traction_ = false;
+  const model::Model* model_ = nullptr;
+  double applied_ = 0.0;
+  std::vector<std::uint32_t> points_;
+  std::vector<double> weights_;
 };
+
+/// The grid points of the top face and their tributary areas (m2): a third of every zone face
+/// whose three corners carry the top tag.
+std::pair<std::vector<std::uint32_t>, std::vector<double>> top_face(const model::Model& m) {
+  const std::uint8_t bit =
+      static_cast<std::uint8_t>(1u << static_cast<unsigned>(geometry::Boundary::top));
+  const auto& p = m.points;
+  const auto& z = m.zones;
+  std::vector<double> area(p.size(), 0.0);
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const std::uint32_t n[4] = {z.n0[i], z.n1[i], z.n2[i], z.n3[i]};
+    for (int skip = 0; skip < 4; ++skip) {
+      std::uint32_t f[3];
+      int k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != skip) f[k++] = n[j];
+      if (!((p.boundary[f[0]] & bit) && (p.boundary[f[1]] & bit) && (p.boundary[f[2]] & bit)))
+        continue;
+      const Eigen::Vector3d a(p.x0[f[0]], p.y0[f[0]], p.z0[f[0]]);
+      const Eigen::Vector3d b(p.x0[f[1]], p.y0[f[1]], p.z0[f[1]]);
+      const Eigen::Vector3d c(p.x0[f[2]], p.y0[f[2]], p.z0[f[2]]);
+      const double third = 0.5 * (b - a).cross(c - a).norm() / 3.0;
+      for (const std::uint32_t q : f) area[q] += third;
+    }
+  }
+  std::vector<std::uint32_t> points;
+  std::vector<double> weights;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (area[i] > 0) {
+      points.push_back(static_cast<std::uint32_t>(i));
+      weights.push_back(area[i]);
+    }
+  }
+  return {points, weights};
+}
 
 }  // namespace
 
@@ -281,18 +369,32 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       compression ? std::optional(monitor::place_gauges(m, spec.gauges)) : std::nullopt;
   const Frame frame = frame_of(m, spec, gauges ? &*gauges : nullptr);
   const int c = frame.component;
-  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, c, Drive::velocity, 0.0},
-                                                    {Boundary::bottom, c, Drive::velocity, 0.0}};
-  if (spec.loading == CreepLoading::shear) {
-    for (const Boundary b : {Boundary::top, Boundary::bottom}) {
-      conditions.push_back({b, 1, Drive::fixed, 0.0});
-      conditions.push_back({b, 2, Drive::fixed, 0.0});
+  std::vector<solver::BoundaryCondition> conditions;
+  if (spec.traction) {
+    // The bottom block's base is fixed, the top face is loaded; in shear its y and z are held.
+    for (int k = 0; k < 3; ++k) conditions.push_back({Boundary::bottom, k, Drive::fixed, 0.0});
+    if (spec.loading == CreepLoading::shear) {
+      conditions.push_back({Boundary::top, 1, Drive::fixed, 0.0});
+      conditions.push_back({Boundary::top, 2, Drive::fixed, 0.0});
+    }
+  } else {
+    conditions = {{Boundary::top, c, Drive::velocity, 0.0},
+                  {Boundary::bottom, c, Drive::velocity, 0.0}};
+    if (spec.loading == CreepLoading::shear) {
+      for (const Boundary b : {Boundary::top, Boundary::bottom}) {
+        conditions.push_back({b, 1, Drive::fixed, 0.0});
+        conditions.push_back({b, 2, Drive::fixed, 0.0});
+      }
     }
   }
   solver::Solver solver(m, settings, conditions, mesh);
   solver::Creep creep(solver, m, corrosion, spec.integrator);
   const double target = creep_target(spec);
   Servo servo(solver, frame, target, m.material.grain.young, spec);
+  if (spec.traction) {
+    auto [points, weights] = top_face(m);
+    servo.use_traction(m, std::move(points), std::move(weights));
+  }
 
   CreepResult r;
   r.target = target;
@@ -380,8 +482,10 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       loaded = true;
       break;
     }
-    if (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
-        catalogue.size() > r.precracked) {
+    // On a traction boundary the load does not drop: the specimen runs away instead.
+    const bool runaway = servo.traction() && servo.platen_strain() > spec.creep_strain_limit;
+    if (runaway || (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
+                    catalogue.size() > r.precracked)) {
       // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
       // target is above the specimen's strength.
       r.failed_in_load_up = true;

@@ -142,6 +142,7 @@ struct Solver::Impl {
   std::vector<double> drive_vx, drive_vy, drive_vz;
   std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
   std::vector<kernels::PointSummary> point_blocks;
+  std::vector<double> load_x, load_y, load_z;  // external loads (N); empty until set_point_load
   std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
 
   std::vector<Failure> failures;
@@ -899,6 +900,9 @@ kernels::PointPassView Solver::Impl::point_view() {
   v.reaction_y = reaction_y;
   v.reaction_z = reaction_z;
   v.boundary = p.boundary;
+  v.load_x = load_x;
+  v.load_y = load_y;
+  v.load_z = load_z;
   v.gravity_x = settings.gravity.x();
   v.gravity_y = settings.gravity.y();
   v.gravity_z = settings.gravity.z();
@@ -1465,6 +1469,33 @@ void Solver::set_point_drive(std::uint32_t point, int component, Drive drive, do
     auto& held = component == 0 ? im.reaction_x : component == 1 ? im.reaction_y : im.reaction_z;
     held[point] = 0.0;
   }
+}
+
+void Solver::set_point_load(std::uint32_t point, const Eigen::Vector3d& force) {
+  auto& im = *impl_;
+  if (point >= im.m.points.size() || !force.allFinite()) {
+    throw InputError(
+        Diagnostic{"", 0, 0, "point_load", std::to_string(point), "force (N)",
+                   "a grid point < " + std::to_string(im.m.points.size()) + " and a finite force",
+                   "no such grid point, or a force that is not finite"});
+  }
+  if (im.load_x.empty()) {
+    const std::size_t np = im.m.points.size();
+    im.load_x.assign(np, 0.0);
+    im.load_y.assign(np, 0.0);
+    im.load_z.assign(np, 0.0);
+  }
+  im.load_x[point] = force.x();
+  im.load_y[point] = force.y();
+  im.load_z[point] = force.z();
+  // A load on a grain at rest: whole-model cycles until the next measuring cycle wakes it.
+  if (im.local_now && !im.grain_active[im.m.points.grain[point]]) im.set_whole();
+}
+
+Eigen::Vector3d Solver::point_load(std::uint32_t point) const {
+  const auto& im = *impl_;
+  if (im.load_x.empty() || point >= im.load_x.size()) return Eigen::Vector3d::Zero();
+  return {im.load_x[point], im.load_y[point], im.load_z[point]};
 }
 
 double Solver::kinetic_energy() const {

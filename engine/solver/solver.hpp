@@ -167,6 +167,13 @@ class Solver {
   /// The event creep integrator breaks the sub-contact whose strength meets its stress this way.
   /// @throws InputError for an id out of range, a sub-contact not intact, or another mode.
   void break_sub_contact(std::uint32_t i, model::ContactState mode);
+  /// Applies a constant external force to one grid point from the next cycle on (a traction
+  /// boundary's share of it), on top of whatever drives it; a driven component's load goes into
+  /// its reaction. Zero removes it. @throws InputError for a point out of range or a force that is
+  /// not finite.
+  void set_point_load(std::uint32_t point, const Eigen::Vector3d& force);
+  /// The external force on a grid point (N); zero when none was set.
+  Eigen::Vector3d point_load(std::uint32_t point) const;
   /// Turns the local relaxation on (settings.wake_ratio > 0) or off (0); see LocalRelaxation.
   /// Either way the next cycle runs over the whole model. @throws InputError for settings out of
   /// range.

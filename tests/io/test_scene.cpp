@@ -975,7 +975,8 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
       "snapshot_times = [\"1 h\", \"1e5 s\"]\n"
       "[corrosion]\nb1_tension = \"1.8e-3 MPa/s\"\nb2 = \"3.5e-8 1/Pa\"\nb1_shear = \"2e-3 "
       "MPa/s\"\n"
-      "threshold_fraction = 0.5\nintegrator = \"event\"\nwindow = 0.01\nrelax_cycles = 5000\n",
+      "threshold_fraction = 0.5\nintegrator = \"event\"\nwindow = 0.01\nrelax_cycles = 5000\n"
+      "relaxation = \"whole\"\nwake_fraction = 0.5\nring = 2\nsweep_cycles = 40\n",
       "creep.toml");
   REQUIRE(s.protocol == Scene::Protocol::creep);
   const gbm::protocols::CreepSpec& c = s.creep;
@@ -995,6 +996,20 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(c.integrator.integrator == gbm::solver::CreepIntegrator::event);
   CHECK(c.integrator.window == Approx(0.01));
   CHECK(c.integrator.relax_cycles == 5000);
+  CHECK_FALSE(c.integrator.local);
+  CHECK(c.integrator.wake_fraction == Approx(0.5));
+  CHECK(c.integrator.ring == 2);
+  CHECK(c.integrator.sweep_cycles == 40);
+  // The defaults: a local relaxation with its sweep, the platens still within 1e-4 of the target.
+  const Scene d = parse_scene("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n", "d.toml");
+  CHECK(d.creep.integrator.local);
+  CHECK(d.creep.integrator.sweep_cycles == 20);
+  CHECK(d.creep.hold_deadband == Approx(1e-4));
+  CHECK_FALSE(d.creep.traction);
+  CHECK(parse_scene("[protocol]\nkind = \"creep\"\nloading = \"tension\"\nboundary = "
+                    "\"traction\"\nstress = \"2 MPa\"\n",
+                    "t.toml")
+            .creep.traction);
   // An absolute target.
   CHECK(gbm::protocols::creep_target(
             parse_scene("[protocol]\nkind = \"creep\"\nstress = \"40 MPa\"\n", "a.toml").creep) ==
@@ -1033,6 +1048,18 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
   }
   SECTION("an unknown key") {
     check_problem(problem_of(creep + "[corrosion]\nb3 = 1\n"), "corrosion.b3", 5, false, false);
+  }
+  SECTION("an unknown boundary") {
+    check_problem(problem_of(creep + "boundary = \"rollers\"\n"), "protocol.boundary", 4, false);
+  }
+  SECTION("an unknown relaxation, a wake fraction of 0, a ring out of range") {
+    check_problem(problem_of(creep + "[corrosion]\nrelaxation = \"partial\"\n"),
+                  "corrosion.relaxation", 5, false);
+    check_problem(problem_of(creep + "[corrosion]\nwake_fraction = 0\n"), "corrosion.wake_fraction",
+                  5, false);
+    check_problem(problem_of(creep + "[corrosion]\nring = 65\n"), "corrosion.ring", 5, false);
+    check_problem(problem_of(creep + "[corrosion]\nsweep_cycles = -1\n"), "corrosion.sweep_cycles",
+                  5, false);
   }
   SECTION("snapshot times that are not an array, or not times") {
     check_problem(problem_of(creep + "snapshot_times = \"1 h\"\n"), "protocol.snapshot_times", 4,

@@ -12,6 +12,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/monitor/localisation.hpp"
 #include "engine/protocols/creep.hpp"
 #include "io/scene.hpp"
 
@@ -188,6 +189,43 @@ TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") 
   spec = s.scene.creep;
   spec.integrator.window = -0.1;
   CHECK(refused(spec, "creep.window"));
+  spec = s.scene.creep;
+  spec.hold_deadband = spec.hold_tolerance;  // the load would leave its tolerance unmoved
+  CHECK(refused(spec, "protocol.hold_deadband"));
+  spec = s.scene.creep;
+  spec.integrator.wake_fraction = 0;
+  CHECK(refused(spec, "creep.wake_fraction"));
+  spec = s.scene.creep;
+  spec.integrator.ring = -1;
+  CHECK(refused(spec, "creep.ring"));
+  spec = s.scene.creep;
+  spec.integrator.sweep_cycles = -1;
+  CHECK(refused(spec, "creep.sweep_cycles"));
+  spec = s.scene.creep;
+  spec.traction = true;  // the uniaxial test is loaded by its platens
+  CHECK(refused(spec, "protocol.boundary"));
+}
+
+TEST_CASE("A local relaxation fails the specimen when a whole-model one does, for less work",
+          "[creep]") {
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 0.9;
+  Recorder a, b;
+  spec.integrator.local = false;
+  const protocols::CreepResult whole = s.run(spec, a);
+  spec.integrator.local = true;
+  const protocols::CreepResult local = s.run(spec, b);
+  REQUIRE(whole.failed);
+  REQUIRE(local.failed);
+  INFO("whole: " << whole.time_to_failure << " s, work " << whole.hold_work
+                 << "; local: " << local.time_to_failure << " s, work " << local.hold_work);
+  // A single run resolves its time to failure to about 4 % (docs/corrosion.md): the order of the
+  // breakages moves the path of the damage.
+  CHECK(local.time_to_failure == Approx(whole.time_to_failure).epsilon(0.1));
+  CHECK(whole.hold_work == Approx(static_cast<double>(whole.hold_cycles)));
+  CHECK(local.hold_work < static_cast<double>(local.hold_cycles));
+  CHECK(local.largest_active_fraction <= 1.0);
 }
 
 namespace {
@@ -254,4 +292,50 @@ TEST_CASE("Two blocks held in tension fail by corrosion, sooner at a higher load
   protocols::CreepSpec faster = base;
   faster.corrosion.law.b1_tension *= 2;
   CHECK(s.run(faster).time_to_failure == 0.5 * r.time_to_failure);
+}
+
+TEST_CASE("On a traction boundary the blocks hold a constant load and fail by corrosion",
+          "[creep]") {
+  TwoBlock& s = two_block();
+  protocols::CreepSpec spec = s.scene.creep;  // 2.2 MPa, the paper's B1t and B2t
+  spec.traction = true;
+  model::Model m = model::build_model(s.mesh, s.scene.material);
+  Recorder rec;
+  const protocols::CreepResult r = protocols::run_creep(m, &s.mesh, s.scene.solver, spec, rec);
+  INFO(r.stop_reason << ": " << r.creep_steps << " steps, " << r.time_to_failure << " s");
+  REQUIRE(r.failed);
+  CHECK(r.stop_reason == "failure: axial creep strain limit");
+  // The applied traction is the target through the hold: a constant load, no servo.
+  const std::size_t phase = column("phase"), stress = column("platen_stress");
+  for (const auto& row : rec.rows)
+    if (row[phase] == 1) CHECK(row[stress] == Approx(2.2e6));
+  // The most stressed sub-contact loses T0 - s of its strength at about B1.
+  CHECK(r.time_to_failure < 7.6e6 / spec.corrosion.law.b1_tension);
+  // The notch side fails no later than the far side (under a constant load the first breakage
+  // sets off the rest of the face within its relaxation: docs/corrosion.md, "Two-block tests").
+  const std::vector<monitor::Point> sites = monitor::crack_sites(m);
+  const double x_min = *std::min_element(m.points.x0.begin(), m.points.x0.end());
+  double near = 0, far = 0;
+  int n_near = 0, n_far = 0;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const double t = m.contacts.failure_real_time[i];
+    if (!std::isfinite(t) || t <= 0) continue;  // the notch, or intact
+    if (sites[i][0] - x_min < 1.25e-3) {
+      near += t;
+      ++n_near;
+    } else {
+      far += t;
+      ++n_far;
+    }
+  }
+  REQUIRE(n_near > 0);
+  REQUIRE(n_far > 0);
+  CHECK(near / n_near <= far / n_far);
+  // Pulled past its strength by the traction, the notched face breaks in the load-up, below the
+  // sub-contacts' 7.6 MPa.
+  spec.stress = 20e6;
+  const protocols::CreepResult strength = s.run(spec);
+  CHECK(strength.failed_in_load_up);
+  CHECK(strength.load_peak < 0.9 * 7.6e6);
+  CHECK(strength.load_peak > 0.3 * 7.6e6);
 }
