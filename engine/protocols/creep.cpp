@@ -371,12 +371,9 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   const int c = frame.component;
   std::vector<solver::BoundaryCondition> conditions;
   if (spec.traction) {
-    // The bottom block's base is fixed, the top face is loaded; in shear its y and z are held.
+    // The bottom block's base is fixed and the top face is loaded and otherwise free: a shear
+    // traction on it makes a couple about the bonded face, which the face carries in bending.
     for (int k = 0; k < 3; ++k) conditions.push_back({Boundary::bottom, k, Drive::fixed, 0.0});
-    if (spec.loading == CreepLoading::shear) {
-      conditions.push_back({Boundary::top, 1, Drive::fixed, 0.0});
-      conditions.push_back({Boundary::top, 2, Drive::fixed, 0.0});
-    }
   } else {
     conditions = {{Boundary::top, c, Drive::velocity, 0.0},
                   {Boundary::bottom, c, Drive::velocity, 0.0}};

@@ -59,9 +59,9 @@ struct CreepSpec {
   /// tension test's 0.2 mm pre-existing crack. 0: none.
   double precrack_width = 0.0;
   /// Tension and shear only: load the top face by a uniform traction (each grid point of it its
-  /// tributary share, the bottom face fixed), which the load-up raises to the target and the hold
-  /// keeps constant, instead of by a rigid platen under the servo. A notched face can then open
-  /// at the notch first and the crack front advance across it.
+  /// tributary share; the bottom face fixed, the top otherwise free), which the load-up raises to
+  /// the target and the hold keeps constant, instead of by a rigid platen under the servo. The
+  /// blocks can then bend: a notched face opens at the notch, and a shear load makes a couple.
   bool traction = false;
   /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
   /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.

@@ -1,5 +1,6 @@
 // Tests of `gbm study`, run as a separate process on the tiny UCS scene.
 
+#include <cmath>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -192,4 +193,34 @@ TEST_CASE("gbm study runs a creep ladder, and the ladder and creep plots draw it
                             " 2>&1";
   CHECK(std::system(creep.c_str()) == 0);
   CHECK(fs::file_size(out / "runs" / "00" / "creep.png") > 10000);
+}
+
+TEST_CASE("gbm study sweeps B2 on the two blocks, and plot_sweeps.py draws Fig. 8",
+          "[apps][creep]") {
+  TempDir dir;
+  const fs::path out = dir.path / "b2";
+  const Run r = run_cli("study " + quoted(fs::path(GBM_SCENES) / "two-block-tension.toml") +
+                            " --knob corrosion.b2_tension --values '\"3.5e-8 1/Pa\",\"3.5e-7 "
+                            "1/Pa\",\"1e-6 1/Pa\"' --set 'zoning.max_edge=\"0.6 mm\"' --threads 2 "
+                            "--jobs 2 --out " +
+                            quoted(out),
+                        dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // A stronger stress dependence of the rate fails the blocks sooner (the paper's Fig. 8b).
+  double previous = HUGE_VAL;
+  for (const char* run : {"00", "01", "02"}) {
+    const double t =
+        json_number(read_file(out / "runs" / run / "summary.json"), "time_to_failure_s");
+    CHECK(t > 0);
+    CHECK(t < previous);
+    previous = t;
+  }
+  if (!fs::exists("/usr/bin/python3")) return;
+  const std::string plot = "/usr/bin/python3 " + quoted(fs::path(GBM_APPS) / "plot_sweeps.py") +
+                           " " + quoted(dir.path / "fig8.png") + " " +
+                           quoted(fs::path("2.2 MPa=" + out.string())) + " > " +
+                           quoted(dir.path / "plot.txt") + " 2>&1";
+  CHECK(std::system(plot.c_str()) == 0);
+  CHECK(fs::file_size(dir.path / "fig8.png") > 10000);
 }
