@@ -441,6 +441,7 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
       observer.seen ? std::chrono::duration<double>(observer.loaded - run_start).count() : run_s;
   const double hold_s = run_s - load_s;
   const double zones = static_cast<double>(m.zones.size());
+  const double peak = peak_rss_mib();  // before the triad's own arrays
   const double bandwidth = triad_bandwidth(threads);
   const double hold_bytes_per_s =
       hold_s > 0 ? static_cast<double>(bytes) * r.hold_work / hold_s : 0;
@@ -480,7 +481,7 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
       << fmt::format("  \"triad_GBps\": {:.2f},\n", bandwidth)
       << fmt::format("  \"hold_bandwidth_ratio\": {:.3f},\n",
                      bandwidth > 0 ? hold_bytes_per_s / (bandwidth * 1e9) : 0.0)
-      << fmt::format("  \"peak_rss_mib\": {:.1f}\n", peak_rss_mib()) << "}\n";
+      << fmt::format("  \"peak_rss_MiB\": {:.1f}\n", peak) << "}\n";
   return 0;
 }
 
