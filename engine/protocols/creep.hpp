@@ -17,7 +17,9 @@
 ///   hold starts at the target, not at the edge of its tolerance).
 /// - Hold: creep steps of the chosen integrator, each followed by a relaxation in which the same
 ///   servo keeps the stress within hold_tolerance of the target (the relaxation counts as
-///   converged only when both the ratio and the stress are there).
+///   converged only when both the ratio and the stress are there). The platens stand still while
+///   the stress is within hold_deadband. With `traction` (tension and shear) the top face carries
+///   a constant traction instead, raised to the target in the load-up, and no servo acts.
 /// - Failure: the servo can no longer hold the load (a relaxation that ended without converging
 ///   with the stress more than fail_drop below the target; a relaxation stops early once the
 ///   stress has stayed that far short for 2 load_response cycles), or the axial creep strain
