@@ -178,12 +178,14 @@ TEST_CASE("A model in balance cycled locally does not move at all", "[solver][lo
   const double work = s.local_stats().zone_cycles;
   s.cycle(100);
   // The grains at rest keep their stresses bit for bit, the measured ratio is the same, and the
-  // cycles cost no zone updates.
+  // cycles cost no zone updates. The ratio's sums run over the resting grains' runs instead of
+  // the whole model's blocks, so they are grouped differently and may differ in the last bits
+  // (they do in the portable build).
   CHECK(same_bits(m.points.x, at_rest.points.x));
   CHECK(same_bits(m.zones.szz, at_rest.zones.szz));
   CHECK(same_bits(m.contacts.sn, at_rest.contacts.sn));
   CHECK(same_bits(m.contacts.tx, at_rest.contacts.tx));
-  CHECK(s.max_ratio() == ratio);
+  CHECK(s.max_ratio() == Approx(ratio).epsilon(1e-12));
   CHECK(s.local_stats().zone_cycles == work);
   // Moving a platen wakes its grains at once.
   s.set_velocity(geometry::Boundary::top, 2, -5e-9);
