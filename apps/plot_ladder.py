@@ -8,7 +8,8 @@ STUDY_DIR is a `gbm study` folder of creep runs (for example `gbm study apps/sce
 --knob protocol.stress_fraction --values 0.7,0.8,0.85,0.9,0.95`): runs/NN/results.h5 and
 runs/NN/summary.json. Writes FILE (default STUDY_DIR/ladder.png): the axial and lateral strain and
 the damage D of every level against real time (log time), and the minimum axial and lateral
-strain rates and the time to failure against the stress. Prints the path written. Exits with
+strain rates (solid), their mean rates over 10-90 % of the time to failure (dashed) and the time
+to failure against the stress. Prints the path written. Exits with
 code 2 and a message when no run can be read.
 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy, python3-h5py, python3-matplotlib).
@@ -95,9 +96,13 @@ def main(argv=None):
         v = np.array([number(r[1], key) for r in runs])
         ok = np.isfinite(v) & (v > 0)
         c.semilogy(stress[ok], v[ok], "o-", color=colour, label=f"minimum {name} strain rate")
+        v = np.array([number(r[1], key.replace("min_", "mean_")) for r in runs])
+        ok = np.isfinite(v) & (v > 0)
+        c.semilogy(stress[ok], v[ok], "o--", color=colour, mfc="none",
+                   label=f"mean {name} rate, 10-90 % of t_f")
     c.set_xlabel("creep stress (MPa)")
     c.set_ylabel("strain rate (1/s)")
-    c.set_title("minimum strain rates against stress")
+    c.set_title("strain rates against stress")
     c.legend(loc="best")
     tf = np.array([number(r[1], "time_to_failure_s") for r in runs])
     failed = np.array([bool(r[1].get("failed")) for r in runs])

@@ -93,6 +93,7 @@ class Run:
         self.path = ""
         self.protocol = ""
         self.scene_name = ""
+        self.scene_text = ""
         self.series = {}  # name -> 1-D float64 array, all of length n
         self.units = {}  # name -> unit string
         self.order = []
@@ -177,7 +178,8 @@ def load_run(run_dir):
         if fmt != FORMAT:
             raise ResultsError(f"{path}: format is \"{fmt}\", expected \"{FORMAT}\"")
         run.protocol = _attr(f, "protocol").strip().lower()
-        run.scene_name = _scene_name(_attr(f, "scene"))
+        run.scene_text = _attr(f, "scene")
+        run.scene_name = _scene_name(run.scene_text)
 
         # /series
         if "series" in f and isinstance(f["series"], h5py.Group):
@@ -897,6 +899,190 @@ def plot_creep(run, summary, out_dir, written):
     _save(fig, out_dir, "creep.png", written)
 
 
+# ------------------------------------------------------------------------- the two-block face
+
+
+def _face_plane(points, grain_of_point):
+    """(centre, normal, u, v) of the face two grains share: the plane through the grid-point
+    positions that both grains have (their faces' vertices coincide), or None."""
+    key = np.round(points / 1e-9).astype(np.int64)
+    a = {tuple(k) for k in key[grain_of_point == 0]}
+    b = {tuple(k) for k in key[grain_of_point == 1]}
+    shared = np.array(sorted(a & b), dtype=np.float64) * 1e-9
+    if len(shared) < 3:
+        return None
+    centre = shared.mean(axis=0)
+    _, _, vt = np.linalg.svd(shared - centre)
+    normal = vt[2]
+    # From grain 0 towards grain 1, so that the normal stress reads tension-positive.
+    g1 = points[grain_of_point == 1].mean(axis=0)
+    if np.dot(g1 - centre, normal) < 0:
+        normal = -normal
+    return centre, normal, vt[0], vt[1]
+
+
+def _read_face(path):
+    """The snapshots' face stresses and the cracks of a two-grain specimen, or None."""
+    try:
+        f = h5py.File(path, "r", locking=False)
+    except (TypeError, ValueError):
+        f = h5py.File(path, "r")
+    with f:
+        if "snapshots" not in f or "cracks" not in f:
+            return None
+        snaps = [(n, g) for n, g in f["snapshots"].items()
+                 if isinstance(g, h5py.Group) and all(k in g for k in
+                                                      ("points", "displacement", "zones",
+                                                       "zone_grain", "zone_stress"))]
+        if not snaps:
+            return None
+        snaps.sort(key=_snapshot_key)
+        name, g = snaps[0]
+        zone_grain = np.asarray(g["zone_grain"][()])
+        if zone_grain.size == 0 or int(zone_grain.max()) != 1:
+            return None  # not two grains
+        zones = np.asarray(g["zones"][()], dtype=np.int64)
+        reference = np.asarray(g["points"][()]) - np.asarray(g["displacement"][()])
+        grain_of_point = np.full(len(reference), -1)
+        grain_of_point[zones.reshape(-1)] = np.repeat(zone_grain, 4)
+        plane = _face_plane(reference, grain_of_point)
+        if plane is None:
+            return None
+        centre, normal, u, v = plane
+        # The zones of grain 0 with a face on the plane, and that face's three vertices.
+        dist = np.abs((reference - centre) @ normal)
+        tol = 1e-6 * np.ptp(reference, axis=0).max()
+        on = dist[zones] < tol
+        pick = (zone_grain == 0) & (on.sum(axis=1) == 3)
+        tris = np.array([z[o] for z, o in zip(zones[pick], on[pick])])
+        uv = np.stack([(reference - centre) @ u, (reference - centre) @ v], axis=1)
+        frames = []
+        for name, g in snaps:
+            s = np.asarray(g["zone_stress"][()])[pick]  # xx, yy, zz, xy, yz, zx
+            sigma = np.stack([s[:, [0, 3, 5]], s[:, [3, 1, 4]], s[:, [5, 4, 2]]], axis=1)
+            traction = sigma @ normal
+            sn = traction @ normal
+            tau = np.linalg.norm(traction - np.outer(sn, normal), axis=1)
+            frames.append((name, _attr(g, "label"), float(g.attrs.get("cycle", 0)), sn, tau))
+        c = f["cracks"]
+        cracks = {k: np.asarray(c[k][()]).reshape(-1)
+                  for k in ("x", "y", "z", "cycle", "real_time", "area", "mode") if k in c}
+    xyz = np.stack([cracks.get(k, np.zeros(0)) for k in ("x", "y", "z")], axis=1)
+    cracks["u"] = (xyz - centre) @ u
+    cracks["v"] = (xyz - centre) @ v
+    return {"uv": uv, "tris": tris, "frames": frames, "cracks": cracks}
+
+
+def plot_face(run, summary, out_dir, written):
+    """The shared face of a two-block test (the paper's Fig. 9): the normal stress on it at each
+    snapshot, and where and when its sub-contacts broke."""
+    face = _read_face(run.path)
+    if face is None:
+        return
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.tri import Triangulation
+
+    uv, tris = face["uv"] * 1e3, face["tris"]
+    # One panel per distinct state: snapshots taken at the same cycle show the same stresses.
+    # The stress that loads the face: its normal stress in tension, its shear stress in shear.
+    shear = re.search(r"^\s*loading\s*=\s*[\"']shear[\"']", run.scene_text, re.MULTILINE)
+    frames = []
+    for name, label, cycle, sn, tau in face["frames"]:
+        value = tau if shear else sn
+        if frames and frames[-1][2] == cycle:
+            frames[-1] = (frames[-1][0] + " = " + name, frames[-1][1], cycle, value)
+        else:
+            frames.append((name, label, cycle, value))
+    frames = frames[:4]
+    ncol = max(len(frames), 2)
+    fig, axes = plt.subplots(2, ncol, figsize=(4.2 * ncol, 7.8), layout="constrained",
+                             squeeze=False)
+    tri = Triangulation(uv[:, 0], uv[:, 1], tris) if len(tris) else None
+    top = max(float(np.nanmax(sn)) for _, _, _, sn in frames) / 1e6 if len(tris) else 1.0
+    top = top if math.isfinite(top) and top > 0 else 1.0
+    for ax, (name, label, cycle, sn) in zip(axes[0], frames):
+        if tri is None:
+            _note(ax, "no zone on the face")
+            continue
+        pc = ax.tripcolor(tri, facecolors=sn / 1e6, cmap="viridis" if shear else "RdYlBu_r",
+                          vmin=0 if shear else -top, vmax=top)
+        ax.set_aspect("equal")
+        ax.set_title(f"{name}\n(cycle {cycle:,.0f})", fontsize=9)
+        ax.set_xlabel("u (mm)")
+        ax.set_ylabel("v (mm)")
+        ax.grid(False)
+    for ax in axes[0][len(frames):]:
+        ax.axis("off")
+    fig.colorbar(pc, ax=axes[0].tolist(), shrink=0.85,
+                 label="shear stress on the face (MPa)" if shear
+                 else "normal stress on the face (MPa, tension positive)")
+    # Where and when the sub-contacts broke.
+    cr = face["cracks"]
+    a, b = axes[1][0], axes[1][1]
+    for ax in axes[1][2:]:
+        ax.axis("off")
+    n = len(cr.get("cycle", []))
+    if n == 0:
+        _note(a, "no sub-contact broke")
+        _note(b, "no sub-contact broke")
+    else:
+        cycle = cr["cycle"].astype(np.float64)
+        pre = cycle == 0  # the pre-existing crack, of zero strength from the start
+        times = np.unique(cr["real_time"][~pre]) if (~pre).any() else np.zeros(0)
+        start = cycle[~pre].min() if (~pre).any() else 0.0
+        r = np.sqrt(cr.get("area", np.full(n, 1e-8)) / math.pi) * 1e3 * 1.6
+        if tri is not None:
+            a.triplot(tri, color="0.85", lw=0.3)
+        if pre.any():
+            a.add_collection(EllipseCollection(r[pre], r[pre], 0, units="xy", facecolors="0.45",
+                                               offsets=np.stack([cr["u"][pre], cr["v"][pre]], 1) * 1e3,
+                                               transOffset=a.transData, label="pre-existing crack"))
+        if (~pre).any():
+            ec = EllipseCollection(r[~pre], r[~pre], 0, units="xy", cmap="viridis",
+                                   offsets=np.stack([cr["u"][~pre], cr["v"][~pre]], 1) * 1e3,
+                                   transOffset=a.transData)
+            ec.set_array(cycle[~pre] - start)
+            a.add_collection(ec)
+            fig.colorbar(ec, ax=a, shrink=0.85, label="cycles after the first breakage")
+        a.autoscale_view()
+        a.set_aspect("equal")
+        a.set_xlabel("u (mm)")
+        a.set_ylabel("v (mm)")
+        a.grid(False)
+        steps = len(times)
+        when = (f"at real time {times[0]:.4g} s" if steps == 1 else
+                f"in {steps} creep steps, {times[0]:.4g} to {times[-1]:.4g} s" if steps else "")
+        a.set_title(f"breakage order: {int((~pre).sum())} sub-contacts\n{when}"
+                    + (", pre-crack grey" if pre.any() else ""), fontsize=9)
+        # The front: the broken share of the face and its distance from the pre-crack against
+        # the cycles of the failing relaxation.
+        order = np.argsort(cycle[~pre], kind="stable")
+        c = cycle[~pre][order] - start
+        b.plot(c, (pre.sum() + np.arange(1, len(c) + 1)) / n, color="k", lw=1.5,
+               label="broken share of the face")
+        b.set_xlabel(f"cycles after the first breakage (cycle {start:,.0f})")
+        b.set_ylabel("broken share of the sub-contacts")
+        b.set_ylim(0, 1.05)
+        if pre.any():
+            p = np.stack([cr["u"][pre], cr["v"][pre]], 1)
+            q = np.stack([cr["u"][~pre], cr["v"][~pre]], 1)[order]
+            d = np.min(np.linalg.norm(q[:, None, :] - p[None, :, :], axis=2), axis=1) * 1e3
+            b2 = b.twinx()
+            b2.plot(c, np.maximum.accumulate(d), color="tab:red", lw=1.2,
+                    label="front: farthest break from the pre-crack")
+            b2.set_ylabel("distance from the pre-crack (mm)", color="tab:red")
+            h1, l1 = b.get_legend_handles_labels()
+            h2, l2 = b2.get_legend_handles_labels()
+            b.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
+        b.set_title("the crack front against mechanical cycles", fontsize=9)
+    tf = _number(summary, "time_to_failure_s")
+    head = "the shared face"
+    if summary.get("failed") and math.isfinite(tf):
+        head += f": failed after {tf:.4g} s"
+    fig.suptitle(_title(run, head))
+    _save(fig, out_dir, "face.png", written)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Plot the results.h5 of a gbm run folder.")
     p.add_argument("run_dir", metavar="RUN_DIR", help="run folder holding results.h5")
@@ -923,6 +1109,7 @@ def main(argv=None):
         plot_load_displacement(run, out, written)
     elif run.protocol == "creep":
         plot_creep(run, _summary(args.run_dir), out, written)
+        plot_face(run, _summary(args.run_dir), out, written)
     else:
         print(f"plot_results: warning: protocol \"{run.protocol}\" unknown; "
               "plotting the raw series", file=sys.stderr)

@@ -258,6 +258,8 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                          or_null(r.axial.valid, r.axial.min_rate_time));
     summary.emplace_back("min_lateral_strain_rate_per_s",
                          or_null(r.lateral.valid, r.lateral.min_rate));
+    summary.emplace_back("mean_axial_strain_rate_per_s", r.axial.mean_rate);
+    summary.emplace_back("mean_lateral_strain_rate_per_s", r.lateral.mean_rate);
     summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
     summary.emplace_back("tertiary_creep_start_s", or_null(r.axial.valid, r.axial.tertiary_start));
     summary.emplace_back("loading",

@@ -105,6 +105,17 @@ CreepCurve creep_curve(std::span<const double> time, std::span<const double> str
     w.push_back({time[i], (strain[j] - strain[i]) / (time[j] - time[i])});
   }
   c.windows = w.size();
+  // The mean rate over the middle 80 % of the curve, strains interpolated between records.
+  const auto strain_at = [&](double x) {
+    const std::size_t j = static_cast<std::size_t>(
+        std::upper_bound(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(n), x) -
+        time.begin());
+    if (j == 0) return strain[0];
+    if (j >= n) return strain[n - 1];
+    const double t0 = time[j - 1], t1 = time[j];
+    return t1 > t0 ? strain[j - 1] + (strain[j] - strain[j - 1]) * (x - t0) / (t1 - t0) : strain[j];
+  };
+  if (n >= 2 && end > 0) c.mean_rate = (strain_at(0.9 * end) - strain_at(0.1 * end)) / (0.8 * end);
   std::size_t at = w.size();
   for (std::size_t k = 0; k < w.size(); ++k)
     if (w[k].rate > 0 && (at == w.size() || w[k].rate < w[at].rate)) at = k;

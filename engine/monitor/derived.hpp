@@ -43,11 +43,16 @@ CompressionProperties compression_properties(std::span<const double> stress,
 /// - the phases: primary (decelerating) creep ends at the first window whose rate is within
 ///   `band` x the minimum; tertiary (accelerating) creep starts after the last window past the
 ///   minimum whose rate is still within it. Secondary creep lies between.
+/// - the mean rate over the middle of the curve: the secant from 10 % to 90 % of `end`, the
+///   strains interpolated linearly between records. It does not depend on how finely the records
+///   sample the curve, so it compares between integrators and runs where the windowed minimum
+///   (taken over a few sparse windows of an event-integrated curve) does not.
 struct CreepCurve {
   double min_rate = 0;        ///< minimum strain rate (1/s); positive strain grows
   double min_rate_time = 0;   ///< start of its window (s)
   double primary_end = 0;     ///< (s)
   double tertiary_start = 0;  ///< (s)
+  double mean_rate = 0;       ///< secant rate from 0.1 end to 0.9 end (1/s)
   std::size_t windows = 0;    ///< windows the minimum was taken over
   bool valid = false;         ///< at least one window with a positive rate
 };

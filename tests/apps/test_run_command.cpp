@@ -108,7 +108,8 @@ TEST_CASE("gbm run performs a creep test and writes its time to failure", "[apps
   CHECK(summary.find("\"integrator\": \"event\"") != std::string::npos);
   for (const char* key :
        {"time_to_failure_s", "min_axial_strain_rate_per_s", "min_lateral_strain_rate_per_s",
-        "strain_at_load_up", "cracks_tensile", "cracks_shear", "creep_steps", "cycles", "wall_s"}) {
+        "mean_axial_strain_rate_per_s", "mean_lateral_strain_rate_per_s", "strain_at_load_up",
+        "cracks_tensile", "cracks_shear", "creep_steps", "cycles", "wall_s"}) {
     INFO(key);
     CHECK(std::isfinite(json_number(summary, key)));
   }

@@ -182,6 +182,11 @@ TEST_CASE("gbm study runs a creep ladder, and the ladder and creep plots draw it
   const std::string low = read_file(out / "runs" / "00" / "summary.json");
   const std::string high = read_file(out / "runs" / "01" / "summary.json");
   CHECK(json_number(low, "time_to_failure_s") > json_number(high, "time_to_failure_s"));
+  // Both creep (compression grows) over the middle of their hold. The 150 grains are too few for
+  // the rates to order by stress: at 95 % the specimen fails after 8 steps with 30 times less
+  // creep strain than at 80 %; on the default specimen they do (docs/corrosion.md, Table 3).
+  CHECK(json_number(low, "mean_axial_strain_rate_per_s") > 0);
+  CHECK(json_number(high, "mean_axial_strain_rate_per_s") > 0);
   if (!fs::exists("/usr/bin/python3")) return;
   const std::string python = "/usr/bin/python3 ";
   const std::string ladder = python + quoted(fs::path(GBM_APPS) / "plot_ladder.py") + " " +
@@ -223,4 +228,11 @@ TEST_CASE("gbm study sweeps B2 on the two blocks, and plot_sweeps.py draws Fig. 
                            quoted(dir.path / "plot.txt") + " 2>&1";
   CHECK(std::system(plot.c_str()) == 0);
   CHECK(fs::file_size(dir.path / "fig8.png") > 10000);
+  // The two grains' shared face (Fig. 9): its stresses, breakage order and crack front.
+  const std::string face = "/usr/bin/python3 " + quoted(fs::path(GBM_APPS) / "plot_results.py") +
+                           " " + quoted(out / "runs" / "02") + " > " +
+                           quoted(dir.path / "face.txt") + " 2>&1";
+  CHECK(std::system(face.c_str()) == 0);
+  CHECK(read_file(dir.path / "face.txt").find("face.png") != std::string::npos);
+  CHECK(fs::file_size(out / "runs" / "02" / "face.png") > 10000);
 }

@@ -83,6 +83,10 @@ TEST_CASE("A creep curve gives its minimum strain rate and its three phases", "[
   CHECK(c.tertiary_start < tf);
   // Where the rate has doubled from the minimum: B/(tf-t)^2 = r at t = tf - sqrt(B/r).
   CHECK(c.tertiary_start == Approx(tf - std::sqrt(B / r)).epsilon(0.1));
+  // The mean rate over 10-90 % of tf is the curve's secant there.
+  const double secant = (strain(0.9 * tf) - strain(0.1 * tf)) / (0.8 * tf);
+  CHECK(c.mean_rate == Approx(secant).epsilon(0.02));
+  CHECK(c.mean_rate > c.min_rate);
 
   // A curve that never accelerates has no tertiary phase before its end.
   std::vector<double> flat;
@@ -91,6 +95,12 @@ TEST_CASE("A creep curve gives its minimum strain rate and its three phases", "[
   REQUIRE(d.valid);
   CHECK(d.min_rate == Approx(r).epsilon(0.05));
   CHECK(d.tertiary_start == t.back());
+  // Over 10-90 % of the curve, the primary creep (tau = end / 100 here) is spent: the mean
+  // rate is the steady one.
+  CHECK(d.mean_rate ==
+        Approx(r + A / (0.8 * t.back()) *
+                       (std::exp(-0.1 * t.back() / tau) - std::exp(-0.9 * t.back() / tau)))
+            .epsilon(0.01));
 
   // No positive rate, no curve.
   const std::vector<double> zero(t.size(), 1e-3);
