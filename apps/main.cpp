@@ -1,6 +1,6 @@
 /// @file main.cpp
 /// The gbm command line: `gbm tessellate`, `gbm run`, `gbm calibrate`, `gbm study`, `gbm scene`,
-/// `gbm info`.
+/// `gbm suite`, `gbm info`.
 
 #include <cstdio>
 #include <exception>
@@ -15,6 +15,7 @@
 #include "apps/calibrate_creep_command.hpp"
 #include "apps/run_command.hpp"
 #include "apps/study_command.hpp"
+#include "apps/suite_command.hpp"
 #include "apps/tessellate_command.hpp"
 #include "build_id.hpp"  // GBM_BUILD, generated at build time
 #include "engine/core/diagnostics.hpp"
@@ -151,6 +152,31 @@ int main(int argc, char** argv) {
   study->add_flag("--gather", study_options.gather,
                   "rebuild the table of the study folder --out from its runs");
 
+  gbm::apps::SuiteOptions suite_options;
+  bool suite_quick = false;
+  bool suite_no_report = false;
+  auto* suite = app.add_subcommand(
+      "suite",
+      "run the standard tests on the default material (UCS, Brazilian, two-block tension and "
+      "shear creep, the B1/B2 sweeps, the creep ladder) and write report.html");
+  auto* quick_flag =
+      suite->add_flag("--quick", suite_quick, "small specimens, a few minutes (the default)");
+  suite
+      ->add_flag("--full", suite_options.full,
+                 "the 5,300-grain cylinder and the 1,325-grain disc (hours)")
+      ->excludes(quick_flag);
+  suite
+      ->add_option("--out", suite_options.out_dir, "suite folder: one folder per test, report.html")
+      ->capture_default_str();
+  suite->add_option("--threads", suite_options.threads, "threads in all (default: all cores)");
+  suite
+      ->add_option("--only", suite_options.only,
+                   "tests to run, comma-separated (of ucs, "
+                   "brazilian, tension, shear, sweeps, ladder)")
+      ->delimiter(',');
+  suite->add_flag("--quiet", suite_options.quiet, "no progress lines on stderr");
+  suite->add_flag("--no-report", suite_no_report, "run the tests, write suite.json, no report");
+
   auto* info = app.add_subcommand("info", "print the version and build");
 
   CLI11_PARSE(app, argc, argv);
@@ -190,6 +216,12 @@ int main(int argc, char** argv) {
       std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
       if (ec || exe.empty()) exe = argv[0];
       std::cout << gbm::apps::run_study(study_options, build, exe) << std::flush;
+    } else if (*suite) {
+      suite_options.report = !suite_no_report;
+      std::error_code ec;
+      std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+      if (ec || exe.empty()) exe = argv[0];
+      std::cout << gbm::apps::run_suite(suite_options, build, exe) << std::flush;
     } else if (*info) {
       std::cout << "gbm " << build << "\n";
     }

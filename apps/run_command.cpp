@@ -3,10 +3,12 @@
 
 #include "apps/run_command.hpp"
 #include "apps/build_progress.hpp"
+#include "apps/run_progress.hpp"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -51,23 +53,41 @@ class ScopeTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
+/// What the progress line needs of a protocol: the criteria that stop it.
+struct ProgressLimits {
+  std::string test;            ///< "ucs", "brazilian", "creep"
+  double strain_limit = NAN;   ///< UCS: platen strain
+  double lateral_limit = NAN;  ///< UCS under the lateral servo: lateral expansion
+  double stop_fraction = NAN;  ///< UCS, Brazilian: of the peak, after it
+  double target = NAN;         ///< creep: the held stress (Pa)
+  double max_time = NAN;       ///< creep: real time (s)
+};
+
 /// Streams a protocol's output into the run folder, and times it.
 class FolderObserver : public protocols::Observer {
  public:
   /// @param columns the protocol's record columns: the progress line shows the cycle, the real
-  ///   time (a creep test's), the stress and the crack count
+  ///   time (a creep test's), the stress, the strain and the crack count
   FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress,
-                 const std::vector<std::pair<std::string, std::string>>& columns)
-      : w_(w), m_(m), progress_(progress) {
+                 const std::vector<std::pair<std::string, std::string>>& columns,
+                 ProgressLimits limits)
+      : w_(w), m_(m), progress_(progress, limits.test), limits_(std::move(limits)) {
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string& name = columns[i].first;
       if (name == "cycle") cycle_column_ = i;
       if (name == "real_time") real_time_column_ = i;
+      if (name == "phase") phase_column_ = i;
       if (name == "axial_stress" || name == "tensile_stress") stress_column_ = i;
+      if (name == "axial_strain") strain_column_ = i;
+      if (name == "platen_strain") platen_strain_column_ = i;
+      if (name == "lateral_strain") lateral_column_ = i;
       if (name == "cracks_tensile") tensile_column_ = i;
       if (name == "cracks_shear") shear_column_ = i;
     }
   }
+
+  /// Ends the progress line.
+  void finish() { progress_.finish(); }
 
   /// Seconds spent writing records, cracks and snapshots.
   double output_seconds() const { return output_s_; }
@@ -75,14 +95,7 @@ class FolderObserver : public protocols::Observer {
   void record(std::span<const double> row) override {
     const ScopeTimer timer(output_s_);
     w_.append(row);
-    ++records_;
-    if (progress_ && records_ % 20 == 0) {
-      std::cerr << fmt::format("gbm run: cycle {:.0f}, ", row[cycle_column_]);
-      if (real_time_column_ < row.size())
-        std::cerr << fmt::format("real time {:.4g} s, ", row[real_time_column_]);
-      std::cerr << fmt::format("stress {:.3f} MPa, cracks {:.0f}\n", row[stress_column_] * 1e-6,
-                               row[tensile_column_] + row[shear_column_]);
-    }
+    show(row);
   }
 
   void cracks(std::span<const monitor::Crack> fresh) override {
@@ -146,12 +159,62 @@ class FolderObserver : public protocols::Observer {
   }
 
  private:
+  /// The progress line of a record: how far the run is towards the criterion that stops it
+  /// soonest (run_progress.hpp).
+  void show(std::span<const double> row) {
+    const auto at = [&](std::size_t c) { return c < row.size() ? row[c] : NAN; };
+    ProgressReading r;
+    r.cycle = at(cycle_column_);
+    r.elapsed_s = progress_.elapsed();
+    r.stress = at(stress_column_);
+    r.strain = at(strain_column_);
+    r.real_time = at(real_time_column_);
+    r.cracks = at(tensile_column_) + at(shear_column_);
+    const double s = std::abs(r.stress);
+    if (std::isfinite(s)) peak_ = std::max(peak_, s);
+    r.done_elapsed_s = r.elapsed_s;
+    if (limits_.test == "creep") {
+      const bool hold = at(phase_column_) >= 1;
+      if (hold && hold_start_ < 0) hold_start_ = r.elapsed_s;
+      r.phase = hold ? "hold" : "load-up";
+      if (hold) {
+        r.done = r.real_time / limits_.max_time;
+        r.done_elapsed_s = r.elapsed_s - hold_start_;
+        r.bound = true;  // it fails before the time limit, or holds to it
+      } else {
+        r.done = s / limits_.target;
+        r.real_time = NAN;
+      }
+    } else {
+      // The nearest of the limits, and the fall below the peak once past it.
+      double done = NAN;
+      const auto nearer = [&](double d) {
+        if (std::isfinite(d)) done = std::isfinite(done) ? std::max(done, d) : d;
+      };
+      nearer(std::abs(at(platen_strain_column_)) / limits_.strain_limit);
+      nearer(-at(lateral_column_) / limits_.lateral_limit);
+      if (std::isfinite(s) && s < 0.98 * peak_ && std::isfinite(limits_.stop_fraction)) {
+        post_peak_ = true;
+        nearer((peak_ - s) / (peak_ * (1.0 - limits_.stop_fraction)));
+      }
+      r.phase = post_peak_ ? "post-peak" : "loading";
+      r.done = std::isfinite(done) ? std::clamp(done, 0.0, 1.0) : NAN;
+      r.bound = true;  // another criterion may stop it first
+    }
+    progress_.update(r);
+  }
+
   io::ResultsWriter& w_;
   const model::Model& m_;
-  bool progress_;
+  RunProgress progress_;
+  ProgressLimits limits_;
   std::size_t cycle_column_ = 0, real_time_column_ = SIZE_MAX, stress_column_ = 0,
-              tensile_column_ = 0, shear_column_ = 0;
-  std::size_t records_ = 0;
+              tensile_column_ = 0, shear_column_ = 0, phase_column_ = SIZE_MAX,
+              strain_column_ = SIZE_MAX, platen_strain_column_ = SIZE_MAX,
+              lateral_column_ = SIZE_MAX;
+  double peak_ = 0;
+  bool post_peak_ = false;
+  double hold_start_ = -1;
   double output_s_ = 0;
 };
 
@@ -187,7 +250,21 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                                : protocols::brazilian_columns();
   const std::string protocol = ucs ? "ucs" : creep ? "creep" : "brazilian";
   io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build, protocol);
-  FolderObserver observer(writer, m, progress, columns);
+  ProgressLimits limits;
+  limits.test = protocol;
+  if (ucs) {
+    limits.strain_limit = scene.ucs.strain_limit;
+    if (scene.ucs.post_peak == protocols::PostPeak::lateral)
+      limits.lateral_limit = scene.ucs.lateral_limit;
+    limits.stop_fraction = scene.ucs.stop_fraction;
+  } else if (creep) {
+    limits.target =
+        scene.creep.stress > 0 ? scene.creep.stress : scene.creep.stress_fraction * scene.creep.ucs;
+    limits.max_time = scene.creep.max_time;
+  } else {
+    limits.stop_fraction = scene.brazilian.stop_fraction;
+  }
+  FolderObserver observer(writer, m, progress, columns, limits);
   std::vector<std::pair<std::string, io::SummaryValue>> summary;
   summary.emplace_back("scene", scene.name);
   summary.emplace_back("protocol", protocol);
@@ -309,6 +386,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     cycles = r.cycles;
     summary.emplace_back("stop_reason", r.stop_reason);
   }
+  observer.finish();
   writer.close();
   const auto end = clock::now();
   // Where the time goes: building the specimen, writing the output, and the rest (cycling, the

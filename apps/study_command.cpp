@@ -2,11 +2,9 @@
 /// `gbm study`: one knob swept, runs in child processes, the table of cost against error.
 
 #include "apps/study_command.hpp"
+#include "apps/jobs.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,8 +24,6 @@
 #include "io/json.hpp"
 #include "io/scene.hpp"
 #include "io/scene_edit.hpp"
-
-extern char** environ;
 
 namespace gbm::apps {
 
@@ -96,24 +92,6 @@ std::string quoted(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
-}
-
-/// Starts `exe args...` with standard output and error into `log`.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::vector<char*> argv;
-  std::vector<std::string> words{exe};
-  words.insert(words.end(), args.begin(), args.end());
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: error {}", exe, rc));
-  return pid;
 }
 
 /// One row of the table.
@@ -246,23 +224,14 @@ std::string plot(const fs::path& dir) {
   std::error_code ec;
   if (script.empty() || !fs::exists(script, ec) || !fs::exists(python, ec))
     return "No plot: apps/plot_study.py or /usr/bin/python3 not found.";
-  const pid_t pid = spawn(python, {script, dir.string()}, dir / "plot.log");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (succeeded(wait_for(spawn(python, {script, dir.string()}, dir / "plot.log")))) return "";
   return "No plot: plot_study.py failed (see plot.log).";
 }
 
 }  // namespace
 
-std::string run_study(const StudyOptions& o, const std::string& build, const std::string& exe) {
+StudyPlan prepare_study(const StudyOptions& o, const std::string& build) {
   const fs::path dir = o.out_dir;
-  if (o.gather) {
-    std::string md = gather(dir, "");
-    const std::string note = plot(dir);
-    return note.empty() ? md : md + "\n" + note + "\n";
-  }
-
   // Options, before anything is built.
   if (o.knob.empty()) refuse("--knob", "", "a dotted scene key", "name the key to sweep");
   if (o.values.empty())
@@ -290,7 +259,11 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
   // The scenes, every one validated before the first run.
   std::string base;
   std::string source = "<default>";
-  if (o.scene_path.empty()) {
+  if (!o.scene_text.empty()) {
+    source = o.scene_label.empty() ? std::string("<scene text>") : o.scene_label;
+    io::parse_scene(o.scene_text, source);  // the base must be valid on its own
+    base = o.scene_text;
+  } else if (o.scene_path.empty()) {
     base = std::string(io::default_scene_text());
   } else {
     io::load_scene(o.scene_path);  // the base must be valid on its own
@@ -329,7 +302,7 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
   study["reference"] = reference;
   study["protocol"] = protocol;
   study["sets"] = o.sets;
-  study["scene"] = o.scene_path.empty() ? std::string("<default>") : o.scene_path;
+  study["scene"] = source;
   study["build"] = build;
   write_file(dir / "study.json", study.dump(2) + "\n");
   // A run folder that already holds this scene and its summary.json is kept, not run again: an
@@ -351,12 +324,39 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
     fs::remove(run / "summary.json", ec);
     write_file(run / "scene.toml", text);
   }
+  StudyPlan plan;
+  plan.protocol = protocol;
+  plan.values = o.values;
+  plan.finished = finished;
+  plan.threads = threads;
+  plan.jobs = jobs;
+  plan.per_run = per_run;
+  for (std::size_t i = 0; i < scenes.size(); ++i) plan.runs.push_back(dir / "runs" / run_name(i));
+  return plan;
+}
+
+std::string gather_study(const std::string& dir) {
+  return gather(dir, "");
+}
+
+std::string run_study(const StudyOptions& o, const std::string& build, const std::string& exe) {
+  const fs::path dir = o.out_dir;
+  if (o.gather) {
+    std::string md = gather(dir, "");
+    const std::string note = plot(dir);
+    return note.empty() ? md : md + "\n" + note + "\n";
+  }
+
+  const StudyPlan plan = prepare_study(o, build);
+  const std::vector<bool>& finished = plan.finished;
+  const std::size_t runs_count = plan.runs.size();
+  const int jobs = plan.jobs, per_run = plan.per_run;
   const fs::path absolute = fs::absolute(dir).lexically_normal();
 
   if (o.slurm) {
     fs::create_directories(dir / "slurm");
     std::ostringstream runs;
-    for (std::size_t i = 0; i < scenes.size(); ++i) runs << " " << run_name(i);
+    for (std::size_t i = 0; i < runs_count; ++i) runs << " " << run_name(i);
     std::string head = "#!/bin/bash\n";
     std::string partition =
         o.slurm_partition.empty() ? "" : "#SBATCH --partition=" + o.slurm_partition + "\n";
@@ -373,7 +373,7 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
         "run={}/runs/${{runs[$SLURM_ARRAY_TASK_ID]}}\n"
         "exec {} run \"$run/scene.toml\" --out \"$run\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" "
         "--quiet > \"$run/run.log\" 2>&1\n",
-        head, o.knob, scenes.size() - 1, o.slurm_cpus, o.slurm_time, partition, absolute.string(),
+        head, o.knob, runs_count - 1, o.slurm_cpus, o.slurm_time, partition, absolute.string(),
         runs.str(), quoted(absolute.string()), quoted(exe));
     const std::string gather_script = fmt::format(
         "{}# gbm study of {}: the table, once every run of the array has ended.\n"
@@ -401,47 +401,30 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
         "Wrote a Slurm job array of {} runs ({} cores each) in {}/slurm.\n"
         "Submit it with: bash {}/slurm/submit.sh\n"
         "The table is gathered into {}/study.md once the runs have ended.\n",
-        scenes.size(), o.slurm_cpus, absolute.string(), absolute.string(), absolute.string());
+        runs_count, o.slurm_cpus, absolute.string(), absolute.string(), absolute.string());
   }
 
   // The runs, `jobs` at a time, in the order of the values.
-  using clock = std::chrono::steady_clock;
-  std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
-  std::size_t next = 0, done = 0;
-  std::cerr << fmt::format("gbm study: {} runs of {}, {} at a time, {} threads each\n",
-                           scenes.size(), o.knob, jobs, per_run);
-  for (std::size_t i = 0; i < scenes.size(); ++i) {
-    if (!finished[i]) continue;
-    ++done;
-    std::cerr << fmt::format("gbm study: {}/{} {} = {}: kept from an earlier run\n", done,
-                             scenes.size(), o.knob, o.values[i]);
-  }
-  while (done < scenes.size()) {
-    while (next < scenes.size() && finished[next]) ++next;
-    while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
-      const fs::path run = dir / "runs" / run_name(next);
-      const pid_t pid = spawn(exe,
-                              {"run", (run / "scene.toml").string(), "--out", run.string(),
-                               "--threads", std::to_string(per_run), "--quiet"},
-                              run / "run.log");
-      running[pid] = {next, clock::now()};
-      ++next;
-      while (next < scenes.size() && finished[next]) ++next;
+  std::cerr << fmt::format("gbm study: {} runs of {}, {} at a time, {} threads each\n", runs_count,
+                           o.knob, jobs, per_run);
+  std::size_t done = 0;
+  std::vector<RunJob> queue;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < runs_count; ++i) {
+    if (finished[i]) {
+      ++done;
+      std::cerr << fmt::format("gbm study: {}/{} {} = {}: kept from an earlier run\n", done,
+                               runs_count, o.knob, o.values[i]);
+      continue;
     }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("waiting for a run failed");
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const auto [index, start] = it->second;
-    running.erase(it);
-    ++done;
-    const double seconds = std::chrono::duration<double>(clock::now() - start).count();
-    const std::string how = WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
-                                              : fmt::format("signal {}", WTERMSIG(status));
-    std::cerr << fmt::format("gbm study: {}/{} {} = {}: {} after {:.0f} s\n", done, scenes.size(),
-                             o.knob, o.values[index], how, seconds);
+    queue.push_back({plan.runs[i], per_run, {"--quiet"}});
+    index.push_back(i);
   }
+  run_jobs(exe, queue, jobs * per_run, [&](std::size_t k, int status, double seconds) {
+    ++done;
+    std::cerr << fmt::format("gbm study: {}/{} {} = {}: {} after {:.0f} s\n", done, runs_count,
+                             o.knob, o.values[index[k]], status_text(status), seconds);
+  });
   std::string md = gather(dir, "");
   const std::string note = plot(dir);
   return note.empty() ? md : md + "\n" + note + "\n";

@@ -19,6 +19,7 @@
 /// value), DIR/slurm/gather.sbatch (`gbm study --gather DIR` once the array has ended) and
 /// DIR/slurm/submit.sh, which submits both.
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ namespace gbm::apps {
 
 struct StudyOptions {
   std::string scene_path;           ///< scene file; the built-in default when empty
+  std::string scene_text;           ///< the base scene's text instead of a file, when not empty
+  std::string scene_label;          ///< names scene_text in diagnostics and study.json
   std::string knob;                 ///< dotted scene key swept
   std::vector<std::string> values;  ///< its values (TOML, or strings with units)
   std::vector<std::string> sets;    ///< "KEY=VALUE" set in every run
@@ -39,6 +42,24 @@ struct StudyOptions {
   std::string slurm_partition;          ///< --partition, none when empty
   bool gather = false;                  ///< only rebuild the table of an existing DIR
 };
+
+/// A study's folder, written and ready to run.
+struct StudyPlan {
+  std::string protocol;                     ///< "ucs", "brazilian" or "creep"
+  std::vector<std::string> values;          ///< the knob's values, in order
+  std::vector<std::filesystem::path> runs;  ///< DIR/runs/NN, one per value
+  std::vector<bool> finished;               ///< kept from an earlier run (same scene, summary)
+  int threads = 1, jobs = 1, per_run = 1;   ///< threads in all, runs at a time, threads each
+};
+
+/// Validates the options and every scene of the sweep, and writes DIR/study.json and
+/// DIR/runs/NN/scene.toml (a run whose folder holds the same scene and a summary.json is kept).
+/// Nothing runs. @throws as run_study.
+StudyPlan prepare_study(const StudyOptions& o, const std::string& build);
+
+/// Rebuilds DIR/study.csv and DIR/study.md from DIR/study.json and the runs' summaries; returns
+/// the Markdown table. @throws std::runtime_error when study.json is missing or unreadable.
+std::string gather_study(const std::string& dir);
 
 /// The study (see the header). Every scene of the sweep is built and validated before any run
 /// starts. Returns the Markdown table (or, with --slurm, what to submit).

@@ -38,6 +38,11 @@ add_executable(gbm_tests
   apps/test_run_command.cpp
   apps/test_calibrate_command.cpp
   apps/test_study_command.cpp
+  apps/test_suite_command.cpp
+  apps/test_main.cpp
+  apps/test_run_progress.cpp
+  apps/test_jobs.cpp
+  ${PROJECT_SOURCE_DIR}/apps/jobs.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_zone_pass.cpp
   kernels/test_contact_pass.cpp
@@ -52,7 +57,7 @@ add_executable(gbm_tests
   regression/test_small_scenes.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor
-                      gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5)
+                      gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5 fmt::fmt)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_SCENES="${PROJECT_SOURCE_DIR}/apps/scenes"

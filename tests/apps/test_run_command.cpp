@@ -121,3 +121,42 @@ TEST_CASE("gbm run performs a creep test and writes its time to failure", "[apps
   // One record per 500 load-up cycles and one per creep step.
   CHECK(static_cast<double>(csv_rows(out / "series.csv")) > json_number(summary, "creep_steps"));
 }
+
+TEST_CASE("A snapshot of gbm run opens in ParaView's XDMF reader with its cells and fields",
+          "[apps][fast]") {
+  // pvpython where ParaView ships it, pvbatch on Debian (scripts/setup.sh --with-paraview).
+  std::string paraview;
+  for (const char* exe : {"/usr/bin/pvpython", "/usr/bin/pvbatch"})
+    if (fs::exists(exe)) paraview = exe;
+  if (paraview.empty()) {
+    WARN("ParaView is not installed (scripts/setup.sh --with-paraview): XDMF not opened");
+    return;
+  }
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  const fs::path out = dir.path / "run";
+  write_file(scene, tiny_ucs);
+  const Run r = run_cli("run " + quoted(scene) + " --out " + quoted(out) + " --quiet", dir);
+  REQUIRE(r.code == 0);
+  const fs::path log = dir.path / "paraview.txt";
+  const std::string command = "cd " + quoted(out) + " && " + paraview + " " +
+                              quoted(fs::path(GBM_SOURCE_DIR) / "tests/apps/paraview_open.py") +
+                              " snapshot_end.xdmf > " + quoted(log) + " 2>&1";
+  CHECK(std::system(command.c_str()) == 0);
+  const std::string text = read_file(log);
+  INFO(text);
+  const std::string json = text.substr(std::min(text.size(), text.rfind("{\"blocks\"")));
+  // Every zone a cell of the "zones" block; every crack a triangle of the "cracks" block.
+  const auto at = json.find("\"zones\": {\"cells\": ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(json.substr(at + 19)) == json_number(r.out, "zones"));
+  const auto ct = json.find("\"cracks\": {\"cells\": ");
+  REQUIRE(ct != std::string::npos);
+  CHECK(std::stod(json.substr(ct + 20)) ==
+        json_number(r.out, "cracks_tensile") + json_number(r.out, "cracks_shear"));
+  for (const char* field :
+       {"\"stress_xx\"", "\"stress_zx\"", "\"grain\"", "\"crack_mode\"", "\"displacement\""}) {
+    INFO(field);
+    CHECK(json.find(field) != std::string::npos);
+  }
+}

@@ -1,0 +1,642 @@
+#!/usr/bin/python3
+"""The report of a gbm suite: one self-contained HTML file, figures embedded.
+
+Usage:
+    /usr/bin/python3 apps/report.py SUITE_DIR [--out FILE]
+
+SUITE_DIR is a `gbm suite` folder (suite.json, one folder per test). Writes FILE (default
+SUITE_DIR/report.html) and the figures it embeds under SUITE_DIR/report/ (PNG), and prints the
+path of the report. A test that did not run, or a run that did not finish, is reported as such;
+the rest of the report is still written.
+
+The report has, in the paper's order:
+- the tests, with their state, wall time, cycles and threads;
+- Table 1 (lab, the paper's model, ours, with ratios) and Table 3 (times to failure and minimum
+  strain rates), each of our cells coloured by whether it is inside its tolerance;
+- the figures of the paper's Figs. 5 (stress-strain with the lab's key points), 6 (the failed
+  specimen, cracks by mode), 8 (time to failure against B1 and B2), 9 (the two-block face and its
+  crack front), 10-11 (the 80 % creep curve), 12 and 13 (the ladder), and the Brazilian disc;
+- the settings: every run's scene, the speed-accuracy settings in force (docs/tradeoffs.md), the
+  build and thread counts, and the 3D snapshots (XDMF, for ParaView).
+
+A small script in the page checks, once it has loaded, that every figure decoded; it writes the
+count into the page (`data-figures`, `data-figures-loaded`, `data-script-errors` on <body>), which
+the tests read from a headless browser.
+
+Needs numpy, h5py and matplotlib (Debian: python3-numpy, python3-h5py, python3-matplotlib).
+"""
+
+import argparse
+import base64
+import csv
+import html
+import io
+import json
+import math
+import os
+import sys
+import tomllib
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_ladder  # noqa: E402
+import plot_results  # noqa: E402
+
+# The paper's numbers (../shared/seed/paper.txt): Table 1 (the lab; the model's figures are
+# stated in section 4.1) and Table 3. The lab specimen whose curve the paper fits is SZ-08;
+# the tensile strength is the mean of the three discs (SZ-16 gave 3.6 MPa).
+TABLE1 = [
+    # key, label, unit, lab, paper's model, tolerance (relative), why that tolerance
+    ("E_GPa", "Young's modulus E", "GPa", 12.0, 12.0, 0.05, "the calibration's target"),
+    ("poisson", "Poisson's ratio", "", 0.27, None, 0.10, "the lab's scatter (8 %)"),
+    ("ucs_MPa", "uniaxial compressive strength", "MPa", 52.1, 52.0, 0.03,
+     "the calibration's target"),
+    ("bts_MPa", "Brazilian tensile strength", "MPa", 3.5, None, 0.15,
+     "the calibration's target (the lab's discs spread by 34 %)"),
+]
+# level: (stress in MPa of the paper's 52.1, min axial rate, min lateral rate, t_f model, t_f lab)
+TABLE3 = {
+    0.70: (36.4, 1.78e-11, 3.37e-11, 1.36e6, None),
+    0.80: (41.6, 2.11e-10, 4.51e-10, 3.14e5, 3.14e5),
+    0.85: (44.2, 1.13e-9, 3.75e-9, 1.15e5, 9.72e4),
+    0.90: (46.8, 9.29e-9, 2.42e-8, 2.92e4, 4.45e4),
+    0.95: (49.4, 5.95e-8, 1.42e-7, 1.70e4, 1.60e4),
+}
+HUNDRED_HOURS = 3.6e5
+TF_FACTOR = 1.5  # issue target: every level within a factor of 1.5 of the lab
+RATE_FACTOR = 3.0  # minimum rates: within a factor of 3 of the paper's model
+
+# The speed-accuracy knobs of docs/tradeoffs.md, with the default each takes when a scene leaves
+# it out and what the measurements there say about it.
+KNOBS = [
+    ("grains.count", None, "5,300 is the paper's specimen; 2,500 and 10,000 are within 2.7 % in "
+     "UCS, E moves 2 % per doubling; 1,000 grains within 3 % (UCS) and 5 % (E)"),
+    ("zoning.mode", None, "fan is the paper's zoning, within 1.2 % of refined zoning"),
+    ("solver.damping", None, "results move by 1-2 % over 0.5-0.9"),
+    ("solver.safety", None, "the stability limit of quasi-static mass scaling"),
+    ("protocol.rate_control", None, "adaptive: within 1 % of a fixed 5e-8 per cycle in 40 % of "
+     "its cycles"),
+    ("protocol.max_strain_rate", None, "4e-7: the cheapest ceiling within 1 % of the slow "
+     "reference"),
+    ("protocol.crack_target", None, "6e-6: within 1 % of 3e-6 and of the fixed-rate reference"),
+    ("corrosion.integrator", "event", "event is exact as its window goes to 0; the paper's "
+     "adaptive rule is 9.5 % late on 1,000 grains at 80 %"),
+    ("corrosion.window", 0, "1 is the cheapest within 5 % (3.7 % late, 129 steps for 324)"),
+    ("corrosion.relaxation", "local", "local with 20 sweep cycles is 0.1 % from a whole-model "
+     "relaxation in time to failure, with 0.43-0.83 of its creep strain"),
+    ("corrosion.sweep_cycles", 20, "0 is enough for times to failure alone; 50 for creep "
+     "curves within 8 % of a whole-model relaxation"),
+]
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def read_text(path):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError:
+        return ""
+
+
+def num(d, key):
+    if not d:
+        return math.nan
+    v = d.get(key)
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
+
+
+def fmt(v, digits=3):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "&ndash;"
+    if isinstance(v, str):
+        return html.escape(v)
+    a = abs(v)
+    if a != 0 and (a >= 1e4 or a < 1e-2):
+        m, e = f"{v:.{digits - 1}e}".split("e")
+        return f"{m}&times;10<sup>{int(e)}</sup>"
+    return f"{v:.{digits}g}"
+
+
+def fmt_int(v):
+    """A count with thousands separators."""
+    return f"{int(round(v)):,}" if isinstance(v, (int, float)) and math.isfinite(v) else "&ndash;"
+
+
+def png_aspect(path):
+    """Width over height of a PNG, from its header."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    w, h = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    return w / h if h else 1.0
+
+
+def verdict(ratio_error, tolerance):
+    """'ok', 'near' or 'off' for a relative error against its tolerance."""
+    if not math.isfinite(ratio_error):
+        return "none"
+    if ratio_error <= tolerance:
+        return "ok"
+    return "near" if ratio_error <= 2 * tolerance else "off"
+
+
+def factor_verdict(ratio, factor):
+    if not math.isfinite(ratio) or ratio <= 0:
+        return "none"
+    f = max(ratio, 1 / ratio)
+    if f <= factor:
+        return "ok"
+    return "near" if f <= factor * factor else "off"
+
+
+class Report:
+    def __init__(self, suite_dir):
+        self.dir = suite_dir
+        self.fig_dir = os.path.join(suite_dir, "report")
+        os.makedirs(self.fig_dir, exist_ok=True)
+        self.suite = read_json(os.path.join(suite_dir, "suite.json")) or {}
+        self.figures = []  # (anchor, title, caption, [png paths])
+        self.problems = []  # what could not be drawn, shown in the report
+
+    def folder(self, *parts):
+        return os.path.join(self.dir, *parts)
+
+    def summary(self, *parts):
+        return read_json(self.folder(*parts, "summary.json"))
+
+    def plot_run(self, test, *parts):
+        """plot_results.py on a run folder; returns {name: png path}."""
+        run_dir = self.folder(*parts)
+        if not os.path.exists(os.path.join(run_dir, "results.h5")):
+            self.problems.append(f"{test}: no results.h5 in {'/'.join(parts)}")
+            return {}
+        out = os.path.join(self.fig_dir, "-".join(parts))
+        buf = io.StringIO()
+        old = sys.stdout
+        sys.stdout = buf
+        try:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                rc = plot_results.main([run_dir, "--out", out])
+        except Exception as e:  # a figure that cannot be drawn must not lose the report
+            rc = 1
+            self.problems.append(f"{test}: plot_results.py failed: {e}")
+        finally:
+            sys.stdout = old
+            plt.close("all")
+        if rc != 0:
+            self.problems.append(f"{test}: plot_results.py exited with {rc}")
+        return {os.path.basename(p): p for p in buf.getvalue().split() if p.endswith(".png")}
+
+    def add(self, anchor, title, caption, paths):
+        paths = [p for p in paths if p and os.path.exists(p)]
+        if paths:
+            self.figures.append((anchor, title, caption, paths))
+        else:
+            self.problems.append(f"{title}: no figure")
+
+    # -- figures ---------------------------------------------------------------------------
+
+    def fig5(self):
+        """Our stress-strain curve with the lab's key points (Table 1 and section 4.1)."""
+        run_dir = self.folder("ucs")
+        try:
+            run = plot_results.load_run(run_dir)
+        except plot_results.ResultsError as e:
+            self.problems.append(f"Fig. 5: {e}")
+            return None
+        s = run.col("axial_stress") / 1e6
+        ea, el = run.col("axial_strain") * 100, run.col("lateral_strain") * 100
+        fig, ax = plt.subplots(figsize=(7.5, 5.2), layout="constrained")
+        ax.plot(ea, s, color="tab:red", lw=1.8, label="ours: axial strain")
+        ax.plot(el, s, color="tab:blue", lw=1.8, label="ours: lateral strain")
+        lab_e, lab_nu, lab_ucs = 12.0e3, 0.27, 52.1  # MPa, -, MPa
+        peak_strain = lab_ucs / lab_e * 100
+        ax.plot([0, peak_strain], [0, lab_ucs], color="tab:pink", ls="--", lw=1.4,
+                label="lab (SZ-08): E = 12.0 GPa, concave start removed")
+        ax.plot([0, -lab_nu * peak_strain], [0, lab_ucs], color="tab:cyan", ls="--", lw=1.4,
+                label=r"lab: lateral, $\nu$ = 0.27")
+        ax.axhline(lab_ucs, color="0.4", ls=":", lw=1)
+        ax.plot([peak_strain], [lab_ucs], "*", ms=14, color="tab:pink", mec="k",
+                label="lab UCS 52.1 MPa")
+        i = int(np.nanargmax(s)) if np.isfinite(s).any() else None
+        if i is not None:
+            ax.plot([ea[i]], [s[i]], "*", ms=14, color="gold", mec="k",
+                    label=f"ours: UCS {s[i]:.1f} MPa")
+        ax.axvline(0, color="0.3", lw=0.8)
+        ax.set_xlabel("strain (%)  (lateral: extension < 0)")
+        ax.set_ylabel("axial stress (MPa)")
+        ax.set_title("Stress-strain against the lab's key points (paper Fig. 5)")
+        ax.legend(loc="lower right", fontsize=8)
+        ax.grid(alpha=0.3)
+        path = os.path.join(self.fig_dir, "fig5.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path
+
+    def fig8(self):
+        """Time to failure against B1 and B2, one line per load (the sweeps' study.csv)."""
+        sweeps = self.folder("sweeps")
+        if not os.path.isdir(sweeps):
+            return None
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
+        drawn = 0
+        for ax, knob, label in ((axes[0], "b1", r"$B_1$ (MPa/s), $B_2$ = 3.5e-9 1/Pa"),
+                                (axes[1], "b2", r"$B_2$ (1/Pa), $B_1$ = 4.3e-4 MPa/s")):
+            for name in sorted(os.listdir(sweeps)):
+                if not name.startswith(knob + "-"):
+                    continue
+                rows = []
+                try:
+                    with open(os.path.join(sweeps, name, "study.csv")) as f:
+                        rows = list(csv.DictReader(f))
+                except OSError:
+                    continue
+                pts = []
+                for r in rows:
+                    if r.get("status") != "ok" or not r.get("time_to_failure_s"):
+                        continue
+                    x, t = float(r["value"].strip('"').split()[0]), float(r["time_to_failure_s"])
+                    if x > 0 and t > 0:
+                        pts.append((x, t))
+                if pts:
+                    pts.sort()
+                    load = name.split("-", 1)[1].replace("MPa", " MPa")
+                    ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=load)
+                    drawn += 1
+            ax.set_xlabel(label)
+            ax.set_ylabel("time to failure (s)")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(title="tension")
+        axes[0].set_title("against B1 (slope -1: the event integrator's exact 1/B1)")
+        axes[1].set_title("against B2")
+        path = os.path.join(self.fig_dir, "fig8.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path if drawn else None
+
+    def ladder_figure(self):
+        if not os.path.isdir(self.folder("ladder", "runs")):
+            return None
+        path = os.path.join(self.fig_dir, "ladder.png")
+        old = sys.stdout
+        sys.stdout = io.StringIO()
+        try:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                rc = plot_ladder.main([self.folder("ladder"), "--out", path])
+        except Exception as e:
+            rc = 1
+            self.problems.append(f"ladder: plot_ladder.py failed: {e}")
+        finally:
+            sys.stdout = old
+            plt.close("all")
+        return path if rc == 0 else None
+
+    def draw(self):
+        tests = self.suite.get("tests", {})
+        if "ucs" in tests:
+            self.add("fig5", "Uniaxial compression (Fig. 5)",
+                     "Our stress-strain curve (gauges 10 mm from the ends on the full specimen) "
+                     "with the lab's key points: its modulus, Poisson's ratio and strength, the "
+                     "lab curve's initial concave part removed as the paper does.",
+                     [self.fig5()])
+            p = self.plot_run("ucs", "ucs")
+            self.add("fig6", "The failed specimen (Fig. 6)",
+                     "The cracks by mode (tensile red, shear blue) on the specimen at the end, "
+                     "the crack counts against strain, and the fracture: the cracks after the "
+                     "peak in a section across their densest band.",
+                     [p.get("specimen.png"), p.get("cracks.png"), p.get("fracture.png")])
+        if "brazilian" in tests:
+            p = self.plot_run("brazilian", "brazilian")
+            self.add("brazilian", "Brazilian test",
+                     "Load against closure of the platens, and the split disc with its cracks.",
+                     [p.get("load_displacement.png"), p.get("specimen.png")])
+        if "tension" in tests:
+            p = self.plot_run("tension", "tension")
+            self.add("fig9", "Two blocks in tension: the crack front (Figs. 7 and 9)",
+                     "The shared face's normal stress before and during the creep, the order in "
+                     "which its sub-contacts broke from the 0.2 mm pre-crack, and the front's "
+                     "advance against cycles; below, the creep record.",
+                     [p.get("face.png"), p.get("creep.png")])
+        if "shear" in tests:
+            p = self.plot_run("shear", "shear")
+            self.add("shear", "Two blocks in shear",
+                     "The face's shear stress and the breakage order under a constant shear "
+                     "stress (no pre-crack).", [p.get("face.png"), p.get("creep.png")])
+        if "sweeps" in tests:
+            self.add("fig8", "Time to failure against B1 and B2 (Fig. 8)",
+                     "The tension blocks (zoned at 0.6 mm) at three loads.", [self.fig8()])
+        if "ladder" in tests:
+            p = self.plot_run("ladder", "ladder", "runs", "01")
+            self.add("fig10", "Creep at 80 % (Figs. 10-11)",
+                     "Axial, lateral and volumetric strain, the damage, the axial strain rate and "
+                     "the cracks by mode against real time, from the end of the load-up.",
+                     [p.get("creep.png")])
+            self.add("fig12", "The creep ladder (Figs. 12-13)",
+                     "Every level's strains and damage against time, and the minimum (solid) and "
+                     "mean (dashed) strain rates and the times to failure against the stress.",
+                     [self.ladder_figure()])
+
+    def runs_wall(self):
+        """The sum of every run's wall time (also the runs kept from an earlier suite)."""
+        return sum(num(self.summary(r["folder"]), "wall_s") for r in self.suite.get("runs", [])
+                   if self.summary(r["folder"]))
+
+    # -- tables ----------------------------------------------------------------------------
+
+    def table_runs(self):
+        """One row per run; the sweeps' many short runs as one row per test."""
+        rows = []
+        groups = {}
+        for r in self.suite.get("runs", []):
+            s = self.summary(r["folder"]) or {}
+            state = r.get("status", "?")
+            key = r["test"] if r["test"] == "sweeps" else r["folder"]
+            g = groups.setdefault(key, {"test": r["test"], "folder": r["folder"], "n": 0,
+                                        "states": set(), "scene": s.get("scene", ""),
+                                        "grains": num(s, "grains"), "zones": num(s, "zones"),
+                                        "cycles": 0.0, "wall": 0.0, "threads": num(s, "threads"),
+                                        "memory": 0.0})
+            g["n"] += 1
+            g["states"].add(state)
+            g["cycles"] += num(s, "cycles") if s else math.nan
+            g["wall"] += num(s, "wall_s") if s else math.nan
+            g["memory"] = max(g["memory"], num(s, "peak_rss_MiB")) if s else math.nan
+        for key, g in groups.items():
+            bad = any(x not in ("ok", "kept") for x in g["states"])
+            folder = "sweeps/*/runs/* ({} runs)".format(g["n"]) if g["test"] == "sweeps" else key
+            rows.append(
+                f"<tr class='{'off' if bad else 'ok'}'><td>{html.escape(g['test'])}</td>"
+                f"<td><code>{html.escape(folder)}</code></td>"
+                f"<td>{html.escape(', '.join(sorted(g['states'])))}</td>"
+                f"<td>{html.escape(str(g['scene']))}</td><td>{fmt_int(g['grains'])}</td>"
+                f"<td>{fmt_int(g['zones'])}</td><td>{fmt_int(g['cycles'])}</td>"
+                f"<td>{fmt(g['wall'])}</td><td>{fmt_int(g['threads'])}</td>"
+                f"<td>{fmt(g['memory'])}</td></tr>")
+        return ("<table class='runs'><tr><th>test</th><th>folder</th><th>state</th><th>scene</th>"
+                "<th>grains</th><th>zones</th><th>cycles</th><th>wall (s)</th><th>threads</th>"
+                "<th>peak memory (MiB)</th></tr>" + "".join(rows) + "</table>"
+                "<p class='note'>kept: finished by an earlier <code>gbm suite</code> in this "
+                "folder with the same scene, not run again.</p>")
+
+    def table1(self):
+        s = {}
+        for test in ("ucs", "brazilian"):
+            s.update(self.summary(test) or {})
+        rows = []
+        for key, label, unit, lab, model, tol, why in TABLE1:
+            ours = num(s, key)
+            err = abs(ours - lab) / lab if math.isfinite(ours) else math.nan
+            v = verdict(err, tol)
+            rows.append(
+                f"<tr><td>{label}{' (' + unit + ')' if unit else ''}</td><td>{fmt(lab)}</td>"
+                f"<td>{fmt(model)}</td><td class='{v}'>{fmt(ours)}</td>"
+                f"<td class='{v}'>{fmt(ours / lab if math.isfinite(ours) else math.nan)}</td>"
+                f"<td class='tol'>&plusmn;{tol * 100:.0f} % ({why})</td></tr>")
+        return ("<table><tr><th>property</th><th>lab</th><th>paper's model</th><th>ours</th>"
+                "<th>ours / lab</th><th>tolerance</th></tr>" + "".join(rows) + "</table>")
+
+    def table3(self):
+        runs = self.folder("ladder", "runs")
+        levels = {}
+        for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+            s = self.summary("ladder", "runs", name)
+            if s:
+                levels[round(num(s, "target_fraction_of_ucs"), 3)] = s
+        rows = []
+        for level, (stress, rate_a, rate_l, tf_model, tf_lab) in TABLE3.items():
+            s = levels.get(round(level, 3))
+            ours_stress = num(s, "target_stress_MPa")
+            failed = bool(s and s.get("failed"))
+            tf = num(s, "time_to_failure_s") if failed else math.nan
+            if tf_lab is None:
+                # The lab stopped at 100 h without a failure: ours must not fail within 100 h.
+                held = num(s, "real_time_s")
+                ok = s is not None and (not failed or tf > HUNDRED_HOURS)
+                cls = "none" if s is None else ("ok" if ok else "off")
+                ours_tf = ("no failure in " + fmt(held)) if s and not failed else fmt(tf)
+                ratio = "&ndash;"
+            else:
+                cls = factor_verdict(tf / tf_lab, TF_FACTOR) if s else "none"
+                ours_tf = fmt(tf) if failed else ("no failure in " + fmt(num(s, "real_time_s"))
+                                                  if s else "&ndash;")
+                cls = cls if failed or not s else "off"
+                ratio = fmt(tf / tf_lab) if failed else "&ndash;"
+            ra, rl = num(s, "min_axial_strain_rate_per_s"), num(s, "min_lateral_strain_rate_per_s")
+            ca = factor_verdict(ra / rate_a, RATE_FACTOR) if s else "none"
+            cl = factor_verdict(abs(rl) / rate_l, RATE_FACTOR) if s else "none"
+            rows.append(
+                f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
+                f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
+                f"<td class='{cls}'>{ours_tf}</td><td class='{cls}'>{ratio}</td>"
+                f"<td>{fmt(rate_a)}</td><td class='{ca}'>{fmt(ra)}</td>"
+                f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}</td></tr>")
+        return ("<table><tr><th rowspan=2>level</th><th colspan=2>creep stress (MPa)</th>"
+                "<th colspan=4>time to failure (s)</th><th colspan=2>min axial rate (1/s)</th>"
+                "<th colspan=2>min lateral rate (1/s)</th></tr><tr><th>paper</th><th>ours</th>"
+                "<th>lab</th><th>paper's model</th><th>ours</th><th>ours / lab</th>"
+                "<th>paper's model</th><th>ours</th><th>paper's model</th><th>ours</th></tr>"
+                + "".join(rows) + "</table>")
+
+    def settings(self):
+        defaults = {}
+        try:
+            defaults = tomllib.loads(read_text(self.folder("default-scene.toml")))
+        except tomllib.TOMLDecodeError:
+            pass
+        seen = []
+        for r in self.suite.get("runs", []):
+            if r["test"] in [t for t, _ in seen]:
+                continue
+            seen.append((r["test"], r["folder"]))
+        head = "".join(f"<th>{html.escape(t)}</th>" for t, _ in seen)
+        rows = []
+        scenes = {}
+        for t, folder in seen:
+            try:
+                scenes[t] = tomllib.loads(read_text(self.folder(folder, "scene.toml")))
+            except tomllib.TOMLDecodeError:
+                scenes[t] = {}
+        for key, fallback, why in KNOBS:
+            section, name = key.split(".")
+            cells = []
+            for t, _ in seen:
+                v = scenes[t].get(section, {}).get(name)
+                src = ""
+                if v is None:
+                    if section == "corrosion":
+                        proto = scenes[t].get("protocol", {}).get("kind")
+                        v = fallback if proto == "creep" else None
+                    else:
+                        v = defaults.get(section, {}).get(name, fallback)
+                    src = " class='dflt'"
+                cells.append(f"<td{src}>{html.escape(str(v)) if v is not None else '&ndash;'}</td>")
+            rows.append(f"<tr><td><code>{key}</code></td>{''.join(cells)}<td class='why'>"
+                        f"{html.escape(why)}</td></tr>")
+        return (f"<table class='settings'><tr><th>knob</th>{head}<th>what docs/tradeoffs.md "
+                "measured</th></tr>" + "".join(rows) + "</table>"
+                "<p class='note'>Grey: the default (the scene leaves the key out).</p>")
+
+    def scenes_html(self):
+        out = []
+        for test, spec in self.suite.get("tests", {}).items():
+            folders = spec.get("folders", [])
+            first = None
+            for r in self.suite.get("runs", []):
+                if r["test"] == test:
+                    first = r["folder"]
+                    break
+            text = read_text(self.folder(first, "scene.toml")) if first else ""
+            out.append(f"<details><summary><b>{html.escape(test)}</b>: "
+                       f"<code>{html.escape(spec.get('scene', ''))}</code> in "
+                       f"<code>{html.escape(', '.join(folders))}</code></summary>"
+                       f"<pre>{html.escape(text)}</pre></details>")
+        return "".join(out)
+
+    def snapshots_html(self):
+        items = []
+        for r in self.suite.get("runs", []):
+            folder = self.folder(r["folder"])
+            try:
+                names = sorted(n for n in os.listdir(folder) if n.endswith(".xdmf"))
+            except OSError:
+                continue
+            if names and r["test"] != "sweeps":
+                links = ", ".join(f"<a href='{html.escape(r['folder'])}/{html.escape(n)}'>"
+                                  f"{html.escape(n)}</a>" for n in names)
+                items.append(f"<li><code>{html.escape(r['folder'])}</code>: {links}</li>")
+        return "<ul class='snap'>" + "".join(items) + "</ul>"
+
+    # -- page ------------------------------------------------------------------------------
+
+    def page(self):
+        s = self.suite
+        mode = s.get("mode", "?")
+        fig_html = []
+        nav = []
+        for anchor, title, caption, paths in self.figures:
+            nav.append(f"\n<a href='#{anchor}'>{html.escape(title)}</a>")
+            imgs = "".join(
+                f"<img alt='{html.escape(os.path.basename(p))}'"
+                f"{' class=wide' if png_aspect(p) > 1.5 and len(paths) > 1 else ''} "
+                f"src='data:image/png;base64,{base64.b64encode(open(p, 'rb').read()).decode()}'>"
+                for p in paths)
+            fig_html.append(f"<section class='fig' id='{anchor}'><h3>{html.escape(title)}</h3>"
+                            f"<p>{html.escape(caption)}</p><div class='imgs{' one' if len(paths) == 1 else ''}'>"
+                            f"{imgs}</div></section>")
+        quick_note = ("<p class='warn'><b>Quick suite:</b> small specimens (a 150-grain cylinder "
+                      "of 10 mm x 20 mm, a 100-grain disc), minutes on a laptop. Their strength "
+                      "is not the calibrated specimen's: Tables 1 and 3 are met by the full suite "
+                      "(<code>gbm suite --full</code>), and the colours here show how far a "
+                      "small specimen is from them.</p>" if mode == "quick" else "")
+        problems = ("<div class='warn'><b>Not drawn:</b><ul>" + "".join(
+            f"<li>{html.escape(p)}</li>" for p in self.problems) + "</ul></div>"
+                    if self.problems else "")
+        return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>gbm suite report ({html.escape(mode)})</title>
+<style>
+body {{ font-family: system-ui, sans-serif; max-width: 1280px; margin: 0 auto; padding: 0 1.2em 3em;
+       color: #222; line-height: 1.45; }}
+h1 {{ margin-bottom: 0.1em; }} .sub {{ color: #555; margin-top: 0; }}
+nav {{ position: sticky; top: 0; background: #fff; padding: 0.4em 0; border-bottom: 1px solid #ddd;
+       font-size: 0.9em; z-index: 1; }}
+nav a {{ margin-right: 1em; white-space: nowrap; }}
+table {{ border-collapse: collapse; margin: 0.6em 0 1.2em; font-size: 0.92em; }}
+th, td {{ border: 1px solid #ccc; padding: 0.25em 0.55em; text-align: right; vertical-align: top; }}
+th {{ background: #f2f2f2; text-align: center; }} td:first-child {{ text-align: left; }}
+td.ok {{ background: #d7f0dc; }} td.near {{ background: #fff1c2; }} td.off {{ background: #f8d3d6; }}
+tr.off td {{ background: #f8d3d6; }} td.dflt {{ color: #888; }} td.why, td.tol {{ text-align: left; color: #444; }}
+table.runs td:nth-child(2), table.runs td:nth-child(4) {{ text-align: left; }}
+table.settings td {{ text-align: left; }}
+.legend span {{ padding: 0 0.5em; margin-right: 0.6em; }}
+.warn {{ background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.5em 0.8em; }}
+.fig .imgs {{ display: grid; gap: 0.6em; align-items: start;
+             grid-template-columns: repeat(auto-fit, minmax(380px, 1fr)); }}
+.fig .imgs.one {{ grid-template-columns: minmax(0, 960px); }}
+.fig img {{ width: 100%; height: auto; border: 1px solid #eee; }}
+.fig img.wide {{ grid-column: 1 / -1; max-width: 1100px; }}
+pre {{ background: #f7f7f7; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }}
+details {{ margin: 0.3em 0; }} .note {{ color: #666; font-size: 0.88em; }}
+</style></head>
+<body data-figures="0" data-figures-loaded="0" data-script-errors="0">
+<h1>gbm standard suite</h1>
+<p class="sub">{html.escape(mode)} suite &middot; build <code>{html.escape(str(s.get("build", "?")))}</code>
+&middot; {s.get("threads", "?")} threads ({s.get("runs_at_once", "?")} at a time,
+{s.get("threads_per_run", "?")} each) &middot; wall {fmt(num(s, "wall_s"))} s
+(the runs' own: {fmt(self.runs_wall())} s) &middot;
+finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone, the default material</p>
+<nav><a href="#tables">Tables 1 and 3</a>{''.join(nav)}
+<a href="#runs">Runs</a>
+<a href="#settings">Settings</a></nav>
+{quick_note}{problems}
+<section id="tables"><h2>Table 1: short-term properties</h2>{self.table1()}
+<h2>Table 3: creep</h2>{self.table3()}
+<p class="legend"><span class="ok" style="background:#d7f0dc">inside its tolerance</span>
+<span style="background:#fff1c2">within twice it</span><span style="background:#f8d3d6">outside</span>
+Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
+(the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
+paper's model.</p></section>
+<h2>Figures</h2>{''.join(fig_html)}
+<section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
+<section id="settings"><h2>Settings</h2>
+<h3>Speed-accuracy settings in force</h3>{self.settings()}
+<h3>Scenes</h3>{self.scenes_html()}
+<h3>3D snapshots</h3><p>XDMF files (with their HDF5 data in each run's <code>results.h5</code>);
+open them in ParaView with the XDMF reader.</p>{self.snapshots_html()}
+</section>
+<script>
+(function () {{
+  var errors = 0;
+  window.addEventListener("error", function () {{
+    errors += 1;
+    document.body.setAttribute("data-script-errors", String(errors));
+  }});
+  function check() {{
+    var imgs = document.querySelectorAll(".fig img"), loaded = 0;
+    for (var i = 0; i < imgs.length; i++)
+      if (imgs[i].complete && imgs[i].naturalWidth > 0) loaded += 1;
+    document.body.setAttribute("data-figures", String(imgs.length));
+    document.body.setAttribute("data-figures-loaded", String(loaded));
+  }}
+  check();
+  window.addEventListener("load", check);
+}})();
+</script>
+</body></html>
+"""
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="Write the HTML report of a gbm suite folder.")
+    p.add_argument("suite_dir")
+    p.add_argument("--out", default=None)
+    args = p.parse_args(argv)
+    if not os.path.exists(os.path.join(args.suite_dir, "suite.json")):
+        print(f"report: error: no suite.json in {args.suite_dir}", file=sys.stderr)
+        return 2
+    r = Report(args.suite_dir)
+    r.draw()
+    out = args.out or os.path.join(args.suite_dir, "report.html")
+    tmp = out + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(r.page())
+    os.replace(tmp, out)
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,178 @@
+// Tests of `gbm suite`: the quick suite end to end (every test, suite.json, the report rendered
+// by a headless browser), its resume, and its refusals.
+
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/apps/cli_helpers.hpp"
+
+namespace {
+
+using namespace gbm::test;
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+/// The integer value of `attr="N"` in the text; -1 when absent.
+long attribute(const std::string& text, const std::string& attr) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(attr + "=\"([0-9]+)\""))) return -1;
+  return std::stol(m[1]);
+}
+
+}  // namespace
+
+TEST_CASE("gbm suite --quick runs every test and writes a report a browser renders",
+          "[apps][suite]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r = run_cli("suite --quick --threads 2 --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // One progress line per test, and where the report is.
+  for (const char* test : {"ucs", "brazilian", "tension", "shear", "sweeps", "ladder"})
+    CHECK(r.err.find(std::string("gbm suite: ") + test + ": done in") != std::string::npos);
+  CHECK(r.out.find("report: ") != std::string::npos);
+
+  // suite.json: 33 runs, every one finished.
+  const std::string suite = read_file(out / "suite.json");
+  CHECK(count_of(suite, "\"folder\": ") == 33);
+  CHECK(count_of(suite, "\"status\": \"ok\"") == 33);
+
+  // The numbers are finite and physical on the small specimens.
+  const std::string ucs = read_file(out / "ucs" / "summary.json");
+  CHECK(json_number(ucs, "ucs_MPa") > 30);
+  CHECK(json_number(ucs, "ucs_MPa") < 150);
+  CHECK(json_number(ucs, "E_GPa") > 8);
+  CHECK(json_number(ucs, "E_GPa") < 16);
+  CHECK(json_number(ucs, "poisson") > 0.1);
+  CHECK(json_number(ucs, "poisson") < 0.45);
+  const std::string bz = read_file(out / "brazilian" / "summary.json");
+  CHECK(json_number(bz, "bts_MPa") > 1);
+  CHECK(json_number(bz, "bts_MPa") < 15);
+  for (const char* t : {"tension", "shear"}) {
+    const std::string s = read_file(out / t / "summary.json");
+    INFO(t);
+    CHECK(s.find(json_key("failed") + "true") != std::string::npos);
+    CHECK(json_number(s, "time_to_failure_s") > 0);
+    CHECK(std::isfinite(json_number(s, "time_to_failure_s")));
+  }
+  // The ladder: times to failure fall with the stress among the levels that failed; 70 % holds
+  // the 100 h or fails later than 80 %.
+  double previous = INFINITY;
+  for (const char* run : {"01", "02", "03", "04"}) {
+    const std::string s = read_file(out / "ladder" / "runs" / run / "summary.json");
+    INFO(run);
+    const double t = json_number(s, "time_to_failure_s");
+    REQUIRE(std::isfinite(t));
+    CHECK(t < previous);
+    previous = t;
+  }
+  const std::string l70 = read_file(out / "ladder" / "runs" / "00" / "summary.json");
+  CHECK(json_number(l70, "real_time_s") >= 3.6e5 * 0.999);
+  // Fig. 8's sweeps: every run broke, and the times fall as B1 rises.
+  for (const char* load : {"1.8MPa", "2.2MPa", "2.6MPa"}) {
+    const std::string a =
+        read_file(out / "sweeps" / (std::string("b1-") + load) / "runs" / "00" / "summary.json");
+    const std::string b =
+        read_file(out / "sweeps" / (std::string("b1-") + load) / "runs" / "03" / "summary.json");
+    CHECK(json_number(a, "time_to_failure_s") > json_number(b, "time_to_failure_s"));
+  }
+
+  // The report: every section and figure, nothing left undrawn.
+  REQUIRE(fs::exists(out / "report.html"));
+  const std::string html = read_file(out / "report.html");
+  for (const char* id : {"tables", "fig5", "fig6", "brazilian", "fig9", "shear", "fig8", "fig10",
+                         "fig12", "runs", "settings"})
+    CHECK((html.find(std::string("id='") + id + "'") != std::string::npos ||
+           html.find(std::string("id=\"") + id + "\"") != std::string::npos));
+  CHECK(html.find("Not drawn") == std::string::npos);
+  CHECK(html.find("Table 1") != std::string::npos);
+  CHECK(html.find("Table 3") != std::string::npos);
+  CHECK(count_of(html, "src='data:image/png;base64,") >= 12);
+  // No number that is not one, outside the embedded figures.
+  // (std::regex recurses per character: the figures are cut out by hand first.)
+  std::string text;
+  for (std::size_t at = 0; at < html.size();) {
+    const std::size_t data = html.find("base64,", at);
+    text += html.substr(at, data == std::string::npos ? std::string::npos : data - at);
+    if (data == std::string::npos) break;
+    at = html.find('\'', data);
+    if (at == std::string::npos) break;
+  }
+  CHECK(text.size() < 200000);
+  CHECK_FALSE(std::regex_search(text, std::regex("\\b(nan|NaN|inf)\\b")));
+
+  // In a real browser: every figure decodes, no script error, and it renders to a PNG.
+  if (!fs::exists("/usr/bin/chromium")) {
+    WARN("chromium is not installed (scripts/setup.sh installs it): the report was not rendered");
+    return;
+  }
+  const std::string browser =
+      "timeout 120 /usr/bin/chromium --headless --no-sandbox "
+      "--disable-gpu --hide-scrollbars --window-size=1366,900 ";
+  const std::string url = quoted(fs::path("file://" + fs::absolute(out / "report.html").string()));
+  const fs::path dom = dir.path / "dom.html";
+  CHECK(std::system(
+            (browser + "--dump-dom " + url + " > " + quoted(dom) + " 2> /dev/null").c_str()) == 0);
+  const std::string rendered = read_file(dom);
+  INFO(rendered.substr(0, 400));
+  const long figures = attribute(rendered, "data-figures");
+  CHECK(figures >= 12);
+  CHECK(attribute(rendered, "data-figures-loaded") == figures);
+  CHECK(attribute(rendered, "data-script-errors") == 0);
+  const fs::path png = dir.path / "report.png";
+  CHECK(std::system(
+            (browser + "--screenshot=" + quoted(png) + " " + url + " > /dev/null 2>&1").c_str()) ==
+        0);
+  REQUIRE(fs::exists(png));
+  CHECK(fs::file_size(png) > 20000);
+
+  // Resumed: the same suite again keeps every run and does not run one.
+  const Run again = run_cli("suite --quick --threads 2 --no-report --out " + quoted(out), dir);
+  INFO(again.err);
+  CHECK(again.code == 0);
+  CHECK(again.err.find("33 kept from an earlier suite") != std::string::npos);
+  CHECK(read_file(out / "ucs" / "summary.json") == ucs);
+}
+
+TEST_CASE("gbm suite --only runs the tests named, and refuses bad options before running",
+          "[apps][fast]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r =
+      run_cli("suite --only brazilian --threads 1 --quiet --no-report --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());  // --quiet
+  CHECK(fs::exists(out / "brazilian" / "summary.json"));
+  CHECK_FALSE(fs::exists(out / "ucs"));
+  CHECK_FALSE(fs::exists(out / "report.html"));
+  const std::string suite = read_file(out / "suite.json");
+  CHECK(count_of(suite, "\"folder\": ") == 1);
+
+  struct Case {
+    const char* args;
+    const char* expect;
+    int code;
+  };
+  for (const Case& c : {Case{"--only brazilian,granite", "granite", 2},
+                        Case{"--threads -2", "--threads", 2}, Case{"--quick --full", "", 0}}) {
+    INFO(c.args);
+    const fs::path bad = dir.path / "bad";
+    const Run b = run_cli(std::string("suite ") + c.args + " --out " + quoted(bad), dir);
+    CHECK(b.code != 0);
+    if (c.code) CHECK(b.code == c.code);
+    CHECK(b.err.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(bad / "suite.json"));
+  }
+  const Run only = run_cli("suite --only granite --out " + quoted(dir.path / "bad"), dir);
+  CHECK(only.err.find("ucs, brazilian, tension, shear, sweeps, ladder") != std::string::npos);
+}
