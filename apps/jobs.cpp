@@ -20,10 +20,11 @@ extern char** environ;
 namespace gbm::apps {
 
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
-            const std::filesystem::path& log) {
+            const std::filesystem::path& log, bool append) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
+                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   std::vector<char*> argv;
   std::vector<std::string> words{exe};
@@ -69,11 +70,13 @@ void run_jobs(const std::string& exe, const std::vector<RunJob>& jobs, int threa
     // Start what fits; the first job always starts when nothing runs.
     while (next < jobs.size() && (running.empty() || busy + jobs[next].threads <= threads)) {
       const RunJob& j = jobs[next];
-      std::vector<std::string> args{"run",       (j.folder / "scene.toml").string(),
-                                    "--out",     j.folder.string(),
-                                    "--threads", std::to_string(j.threads)};
+      std::vector<std::string> args =
+          j.resume ? std::vector<std::string>{"run", "--resume", j.folder.string()}
+                   : std::vector<std::string>{"run", (j.folder / "scene.toml").string(), "--out",
+                                              j.folder.string()};
+      args.insert(args.end(), {"--threads", std::to_string(j.threads)});
       args.insert(args.end(), j.extra.begin(), j.extra.end());
-      const pid_t pid = spawn(exe, args, j.folder / "run.log");
+      const pid_t pid = spawn(exe, args, j.folder / "run.log", j.resume);
       running[pid] = {next, j.threads, clock::now()};
       busy += j.threads;
       ++next;

@@ -13,10 +13,10 @@
 
 namespace gbm::apps {
 
-/// Starts `exe args...` with standard output and error into `log` (truncated).
+/// Starts `exe args...` with standard output and error into `log` (truncated, or appended to).
 /// @throws std::runtime_error when the process cannot be started.
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
-            const std::filesystem::path& log);
+            const std::filesystem::path& log, bool append = false);
 
 /// Waits for `pid`; returns its exit status as `waitpid` gives it.
 int wait_for(pid_t pid);
@@ -28,11 +28,14 @@ std::string status_text(int status);
 bool succeeded(int status);
 
 /// One `gbm run` of a scene written in its folder: `exe run FOLDER/scene.toml --out FOLDER
-/// --threads T` with its output in FOLDER/run.log.
+/// --threads T` (or `exe run --resume FOLDER --threads T`) with its output in FOLDER/run.log
+/// (appended to when resuming).
 struct RunJob {
   std::filesystem::path folder;
   int threads = 1;
   std::vector<std::string> extra;  ///< more arguments of `gbm run`
+  /// Continue the run from FOLDER/checkpoint.h5 (`gbm run --resume FOLDER`) instead.
+  bool resume = false;
 };
 
 /// Runs the jobs in their order, as many at a time as keep at most `threads` threads busy (at

@@ -72,6 +72,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--threads", run_threads, "worker threads (overrides [solver] threads)");
   run->add_flag("--quiet", quiet, "no progress lines on stderr");
+  std::string resume_dir;
+  double checkpoint_s = 600;
+  run->add_option("--resume", resume_dir,
+                  "continue the interrupted run of folder DIR from its checkpoint.h5");
+  run->add_option("--checkpoint", checkpoint_s,
+                  "wall seconds between checkpoints of a creep test (0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   std::string cal_ucs = "apps/scenes/ucs-small.toml";
   std::string cal_bz = "apps/scenes/brazilian-small.toml";
@@ -186,8 +194,15 @@ int main(int argc, char** argv) {
       std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build)
                 << std::flush;
     } else if (*run) {
-      const auto s = scene_from(run_scene_path);
-      std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet) << std::flush;
+      if (!resume_dir.empty()) {
+        std::cout << gbm::apps::resume_run(resume_dir, build, run_threads, !quiet, checkpoint_s)
+                  << std::flush;
+      } else {
+        const auto s = scene_from(run_scene_path);
+        gbm::apps::RunCheckpoints c;
+        c.interval_s = checkpoint_s;
+        std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet, c) << std::flush;
+      }
     } else if (*calibrate && *cal_creep) {
       const auto s = scene_from(creep_scene);
       // The first runs use the scene's B1 (any B1 does: the times scale as 1/B1).

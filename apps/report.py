@@ -135,6 +135,11 @@ def fmt_int(v):
     return f"{int(round(v)):,}" if isinstance(v, (int, float)) and math.isfinite(v) else "&ndash;"
 
 
+def fmt_wall(v):
+    """Seconds: to 3 digits below 100 s, whole seconds with separators above."""
+    return fmt_int(v) if isinstance(v, float) and math.isfinite(v) and v >= 100 else fmt(v)
+
+
 def png_aspect(path):
     """Width over height of a PNG, from its header."""
     with open(path, "rb") as f:
@@ -374,7 +379,7 @@ class Report:
             g["wall"] += num(s, "wall_s") if s else math.nan
             g["memory"] = max(g["memory"], num(s, "peak_rss_MiB")) if s else math.nan
         for key, g in groups.items():
-            bad = any(x not in ("ok", "kept") for x in g["states"])
+            bad = any(x not in ("ok", "kept", "resumed") for x in g["states"])
             folder = "sweeps/*/runs/* ({} runs)".format(g["n"]) if g["test"] == "sweeps" else key
             rows.append(
                 f"<tr class='{'off' if bad else 'ok'}'><td>{html.escape(g['test'])}</td>"
@@ -382,7 +387,7 @@ class Report:
                 f"<td>{html.escape(', '.join(sorted(g['states'])))}</td>"
                 f"<td>{html.escape(str(g['scene']))}</td><td>{fmt_int(g['grains'])}</td>"
                 f"<td>{fmt_int(g['zones'])}</td><td>{fmt_int(g['cycles'])}</td>"
-                f"<td>{fmt(g['wall'])}</td><td>{fmt_int(g['threads'])}</td>"
+                f"<td>{fmt_wall(g['wall'])}</td><td>{fmt_int(g['threads'])}</td>"
                 f"<td>{fmt(g['memory'])}</td></tr>")
         return ("<table class='runs'><tr><th>test</th><th>folder</th><th>state</th><th>scene</th>"
                 "<th>grains</th><th>zones</th><th>cycles</th><th>wall (s)</th><th>threads</th>"
@@ -472,8 +477,17 @@ class Report:
             section, name = key.split(".")
             cells = []
             for t, _ in seen:
-                v = scenes[t].get(section, {}).get(name)
+                sc = scenes[t]
+                kind = sc.get("protocol", {}).get("kind", "ucs")
+                v = sc.get(section, {}).get(name)
                 src = ""
+                if key == "grains.count" and sc.get("specimen", {}).get("shape") == "polyhedra":
+                    v = len(sc["specimen"].get("polyhedron", []))  # one grain per polyhedron
+                elif key.startswith("protocol.") and kind == "creep":
+                    v, src = "&ndash;", "na"  # the loading rate of the short-term tests only
+                if v == "&ndash;":
+                    cells.append("<td>&ndash;</td>")
+                    continue
                 if v is None:
                     if section == "corrosion":
                         proto = scenes[t].get("protocol", {}).get("kind")
@@ -575,8 +589,8 @@ details {{ margin: 0.3em 0; }} .note {{ color: #666; font-size: 0.88em; }}
 <h1>gbm standard suite</h1>
 <p class="sub">{html.escape(mode)} suite &middot; build <code>{html.escape(str(s.get("build", "?")))}</code>
 &middot; {s.get("threads", "?")} threads ({s.get("runs_at_once", "?")} at a time,
-{s.get("threads_per_run", "?")} each) &middot; wall {fmt(num(s, "wall_s"))} s
-(the runs' own: {fmt(self.runs_wall())} s) &middot;
+{s.get("threads_per_run", "?")} each) &middot; wall {fmt_wall(num(s, "wall_s"))} s
+(the runs' own: {fmt_wall(self.runs_wall())} s) &middot;
 finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone, the default material</p>
 <nav><a href="#tables">Tables 1 and 3</a>{''.join(nav)}
 <a href="#runs">Runs</a>

@@ -20,12 +20,14 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 
+#include "engine/core/diagnostics.hpp"
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/protocols/brazilian.hpp"
 #include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
+#include "io/checkpoint.hpp"
 #include "io/results.hpp"
 
 namespace gbm::apps {
@@ -70,8 +72,13 @@ class FolderObserver : public protocols::Observer {
   ///   time (a creep test's), the stress, the strain and the crack count
   FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress,
                  const std::vector<std::pair<std::string, std::string>>& columns,
-                 ProgressLimits limits)
-      : w_(w), m_(m), progress_(progress, limits.test), limits_(std::move(limits)) {
+                 ProgressLimits limits, double checkpoint_s, StateBag identity)
+      : w_(w),
+        m_(m),
+        progress_(progress, limits.test),
+        limits_(std::move(limits)),
+        checkpoint_s_(checkpoint_s),
+        identity_(std::move(identity)) {
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string& name = columns[i].first;
       if (name == "cycle") cycle_column_ = i;
@@ -88,6 +95,22 @@ class FolderObserver : public protocols::Observer {
 
   /// Ends the progress line.
   void finish() { progress_.finish(); }
+
+  bool checkpoint_due() override {
+    return checkpoint_s_ > 0 && progress_.elapsed() - last_checkpoint_ >= checkpoint_s_;
+  }
+
+  /// Writes DIR/checkpoint.h5 with the run's identity (scene, thread count) beside the state.
+  void checkpoint(const StateBag& state) override {
+    const ScopeTimer timer(output_s_);
+    StateBag b = state;
+    for (const auto& [k, v] : identity_.text) b.text[k] = v;
+    for (const auto& [k, v] : identity_.i64) b.i64[k] = v;
+    io::write_checkpoint((std::filesystem::path(w_.dir()) / "checkpoint.h5").string(), b);
+    last_checkpoint_ = progress_.elapsed();
+    ++checkpoints_;
+  }
+  long checkpoints() const { return checkpoints_; }
 
   /// Seconds spent writing records, cracks and snapshots.
   double output_seconds() const { return output_s_; }
@@ -216,6 +239,10 @@ class FolderObserver : public protocols::Observer {
   bool post_peak_ = false;
   double hold_start_ = -1;
   double output_s_ = 0;
+  double checkpoint_s_ = 0;
+  StateBag identity_;
+  double last_checkpoint_ = 0;
+  long checkpoints_ = 0;
 };
 
 std::vector<io::SeriesColumn> columns_of(
@@ -228,7 +255,7 @@ std::vector<io::SeriesColumn> columns_of(
 }  // namespace
 
 std::string run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& build,
-                      int threads, bool progress) {
+                      int threads, bool progress, const RunCheckpoints& checkpoints) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   BuildProgress building(progress, fmt::format("{} grains", scene.specimen.grains.count));
@@ -264,7 +291,13 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   } else {
     limits.stop_fraction = scene.brazilian.stop_fraction;
   }
-  FolderObserver observer(writer, m, progress, columns, limits);
+  StateBag identity;
+  identity.put_text("run.scene", scene.text);
+  identity.put_text("run.build", build);
+  identity.put_int("run.threads", settings.threads);
+  FolderObserver observer(writer, m, progress, columns, limits,
+                          settings.contact_search ? 0.0 : checkpoints.interval_s,
+                          std::move(identity));
   std::vector<std::pair<std::string, io::SummaryValue>> summary;
   summary.emplace_back("scene", scene.name);
   summary.emplace_back("protocol", protocol);
@@ -275,7 +308,8 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   summary.emplace_back("sub_contacts", static_cast<std::int64_t>(m.contacts.size()));
   long cycles = 0;
   if (ucs) {
-    const protocols::UcsResult r = protocols::run_ucs(m, &mesh, settings, scene.ucs, observer);
+    const protocols::UcsResult r =
+        protocols::run_ucs(m, &mesh, settings, scene.ucs, observer, checkpoints.resume);
     const auto& p = r.properties;
     summary.emplace_back("ucs_MPa", p.peak * 1e-6);
     summary.emplace_back("E_GPa", p.young_secant * 1e-9);
@@ -320,7 +354,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("properties_valid", p.valid);
   } else if (creep) {
     const protocols::CreepResult r =
-        protocols::run_creep(m, &mesh, settings, scene.creep, observer);
+        protocols::run_creep(m, &mesh, settings, scene.creep, observer, checkpoints.resume);
     const auto or_null = [](bool valid, double v) {
       return valid ? v : std::numeric_limits<double>::quiet_NaN();
     };
@@ -404,10 +438,34 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   summary.emplace_back("wall_s", wall_s);
   summary.emplace_back("peak_rss_MiB", peak_rss_mib());
   io::write_summary(out_dir, summary);
+  // The run has ended: its checkpoint is no longer needed.
+  std::error_code ec;
+  std::filesystem::remove(std::filesystem::path(out_dir) / "checkpoint.h5", ec);
   std::ifstream in(std::filesystem::path(out_dir) / "summary.json");
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string resume_run(const std::string& dir, const std::string& build, int threads, bool progress,
+                       double interval_s) {
+  const std::string path = (std::filesystem::path(dir) / "checkpoint.h5").string();
+  StateBag state;
+  try {
+    state = io::read_checkpoint(path);
+  } catch (const std::runtime_error& e) {
+    throw InputError(
+        Diagnostic{path, 0, 0, "--resume", dir, "", "a run folder with a checkpoint", e.what()});
+  }
+  const io::Scene scene = io::parse_scene(state.string("run.scene"), path + " (its scene)");
+  if (scene.protocol == io::Scene::Protocol::brazilian)
+    throw InputError(Diagnostic{path, 0, 0, "--resume", dir, "", "a creep or UCS test's folder",
+                                "Brazilian tests write no checkpoints"});
+  const int t = threads >= 0 ? threads : static_cast<int>(state.integer("run.threads"));
+  RunCheckpoints c;
+  c.interval_s = interval_s;
+  c.resume = &state;
+  return run_scene(scene, dir, build, t, progress, c);
 }
 
 }  // namespace gbm::apps

@@ -7,14 +7,30 @@
 
 #include <string>
 
+#include "engine/core/state.hpp"
 #include "io/scene.hpp"
 
 namespace gbm::apps {
 
+/// Checkpoints of a run (creep tests: after a creep step; the short-term tests write none).
+struct RunCheckpoints {
+  /// Wall seconds between checkpoints (DIR/checkpoint.h5, written atomically); 0: none.
+  double interval_s = 600;
+  /// The state to continue from (io::read_checkpoint of DIR/checkpoint.h5), or null.
+  const StateBag* resume = nullptr;
+};
+
 /// @param threads overrides [solver] threads when >= 0
-/// @param progress when true, prints one line per 20 records to stderr
+/// @param progress when true, shows the progress line on stderr (apps/run_progress.hpp)
+/// A run that ends removes its checkpoint.
 /// @throws InputError, GeometryError, solver::SolverError, std::runtime_error (writing).
 std::string run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& build,
-                      int threads, bool progress);
+                      int threads, bool progress, const RunCheckpoints& checkpoints = {});
+
+/// `gbm run --resume DIR`: the scene, thread count and state of DIR/checkpoint.h5, continued.
+/// @param threads the checkpoint's thread count when < 0
+/// @throws InputError when DIR holds no readable checkpoint; as run_scene.
+std::string resume_run(const std::string& dir, const std::string& build, int threads, bool progress,
+                       double interval_s);
 
 }  // namespace gbm::apps

@@ -322,7 +322,11 @@ StudyPlan prepare_study(const StudyOptions& o, const std::string& build) {
       continue;
     }
     fs::remove(run / "summary.json", ec);
-    write_file(run / "scene.toml", text);
+    if (!fs::exists(run / "scene.toml", ec) || read_file(run / "scene.toml") != text) {
+      // Another scene: an interrupted run's checkpoint of the old one does not apply.
+      fs::remove(run / "checkpoint.h5", ec);
+      write_file(run / "scene.toml", text);
+    }
   }
   StudyPlan plan;
   plan.protocol = protocol;

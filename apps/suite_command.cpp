@@ -67,7 +67,8 @@ struct Planned {
   std::string test;
   fs::path folder;
   bool finished = false;
-  double weight = 1;  ///< estimated cost: the runs go longest first
+  double weight = 1;    ///< estimated cost: the runs go longest first
+  bool resume = false;  ///< an interrupted run with a checkpoint of this scene
 };
 
 /// The figures of a finished run, from its summary.json (empty when there is none).
@@ -193,14 +194,16 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
   const std::string ucs_scene = o.full ? "ucs" : "ucs-small";
   const std::string bz_scene = o.full ? "brazilian" : "brazilian-small";
   const std::string creep_scene = o.full ? "creep-80" : "creep-small";
-  // Estimated seconds of one run at one thread (measured on the 2-core machines; they only order
-  // the runs, longest first).
-  const std::map<std::string, double> weight{{"ucs", o.full ? 800.0 : 5.0},
-                                             {"brazilian", o.full ? 200.0 : 2.0},
-                                             {"tension", 4.0},
-                                             {"shear", 21.0},
-                                             {"sweeps", 1.0},
-                                             {"ladder", o.full ? 2000.0 : 10.0}};
+  // Seconds of one run at one thread, measured on the 2-core machine (docs/suite.md): they only
+  // order the runs, longest first, so that the long ones do not end alone.
+  const std::map<std::string, double> weight{{"ucs", o.full ? 634.0 : 7.4},
+                                             {"brazilian", o.full ? 114.0 : 2.7},
+                                             {"tension", 3.9},
+                                             {"shear", 22.8},
+                                             {"sweeps", 0.7}};
+  // The ladder by level, 70 to 95 %.
+  const std::vector<double> ladder_weight = o.full ? std::vector<double>{680, 1044, 735, 497, 355}
+                                                   : std::vector<double>{2.3, 3.3, 2.8, 3.1, 2.6};
   fs::create_directories(dir);
   // The defaults every scene's missing keys take, for the report's settings table.
   write_text(dir / "default-scene.toml", std::string(io::default_scene_text()));
@@ -220,11 +223,14 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     std::error_code ec;
     const bool kept =
         fs::exists(folder / "summary.json", ec) && read_text(folder / "scene.toml") == text;
+    const bool same = read_text(folder / "scene.toml") == text;
     if (!kept) {
       fs::remove(folder / "summary.json", ec);
+      if (!same) fs::remove(folder / "checkpoint.h5", ec);
       write_text(folder / "scene.toml", text);
     }
-    runs.push_back({test, folder, kept, weight.at(test)});
+    runs.push_back({test, folder, kept, weight.at(test),
+                    !kept && same && fs::exists(folder / "checkpoint.h5", ec)});
     folders[test].push_back(folder);
     plan_json[test] = {{"scene", "apps/scenes/" + scene_name + ".toml"}, {"folders", {test}}};
   };
@@ -242,7 +248,10 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     const StudyPlan p = prepare_study(so, build);
     studies.push_back(dir / sub);
     for (std::size_t i = 0; i < p.runs.size(); ++i) {
-      runs.push_back({test, p.runs[i], p.finished[i], weight.at(test)});
+      const double w = test == "ladder" ? ladder_weight.at(i) : weight.at(test);
+      std::error_code ec;
+      runs.push_back({test, p.runs[i], p.finished[i], w,
+                      !p.finished[i] && fs::exists(p.runs[i] / "checkpoint.h5", ec)});
       folders[test].push_back(p.runs[i]);
     }
     if (!plan_json.contains(test))
@@ -283,7 +292,11 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
   const int at_once = std::max(1, std::min<int>(threads, static_cast<int>(order.size())));
   const int per_run = std::max(1, threads / at_once);
   std::vector<RunJob> jobs;
-  for (const std::size_t i : order) jobs.push_back({runs[i].folder, per_run, {}});
+  std::size_t resumed = 0;
+  for (const std::size_t i : order) {
+    jobs.push_back({runs[i].folder, per_run, {}, runs[i].resume});
+    resumed += runs[i].resume ? 1 : 0;
+  }
   std::map<std::string, std::size_t> left;
   for (const auto& r : runs) left[r.test] += r.finished ? 0 : 1;
   std::map<std::string, clock::time_point> test_start;
@@ -293,10 +306,11 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     if (!o.quiet) std::cerr << "gbm suite: " << line << "\n" << std::flush;
   };
   const std::size_t kept = runs.size() - order.size();
-  say(fmt::format("--{}: {} tests, {} runs{} in {}, {} at a time, {} thread{} each", mode,
+  say(fmt::format("--{}: {} tests, {} runs{}{} in {}, {} at a time, {} thread{} each", mode,
                   tests.size(), runs.size(),
-                  kept ? fmt::format(" ({} kept from an earlier suite)", kept) : "", dir.string(),
-                  at_once, per_run, per_run > 1 ? "s" : ""));
+                  kept ? fmt::format(" ({} kept from an earlier suite)", kept) : "",
+                  resumed ? fmt::format(" ({} resumed from their checkpoints)", resumed) : "",
+                  dir.string(), at_once, per_run, per_run > 1 ? "s" : ""));
   for (const auto& d : studies) gather_study(d.string());
   for (const auto& test : tests) {
     if (left[test] == 0) say(fmt::format("{}: kept: {}", test, test_line(test, folders[test])));
@@ -340,7 +354,7 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     nlohmann::ordered_json e;
     e["test"] = r.test;
     e["folder"] = fs::relative(r.folder, dir).string();
-    e["status"] = s.empty() ? "failed" : r.finished ? "kept" : "ok";
+    e["status"] = s.empty() ? "failed" : r.finished ? "kept" : r.resume ? "resumed" : "ok";
     if (s.empty()) ++failed;
     const auto it = run_wall.find(r.folder.string());
     e["suite_wall_s"] = it != run_wall.end() ? io::json_number(it->second) : io::Json();

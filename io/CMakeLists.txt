@@ -14,6 +14,7 @@ add_library(gbm_io
   neper_tess.cpp
   geometry_writer.cpp
   results.cpp
+  checkpoint.cpp
   json.cpp
 )
 target_include_directories(gbm_io PUBLIC ${PROJECT_SOURCE_DIR})

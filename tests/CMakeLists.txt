@@ -31,6 +31,7 @@ add_executable(gbm_tests
   io/test_geometry_writer.cpp
   io/test_neper_tess.cpp
   io/test_results.cpp
+  io/test_checkpoint.cpp
   io/test_json.cpp
   io/test_scene_edit.cpp
   io/test_scene_fuzz.cpp

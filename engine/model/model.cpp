@@ -2,6 +2,7 @@
 /// Building the structure-of-arrays model from a zoned mesh.
 
 #include "engine/model/model.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -270,6 +271,83 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
   }
   m.rebuild_gather();
   return m;
+}
+
+}  // namespace gbm::model
+
+namespace gbm::model {
+
+namespace {
+
+template <class T>
+void io_column(StateBag& b, const std::string& k, const std::vector<T>& v) {
+  b.put(k, v);
+}
+template <class T>
+void io_column(const StateBag& b, const std::string& k, std::vector<T>& v) {
+  b.get(k, v, v.size());
+}
+
+/// Every changing column of the model, saved into or loaded from the bag.
+template <class Bag, class M>
+void visit(Bag& b, M& m) {
+  auto& p = m.points;
+  for (auto [name, col] : {std::pair{"x", &p.x},
+                           {"y", &p.y},
+                           {"z", &p.z},
+                           {"vx", &p.vx},
+                           {"vy", &p.vy},
+                           {"vz", &p.vz},
+                           {"fx", &p.fx},
+                           {"fy", &p.fy},
+                           {"fz", &p.fz},
+                           {"mass", &p.mass}})
+    io_column(b, std::string("model.points.") + name, *col);
+  auto& z = m.zones;
+  for (auto [name, col] : {std::pair{"sxx", &z.sxx},
+                           {"syy", &z.syy},
+                           {"szz", &z.szz},
+                           {"sxy", &z.sxy},
+                           {"syz", &z.syz},
+                           {"szx", &z.szx}})
+    io_column(b, std::string("model.zones.") + name, *col);
+  auto& c = m.contacts;
+  for (auto [name, col] : {std::pair{"nx", &c.nx},
+                           {"ny", &c.ny},
+                           {"nz", &c.nz},
+                           {"sn", &c.sn},
+                           {"tx", &c.tx},
+                           {"ty", &c.ty},
+                           {"tz", &c.tz},
+                           {"gap", &c.gap},
+                           {"tensile_strength", &c.tensile_strength},
+                           {"cohesion", &c.cohesion},
+                           {"tan_friction", &c.tan_friction},
+                           {"failure_time", &c.failure_time},
+                           {"failure_real_time", &c.failure_real_time}})
+    io_column(b, std::string("model.contacts.") + name, *col);
+  io_column(b, "model.contacts.failure_cycle", c.failure_cycle);
+  auto& f = m.contact_faces;
+  for (auto [name, col] : {std::pair{"nx", &f.nx}, {"ny", &f.ny}, {"nz", &f.nz}})
+    io_column(b, std::string("model.faces.") + name, *col);
+}
+
+}  // namespace
+
+void save_state(const Model& m, StateBag& b) {
+  visit(b, m);
+  std::vector<std::uint8_t> state(m.contacts.state.size());
+  for (std::size_t i = 0; i < state.size(); ++i)
+    state[i] = static_cast<std::uint8_t>(m.contacts.state[i]);
+  b.put("model.contacts.state", state);
+}
+
+void load_state(Model& m, const StateBag& b) {
+  visit(b, m);
+  std::vector<std::uint8_t> state;
+  b.get("model.contacts.state", state, m.contacts.state.size());
+  for (std::size_t i = 0; i < state.size(); ++i)
+    m.contacts.state[i] = static_cast<ContactState>(state[i]);
 }
 
 }  // namespace gbm::model

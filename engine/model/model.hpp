@@ -138,3 +138,20 @@ Model build_model(const geometry::Mesh& mesh, const Material& material);
 std::vector<double> strength_factors(std::size_t faces, double scatter, std::uint64_t seed);
 
 }  // namespace gbm::model
+
+namespace gbm {
+struct StateBag;
+}
+
+namespace gbm::model {
+
+/// Writes what cycling changes in `m` (positions, velocities, forces, masses, zone stresses,
+/// every sub-contact's stresses, gap, strengths, friction, state and failure stamps, the faces'
+/// current normals) into `b` under "model.".
+void save_state(const Model& m, StateBag& b);
+
+/// Reads what save_state wrote into a model built from the same scene.
+/// @throws std::runtime_error for a missing column or one of another length.
+void load_state(Model& m, const StateBag& b);
+
+}  // namespace gbm::model

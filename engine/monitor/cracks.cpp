@@ -2,6 +2,7 @@
 /// The crack catalogue and damage.
 
 #include "engine/monitor/cracks.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -81,6 +82,57 @@ std::array<double, 9> crack_triangle(const Crack& c) {
     v[3 * k + 2] = q.z();
   }
   return v;
+}
+
+void CrackCatalogue::save_state(StateBag& b, const std::string& prefix) const {
+  std::vector<std::uint32_t> id;
+  std::vector<std::int64_t> cycle;
+  std::vector<std::uint8_t> mode;
+  std::vector<double> d;  // time, real_time, position, normal, area, axial_strain
+  for (const Crack& c : cracks_) {
+    id.push_back(c.sub_contact);
+    cycle.push_back(c.cycle);
+    mode.push_back(static_cast<std::uint8_t>(c.mode));
+    d.insert(d.end(), {c.time, c.real_time, c.position[0], c.position[1], c.position[2],
+                       c.normal[0], c.normal[1], c.normal[2], c.area, c.axial_strain});
+  }
+  b.put(prefix + ".sub_contact", id);
+  b.put(prefix + ".cycle", cycle);
+  b.put(prefix + ".mode", mode);
+  b.put(prefix + ".values", d);
+  b.put(prefix + ".seen", seen_);
+  b.put(prefix + ".counts", std::vector<std::int64_t>{static_cast<std::int64_t>(tensile_),
+                                                      static_cast<std::int64_t>(shear_)});
+}
+
+void CrackCatalogue::load_state(const StateBag& b, const std::string& prefix) {
+  std::vector<std::uint32_t> id;
+  std::vector<std::int64_t> cycle, counts;
+  std::vector<std::uint8_t> mode;
+  std::vector<double> d;
+  b.get(prefix + ".sub_contact", id);
+  b.get(prefix + ".cycle", cycle, id.size());
+  b.get(prefix + ".mode", mode, id.size());
+  b.get(prefix + ".values", d, 10 * id.size());
+  b.get(prefix + ".seen", seen_);
+  b.get(prefix + ".counts", counts, 2);
+  cracks_.clear();
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    Crack c;
+    c.sub_contact = id[i];
+    c.cycle = cycle[i];
+    c.mode = static_cast<model::ContactState>(mode[i]);
+    const double* v = &d[10 * i];
+    c.time = v[0];
+    c.real_time = v[1];
+    c.position = {v[2], v[3], v[4]};
+    c.normal = {v[5], v[6], v[7]};
+    c.area = v[8];
+    c.axial_strain = v[9];
+    cracks_.push_back(c);
+  }
+  tensile_ = static_cast<std::size_t>(counts[0]);
+  shear_ = static_cast<std::size_t>(counts[1]);
 }
 
 }  // namespace gbm::monitor

@@ -11,9 +11,14 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/model/model.hpp"
+
+namespace gbm {
+struct StateBag;
+}
 
 namespace gbm::monitor {
 
@@ -38,6 +43,9 @@ class CrackCatalogue {
   std::size_t tensile() const { return tensile_; }
   std::size_t shear() const { return shear_; }
   std::size_t size() const { return cracks_.size(); }
+  /// The catalogue for a checkpoint, under `prefix`.
+  void save_state(StateBag& b, const std::string& prefix) const;
+  void load_state(const StateBag& b, const std::string& prefix);
 
  private:
   std::vector<Crack> cracks_;

@@ -2,6 +2,7 @@
 /// Uniaxial creep: servo load-up to a target stress, then the hold under stress corrosion.
 
 #include "engine/protocols/creep.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -241,6 +242,20 @@ class Servo {
     set_speed();
   }
 
+  /// The servo's state for a checkpoint.
+  void save_state(StateBag& b) const {
+    b.put("servo", std::vector<double>{speed_, closure_, tolerance_, deadband_, applied_});
+  }
+  void load_state(const StateBag& b) {
+    std::vector<double> v;
+    b.get("servo", v, 5);
+    speed_ = v[0];
+    closure_ = v[1];
+    tolerance_ = v[2];
+    deadband_ = v[3];
+    applied_ = v[4];
+  }
+
  private:
   static constexpr long chunk = 10;
 
@@ -357,7 +372,7 @@ std::vector<std::pair<std::string, std::string>> creep_columns() {
 }
 
 CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                      const CreepSpec& spec, Observer& observer) {
+                      const CreepSpec& spec, Observer& observer, const StateBag* resume) {
   validate(spec, m);
   // Corrosion and the integrator check their own settings before any cycling.
   const solver::Corrosion corrosion(m, spec.corrosion);
@@ -396,7 +411,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   CreepResult r;
   r.target = target;
   r.series.assign(c_count, {});
-  if (spec.precrack_width > 0) {
+  if (spec.precrack_width > 0 && !resume) {
     // The notch: broken before anything moves, the first entries of the crack catalogue.
     const std::vector<monitor::Point> sites = monitor::crack_sites(m);
     const double x_min = *std::min_element(m.points.x0.begin(), m.points.x0.end());
@@ -454,48 +469,122 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     last = g;
     return g;
   };
+  std::vector<Snapshot> emitted;  // the snapshots written so far, for a checkpoint
   auto snapshot = [&](const std::string& name, const std::string& label) {
     Snapshot s =
         Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
     s.name = name;
     s.label = label;
     observer.snapshot(s, catalogue.cracks());
+    if (name != "end") emitted.push_back(std::move(s));
+  };
+  // The state the hold starts from, or continues from after a checkpoint.
+  const double relax_ratio = spec.integrator.relax_ratio;
+  bool loaded = false;
+  double t0 = 0, closure_at_load_up = 0;
+  long step = 0;
+  std::size_t next_snapshot = 0;
+  auto save = [&] {
+    StateBag b;
+    model::save_state(m, b);
+    solver.save_state(b);
+    creep.save_state(b);
+    servo.save_state(b);
+    catalogue.save_state(b, "protocol.catalogue");
+    for (std::size_t k = 0; k < c_count; ++k)
+      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    b.put("protocol.values",
+          std::vector<double>{t0, closure_at_load_up, r.load_peak, r.strain_at_load_up,
+                              r.lateral_at_load_up, r.hold_work, r.largest_active_fraction,
+                              last.axial_strain, last.lateral_strain, last.volumetric_strain,
+                              last.axial_stress});
+    b.put("protocol.counts", std::vector<std::int64_t>{
+                                 step, static_cast<std::int64_t>(next_snapshot),
+                                 static_cast<std::int64_t>(r.cracks_at_load_up), r.load_cycles,
+                                 static_cast<std::int64_t>(r.precracked), r.forced, r.unconverged,
+                                 r.hold_cycles, static_cast<std::int64_t>(emitted.size())});
+    for (std::size_t k = 0; k < emitted.size(); ++k)
+      emitted[k].save_state(b, "protocol.snapshot." + std::to_string(k));
+    observer.checkpoint(b);
   };
 
-  // Load-up: the servo to the target, no corrosion. It settles to a tenth of the hold's
-  // tolerance, so that the hold starts at the target: a load-up that stopped at the edge of the
-  // tolerance would go on closing in on the target during the hold, and the strain (and the
-  // cracks) that this adds would read as creep.
-  const double relax_ratio = spec.integrator.relax_ratio;
-  servo.set_tolerance(0.1 * spec.hold_tolerance);
-  bool loaded = false;
-  while (solver.cycles() < spec.load_cycles && solver.cycles() < spec.max_cycles) {
-    const long n = std::min({spec.record_interval, spec.load_cycles - solver.cycles(),
-                             spec.max_cycles - solver.cycles()});
-    const solver::SolveResult s = servo.settle(relax_ratio, n);
-    record(0, 0, 0.0, s.cycles, 0, static_cast<double>(s.cycles), 1.0);
-    r.load_peak = std::max(r.load_peak, servo.stress());
-    if (s.converged) {
-      loaded = true;
-      break;
+  if (resume) {
+    // Continue from a checkpoint taken after a creep step: every state as it was then, and the
+    // output so far written again into the fresh run folder.
+    model::load_state(m, *resume);
+    solver.load_state(*resume);
+    creep.load_state(*resume);
+    servo.load_state(*resume);
+    catalogue.load_state(*resume, "protocol.catalogue");
+    for (std::size_t k = 0; k < c_count; ++k)
+      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    std::vector<double> v;
+    resume->get("protocol.values", v, 11);
+    t0 = v[0];
+    closure_at_load_up = v[1];
+    r.load_peak = v[2];
+    r.strain_at_load_up = v[3];
+    r.lateral_at_load_up = v[4];
+    r.hold_work = v[5];
+    r.largest_active_fraction = v[6];
+    last = {v[7], v[8], v[9], v[10]};
+    std::vector<std::int64_t> n;
+    resume->get("protocol.counts", n, 9);
+    step = n[0];
+    next_snapshot = static_cast<std::size_t>(n[1]);
+    r.cracks_at_load_up = static_cast<std::size_t>(n[2]);
+    r.load_cycles = n[3];
+    r.precracked = static_cast<std::size_t>(n[4]);
+    r.forced = n[5];
+    r.unconverged = n[6];
+    r.hold_cycles = n[7];
+    for (std::int64_t k = 0; k < n[8]; ++k)
+      emitted.push_back(Snapshot::load_state(*resume, "protocol.snapshot." + std::to_string(k)));
+    std::vector<double> row_k(c_count);
+    for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
+      for (std::size_t k = 0; k < c_count; ++k) row_k[k] = r.series[k][i];
+      observer.record(row_k);
     }
-    // On a traction boundary the load does not drop: the specimen runs away instead.
-    const bool runaway = servo.traction() && servo.platen_strain() > spec.creep_strain_limit;
-    if (runaway || (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
-                    catalogue.size() > r.precracked)) {
-      // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
-      // target is above the specimen's strength.
-      r.failed_in_load_up = true;
-      break;
+    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+    for (const Snapshot& s : emitted) observer.snapshot(s, catalogue.cracks());
+    loaded = true;
+  } else {
+    // Load-up: the servo to the target, no corrosion. It settles to a tenth of the hold's
+    // tolerance, so that the hold starts at the target: a load-up that stopped at the edge of the
+    // tolerance would go on closing in on the target during the hold, and the strain (and the
+    // cracks) that this adds would read as creep.
+    servo.set_tolerance(0.1 * spec.hold_tolerance);
+    while (solver.cycles() < spec.load_cycles && solver.cycles() < spec.max_cycles) {
+      const long n = std::min({spec.record_interval, spec.load_cycles - solver.cycles(),
+                               spec.max_cycles - solver.cycles()});
+      const solver::SolveResult s = servo.settle(relax_ratio, n);
+      record(0, 0, 0.0, s.cycles, 0, static_cast<double>(s.cycles), 1.0);
+      r.load_peak = std::max(r.load_peak, servo.stress());
+      if (s.converged) {
+        loaded = true;
+        break;
+      }
+      // On a traction boundary the load does not drop: the specimen runs away instead.
+      const bool runaway = servo.traction() && servo.platen_strain() > spec.creep_strain_limit;
+      if (runaway || (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
+                      catalogue.size() > r.precracked)) {
+        // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
+        // target is above the specimen's strength.
+        r.failed_in_load_up = true;
+        break;
+      }
     }
+    r.load_cycles = solver.cycles();
+    r.strain_at_load_up = last.axial_strain;
+    r.lateral_at_load_up = last.lateral_strain;
+    r.cracks_at_load_up = catalogue.size();
+    snapshot("load_up", "end of the load-up");
+    if (!loaded)
+      r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
+
+    closure_at_load_up = servo.closure();
+    t0 = solver.real_time();
   }
-  r.load_cycles = solver.cycles();
-  r.strain_at_load_up = last.axial_strain;
-  r.lateral_at_load_up = last.lateral_strain;
-  r.cracks_at_load_up = catalogue.size();
-  snapshot("load_up", "end of the load-up");
-  if (!loaded)
-    r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
 
   // Hold: creep steps, each relaxed under the servo. The platens stand still while the stress is
   // within hold_deadband, so that a breakage far from them leaves them (and the grains they
@@ -504,7 +593,6 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   servo.set_deadband(spec.hold_deadband);
   // A relaxation stops early once the specimen has failed: the strains are past their limits, or,
   // after the servo has had time to respond, the stress is still more than fail_drop short.
-  const double closure_at_load_up = servo.closure();
   auto failing = [&](long cycles) {
     if (servo.error() > spec.fail_drop && cycles >= 2 * static_cast<long>(spec.load_response))
       return true;
@@ -516,11 +604,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     return servo.settle(ratio, max_cycles, failing);
   });
   std::optional<Snapshot> previous;  // the state after the last step: "before failure"
-  std::size_t next_snapshot = 0;
   std::vector<double> times = spec.snapshot_times;
   std::sort(times.begin(), times.end());
-  const double t0 = solver.real_time();
-  long step = 0;
   while (loaded) {
     if (step >= spec.max_steps) {
       r.stop_reason = "step limit";
@@ -567,6 +652,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       r.stop_reason = "failure: " + why;
       break;
     }
+    if (observer.checkpoint_due()) save();
   }
   r.creep_steps = step;
   r.cycles = solver.cycles();

@@ -147,7 +147,13 @@ std::vector<std::pair<std::string, std::string>> creep_columns();
 /// @throws InputError for impossible spec values (a target above the UCS or below zero, a negative
 ///   B1, a threshold above a strength, an integrator setting out of range), before any cycling;
 ///   solver::SolverError when cycling fails.
+///
+/// Checkpoints: after every creep step the observer is asked whether one is due
+/// (Observer::checkpoint_due), and given the whole state if so. With `resume` (such a state, of
+/// the same scene on a model built again from it) the test continues from that step, writing the
+/// records, cracks and snapshots of the steps before it to the observer first, and ends as the
+/// uninterrupted run does, bit for bit at the same thread count.
 CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                      const CreepSpec& spec, Observer& observer);
+                      const CreepSpec& spec, Observer& observer, const StateBag* resume = nullptr);
 
 }  // namespace gbm::protocols

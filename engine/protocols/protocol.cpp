@@ -2,6 +2,7 @@
 /// Snapshots and the snapshot ladder.
 
 #include "engine/protocols/protocol.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -227,6 +228,83 @@ std::string fraction_label(double fraction) {
 std::string fraction_name(double fraction) {
   if (fraction >= 1.0) return "peak";
   return "pre_peak_" + std::to_string(static_cast<int>(std::lround(100.0 * fraction)));
+}
+
+namespace {
+
+template <class S, class V>
+void snapshot_columns(S& s, const V& visit) {
+  visit("x", s.x);
+  visit("y", s.y);
+  visit("z", s.z);
+  visit("ux", s.ux);
+  visit("uy", s.uy);
+  visit("uz", s.uz);
+  visit("sxx", s.sxx);
+  visit("syy", s.syy);
+  visit("szz", s.szz);
+  visit("sxy", s.sxy);
+  visit("syz", s.syz);
+  visit("szx", s.szx);
+}
+
+}  // namespace
+
+void Snapshot::save_state(StateBag& b, const std::string& k) const {
+  b.put_text(k + ".name", name);
+  b.put_text(k + ".label", label);
+  b.put(k + ".head",
+        std::vector<double>{static_cast<double>(cycle), time, stress, static_cast<double>(cracks)});
+  snapshot_columns(*this,
+                   [&](const char* n, const std::vector<double>& v) { b.put(k + "." + n, v); });
+}
+
+Snapshot Snapshot::load_state(const StateBag& b, const std::string& k) {
+  Snapshot s;
+  s.name = b.string(k + ".name");
+  s.label = b.string(k + ".label");
+  std::vector<double> head;
+  b.get(k + ".head", head, 4);
+  s.cycle = static_cast<std::int64_t>(head[0]);
+  s.time = head[1];
+  s.stress = head[2];
+  s.cracks = static_cast<std::size_t>(head[3]);
+  snapshot_columns(s, [&](const char* n, std::vector<double>& v) { b.get(k + "." + n, v); });
+  return s;
+}
+
+void SnapshotLadder::save_state(StateBag& b, const std::string& prefix) const {
+  b.put(prefix + ".values",
+        std::vector<double>{max_, have_peak_ ? 1.0 : 0.0, static_cast<double>(rungs_.size())});
+  for (std::size_t k = 0; k < rungs_.size(); ++k)
+    rungs_[k].save_state(b, prefix + ".rung." + std::to_string(k));
+  if (have_peak_) peak_.save_state(b, prefix + ".peak");
+}
+
+void SnapshotLadder::load_state(const StateBag& b, const std::string& prefix) {
+  std::vector<double> v;
+  b.get(prefix + ".values", v, 3);
+  max_ = v[0];
+  have_peak_ = v[1] != 0;
+  rungs_.clear();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(v[2]); ++k)
+    rungs_.push_back(Snapshot::load_state(b, prefix + ".rung." + std::to_string(k)));
+  if (have_peak_) peak_ = Snapshot::load_state(b, prefix + ".peak");
+}
+
+void RateController::save_state(StateBag& b, const std::string& prefix) const {
+  b.put(prefix,
+        std::vector<double>{previous_, rate_, sum_, static_cast<double>(samples_), last_mean_});
+}
+
+void RateController::load_state(const StateBag& b, const std::string& prefix) {
+  std::vector<double> v;
+  b.get(prefix, v, 5);
+  previous_ = v[0];
+  rate_ = v[1];
+  sum_ = v[2];
+  samples_ = static_cast<long>(v[3]);
+  last_mean_ = v[4];
 }
 
 }  // namespace gbm::protocols

@@ -15,6 +15,10 @@
 #include "engine/monitor/cracks.hpp"
 #include "engine/solver/solver.hpp"
 
+namespace gbm {
+struct StateBag;
+}
+
 namespace gbm::protocols {
 
 /// The state of the specimen at one moment: positions, displacements, zone stress, cracks so far.
@@ -31,6 +35,9 @@ struct Snapshot {
   /// Copies the model's state now.
   static Snapshot take(const model::Model& m, std::int64_t cycle, double time, double stress,
                        std::size_t cracks);
+  /// The snapshot in a checkpoint, under `key`.
+  void save_state(StateBag& b, const std::string& key) const;
+  static Snapshot load_state(const StateBag& b, const std::string& key);
   std::size_t bytes() const;
 };
 
@@ -45,6 +52,11 @@ class Observer {
   /// A snapshot the test decided to keep, with the whole catalogue (the snapshot shows the first
   /// s.cracks entries).
   virtual void snapshot(const Snapshot& s, std::span<const monitor::Crack> catalogue) {}
+  /// Asked where the protocol could continue from a checkpoint (a creep test: after every creep
+  /// step): true to have checkpoint() called now. By default never.
+  virtual bool checkpoint_due() { return false; }
+  /// The protocol's whole state (with the model's and the solver's), to write atomically.
+  virtual void checkpoint(const StateBag& state) {}
 };
 
 /// Keeps snapshots on the rising branch of a test so that, once the peak is known, the ones nearest
@@ -61,6 +73,9 @@ class SnapshotLadder {
   const Snapshot* nearest(double fraction) const;
   double peak() const { return max_; }
   std::size_t bytes() const;
+  /// The ladder's rungs and peak for a checkpoint, under `prefix`.
+  void save_state(StateBag& b, const std::string& prefix) const;
+  void load_state(const StateBag& b, const std::string& prefix);
 
  private:
   std::vector<double> fractions_;
@@ -120,6 +135,10 @@ class RateController {
   void update(std::size_t new_cracks, long cycles);
   /// Mean of the samples of the last record (0 before the first).
   double mean_ratio() const { return last_mean_; }
+
+  /// The controller's state for a checkpoint, under `prefix`.
+  void save_state(StateBag& b, const std::string& prefix) const;
+  void load_state(const StateBag& b, const std::string& prefix);
 
  private:
   AdaptiveRate spec_;

@@ -2,6 +2,7 @@
 /// Uniaxial compression between platens.
 
 #include "engine/protocols/ucs.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -146,7 +147,7 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
 }
 
 UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                  const UcsSpec& spec, Observer& observer) {
+                  const UcsSpec& spec, Observer& observer, const StateBag* resume) {
   validate(spec);
   check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
                           settings.mode == solver::Mode::quasi_static);
@@ -198,6 +199,59 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   const long servo_sample = std::min(spec.adaptive.sample_interval, spec.record_interval);
   const double fastest =
       spec.adaptive.on ? spec.adaptive.max_strain_rate : platen_speed / gauges.height;
+  // The whole state after a record, for a checkpoint, and back.
+  auto save = [&] {
+    StateBag b;
+    model::save_state(m, b);
+    solver.save_state(b);
+    catalogue.save_state(b, "protocol.catalogue");
+    rate.save_state(b, "protocol.rate");
+    ladder.save_state(b, "protocol.ladder");
+    lateral_switch.save_state(b);
+    for (std::size_t k = 0; k < c_count; ++k)
+      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    b.put("protocol.values",
+          std::vector<double>{closure, platen_speed, peak, relaxed_time, servo_target});
+    b.put("protocol.counts",
+          std::vector<std::int64_t>{peak_passed ? 1 : 0, servo ? 1 : 0,
+                                    static_cast<std::int64_t>(r.cracks_tensile_pre_peak),
+                                    static_cast<std::int64_t>(r.cracks_shear_pre_peak),
+                                    r.servo_cycle, r.servo_handbacks, r.relaxation_cycles});
+    observer.checkpoint(b);
+  };
+  if (resume) {
+    model::load_state(m, *resume);
+    solver.load_state(*resume);
+    catalogue.load_state(*resume, "protocol.catalogue");
+    rate.load_state(*resume, "protocol.rate");
+    ladder.load_state(*resume, "protocol.ladder");
+    lateral_switch.load_state(*resume);
+    for (std::size_t k = 0; k < c_count; ++k)
+      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    std::vector<double> v;
+    resume->get("protocol.values", v, 5);
+    closure = v[0];
+    platen_speed = v[1];
+    peak = v[2];
+    relaxed_time = v[3];
+    servo_target = v[4];
+    std::vector<std::int64_t> n;
+    resume->get("protocol.counts", n, 7);
+    peak_passed = n[0] != 0;
+    servo = n[1] != 0;
+    r.cracks_tensile_pre_peak = static_cast<std::size_t>(n[2]);
+    r.cracks_shear_pre_peak = static_cast<std::size_t>(n[3]);
+    r.servo_cycle = n[4];
+    r.servo_handbacks = n[5];
+    r.relaxation_cycles = n[6];
+    // The records and cracks so far, written again into the fresh run folder.
+    std::vector<double> again(c_count);
+    for (std::size_t i = 0; i < r.series[c_cycle].size(); ++i) {
+      for (std::size_t k = 0; k < c_count; ++k) again[k] = r.series[k][i];
+      observer.record(again);
+    }
+    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+  }
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
@@ -283,6 +337,7 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
       drive_platens(platen_speed);
       relaxed_time += solver.time() - before_relax;
     }
+    if (observer.checkpoint_due()) save();
   }
   r.cycles = solver.cycles();
   r.time = solver.time();
@@ -316,6 +371,21 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   end.label = "end of the test (" + r.stop_reason + ")";
   observer.snapshot(end, catalogue.cracks());
   return r;
+}
+
+void LateralSwitch::save_state(StateBag& b) const {
+  b.put("protocol.lateral_switch",
+        std::vector<double>{on_ ? 1.0 : 0.0, static_cast<double>(trigger_), peak_at_switch_,
+                            static_cast<double>(handbacks_)});
+}
+
+void LateralSwitch::load_state(const StateBag& b) {
+  std::vector<double> v;
+  b.get("protocol.lateral_switch", v, 4);
+  on_ = v[0] != 0;
+  trigger_ = static_cast<ServoTrigger>(static_cast<int>(v[1]));
+  peak_at_switch_ = v[2];
+  handbacks_ = static_cast<long>(v[3]);
 }
 
 }  // namespace gbm::protocols

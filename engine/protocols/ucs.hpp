@@ -71,6 +71,9 @@ class LateralSwitch {
   bool on() const { return on_; }
   ServoTrigger trigger() const { return trigger_; }
   long handbacks() const { return handbacks_; }
+  /// The switch's state for a checkpoint.
+  void save_state(StateBag& b) const;
+  void load_state(const StateBag& b);
 
  private:
   double from_;
@@ -146,7 +149,10 @@ std::vector<std::pair<std::string, std::string>> ucs_columns();
 /// Runs the test on `m` (its zoned mesh is needed when settings.contact_search is on).
 /// @throws InputError for impossible spec values (non-positive rate, stop fraction outside (0, 1),
 ///   ...), before any cycling; solver::SolverError when cycling fails.
+///
+/// Checkpoints: after every record the observer is asked whether one is due, and given the whole
+/// state if so; with `resume` the test continues from that record (see run_creep).
 UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                  const UcsSpec& spec, Observer& observer);
+                  const UcsSpec& spec, Observer& observer, const StateBag* resume = nullptr);
 
 }  // namespace gbm::protocols

@@ -2,6 +2,7 @@
 /// The adaptive and event time integrators of stress corrosion (creep.hpp).
 
 #include "engine/solver/creep.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -168,6 +169,18 @@ CreepStep Creep::step() {
       dt_ * (s.max_ratio > settings_.ratio_threshold ? settings_.shrink : settings_.grow),
       settings_.min_step, settings_.max_step);
   return s;
+}
+
+void Creep::save_state(StateBag& b) const {
+  b.put_scalar("creep.dt", dt_);
+  b.put("creep.rate", rate_);
+  b.put("creep.time", time_);
+}
+
+void Creep::load_state(const StateBag& b) {
+  dt_ = b.scalar("creep.dt");
+  b.get("creep.rate", rate_);
+  b.get("creep.time", time_);
 }
 
 }  // namespace gbm::solver

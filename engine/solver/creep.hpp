@@ -92,6 +92,9 @@ class Creep {
   /// is held too.
   using Relaxation = std::function<SolveResult(double ratio, long max_cycles)>;
   void set_relaxation(Relaxation relax) { relaxation_ = std::move(relax); }
+  /// The integrator's state for a checkpoint (its dt and the last step's rates and times).
+  void save_state(StateBag& b) const;
+  void load_state(const StateBag& b);
 
  private:
   /// Relaxes after a step; `before` is the failure count when the step began.

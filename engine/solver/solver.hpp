@@ -34,6 +34,10 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/settings.hpp"
 
+namespace gbm {
+struct StateBag;
+}
+
 namespace gbm::solver {
 
 /// How one velocity component of the grid points on a tagged boundary is driven.
@@ -195,6 +199,15 @@ class Solver {
   /// bound on what a cycle moves between memory and the cores. `measured`: of a cycle that
   /// measures (force magnitudes, unbalanced forces), otherwise of a plain one.
   std::size_t bytes_per_cycle(bool measured = false) const;
+
+  /// Writes what cycling changes in the solver (its clocks, the last measured ratios and
+  /// reactions, drives, loads, the last increments, the failures, the active set) into `b`
+  /// under "solver.". With the model's (model::save_state), a solver constructed again on the
+  /// same scene's model with the same conditions and settings and then loaded continues bit for
+  /// bit. @throws std::runtime_error with contact search (its sub-contacts are not saved).
+  void save_state(StateBag& b) const;
+  /// Reads what save_state wrote. @throws std::runtime_error for a column that does not fit.
+  void load_state(const StateBag& b);
   /// The cycle's stage graph in DOT form.
   std::string graph_dot() const;
   /// Wall time spent in each stage so far (where a cycle's time goes). Zones and sub-contacts run

@@ -1,9 +1,16 @@
 // Tests of `gbm run`, run as a separate process on a tiny scene written to a temporary folder.
 
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <random>
 #include <string>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
+#include "apps/jobs.hpp"
 #include "tests/apps/cli_helpers.hpp"
 
 namespace {
@@ -159,4 +166,94 @@ TEST_CASE("A snapshot of gbm run opens in ParaView's XDMF reader with its cells 
     INFO(field);
     CHECK(json.find(field) != std::string::npos);
   }
+}
+
+namespace {
+
+/// summary.json without the figures of wall time and memory, which no two runs share.
+std::string without_timings(const std::string& summary) {
+  std::string out;
+  std::istringstream in(summary);
+  std::string line;
+  while (std::getline(in, line)) {
+    bool timing = false;
+    for (const char* key : {"\"wall_s\"", "\"build_s\"", "\"output_s\"", "\"cycle_s\"",
+                            "\"cycles_per_s\"", "\"peak_rss_MiB\""})
+      timing = timing || line.find(key) != std::string::npos;
+    if (!timing) out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+/// Kills `scene` (SIGKILL) at random moments after its first checkpoint, resumes it, and compares
+/// everything it wrote with an uninterrupted run's; `snapshots` are its XDMF files.
+static void kill_and_resume(const fs::path& scene, const std::vector<std::string>& snapshots,
+                            int max_delay_ms) {
+  TempDir dir;
+  const fs::path reference = dir.path / "reference";
+  const Run ref =
+      run_cli("run " + quoted(scene) + " --out " + quoted(reference) + " --threads 2 --quiet", dir);
+  REQUIRE(ref.code == 0);
+  CHECK_FALSE(fs::exists(reference / "checkpoint.h5"));  // removed once the run has ended
+  std::mt19937 random(20261222);
+  int resumed = 0;
+  for (int attempt = 0; attempt < 6 && resumed < 3; ++attempt) {
+    INFO("attempt " << attempt);
+    const fs::path out = dir.path / ("killed" + std::to_string(attempt));
+    fs::create_directories(out);
+    // A checkpoint every few steps; killed (SIGKILL) a random time after the first one.
+    const pid_t pid = gbm::apps::spawn(GBM_CLI,
+                                       {"run", scene.string(), "--out", out.string(), "--threads",
+                                        "2", "--quiet", "--checkpoint", "0.02"},
+                                       dir.path / "killed.log");
+    while (!fs::exists(out / "checkpoint.h5") && !fs::exists(out / "summary.json"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(std::uniform_int_distribution<int>(0, max_delay_ms)(random)));
+    kill(pid, SIGKILL);
+    gbm::apps::wait_for(pid);
+    if (fs::exists(out / "summary.json")) continue;  // it ended before the kill
+    ++resumed;
+    const Run r = run_cli("run --resume " + quoted(out) + " --quiet", dir);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(without_timings(read_file(out / "summary.json")) ==
+          without_timings(read_file(reference / "summary.json")));
+    CHECK(read_file(out / "series.csv") == read_file(reference / "series.csv"));
+    for (const char* xdmf :
+         {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"})
+      CHECK(read_file(out / xdmf) == read_file(reference / xdmf));
+    CHECK_FALSE(fs::exists(out / "checkpoint.h5"));
+    // Every dataset and attribute of results.h5 alike (hdf5-tools, from scripts/setup.sh).
+    if (fs::exists("/usr/bin/h5diff")) {
+      const std::string diff = "/usr/bin/h5diff " + quoted(reference / "results.h5") + " " +
+                               quoted(out / "results.h5") + " > " +
+                               quoted(dir.path / "h5diff.txt") + " 2>&1";
+      CHECK(std::system(diff.c_str()) == 0);
+    }
+  }
+  CHECK(resumed >= 2);
+}
+
+TEST_CASE("gbm run --resume continues a creep run killed at a random moment, bit for bit",
+          "[apps][creep]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "creep-small.toml",
+                  {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"},
+                  600);
+}
+
+TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for bit",
+          "[apps][ucs]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "ucs-small.toml",
+                  {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
+}
+
+TEST_CASE("gbm run --resume refuses a folder without a checkpoint", "[apps][fast]") {
+  TempDir dir;
+  const Run r = run_cli("run --resume " + quoted(dir.path / "nothing"), dir);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--resume") != std::string::npos);
+  CHECK(r.err.find("no such file") != std::string::npos);
 }

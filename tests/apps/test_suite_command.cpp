@@ -1,13 +1,18 @@
 // Tests of `gbm suite`: the quick suite end to end (every test, suite.json, the report rendered
 // by a headless browser), its resume, and its refusals.
 
+#include <signal.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <regex>
 #include <string>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
+#include "apps/jobs.hpp"
 #include "tests/apps/cli_helpers.hpp"
 
 namespace {
@@ -175,4 +180,43 @@ TEST_CASE("gbm suite --only runs the tests named, and refuses bad options before
   }
   const Run only = run_cli("suite --only granite --out " + quoted(dir.path / "bad"), dir);
   CHECK(only.err.find("ucs, brazilian, tension, shear, sweeps, ladder") != std::string::npos);
+}
+
+TEST_CASE("gbm suite continues an interrupted creep run from its checkpoint", "[apps][creep]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run first = run_cli(
+      "suite --quick --only ladder --threads 2 --no-report --quiet --out " + quoted(out), dir);
+  REQUIRE(first.code == 0);
+  const fs::path run = out / "ladder" / "runs" / "01";
+  const std::string summary = read_file(run / "summary.json");
+  // The 80 % run interrupted: killed after its first checkpoint.
+  fs::remove(run / "summary.json");
+  const pid_t pid = gbm::apps::spawn(GBM_CLI,
+                                     {"run", (run / "scene.toml").string(), "--out", run.string(),
+                                      "--threads", "1", "--quiet", "--checkpoint", "0.01"},
+                                     dir.path / "killed.log");
+  while (!fs::exists(run / "checkpoint.h5") && !fs::exists(run / "summary.json"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGKILL);
+  gbm::apps::wait_for(pid);
+  if (fs::exists(run / "summary.json")) {
+    WARN("the run ended before it was killed: nothing to resume");
+    return;
+  }
+  const Run again =
+      run_cli("suite --quick --only ladder --threads 2 --no-report --out " + quoted(out), dir);
+  INFO(again.err);
+  REQUIRE(again.code == 0);
+  CHECK(again.err.find("4 kept from an earlier suite") != std::string::npos);
+  CHECK(again.err.find("1 resumed from their checkpoints") != std::string::npos);
+  CHECK(read_file(out / "suite.json").find("\"status\": \"resumed\"") != std::string::npos);
+  // The resumed run ends as the uninterrupted one did.
+  const std::string resumed = read_file(run / "summary.json");
+  for (const char* key : {"time_to_failure_s", "cycles", "creep_steps", "cracks_tensile",
+                          "cracks_shear", "min_axial_strain_rate_per_s"}) {
+    INFO(key);
+    CHECK(json_number(resumed, key) == json_number(summary, key));
+  }
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/core/state.hpp"
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
@@ -213,4 +214,59 @@ TEST_CASE("Local relaxation settings out of range are refused by key", "[solver]
   refused({1e-4, 1, 1.5}, "local.full_fraction");
   CHECK_NOTHROW(s.set_local({1e-4, 2, 1.0}));
   CHECK_NOTHROW(s.set_local({}));
+}
+
+TEST_CASE("A solver loaded from a saved state continues bit for bit, at 1 and 2 threads",
+          "[solver][checkpoint]") {
+  for (const int threads : {1, 2}) {
+    INFO("threads " << threads);
+    solver::Settings s;
+    s.threads = threads;
+    solver::LocalRelaxation local;
+    local.wake_ratio = 1e-3;
+    // The uninterrupted run: load, break the central face, relax locally.
+    model::Model a = box();
+    solver::Solver sa(a, s, platens());
+    sa.set_local(local);
+    sa.cycle(400);
+    for (const std::uint32_t i : central_face(a))
+      sa.break_sub_contact(i, model::ContactState::broken_tension);
+    sa.cycle(137);  // stops after a measuring cycle, mid-relaxation
+    StateBag saved;
+    model::save_state(a, saved);
+    sa.save_state(saved);
+    sa.cycle(300);
+    // The resumed one: a fresh model and solver of the same scene, loaded, then the same cycles.
+    model::Model b = box();
+    solver::Solver sb(b, s, platens());
+    sb.set_local(local);
+    model::load_state(b, saved);
+    sb.load_state(saved);
+    sb.cycle(300);
+    CHECK(sb.cycles() == sa.cycles());
+    CHECK(sb.time() == sa.time());
+    CHECK(sb.max_ratio() == sa.max_ratio());
+    CHECK(sb.failures().size() == sa.failures().size());
+    CHECK(sb.local_stats().local_cycles == sa.local_stats().local_cycles);
+    CHECK(same_bits(a.points.x, b.points.x));
+    CHECK(same_bits(a.points.vz, b.points.vz));
+    CHECK(same_bits(a.zones.szz, b.zones.szz));
+    CHECK(same_bits(a.contacts.sn, b.contacts.sn));
+    CHECK(same_bits(a.contacts.tensile_strength, b.contacts.tensile_strength));
+    CHECK(a.contacts.state == b.contacts.state);
+  }
+}
+
+TEST_CASE("A saved state of another model is refused by name", "[solver][checkpoint]") {
+  model::Model a = box();
+  solver::Solver sa(a, solver::Settings{}, platens());
+  StateBag saved;
+  model::save_state(a, saved);
+  sa.save_state(saved);
+  saved.f64["model.points.x"].pop_back();
+  model::Model b = box();
+  CHECK_THROWS_WITH(model::load_state(b, saved), Catch::Contains("model.points.x"));
+  saved.u8.erase("solver.grain_active");
+  solver::Solver sb(b, solver::Settings{}, platens());
+  CHECK_THROWS_WITH(sb.load_state(saved), Catch::Contains("solver.grain_active"));
 }
