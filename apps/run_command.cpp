@@ -407,7 +407,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("stop_reason", r.stop_reason);
   } else {
     const protocols::BrazilianResult r =
-        protocols::run_brazilian(m, &mesh, settings, scene.brazilian, observer);
+        protocols::run_brazilian(m, &mesh, settings, scene.brazilian, observer, checkpoints.resume);
     summary.emplace_back("bts_MPa", r.tensile_strength * 1e-6);
     summary.emplace_back("peak_load_kN", r.peak_load * 1e-3);
     summary.emplace_back("closure_at_peak_mm", r.closure_at_peak * 1e3);
@@ -458,9 +458,6 @@ std::string resume_run(const std::string& dir, const std::string& build, int thr
         Diagnostic{path, 0, 0, "--resume", dir, "", "a run folder with a checkpoint", e.what()});
   }
   const io::Scene scene = io::parse_scene(state.string("run.scene"), path + " (its scene)");
-  if (scene.protocol == io::Scene::Protocol::brazilian)
-    throw InputError(Diagnostic{path, 0, 0, "--resume", dir, "", "a creep or UCS test's folder",
-                                "Brazilian tests write no checkpoints"});
   const int t = threads >= 0 ? threads : static_cast<int>(state.integer("run.threads"));
   RunCheckpoints c;
   c.interval_s = interval_s;

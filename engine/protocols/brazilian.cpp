@@ -2,6 +2,7 @@
 /// Brazilian test of a disc between loading strips.
 
 #include "engine/protocols/brazilian.hpp"
+#include "engine/core/state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,7 +63,7 @@ std::vector<std::pair<std::string, std::string>> brazilian_columns() {
 
 BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
                               const solver::Settings& settings, const BrazilianSpec& spec,
-                              Observer& observer) {
+                              Observer& observer, const StateBag* resume) {
   validate(spec);
   check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
                           settings.mode == solver::Mode::quasi_static);
@@ -128,6 +129,41 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
   SnapshotLadder ladder({1.0});
   std::vector<double> row(c_count, 0.0);
   const double strength_factor = 2.0 / (std::numbers::pi * r.diameter * r.thickness);
+  // The whole state after a record, for a checkpoint, and back.
+  auto save = [&] {
+    StateBag b;
+    model::save_state(m, b);
+    solver.save_state(b);
+    catalogue.save_state(b, "protocol.catalogue");
+    rate.save_state(b, "protocol.rate");
+    ladder.save_state(b, "protocol.ladder");
+    for (std::size_t k = 0; k < c_count; ++k)
+      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    b.put("protocol.values", std::vector<double>{closure, speed, r.peak_load, r.closure_at_peak});
+    observer.checkpoint(b);
+  };
+  if (resume) {
+    model::load_state(m, *resume);
+    solver.load_state(*resume);
+    catalogue.load_state(*resume, "protocol.catalogue");
+    rate.load_state(*resume, "protocol.rate");
+    ladder.load_state(*resume, "protocol.ladder");
+    for (std::size_t k = 0; k < c_count; ++k)
+      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    std::vector<double> v;
+    resume->get("protocol.values", v, 4);
+    closure = v[0];
+    speed = v[1];
+    r.peak_load = v[2];
+    r.closure_at_peak = v[3];
+    // The records and cracks so far, written again into the fresh run folder.
+    std::vector<double> again(c_count);
+    for (std::size_t i = 0; i < r.series[c_cycle].size(); ++i) {
+      for (std::size_t k = 0; k < c_count; ++k) again[k] = r.series[k][i];
+      observer.record(again);
+    }
+    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+  }
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
     const double time_before = solver.time();
@@ -173,6 +209,7 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
       r.stop_reason = "cycle limit";
       break;
     }
+    if (observer.checkpoint_due()) save();
   }
   r.tensile_strength = strength_factor * r.peak_load;
   r.cycles = solver.cycles();

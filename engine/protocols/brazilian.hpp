@@ -63,8 +63,10 @@ struct BrazilianResult {
 std::vector<std::pair<std::string, std::string>> brazilian_columns();
 
 /// @throws InputError for impossible spec values or a disc without grid points in a strip.
+/// Checkpoints: after every record the observer is asked whether one is due, and given the whole
+/// state if so; with `resume` the test continues from that record (see run_creep).
 BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
                               const solver::Settings& settings, const BrazilianSpec& spec,
-                              Observer& observer);
+                              Observer& observer, const StateBag* resume = nullptr);
 
 }  // namespace gbm::protocols

@@ -250,6 +250,12 @@ TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for b
                   {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
 }
 
+TEST_CASE("gbm run --resume continues a Brazilian test killed at a random moment, bit for bit",
+          "[apps][brazilian]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "brazilian-small.toml",
+                  {"snapshot_peak.xdmf", "snapshot_end.xdmf"}, 900);
+}
+
 TEST_CASE("gbm run --resume refuses a folder without a checkpoint", "[apps][fast]") {
   TempDir dir;
   const Run r = run_cli("run --resume " + quoted(dir.path / "nothing"), dir);
