@@ -103,10 +103,8 @@ class FolderObserver : public protocols::Observer {
   /// Writes DIR/checkpoint.h5 with the run's identity (scene, thread count) beside the state.
   void checkpoint(const StateBag& state) override {
     const ScopeTimer timer(output_s_);
-    StateBag b = state;
-    for (const auto& [k, v] : identity_.text) b.text[k] = v;
-    for (const auto& [k, v] : identity_.i64) b.i64[k] = v;
-    io::write_checkpoint((std::filesystem::path(w_.dir()) / "checkpoint.h5").string(), b);
+    io::write_checkpoint((std::filesystem::path(w_.dir()) / "checkpoint.h5").string(), state,
+                         &identity_);
     last_checkpoint_ = progress_.elapsed();
     ++checkpoints_;
   }
@@ -441,6 +439,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   // The run has ended: its checkpoint is no longer needed.
   std::error_code ec;
   std::filesystem::remove(std::filesystem::path(out_dir) / "checkpoint.h5", ec);
+  std::filesystem::remove(std::filesystem::path(out_dir) / "checkpoint.h5.tmp", ec);  // a kill's
   std::ifstream in(std::filesystem::path(out_dir) / "summary.json");
   std::stringstream text;
   text << in.rdbuf();

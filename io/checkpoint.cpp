@@ -44,10 +44,16 @@ void write_column(hid_t g, const std::string& path, const std::string& name,
 
 template <class T>
 void write_group(hid_t f, const std::string& path, const char* group,
-                 const std::map<std::string, std::vector<T>>& columns) {
+                 const std::map<std::string, std::vector<T>>& columns,
+                 const std::map<std::string, std::vector<T>>* more) {
   const hid_t g = H5Gcreate2(f, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (g < 0) fail(path, std::string("cannot create group ") + group);
   for (const auto& [name, v] : columns) write_column(g, path, name, v);
+  if (more) {
+    for (const auto& [name, v] : *more) {
+      if (!columns.count(name)) write_column(g, path, name, v);
+    }
+  }
   H5Gclose(g);
 }
 
@@ -80,20 +86,23 @@ void read_group(hid_t f, const std::string& path, const char* group,
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const StateBag& state) {
+void write_checkpoint(const std::string& path, const StateBag& state, const StateBag* extra) {
   const std::string tmp = path + ".tmp";
   const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) fail(path, "cannot create " + tmp);
   try {
     std::map<std::string, std::vector<std::uint8_t>> text;
-    for (const auto& [k, v] : state.text) text[k] = std::vector<std::uint8_t>(v.begin(), v.end());
+    for (const StateBag* b : {&state, extra}) {
+      if (!b) continue;
+      for (const auto& [k, v] : b->text) text[k] = std::vector<std::uint8_t>(v.begin(), v.end());
+    }
     text["format"] =
         std::vector<std::uint8_t>(kFormat, kFormat + std::char_traits<char>::length(kFormat));
-    write_group(f, path, "f64", state.f64);
-    write_group(f, path, "i64", state.i64);
-    write_group(f, path, "u32", state.u32);
-    write_group(f, path, "u8", state.u8);
-    write_group(f, path, "text", text);
+    write_group(f, path, "f64", state.f64, extra ? &extra->f64 : nullptr);
+    write_group(f, path, "i64", state.i64, extra ? &extra->i64 : nullptr);
+    write_group(f, path, "u32", state.u32, extra ? &extra->u32 : nullptr);
+    write_group(f, path, "u8", state.u8, extra ? &extra->u8 : nullptr);
+    write_group<std::uint8_t>(f, path, "text", text, nullptr);
   } catch (...) {
     H5Fclose(f);
     std::remove(tmp.c_str());

@@ -10,9 +10,10 @@
 
 namespace gbm::io {
 
-/// Writes `state` to `path` atomically (path.tmp, then a rename).
-/// @throws std::runtime_error naming the path when writing fails.
-void write_checkpoint(const std::string& path, const StateBag& state);
+/// Writes `state`, and the columns of `extra` beside them, to `path` atomically (path.tmp, then
+/// a rename). @throws std::runtime_error naming the path when writing fails.
+void write_checkpoint(const std::string& path, const StateBag& state,
+                      const StateBag* extra = nullptr);
 
 /// Reads a checkpoint written by write_checkpoint.
 /// @throws std::runtime_error naming the path when it is missing, unreadable or of another

@@ -226,6 +226,7 @@ static void kill_and_resume(const fs::path& scene, const std::vector<std::string
          {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"})
       CHECK(read_file(out / xdmf) == read_file(reference / xdmf));
     CHECK_FALSE(fs::exists(out / "checkpoint.h5"));
+    CHECK_FALSE(fs::exists(out / "checkpoint.h5.tmp"));
     // Every dataset and attribute of results.h5 alike (hdf5-tools, from scripts/setup.sh).
     if (fs::exists("/usr/bin/h5diff")) {
       const std::string diff = "/usr/bin/h5diff " + quoted(reference / "results.h5") + " " +
