@@ -2,6 +2,7 @@
 /// `gbm study`: one knob swept, runs in child processes, the table of cost against error.
 
 #include "apps/study_command.hpp"
+#include "apps/files.hpp"
 #include "apps/jobs.hpp"
 
 #include <sys/wait.h>
@@ -66,21 +67,13 @@ const std::vector<Figure> brazilian_figures{{"bts_MPa", "BTS (MPa)"},
 }
 
 std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::error_code ec;
+  if (!fs::exists(p, ec)) throw std::runtime_error("cannot read " + p.string());
+  return read_text(p);
 }
 
 void write_file(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
+  write_text(p, text);
 }
 
 std::string run_name(std::size_t i) {

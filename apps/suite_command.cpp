@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/files.hpp"
 #include "apps/jobs.hpp"
 #include "apps/study_command.hpp"
 #include "engine/core/diagnostics.hpp"
@@ -35,24 +36,6 @@ namespace {
 [[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
                          const std::string& message) {
   throw InputError(Diagnostic{"gbm suite", 0, 0, key, value, "", range, message});
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
 }
 
 /// The loads of the Fig. 8 sweeps (the tension blocks; docs/corrosion.md, "Fig. 8") and the

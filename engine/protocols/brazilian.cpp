@@ -137,8 +137,7 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
     catalogue.save_state(b, "protocol.catalogue");
     rate.save_state(b, "protocol.rate");
     ladder.save_state(b, "protocol.ladder");
-    for (std::size_t k = 0; k < c_count; ++k)
-      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    save_series(b, r.series);
     b.put("protocol.values", std::vector<double>{closure, speed, r.peak_load, r.closure_at_peak});
     observer.checkpoint(b);
   };
@@ -148,21 +147,14 @@ BrazilianResult run_brazilian(model::Model& m, const geometry::Mesh* mesh,
     catalogue.load_state(*resume, "protocol.catalogue");
     rate.load_state(*resume, "protocol.rate");
     ladder.load_state(*resume, "protocol.ladder");
-    for (std::size_t k = 0; k < c_count; ++k)
-      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    load_series(*resume, r.series);
     std::vector<double> v;
     resume->get("protocol.values", v, 4);
     closure = v[0];
     speed = v[1];
     r.peak_load = v[2];
     r.closure_at_peak = v[3];
-    // The records and cracks so far, written again into the fresh run folder.
-    std::vector<double> again(c_count);
-    for (std::size_t i = 0; i < r.series[c_cycle].size(); ++i) {
-      for (std::size_t k = 0; k < c_count; ++k) again[k] = r.series[k][i];
-      observer.record(again);
-    }
-    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+    replay(observer, r.series, catalogue);  // into the fresh run folder
   }
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());

@@ -491,8 +491,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     creep.save_state(b);
     servo.save_state(b);
     catalogue.save_state(b, "protocol.catalogue");
-    for (std::size_t k = 0; k < c_count; ++k)
-      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    save_series(b, r.series);
     b.put("protocol.values",
           std::vector<double>{t0, closure_at_load_up, r.load_peak, r.strain_at_load_up,
                               r.lateral_at_load_up, r.hold_work, r.largest_active_fraction,
@@ -516,8 +515,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     creep.load_state(*resume);
     servo.load_state(*resume);
     catalogue.load_state(*resume, "protocol.catalogue");
-    for (std::size_t k = 0; k < c_count; ++k)
-      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    load_series(*resume, r.series);
     std::vector<double> v;
     resume->get("protocol.values", v, 11);
     t0 = v[0];
@@ -540,12 +538,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     r.hold_cycles = n[7];
     for (std::int64_t k = 0; k < n[8]; ++k)
       emitted.push_back(Snapshot::load_state(*resume, "protocol.snapshot." + std::to_string(k)));
-    std::vector<double> row_k(c_count);
-    for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
-      for (std::size_t k = 0; k < c_count; ++k) row_k[k] = r.series[k][i];
-      observer.record(row_k);
-    }
-    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+    replay(observer, r.series, catalogue);
     for (const Snapshot& s : emitted) observer.snapshot(s, catalogue.cracks());
     loaded = true;
   } else {

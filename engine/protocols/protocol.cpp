@@ -307,4 +307,25 @@ void RateController::load_state(const StateBag& b, const std::string& prefix) {
   last_mean_ = v[4];
 }
 
+void save_series(StateBag& b, const std::vector<std::vector<double>>& series) {
+  for (std::size_t k = 0; k < series.size(); ++k)
+    b.put("protocol.series." + std::to_string(k), series[k]);
+}
+
+void load_series(const StateBag& b, std::vector<std::vector<double>>& series) {
+  for (std::size_t k = 0; k < series.size(); ++k)
+    b.get("protocol.series." + std::to_string(k), series[k]);
+}
+
+void replay(Observer& observer, const std::vector<std::vector<double>>& series,
+            const monitor::CrackCatalogue& catalogue) {
+  std::vector<double> row(series.size());
+  const std::size_t records = series.empty() ? 0 : series[0].size();
+  for (std::size_t i = 0; i < records; ++i) {
+    for (std::size_t k = 0; k < series.size(); ++k) row[k] = series[k][i];
+    observer.record(row);
+  }
+  if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+}
+
 }  // namespace gbm::protocols

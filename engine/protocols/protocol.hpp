@@ -59,6 +59,14 @@ class Observer {
   virtual void checkpoint(const StateBag& state) {}
 };
 
+/// A protocol's records in a checkpoint ("protocol.series.K", one column per record column).
+void save_series(StateBag& b, const std::vector<std::vector<double>>& series);
+void load_series(const StateBag& b, std::vector<std::vector<double>>& series);
+
+/// On resuming: the records and cracks so far, written again to the observer (a fresh run folder).
+void replay(Observer& observer, const std::vector<std::vector<double>>& series,
+            const monitor::CrackCatalogue& catalogue);
+
 /// Keeps snapshots on the rising branch of a test so that, once the peak is known, the ones nearest
 /// given fractions of it are at hand. A rung is taken at a new running maximum at least `spacing`
 /// x max above the last rung; rungs below min(fractions) x max - spacing x max can never be

@@ -208,8 +208,7 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     rate.save_state(b, "protocol.rate");
     ladder.save_state(b, "protocol.ladder");
     lateral_switch.save_state(b);
-    for (std::size_t k = 0; k < c_count; ++k)
-      b.put("protocol.series." + std::to_string(k), r.series[k]);
+    save_series(b, r.series);
     b.put("protocol.values",
           std::vector<double>{closure, platen_speed, peak, relaxed_time, servo_target});
     b.put("protocol.counts",
@@ -226,8 +225,7 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     rate.load_state(*resume, "protocol.rate");
     ladder.load_state(*resume, "protocol.ladder");
     lateral_switch.load_state(*resume);
-    for (std::size_t k = 0; k < c_count; ++k)
-      resume->get("protocol.series." + std::to_string(k), r.series[k]);
+    load_series(*resume, r.series);
     std::vector<double> v;
     resume->get("protocol.values", v, 5);
     closure = v[0];
@@ -244,13 +242,7 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
     r.servo_cycle = n[4];
     r.servo_handbacks = n[5];
     r.relaxation_cycles = n[6];
-    // The records and cracks so far, written again into the fresh run folder.
-    std::vector<double> again(c_count);
-    for (std::size_t i = 0; i < r.series[c_cycle].size(); ++i) {
-      for (std::size_t k = 0; k < c_count; ++k) again[k] = r.series[k][i];
-      observer.record(again);
-    }
-    if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
+    replay(observer, r.series, catalogue);  // into the fresh run folder
   }
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
