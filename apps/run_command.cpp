@@ -365,8 +365,19 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("min_axial_strain_rate_per_s", or_null(r.axial.valid, r.axial.min_rate));
     summary.emplace_back("min_axial_strain_rate_time_s",
                          or_null(r.axial.valid, r.axial.min_rate_time));
+    summary.emplace_back("min_axial_strain_rate_error_per_s",
+                         or_null(r.axial.valid, r.axial.min_rate_error));
+    summary.emplace_back("initial_axial_strain_rate_per_s",
+                         or_null(r.axial.valid, r.axial.initial_rate));
     summary.emplace_back("min_lateral_strain_rate_per_s",
                          or_null(r.lateral.valid, r.lateral.min_rate));
+    summary.emplace_back("min_lateral_strain_rate_error_per_s",
+                         or_null(r.lateral.valid, r.lateral.min_rate_error));
+    summary.emplace_back("min_lateral_strain_rate_time_s",
+                         or_null(r.lateral.valid, r.lateral.min_rate_time));
+    summary.emplace_back("initial_lateral_strain_rate_per_s",
+                         or_null(r.lateral.valid, r.lateral.initial_rate));
+    summary.emplace_back("strain_rate_windows", static_cast<std::int64_t>(r.axial.windows));
     summary.emplace_back("mean_axial_strain_rate_per_s", r.axial.mean_rate);
     summary.emplace_back("mean_lateral_strain_rate_per_s", r.lateral.mean_rate);
     summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
@@ -395,9 +406,15 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("largest_active_fraction", r.largest_active_fraction);
     summary.emplace_back("relaxation", std::string(i.local ? "local" : "whole"));
     summary.emplace_back("real_time_s", r.real_time);
-    summary.emplace_back(
-        "integrator",
-        std::string(i.integrator == solver::CreepIntegrator::event ? "event" : "adaptive"));
+    summary.emplace_back("integrator", std::string(solver::integrator_name(i.integrator)));
+    summary.emplace_back("threshold_of",
+                         std::string(scene.creep.corrosion.threshold_of == solver::ThresholdOf::peak
+                                         ? "peak"
+                                         : "sub_contact"));
+    summary.emplace_back("min_step_s", i.min_step);
+    summary.emplace_back("max_step_s", i.max_step);
+    summary.emplace_back("ratio_threshold", i.ratio_threshold);
+    summary.emplace_back("step_cycles", static_cast<std::int64_t>(i.step_cycles));
     summary.emplace_back("window", i.window);
     summary.emplace_back("max_loss", i.max_loss);
     summary.emplace_back("relax_ratio", i.relax_ratio);

@@ -145,7 +145,9 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "threshold_fraction",
                      "threshold_tension",
                      "threshold_shear",
+                     "threshold_of",
                      "integrator",
+                     "step_cycles",
                      "first_step",
                      "min_step",
                      "max_step",
@@ -189,8 +191,17 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                                ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)"};
   reader.read_quantity(t, path, "threshold_tension", threshold, k.threshold_tension);
   reader.read_quantity(t, path, "threshold_shear", threshold, k.threshold_shear);
-  if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event"}))
-    s.integrator = *i == 0 ? solver::CreepIntegrator::adaptive : solver::CreepIntegrator::event;
+  if (const auto i = reader.read_choice(t, path, "threshold_of", {"sub_contact", "peak"}))
+    k.threshold_of = *i == 0 ? solver::ThresholdOf::sub_contact : solver::ThresholdOf::peak;
+  if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event", "coupled"}))
+    s.integrator = std::array{solver::CreepIntegrator::adaptive, solver::CreepIntegrator::event,
+                              solver::CreepIntegrator::coupled}[*i];
+  read_long(reader, t, path, "step_cycles", {10, 100'000'000, ">= 10 and <= 1e8 cycles"},
+            s.step_cycles);
+  if (const toml::node* node = t.get("step_cycles"); node && s.step_cycles % 10 != 0)
+    reader.report({&node->source(), "corrosion.step_cycles", reader.written(*node), "cycles",
+                   "a multiple of 10",
+                   "a coupled step is a whole number of the ratio's 10-cycle measuring intervals"});
   reader.read_quantity(t, path, "first_step", positive_time, s.first_step);
   reader.read_quantity(t, path, "min_step", positive_time, s.min_step);
   reader.read_quantity(t, path, "max_step", positive_time, s.max_step);

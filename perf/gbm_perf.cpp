@@ -404,8 +404,9 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
   };
   gbm::io::Scene scene = gbm::io::load_scene(path);
   auto& spec = scene.creep;
-  if (integrator == "event") spec.integrator.integrator = gbm::solver::CreepIntegrator::event;
-  if (integrator == "adaptive") spec.integrator.integrator = gbm::solver::CreepIntegrator::adaptive;
+  for (const auto i : {gbm::solver::CreepIntegrator::adaptive, gbm::solver::CreepIntegrator::event,
+                       gbm::solver::CreepIntegrator::coupled})
+    if (integrator == gbm::solver::integrator_name(i)) spec.integrator.integrator = i;
   if (relaxation == "local") spec.integrator.local = true;
   if (relaxation == "whole") spec.integrator.local = false;
   if (max_steps > 0) spec.max_steps = max_steps;
@@ -453,8 +454,7 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
       << fmt::format("  \"threads\": {},\n  \"stress_fraction\": {},\n", threads,
                      spec.stress_fraction)
       << fmt::format("  \"integrator\": \"{}\",\n  \"relaxation\": \"{}\",\n",
-                     spec.integrator.integrator == gbm::solver::CreepIntegrator::event ? "event"
-                                                                                       : "adaptive",
+                     gbm::solver::integrator_name(spec.integrator.integrator),
                      spec.integrator.local ? "local" : "whole")
       << fmt::format("  \"failed\": {},\n  \"time_to_failure_s\": {:.6g},\n",
                      r.failed ? "true" : "false", r.time_to_failure)
@@ -538,8 +538,8 @@ int main(int argc, char** argv) {
   double creep_fraction = 0;
   creep->add_option("--scene", creep_scene, "creep scene")->capture_default_str();
   creep->add_option("--threads", threads, "threads")->capture_default_str();
-  creep->add_option("--integrator", creep_integrator, "event or adaptive (default: the scene's)")
-      ->check(CLI::IsMember({"event", "adaptive"}));
+  creep->add_option("--integrator", creep_integrator, "event, adaptive or coupled (default: the scene's)")
+      ->check(CLI::IsMember({"event", "adaptive", "coupled"}));
   creep->add_option("--relaxation", creep_relaxation, "local or whole (default: the scene's)")
       ->check(CLI::IsMember({"local", "whole"}));
   creep->add_option("--max-steps", creep_steps, "stop after this many creep steps (0: the scene's)")

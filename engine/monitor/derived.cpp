@@ -84,28 +84,10 @@ bool past_peak(std::span<const double> stress, double fraction) {
 }
 
 CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
-                       double window, double band) {
+                       std::size_t windows, double band) {
   CreepCurve c;
   const std::size_t n = std::min(time.size(), strain.size());
-  struct Window {
-    double start, rate;
-  };
-  std::vector<Window> w;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(time[i] > 0)) continue;
-    if (time[i] >= end) break;
-    // The window is a fixed fraction of the time since the start or of the time left to the
-    // end, whichever is shorter: log time from both ends.
-    const double to = time[i] + (window - 1) * std::min(time[i], end - time[i]);
-    const std::size_t j = static_cast<std::size_t>(
-        std::lower_bound(time.begin() + static_cast<std::ptrdiff_t>(i) + 1,
-                         time.begin() + static_cast<std::ptrdiff_t>(n), to) -
-        time.begin());
-    if (j >= n || time[j] > end) continue;
-    w.push_back({time[i], (strain[j] - strain[i]) / (time[j] - time[i])});
-  }
-  c.windows = w.size();
-  // The mean rate over the middle 80 % of the curve, strains interpolated between records.
+  if (n < 2 || !(end > 0) || windows == 0) return c;
   const auto strain_at = [&](double x) {
     const std::size_t j = static_cast<std::size_t>(
         std::upper_bound(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(n), x) -
@@ -115,27 +97,78 @@ CreepCurve creep_curve(std::span<const double> time, std::span<const double> str
     const double t0 = time[j - 1], t1 = time[j];
     return t1 > t0 ? strain[j - 1] + (strain[j] - strain[j - 1]) * (x - t0) / (t1 - t0) : strain[j];
   };
-  if (n >= 2 && end > 0) c.mean_rate = (strain_at(0.9 * end) - strain_at(0.1 * end)) / (0.8 * end);
+  // The mean rate over the middle 80 % of the curve.
+  c.mean_rate = (strain_at(0.9 * end) - strain_at(0.1 * end)) / (0.8 * end);
+  const double length = end / static_cast<double>(windows);
+  const double last = time[n - 1];
+  std::vector<double> x, y;
+  for (std::size_t k = 0; k < windows; ++k) {
+    const double a = static_cast<double>(k) * length, b = a + length;
+    if (b > last * (1 + 1e-12)) break;
+    x.assign({a});
+    y.assign({strain_at(a)});
+    for (std::size_t i = 0; i < n; ++i) {
+      if (time[i] > a && time[i] < b) {
+        x.push_back(time[i]);
+        y.push_back(strain[i]);
+      }
+    }
+    x.push_back(b);
+    y.push_back(strain_at(b));
+    // Least squares about the means (times and strains relative to the window's start, for
+    // accuracy: a constant strain has a slope of exactly 0).
+    const double m = static_cast<double>(x.size());
+    const double y0 = y[0];
+    for (double& v : y) v -= y0;
+    double sx = 0, sy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      sx += x[i] - a;
+      sy += y[i];
+    }
+    const double mx = sx / m, my = sy / m;
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      sxx += (x[i] - a - mx) * (x[i] - a - mx);
+      sxy += (x[i] - a - mx) * (y[i] - my);
+    }
+    const double slope = sxy / sxx;
+    double error = 0;
+    if (x.size() > 2) {
+      double ssr = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double r = y[i] - my - slope * (x[i] - a - mx);
+        ssr += r * r;
+      }
+      error = std::sqrt(ssr / (m - 2) / sxx);
+    }
+    c.window_start.push_back(a);
+    c.window_rate.push_back(slope);
+    c.window_error.push_back(error);
+  }
+  const std::vector<double>& w = c.window_rate;
+  c.windows = w.size();
   std::size_t at = w.size();
   for (std::size_t k = 0; k < w.size(); ++k)
-    if (w[k].rate > 0 && (at == w.size() || w[k].rate < w[at].rate)) at = k;
+    if (w[k] > 0 && (at == w.size() || w[k] < w[at])) at = k;
   if (at == w.size()) return c;
   c.valid = true;
-  c.min_rate = w[at].rate;
-  c.min_rate_time = w[at].start;
+  c.min_rate = w[at];
+  c.min_rate_error = c.window_error[at];
+  c.min_rate_time = c.window_start[at];
+  c.initial_rate = w[0];
   const double limit = band * c.min_rate;
   std::size_t first = at;
   for (std::size_t k = 0; k <= at; ++k) {
-    if (w[k].rate <= limit) {
+    if (w[k] <= limit) {
       first = k;
       break;
     }
   }
-  std::size_t last = at;
+  std::size_t final = at;
   for (std::size_t k = at; k < w.size(); ++k)
-    if (w[k].rate <= limit) last = k;
-  c.primary_end = w[first].start;
-  c.tertiary_start = last + 1 < w.size() ? w[last + 1].start : end;
+    if (w[k] <= limit) final = k;
+  c.primary_end = c.window_start[first];
+  c.tertiary_start = final + 1 < w.size() ? c.window_start[final + 1] : end;
   return c;
 }
 

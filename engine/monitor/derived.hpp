@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <span>
+#include <vector>
 
 namespace gbm::monitor {
 
@@ -32,36 +33,39 @@ CompressionProperties compression_properties(std::span<const double> stress,
                                              std::span<const double> lateral);
 
 /// What a creep curve (strain against real time at constant stress) shows, the paper's Fig. 10:
-/// - strain rates over windows in log time, from the start and from the end: the rate at record
-///   i is the secant slope from t_i to the first record at or after
-///   t_i + (window - 1) min(t_i, end - t_i) (records with 0 < t_i < end only), so that a curve
-///   sampled at very uneven steps (the event integrator's) reads as smoothly as one sampled
-///   evenly, and the acceleration before a failure is resolved as finely as the deceleration
-///   after the load-up;
-/// - the minimum of those rates over the windows that end before the failure (the whole curve
-///   when it did not fail), and when it happened;
-/// - the phases: primary (decelerating) creep ends at the first window whose rate is within
-///   `band` x the minimum; tertiary (accelerating) creep starts after the last window past the
-///   minimum whose rate is still within it. Secondary creep lies between.
+/// - strain rates over `windows` windows of equal length in linear time, end / windows each: the
+///   rate of a window is the least-squares slope of the strain on time over the records inside
+///   it and the strains interpolated at its two edges (so a window that the event integrator's
+///   sparse steps leave with no record inside reads as the secant across it), with the slope's
+///   standard error (0 when it has only its two edges). Only windows that end by the last record
+///   count. A rate of fixed-length windows does not fall as the noise of a long curve is averaged
+///   over longer windows, as one over windows in log time does; the caller takes the servo's
+///   jitter out of the strain first (the protocol subtracts (sigma - sigma_target) / E);
+/// - the minimum positive rate of those windows, with its error and the start of its window, and
+///   the rate of the first window (the start of the hold);
+/// - the phases: primary (decelerating) creep ends at the start of the first window whose rate is
+///   within `band` x the minimum; tertiary (accelerating) creep starts at the end of the last
+///   window past the minimum whose rate is still within it. Secondary creep lies between.
 /// - the mean rate over the middle of the curve: the secant from 10 % to 90 % of `end`, the
-///   strains interpolated linearly between records. It does not depend on how finely the records
-///   sample the curve, so it compares between integrators and runs where the windowed minimum
-///   (taken over a few sparse windows of an event-integrated curve) does not.
+///   strains interpolated linearly between records.
 struct CreepCurve {
   double min_rate = 0;        ///< minimum strain rate (1/s); positive strain grows
+  double min_rate_error = 0;  ///< its standard error (1/s)
   double min_rate_time = 0;   ///< start of its window (s)
+  double initial_rate = 0;    ///< the first window's rate (1/s)
   double primary_end = 0;     ///< (s)
   double tertiary_start = 0;  ///< (s)
   double mean_rate = 0;       ///< secant rate from 0.1 end to 0.9 end (1/s)
   std::size_t windows = 0;    ///< windows the minimum was taken over
   bool valid = false;         ///< at least one window with a positive rate
+  std::vector<double> window_start, window_rate, window_error;  ///< every counted window
 };
 
 /// @param time real time of each record (s), non-decreasing, 0 at the start of the hold
 /// @param strain the strain (axial: compression-positive; lateral: pass its negative) per record
 /// @param end the last time that counts (s): the failure, or the last record
 CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
-                       double window = 1.25, double band = 2.0);
+                       std::size_t windows = 20, double band = 2.0);
 
 /// Whether the test is past its peak: the last stress is below `fraction` of the peak so far.
 bool past_peak(std::span<const double> stress, double fraction);

@@ -43,6 +43,14 @@ enum Column : std::size_t {
   c_count
 };
 
+/// The corrosion spec with the peak strength its thresholds may take their fraction of.
+solver::CorrosionSpec corrosion_spec(const CreepSpec& s) {
+  solver::CorrosionSpec k = s.corrosion;
+  if (k.threshold_of == solver::ThresholdOf::peak && !(k.peak_strength > 0))
+    k.peak_strength = s.ucs;
+  return k;
+}
+
 void validate(const CreepSpec& s, const model::Model& m) {
   std::vector<Diagnostic> d;
   check_value(d, s.stress >= 0 && std::isfinite(s.stress), "protocol.stress", s.stress,
@@ -102,7 +110,9 @@ void validate(const CreepSpec& s, const model::Model& m) {
   for (const double t : s.snapshot_times)
     check_value(d, t >= 0 && std::isfinite(t), "protocol.snapshot_times", t, "time (s)", ">= 0",
                 "snapshots are taken at real times of the hold");
-  // An absolute threshold at or above every strength would never let anything corrode.
+  // A threshold at or above every strength keeps its mode from corroding (the reading of s0 as a
+  // fraction of the peak strength leaves the tensile mode idle, for one); only a spec in which no
+  // mode can corrode at all is refused.
   const auto& c = m.contacts;
   double t_max = 0, c_max = 0;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -110,15 +120,26 @@ void validate(const CreepSpec& s, const model::Model& m) {
     t_max = std::max(t_max, c.tensile_strength0[i]);
     c_max = std::max(c_max, c.cohesion0[i]);
   }
-  const solver::CorrosionSpec& k = s.corrosion;
-  if (k.threshold_tension > 0)
-    check_value(d, k.threshold_tension < t_max, "corrosion.threshold_tension", k.threshold_tension,
-                "pressure (Pa)", "< the largest tensile strength, " + std::to_string(t_max) + " Pa",
-                "a tensile threshold above every strength: nothing corrodes in tension");
-  if (k.threshold_shear > 0)
-    check_value(d, k.threshold_shear < c_max, "corrosion.threshold_shear", k.threshold_shear,
-                "pressure (Pa)", "< the largest cohesion, " + std::to_string(c_max) + " Pa",
-                "a shear threshold above every cohesion: nothing corrodes in shear");
+  const solver::CorrosionSpec k = corrosion_spec(s);
+  const bool of_peak = k.threshold_of == solver::ThresholdOf::peak;
+  check_value(d, !of_peak || s.ucs > 0, "corrosion.threshold_of", s.ucs, "pressure (Pa)",
+              "protocol.ucs > 0", "a threshold of the peak strength needs the specimen's UCS");
+  auto lowest = [&](double absolute, double largest) {
+    return absolute > 0 ? absolute : of_peak ? k.threshold_fraction * k.peak_strength
+                                             : k.threshold_fraction * largest;
+  };
+  const double s0t = lowest(k.threshold_tension, t_max), s0s = lowest(k.threshold_shear, c_max);
+  const bool tension = k.law.b1_tension > 0 && s0t < t_max;
+  const bool shear = k.law.b1_shear > 0 && s0s < c_max;
+  const bool rates = k.law.b1_tension > 0 || k.law.b1_shear > 0;
+  check_value(d, !rates || tension || shear || (of_peak && s.ucs <= 0),
+              k.threshold_tension > 0 ? "corrosion.threshold_tension"
+              : k.threshold_shear > 0 ? "corrosion.threshold_shear"
+                                      : "corrosion.threshold_fraction",
+              std::min(s0t, s0s), "pressure (Pa)",
+              "below the largest tensile strength (" + std::to_string(t_max) +
+                  " Pa) or cohesion (" + std::to_string(c_max) + " Pa)",
+              "a threshold above every strength in both modes: nothing can corrode");
   if (!d.empty()) throw InputError(std::move(d));
 }
 
@@ -375,7 +396,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
                       const CreepSpec& spec, Observer& observer, const StateBag* resume) {
   validate(spec, m);
   // Corrosion and the integrator check their own settings before any cycling.
-  const solver::Corrosion corrosion(m, spec.corrosion);
+  const solver::Corrosion corrosion(m, corrosion_spec(spec));
   using geometry::Boundary;
   using solver::Drive;
   // The uniaxial test reads the paper's gauges; the two-block tests the platens only.
@@ -484,8 +505,14 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   double t0 = 0, closure_at_load_up = 0;
   long step = 0;
   std::size_t next_snapshot = 0;
+  // The coupled integrator's steps are short: its shortfall is counted over the cycles since the
+  // stress first fell short, across steps.
+  const bool coupled = spec.integrator.integrator == solver::CreepIntegrator::coupled;
+  long short_since = -1;
+  bool lost = false;  // the servo could not hold the load (coupled)
   auto save = [&] {
     StateBag b;
+    b.put("protocol.coupled", std::vector<std::int64_t>{short_since, lost ? 1 : 0});
     model::save_state(m, b);
     solver.save_state(b);
     creep.save_state(b);
@@ -511,8 +538,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     // Continue from a checkpoint taken after a creep step: every state as it was then, and the
     // output so far written again into the fresh run folder.
     model::load_state(m, *resume);
+    creep.load_state(*resume);  // before the solver's: it may turn the local relaxation on
     solver.load_state(*resume);
-    creep.load_state(*resume);
     servo.load_state(*resume);
     catalogue.load_state(*resume, "protocol.catalogue");
     load_series(*resume, r.series);
@@ -528,6 +555,12 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     last = {v[7], v[8], v[9], v[10]};
     std::vector<std::int64_t> n;
     resume->get("protocol.counts", n, 9);
+    if (coupled) {
+      std::vector<std::int64_t> k;
+      resume->get("protocol.coupled", k, 2);
+      short_since = static_cast<long>(k[0]);
+      lost = k[1] != 0;
+    }
     step = n[0];
     next_snapshot = static_cast<std::size_t>(n[1]);
     r.cracks_at_load_up = static_cast<std::size_t>(n[2]);
@@ -587,8 +620,18 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   // A relaxation stops early once the specimen has failed: the strains are past their limits, or,
   // after the servo has had time to respond, the stress is still more than fail_drop short.
   auto failing = [&](long cycles) {
-    if (servo.error() > spec.fail_drop && cycles >= 2 * static_cast<long>(spec.load_response))
+    if (coupled) {
+      if (servo.error() <= spec.fail_drop) {
+        short_since = -1;
+      } else {
+        if (short_since < 0) short_since = solver.cycles();
+        lost = solver.cycles() - short_since >= 2 * static_cast<long>(spec.load_response);
+      }
+      if (lost) return true;
+    } else if (servo.error() > spec.fail_drop &&
+               cycles >= 2 * static_cast<long>(spec.load_response)) {
       return true;
+    }
     if ((servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
       return true;
     return gauges && -monitor::lateral_strain(m, *gauges) > spec.lateral_limit;
@@ -596,6 +639,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   creep.set_relaxation([&servo, &failing](double ratio, long max_cycles) {
     return servo.settle(ratio, max_cycles, failing);
   });
+  creep.set_time_limit(t0 + spec.max_time);
   std::optional<Snapshot> previous;  // the state after the last step: "before failure"
   std::vector<double> times = spec.snapshot_times;
   std::sort(times.begin(), times.end());
@@ -634,7 +678,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       ++next_snapshot;
     }
     std::string why;
-    if (!s.converged && servo.error() > spec.fail_drop) why = "the servo cannot hold the load";
+    if (coupled ? lost : !s.converged && servo.error() > spec.fail_drop)
+      why = "the servo cannot hold the load";
     if (g.axial_strain - r.strain_at_load_up > spec.creep_strain_limit ||
         (servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
       why = "axial creep strain limit";
@@ -653,13 +698,20 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   r.cracks_tensile = catalogue.tensile();
   r.cracks_shear = catalogue.shear();
   {
-    // The creep curves from the end of the load-up.
+    // The creep curves from the end of the load-up, the servo's jitter taken out: a platen
+    // stress off the target by d sigma adds d sigma / E to the axial strain and nu d sigma / E to
+    // the lateral expansion, E and nu the specimen's secant values at the end of the load-up.
+    const double modulus = r.strain_at_load_up > 0 ? target / r.strain_at_load_up : 0.0;
+    const double poisson =
+        r.strain_at_load_up > 0 ? -r.lateral_at_load_up / r.strain_at_load_up : 0.0;
     std::vector<double> t, axial, expansion;
     for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
       if (r.series[c_phase][i] < 1) continue;
+      const double jitter =
+          modulus > 0 ? (r.series[c_platen_stress][i] - target) / modulus : 0.0;
       t.push_back(r.series[c_real_time][i] - t0);
-      axial.push_back(r.series[c_axial][i]);
-      expansion.push_back(-r.series[c_lateral][i]);
+      axial.push_back(r.series[c_axial][i] - jitter);
+      expansion.push_back(-r.series[c_lateral][i] - poisson * jitter);
     }
     const double end = r.failed ? r.time_to_failure : (t.empty() ? 0.0 : t.back());
     // The failing step itself is the runaway, not part of the curve whose minimum is sought.

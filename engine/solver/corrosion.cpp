@@ -49,15 +49,22 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
   check_setting(d, spec.threshold_shear >= 0 && std::isfinite(spec.threshold_shear),
                 "corrosion.threshold_shear", spec.threshold_shear, "pressure (Pa)", ">= 0",
                 "a threshold stress cannot be negative");
+  const bool of_peak = spec.threshold_of == ThresholdOf::peak;
+  check_setting(d, !of_peak || (spec.peak_strength > 0 && std::isfinite(spec.peak_strength)),
+                "corrosion.threshold_of", spec.peak_strength, "pressure (Pa)",
+                "a peak strength > 0 (protocol.ucs)",
+                "a threshold of the peak strength needs the specimen's UCS");
   if (!d.empty()) throw InputError(std::move(d));
+  const double peak = spec.threshold_fraction * spec.peak_strength;
   const std::size_t n = m.contacts.size();
   s0_tension_.resize(n);
   s0_shear_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    s0_tension_[i] = spec.threshold_tension > 0
-                         ? spec.threshold_tension
-                         : spec.threshold_fraction * m.contacts.tensile_strength0[i];
+    s0_tension_[i] = spec.threshold_tension > 0 ? spec.threshold_tension
+                     : of_peak ? peak
+                               : spec.threshold_fraction * m.contacts.tensile_strength0[i];
     s0_shear_[i] = spec.threshold_shear > 0 ? spec.threshold_shear
+                   : of_peak                ? peak
                                             : spec.threshold_fraction * m.contacts.cohesion0[i];
   }
 }

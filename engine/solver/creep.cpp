@@ -70,18 +70,27 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
                 "cycles", ">= 0", "the sweep is a number of whole-model cycles");
   check_setting(d, s.ring >= 0 && s.ring <= 64, "creep.ring", s.ring, "layers", "0 to 64",
                 "the ring is a number of face-neighbour layers");
+  check_setting(d, s.step_cycles >= measure_interval && s.step_cycles % measure_interval == 0,
+                "creep.step_cycles", static_cast<double>(s.step_cycles), "cycles",
+                ">= 10 and a multiple of 10",
+                "a coupled step is a whole number of the ratio's 10-cycle measuring intervals");
   if (!d.empty()) throw InputError(std::move(d));
+}
+
+LocalRelaxation Creep::local_settings() const {
+  LocalRelaxation local;
+  if (settings_.local) {
+    local.wake_ratio = settings_.wake_fraction * settings_.relax_ratio;
+    local.ring = settings_.ring;
+  }
+  return local;
 }
 
 CreepStep Creep::relax(CreepStep s, std::size_t before) {
   // The first cycle runs over the whole model (set_local, or whole-model cycles): the contact law
   // meets the lowered strengths everywhere, even in a model already in balance, which solve()
   // would leave without cycling. Then only what is out of balance is cycled, when local.
-  LocalRelaxation local;
-  if (settings_.local) {
-    local.wake_ratio = settings_.wake_fraction * settings_.relax_ratio;
-    local.ring = settings_.ring;
-  }
+  const LocalRelaxation local = local_settings();
   solver_.set_local(local);
   const LocalStats before_stats = solver_.local_stats();
   solver_.cycle(1);
@@ -110,9 +119,72 @@ CreepStep Creep::relax(CreepStep s, std::size_t before) {
   return s;
 }
 
+std::pair<double, std::size_t> Creep::corrode_interval() {
+  // dt of each cycle of the interval, servoed on the ratio the last measuring cycle left.
+  const bool out = solver_.max_ratio() > settings_.ratio_threshold;
+  double span = 0.0;
+  for (long k = 0; k < measure_interval; ++k) {
+    span += dt_;
+    dt_ = std::clamp(dt_ * (out ? settings_.shrink : settings_.grow), settings_.min_step,
+                     settings_.max_step);
+  }
+  span = std::min(span, std::max(time_limit_ - solver_.real_time(), 0.0));
+  if (!(span > 0.0)) return {0.0, 0};
+  corrosion_.rates(m_, rate_);
+  Corrosion::apply(m_, rate_, span);
+  solver_.set_real_time(solver_.real_time() + span);
+  // A strength at or below its stress now: broken here, whether its grains cycle or rest.
+  corrosion_.failure_times(m_, rate_, time_);
+  std::size_t broken = 0;
+  for (std::size_t i = 0; i < time_.size(); ++i) {
+    if (time_[i] > 0.0) continue;
+    solver_.break_sub_contact(static_cast<std::uint32_t>(i), failing_mode(m_, i));
+    ++broken;
+  }
+  return {span, broken};
+}
+
+CreepStep Creep::coupled_step(std::size_t before) {
+  CreepStep s;
+  const LocalRelaxation local = local_settings();
+  if (!local_on_) {
+    solver_.set_local(local);
+    local_on_ = true;
+  }
+  const LocalStats before_stats = solver_.local_stats();
+  std::size_t largest = 0;
+  long cycle = 0;
+  solver_.set_cycle_hook([&] {
+    if (cycle++ % measure_interval != 0) return;
+    const auto [span, broken] = corrode_interval();
+    s.dt += span;
+    s.forced += broken;
+    if (broken > 0 && settings_.local) {
+      // The grains of a breakage may be at rest: cycle the whole model until the next measuring
+      // cycle finds what is out of balance.
+      largest = std::max(largest, solver_.local_stats().largest_active_zones);
+      solver_.set_local(local);
+    }
+  });
+  const SolveResult r = relaxation_ ? relaxation_(0.0, settings_.step_cycles)
+                                    : solver_.solve(0.0, settings_.step_cycles);
+  solver_.set_cycle_hook({});
+  const LocalStats after = solver_.local_stats();
+  s.zone_cycles = after.zone_cycles - before_stats.zone_cycles;
+  s.largest_active_zones = std::max(largest, after.largest_active_zones);
+  s.cycles = r.cycles;
+  s.converged = r.max_ratio < settings_.relax_ratio;
+  s.max_ratio = r.max_ratio;
+  s.failures = solver_.failures().size() - before;
+  s.real_time = solver_.real_time();
+  s.corroding = std::any_of(rate_.begin(), rate_.end(), [](double v) { return v > 0.0; });
+  return s;
+}
+
 CreepStep Creep::step() {
   CreepStep s;
   const std::size_t before = solver_.failures().size();
+  if (settings_.integrator == CreepIntegrator::coupled) return coupled_step(before);
   corrosion_.rates(m_, rate_);
   s.corroding = std::any_of(rate_.begin(), rate_.end(), [](double r) { return r > 0.0; });
   if (settings_.integrator == CreepIntegrator::event) {
@@ -173,11 +245,18 @@ CreepStep Creep::step() {
 
 void Creep::save_state(StateBag& b) const {
   b.put_scalar("creep.dt", dt_);
+  b.put_scalar("creep.local_on", local_on_ ? 1.0 : 0.0);
   b.put("creep.rate", rate_);
   b.put("creep.time", time_);
 }
 
 void Creep::load_state(const StateBag& b) {
+  // The coupled integrator keeps the local relaxation on from step to step: on before the
+  // solver's state (whose active set it restores) is loaded.
+  if (settings_.integrator == CreepIntegrator::coupled && b.scalar("creep.local_on") != 0) {
+    solver_.set_local(local_settings());
+    local_on_ = true;
+  }
   dt_ = b.scalar("creep.dt");
   b.get("creep.rate", rate_);
   b.get("creep.time", time_);

@@ -19,6 +19,23 @@
 ///   the model (where the failures may set off others). With window 0 it is exact up to the
 ///   relaxation.
 ///
+/// - coupled (the paper's scheme read literally, section 3.2 around its Eq. 9): real time runs
+///   with the mechanical cycles. Every cycle advances the clock by dt and lowers every strength by
+///   v_D dt; dt is multiplied by `shrink` on every cycle while the last measured unbalanced-force
+///   ratio is above `ratio_threshold`, by `grow` while it is below, within [min_step, max_step].
+///   A cascade therefore spreads over the real time its cycles advance, which shrinks while the
+///   model is out of balance but never stops. The ratio is measured every 10 cycles (the solver's
+///   and the servo's interval), so the corrosion is applied once every 10 cycles over the real
+///   time those 10 cycles advance, from the stresses of the cycle before. A sub-contact whose
+///   strength has fallen to its stress is broken there (Solver::break_sub_contact), so that one
+///   at rest under the local relaxation fails as one cycled would. A step is `step_cycles` cycles
+///   (one record each), and never runs the clock past set_time_limit.
+///
+/// The adaptive integrator judges the ratio after its relaxation has converged, so its shrink
+/// acts only after a relaxation that ran out of cycles: in a model that relaxes, dt only grows
+/// (up to max_step or the max_loss cap). That is the reading of the paper's rule with real time
+/// frozen during the relaxation; the coupled integrator is the reading with real time running.
+///
 /// The event integrator breaks the sub-contacts it steps to with Solver::break_sub_contact, in the
 /// mode whose strength meets its stress, at the new real time; the relaxation then carries the
 /// load they shed, and any further failures are the contact law's.
@@ -26,6 +43,7 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
+#include <utility>
 
 #include "engine/model/model.hpp"
 #include "engine/solver/corrosion.hpp"
@@ -33,7 +51,13 @@
 
 namespace gbm::solver {
 
-enum class CreepIntegrator : std::uint8_t { adaptive = 0, event = 1 };
+enum class CreepIntegrator : std::uint8_t { adaptive = 0, event = 1, coupled = 2 };
+
+/// The scene's name of an integrator ("adaptive", "event", "coupled").
+inline const char* integrator_name(CreepIntegrator i) {
+  constexpr const char* names[] = {"adaptive", "event", "coupled"};
+  return names[static_cast<int>(i)];
+}
 
 struct CreepSettings {
   CreepIntegrator integrator = CreepIntegrator::adaptive;
@@ -47,6 +71,8 @@ struct CreepSettings {
   double max_loss = 0.0;          ///< cap on the strength lost per step, as a fraction; 0: off
   // event
   double window = 0.0;  ///< relative time window of the breakages taken in one step (>= 0)
+  // coupled (first_step, min_step, max_step, shrink, grow and ratio_threshold as for adaptive)
+  long step_cycles = 200;  ///< cycles of one coupled step (a multiple of 10, >= 10)
   // both
   double relax_ratio = 1e-3;   ///< the relaxation after a step stops below this max ratio...
   long relax_cycles = 20'000;  ///< ...or after this many cycles
@@ -83,8 +109,14 @@ class Creep {
   Creep(Solver& solver, model::Model& m, const Corrosion& corrosion, const CreepSettings& settings);
   /// One creep step (see the file comment).
   CreepStep step();
-  /// The adaptive integrator's next dt (s).
+  /// The adaptive integrator's next dt (s); the coupled one's dt of the next cycle.
   double next_dt() const { return dt_; }
+  /// The coupled integrator stops its clock at this real time (s), so that a step does not run
+  /// past a protocol's time limit; the cycles of that step still run. Infinite by default.
+  void set_time_limit(double real_time) { time_limit_ = real_time; }
+  /// The number of cycles between two measurements of the ratio, over which the coupled
+  /// integrator applies one corrosion (the solver's and the servo's interval).
+  static constexpr long measure_interval = 10;
   /// How the model is relaxed after a step, after the one cycle that meets the lowered strengths:
   /// `relax(ratio, max_cycles)` cycles until the max ratio is below `ratio` or `max_cycles` have
   /// run. By default Solver::solve; a protocol that holds a load with a servo passes its own,
@@ -99,6 +131,12 @@ class Creep {
  private:
   /// Relaxes after a step; `before` is the failure count when the step began.
   CreepStep relax(CreepStep s, std::size_t before);
+  /// One step of the coupled integrator.
+  CreepStep coupled_step(std::size_t before);
+  /// The coupled integrator's corrosion of one measuring interval (run by the cycle hook): the
+  /// real time it advances (s) and the sub-contacts it broke.
+  std::pair<double, std::size_t> corrode_interval();
+  LocalRelaxation local_settings() const;
   Solver& solver_;
   model::Model& m_;
   const Corrosion& corrosion_;
@@ -107,6 +145,8 @@ class Creep {
   std::vector<double> rate_;  ///< v_D of each sub-contact (Pa/s)
   std::vector<double> time_;  ///< its time to failure at that rate (s; event)
   Relaxation relaxation_;
+  double time_limit_ = std::numeric_limits<double>::infinity();
+  bool local_on_ = false;  ///< coupled: the local relaxation runs across steps
 };
 
 }  // namespace gbm::solver

@@ -109,6 +109,7 @@ struct Solver::Impl {
   double time = 0.0;
   double real_time = 0.0;  // the creep clock (set_real_time)
   long cycle = 0;
+  CycleHook hook;  // run before every cycle (set_cycle_hook)
   double max_ratio = 0.0;
   double mean_ratio = 0.0;
   double runaway_step = 0.0;
@@ -1259,6 +1260,7 @@ Solver::~Solver() = default;
 void Solver::cycle(long n) {
   auto& im = *impl_;
   for (long k = 0; k < n; ++k) {
+    if (im.hook) im.hook();
     im.measure = k == n - 1;
     if (im.settings.serial) {
       im.graph->run_serial();
@@ -1277,6 +1279,8 @@ void Solver::cycle(long n) {
     if (im.local_enabled && im.measure) im.update_active();
   }
 }
+
+void Solver::set_cycle_hook(CycleHook hook) { impl_->hook = std::move(hook); }
 
 void Solver::set_local(const LocalRelaxation& settings) {
   std::vector<Diagnostic> d;

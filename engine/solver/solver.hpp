@@ -22,6 +22,7 @@
 /// corner) and dt = safety x the smallest critical step 2 sqrt(m / k).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -129,6 +130,11 @@ class Solver {
   void cycle(long n = 1);
   /// Cycles until the max ratio is below `ratio_target` (checked every 10 cycles) or `max_cycles`.
   SolveResult solve(double ratio_target, long max_cycles);
+  /// An action run before every cycle from now on (empty: none), between cycles, so it may change
+  /// strengths, break sub-contacts, set the real time or the local relaxation. The coupled creep
+  /// integrator advances its clock and corrodes the sub-contacts this way (creep.hpp).
+  using CycleHook = std::function<void()>;
+  void set_cycle_hook(CycleHook hook);
 
   /// Largest eigenvalue of diag(k)^-1 K after `steps` Lanczos steps: K the elastic stiffness of
   /// the model at its current configuration with every sub-contact bonded, k the nodal stiffness

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <fstream>
 #include <random>
 #include <string>
 #include <thread>
@@ -243,6 +244,28 @@ TEST_CASE("gbm run --resume continues a creep run killed at a random moment, bit
   kill_and_resume(fs::path(GBM_SCENES) / "creep-small.toml",
                   {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"},
                   600);
+}
+
+TEST_CASE(
+    "gbm run --resume continues a coupled-integrator creep run killed at a random moment, bit "
+    "for bit",
+    "[apps][creep]") {
+  // creep-small.toml with the paper's constants under the coupled integrator (about 50 steps).
+  std::string text = read_file(fs::path(GBM_SCENES) / "creep-small.toml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, text.find('\n', at) - at, to);
+  };
+  replace("b1 = ", "b1 = \"1.8e-3 MPa/s\"");
+  replace("b2 = ", "b2 = \"3.5e-8 1/Pa\"");
+  replace("integrator = ", "integrator = \"coupled\"");
+  TempDir scenes;
+  const fs::path scene = scenes.path / "creep-coupled.toml";
+  std::ofstream(scene) << text;
+  kill_and_resume(scene,
+                  {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"},
+                  400);
 }
 
 TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for bit",

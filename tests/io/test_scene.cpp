@@ -1000,8 +1000,26 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(c.integrator.wake_fraction == Approx(0.5));
   CHECK(c.integrator.ring == 2);
   CHECK(c.integrator.sweep_cycles == 40);
+  // The coupled integrator, its step and the threshold of the peak strength.
+  const Scene k = parse_scene(
+      "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nb1 = \"1.8e-3 MPa/s\"\n"
+      "integrator = \"coupled\"\nstep_cycles = 500\nthreshold_of = \"peak\"\nmin_step = "
+      "\"0.01 s\"\nmax_step = \"1e4 s\"\nratio_threshold = 1e-4\n",
+      "k.toml");
+  CHECK(k.creep.integrator.integrator == gbm::solver::CreepIntegrator::coupled);
+  CHECK(k.creep.integrator.step_cycles == 500);
+  CHECK(k.creep.integrator.ratio_threshold == Approx(1e-4));
+  CHECK(k.creep.corrosion.threshold_of == gbm::solver::ThresholdOf::peak);
   // The defaults: a local relaxation with its sweep, the platens still within 1e-4 of the target.
   const Scene d = parse_scene("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n", "d.toml");
+  CHECK(d.creep.integrator.step_cycles == 200);
+  CHECK(problem_of("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nintegrator = "
+                   "\"coupled\"\nstep_cycles = 15\n")
+            .key == "corrosion.step_cycles");
+  CHECK(problem_of("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nthreshold_of = "
+                   "\"ucs\"\n")
+            .key == "corrosion.threshold_of");
+  CHECK(d.creep.corrosion.threshold_of == gbm::solver::ThresholdOf::sub_contact);
   CHECK(d.creep.integrator.local);
   CHECK(d.creep.integrator.sweep_cycles == 20);
   CHECK(d.creep.hold_deadband == Approx(1e-4));

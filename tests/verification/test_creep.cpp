@@ -16,6 +16,8 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/monitor/localisation.hpp"
+#include "engine/protocols/creep.hpp"
 #include "engine/solver/corrosion.hpp"
 #include "engine/solver/creep.hpp"
 #include "engine/solver/solver.hpp"
@@ -219,5 +221,247 @@ TEST_CASE("Adaptive creep capped per step converges on the event time as the cap
           cap * p.strength / (law.b1_tension * std::exp(law.b2_tension * 0.6 * p.strength)) * 1.05);
     CHECK(error <= previous_error);
     previous_error = error;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The coupled integrator (real time running with the cycles, dt servoed on the ratio).
+
+namespace {
+
+/// Runs the coupled integrator on the held cubes until the first failure: its real time, the
+/// largest real time one measuring interval advanced, and the solver's stresses then.
+struct CoupledRun {
+  double failure = 0;
+  double largest_interval = 0;
+  std::vector<double> sn;
+};
+
+CoupledRun coupled(double max_step, int threads = 1) {
+  Pulled p(threads);
+  solver::Solver s(p.m, p.settings, p.conditions);
+  p.pull(s, 0.6);
+  const solver::Corrosion corrosion(p.m, {law});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::coupled;
+  cs.max_step = max_step;
+  cs.first_step = std::min(1.0, max_step);
+  cs.min_step = std::min(cs.min_step, cs.first_step);
+  cs.step_cycles = 100;
+  solver::Creep creep(s, p.m, corrosion, cs);
+  CoupledRun r;
+  double clock = 0;
+  for (int steps = 0; s.failures().empty() && steps < 20000; ++steps) {
+    const solver::CreepStep step = creep.step();
+    // The clock is the sum of the steps' real times.
+    CHECK(step.real_time == Approx(clock + step.dt).epsilon(1e-12));
+    clock = step.real_time;
+  }
+  REQUIRE_FALSE(s.failures().empty());
+  r.failure = s.failures().front().real_time;
+  // In balance dt only grows, to max_step: an interval advances at most 10 max_step.
+  r.largest_interval = solver::Creep::measure_interval * max_step;
+  r.sn = p.m.contacts.sn;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "The coupled integrator fails the held cubes at (T - s) / v_D within one measuring "
+    "interval, converging as max_step falls, bit-identical at 1 and 2 threads",
+    "[verification][creep][fast]") {
+  Pulled p(1);
+  solver::Solver s(p.m, p.settings, p.conditions);
+  p.pull(s, 0.6);
+  const solver::Corrosion corrosion(p.m, {law});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::event;
+  const double exact = solver::Creep(s, p.m, corrosion, cs).step().dt;
+  double previous = HUGE_VAL;
+  for (const double max_step : {100.0, 10.0, 1.0}) {
+    const CoupledRun r = coupled(max_step);
+    const double error = r.failure - exact;
+    INFO("max_step " << max_step << " s: failed at " << r.failure << " s, exact " << exact
+                     << " s, error " << error << " s");
+    // Never early (the strength is lowered in whole intervals), late by at most one interval.
+    CHECK(error >= -1e-6 * exact);
+    CHECK(error <= r.largest_interval);
+    CHECK(std::abs(error) <= previous);
+    previous = std::abs(error);
+  }
+  CHECK(previous / exact < 0.01);
+  const CoupledRun one = coupled(10.0, 1), two = coupled(10.0, 2);
+  CHECK(one.failure == two.failure);
+  CHECK(one.sn == two.sn);
+}
+
+TEST_CASE("The coupled integrator's dt shrinks while the model is out of balance and grows "
+          "while it is in balance, within its bounds",
+          "[verification][creep][fast]") {
+  Pulled p(1);
+  solver::Solver s(p.m, p.settings, p.conditions);
+  p.pull(s, 0.6);
+  // No corrosion: the model stays in balance, and dt grows by 1.1 a cycle to max_step.
+  const solver::Corrosion none(p.m, {kernels::CorrosionLaw{}});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::coupled;
+  cs.step_cycles = 10;
+  solver::Creep creep(s, p.m, none, cs);
+  const solver::CreepStep first = creep.step();
+  // Ten cycles from 1 s: 1 + 1.1 + ... + 1.1^9.
+  CHECK(first.dt == Approx((std::pow(1.1, 10) - 1) / 0.1).epsilon(1e-12));
+  CHECK(creep.next_dt() == Approx(std::pow(1.1, 10)).epsilon(1e-12));
+  for (int k = 0; k < 20; ++k) creep.step();
+  CHECK(creep.next_dt() == cs.max_step);
+  // A disturbance puts the model out of balance: dt shrinks by 0.9 a cycle while it is.
+  s.set_velocity(Boundary::top, 2, 1e-7);
+  s.cycle(10);
+  REQUIRE(s.max_ratio() > cs.ratio_threshold);
+  s.set_velocity(Boundary::top, 2, 0.0);
+  const double before = creep.next_dt();
+  creep.step();
+  CHECK(creep.next_dt() == Approx(before * std::pow(0.9, 10)).epsilon(1e-12));
+}
+
+// A row of bonds that fail one after the other: the two cubes, made nearly rigid, bonded on a
+// face whose tensile strength rises along x, T(x) = T0 + G x, pulled by rigid platens under a
+// constant force F (the creep protocol's servo) while every bond corrodes at v_D = B1 (B2 = 0,
+// no threshold). Every intact bond carries the same stress F / A(t), A(t) the intact area, and
+// every strength falls by B1 t, so the bond of strength T fails at the first t with
+// T - B1 t <= F / A(t) (global load sharing). In the continuum, with the front at x_f on a face
+// of width W and length L, B1 t = T0 + G x_f - F / (W (L - x_f)): the front advances at
+//   dx_f/dt = B1 / (G - F / (W (L - x_f)^2)),
+// steadily while the strength gradient G outruns the stress the breakages shed, and runs away at
+// x_c = L - sqrt(F / (W G)), at t_f = (T0 + G L - 2 sqrt(F G / W)) / B1. In the discrete row,
+// sorted by strength, t_k = max(t_{k-1}, (T_k - F / A_k) / B1), A_k the area of bond k and of
+// the stronger ones.
+namespace {
+
+struct Row {
+  static constexpr double t0 = 3e6, stress = 2e6, b1 = 1e3;  // Pa, Pa, Pa/s
+  model::Model m;
+  std::vector<double> x;  // bond centres from the face's lowest x (m)
+  double gradient = 0;    // G (Pa/m)
+  Row() {
+    model::Material material;
+    // Blocks ten times stiffer than the bonds: E / (edge) = 40 GPa/mm against 4 GPa/mm.
+    material.grain.young = 1e11;
+    material.grain.poisson = 0.0;
+    material.contact.normal_stiffness = 4e12;
+    material.contact.shear_stiffness = 2e12;
+    material.contact.cohesion = 1e9;
+    m = test::two_cubes(material, {geometry::ZoningMode::refined, 0.3e-3});
+    const std::vector<monitor::Point> sites = monitor::crack_sites(m);
+    double lo = HUGE_VAL;
+    for (const auto& s : sites) lo = std::min(lo, s[0]);
+    gradient = 4 * stress / test::cube_edge;  // x_c = L / 2
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      x.push_back(sites[i][0] - lo);
+      m.contacts.tensile_strength[i] = m.contacts.tensile_strength0[i] = t0 + gradient * x[i];
+    }
+  }
+  /// The discrete closed form: every bond's failure time (s).
+  std::vector<double> closed_form() const {
+    const auto& c = m.contacts;
+    std::vector<std::size_t> order(c.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return c.tensile_strength0[a] < c.tensile_strength0[b];
+    });
+    const double force = stress * test::cube_edge * test::cube_edge;
+    double area = 0;
+    for (const double a : c.area) area += a;
+    std::vector<double> t(c.size());
+    double last = 0;
+    for (const std::size_t i : order) {
+      last = std::max(last, (c.tensile_strength0[i] - force / area) / b1);
+      t[i] = last;
+      area -= c.area[i];
+    }
+    return t;
+  }
+};
+
+protocols::CreepSpec row_spec(solver::CreepIntegrator integrator) {
+  protocols::CreepSpec spec;
+  spec.loading = protocols::CreepLoading::tension;
+  spec.stress = Row::stress;
+  spec.load_rate = 2e-7;
+  // The servo scales its response by the grains' modulus, six times the specimen's here, so it
+  // restores the load slowly after a breakage: the stress may dip well below the target before
+  // the row has failed.
+  spec.fail_drop = 0.5;
+  spec.record_interval = 20;
+  spec.max_time = 1e5;
+  spec.corrosion.law = {Row::b1, 0.0, 0.0, 0.0};
+  spec.corrosion.threshold_fraction = 0.0;
+  spec.integrator.integrator = integrator;
+  spec.integrator.max_step = 1.0;
+  spec.integrator.min_step = 1e-3;
+  spec.integrator.first_step = 1.0;
+  return spec;
+}
+
+struct NoOutput : protocols::Observer {};
+
+}  // namespace
+
+TEST_CASE(
+    "A row of bonds of rising strength under a constant force: the front advances over real "
+    "time as the closed form says, then runs away, under the event and coupled integrators",
+    "[verification][creep][slow]") {
+  for (const auto integrator :
+       {solver::CreepIntegrator::event, solver::CreepIntegrator::coupled}) {
+    Row row;
+    const std::vector<double> expected = row.closed_form();
+    solver::Settings settings;
+    settings.threads = 2;
+    NoOutput out;
+    const protocols::CreepResult r =
+        protocols::run_creep(row.m, nullptr, settings, row_spec(integrator), out);
+    INFO(solver::integrator_name(integrator) << ": " << r.stop_reason << " at "
+                                             << r.time_to_failure << " s");
+    REQUIRE(r.failed);
+    const double tf = (Row::t0 + row.gradient * test::cube_edge -
+                       2 * std::sqrt(Row::stress * test::cube_edge * row.gradient)) /
+                      Row::b1;
+    const double first = (Row::t0 - Row::stress) / Row::b1;
+    // The last stable failure of the discrete row lies near the continuum's runaway.
+    const double discrete_tf = *std::max_element(expected.begin(), expected.end());
+    CHECK(discrete_tf == Approx(tf).epsilon(0.1));
+    // Every bond fails when the closed form says (the coupled integrator adds its intervals of
+    // at most 10 s).
+    const auto& c = row.m.contacts;
+    std::size_t stable = 0;
+    double worst = 0, worst_stable = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c.state[i] == model::ContactState::intact) {
+        // Still holding when the servo let go: only a bond past the runaway.
+        CHECK(expected[i] >= 0.9 * discrete_tf);
+        continue;
+      }
+      const double error = std::abs(c.failure_real_time[i] - expected[i]);
+      worst = std::max(worst, error);
+      if (expected[i] < 0.9 * discrete_tf) {
+        ++stable;
+        worst_stable = std::max(worst_stable, error);
+      }
+    }
+    INFO("worst failure-time error " << worst << " s, " << worst_stable
+                                     << " s while stable, of t_f " << discrete_tf << " s");
+    // An error d sigma in a bond's stress moves its time by d sigma / B1 wherever it is; the
+    // blocks, ten times stiffer than the bonds but not rigid, spread the stress over the intact
+    // part by up to about 5 % of the mean as it shrinks to half the face (measured: the worst
+    // stable bond 5.7 % of t_f late or early, 184 s; the first ones within 0.1 %).
+    CHECK(worst_stable < 0.07 * discrete_tf);
+    CHECK(worst < 0.08 * discrete_tf);
+    // The front advances over real time: a third of the bonds or more fail before 0.9 t_f,
+    // starting at (T0 - F / A) / B1.
+    CHECK(stable * 3 >= c.size());
+    const double earliest = *std::min_element(c.failure_real_time.begin(),
+                                              c.failure_real_time.end());
+    CHECK(earliest == Approx(first).epsilon(0.03));
+    CHECK(r.time_to_failure == Approx(discrete_tf).epsilon(0.05));
   }
 }

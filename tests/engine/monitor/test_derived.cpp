@@ -106,3 +106,27 @@ TEST_CASE("A creep curve gives its minimum strain rate and its three phases", "[
   const std::vector<double> zero(t.size(), 1e-3);
   CHECK_FALSE(monitor::creep_curve(t, zero, t.back()).valid);
 }
+
+TEST_CASE("A creep curve's rates over fixed windows are not fooled by jitter in the strain",
+          "[monitor][fast]") {
+  // A steady creep rate r under a servo whose jitter adds +-d to the strain at every record
+  // (d = 50 r x the record interval): over windows of end / 20 the least-squares rate is r within
+  // its standard error, which the scatter sets.
+  const double r = 1e-10, step = 100, end = 1e6, d = 50 * r * step;
+  std::vector<double> t, e;
+  for (double x = 0; x <= end; x += step) {
+    t.push_back(x);
+    const double jitter = (static_cast<long>(x / step) % 2 == 0 ? 1 : -1) * d;
+    e.push_back(3e-3 + r * x + jitter);
+  }
+  const monitor::CreepCurve c = monitor::creep_curve(t, e, end);
+  REQUIRE(c.valid);
+  CHECK(c.windows == 20);
+  CHECK(c.window_rate.size() == 20);
+  CHECK(c.min_rate_error > 0);
+  CHECK(std::abs(c.min_rate - r) <= 3 * c.min_rate_error);
+  CHECK(c.min_rate == Approx(r).epsilon(0.1));
+  for (std::size_t k = 0; k < c.windows; ++k) CHECK(c.window_rate[k] == Approx(r).epsilon(0.15));
+  // The first window's rate, the start of the hold.
+  CHECK(c.initial_rate == Approx(r).epsilon(0.15));
+}

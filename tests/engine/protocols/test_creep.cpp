@@ -156,6 +156,68 @@ TEST_CASE("A creep test is bit-identical at 1 and 2 threads", "[creep]") {
   for (std::size_t i = 0; i < one.rows.size(); ++i) CHECK(one.rows[i] == two.rows[i]);
 }
 
+TEST_CASE(
+    "With the paper's constants the coupled integrator fails the small specimen as the event "
+    "one does once its ratio threshold is tight, bit-identical at 1 and 2 threads",
+    "[creep]") {
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 0.95;
+  spec.corrosion.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};
+  Recorder event_rec;
+  const protocols::CreepResult event = s.run(spec, event_rec);
+  REQUIRE(event.failed);
+  spec.integrator.integrator = solver::CreepIntegrator::coupled;
+  Recorder one, two;
+  const protocols::CreepResult a = s.run(spec, one, 1);
+  const protocols::CreepResult b = s.run(spec, two, 2);
+  REQUIRE(a.failed);
+  CHECK(a.time_to_failure == b.time_to_failure);
+  CHECK(a.cycles == b.cycles);
+  REQUIRE(one.rows.size() == two.rows.size());
+  for (std::size_t i = 0; i < one.rows.size(); ++i) CHECK(one.rows[i] == two.rows[i]);
+  // Real time runs with the cycles: every hold record advanced it, by the step's dt.
+  const std::size_t phase = column("phase"), real = column("real_time"), dt = column("dt");
+  double previous = 0;
+  for (const auto& row : one.rows) {
+    if (row[phase] < 1) continue;
+    CHECK(row[real] == Approx(previous + row[dt]).epsilon(1e-12));
+    previous = row[real];
+  }
+  // A tight ratio threshold keeps dt small while the model is out of balance, and the coupled
+  // time to failure comes to the event one's (measured: 243 s against 216 s).
+  spec.integrator.ratio_threshold = 1e-5;
+  Recorder tight_rec;
+  const protocols::CreepResult tight = s.run(spec, tight_rec);
+  REQUIRE(tight.failed);
+  INFO("event " << event.time_to_failure << " s, coupled " << a.time_to_failure
+                << " s, coupled with ratio threshold 1e-5 " << tight.time_to_failure << " s");
+  CHECK(tight.time_to_failure == Approx(event.time_to_failure).epsilon(0.25));
+  CHECK(tight.cycles > a.cycles);
+}
+
+TEST_CASE(
+    "A threshold of 0.4 of the peak strength corrodes only the most stressed boundaries, and "
+    "the specimen holds longer than with 0.4 of each boundary's own strength",
+    "[creep]") {
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 0.95;
+  spec.corrosion.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};
+  Recorder own_rec, peak_rec;
+  const protocols::CreepResult own = s.run(spec, own_rec);
+  spec.corrosion.threshold_of = solver::ThresholdOf::peak;
+  const protocols::CreepResult peak = s.run(spec, peak_rec);
+  INFO("own strength: " << own.stop_reason << " at " << own.time_to_failure
+                        << " s; peak: " << peak.stop_reason << " at " << peak.time_to_failure
+                        << " s");
+  REQUIRE(own.failed);
+  // s0 = 0.4 x 71 MPa = 28 MPa is above every tensile strength: only shear corrodes, and only
+  // where the shear above friction exceeds 28 MPa (measured: 1,927 s against 216 s).
+  CHECK((!peak.failed || peak.time_to_failure > 3 * own.time_to_failure));
+  CHECK(peak.forced < own.forced);
+}
+
 TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") {
   SmallCreep& s = small_creep();
   const auto refused = [&](protocols::CreepSpec spec, const std::string& key) {
@@ -184,8 +246,20 @@ TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") 
   spec.corrosion.law.b1_tension = -1;
   CHECK(refused(spec, "b1"));
   spec = s.scene.creep;
-  spec.corrosion.threshold_tension = 1e9;  // above every tensile strength
+  // Above every strength in both modes: nothing can corrode. Above every tensile strength alone
+  // is the reading of s0 as a fraction of the peak strength, and runs (see below).
+  spec.corrosion.threshold_tension = 1e9;
+  spec.corrosion.threshold_shear = 1e9;
   CHECK(refused(spec, "corrosion.threshold_tension"));
+  spec = s.scene.creep;
+  spec.corrosion.threshold_of = solver::ThresholdOf::peak;
+  spec.ucs = 0;
+  spec.stress = 50e6;
+  CHECK(refused(spec, "corrosion.threshold_of"));
+  spec = s.scene.creep;
+  spec.integrator.integrator = solver::CreepIntegrator::coupled;
+  spec.integrator.step_cycles = 15;
+  CHECK(refused(spec, "creep.step_cycles"));
   spec = s.scene.creep;
   spec.integrator.window = -0.1;
   CHECK(refused(spec, "creep.window"));
