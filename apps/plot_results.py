@@ -783,19 +783,34 @@ def plot_fracture(run, summary, out_dir, written):
     _save(fig, out_dir, "fracture.png", written)
 
 
-def _window_rates(t, e, end, window=1.25):
-    """Secant strain rates over windows in log time from both ends (monitor::creep_curve)."""
-    ts, rs = [], []
-    for i in range(len(t)):
-        if not (t[i] > 0) or t[i] >= end:
-            continue
-        to = t[i] + (window - 1) * min(t[i], end - t[i])
-        j = int(np.searchsorted(t, to, side="left"))
-        if j >= len(t) or t[j] > end or j <= i:
-            continue
-        ts.append(t[i])
-        rs.append((e[j] - e[i]) / (t[j] - t[i]))
-    return np.array(ts), np.array(rs)
+def _window_rates(t, e, end, windows=20):
+    """Least-squares strain rates over `windows` equal windows in linear time, with their standard
+    errors, as monitor::creep_curve computes them (the records inside each window and the strains
+    interpolated at its edges; only windows that end by the last record)."""
+    t, e = np.asarray(t, float), np.asarray(e, float)
+    starts, rates, errors = [], [], []
+    if len(t) < 2 or not end > 0:
+        return np.array(starts), np.array(rates), np.array(errors)
+    length = end / windows
+    for k in range(windows):
+        a, b = k * length, (k + 1) * length
+        if b > t[-1] * (1 + 1e-12):
+            break
+        inside = (t > a) & (t < b)
+        x = np.concatenate([[a], t[inside], [b]])
+        y = np.concatenate([[np.interp(a, t, e)], e[inside], [np.interp(b, t, e)]])
+        y = y - y[0]
+        x = x - a
+        sxx = float(((x - x.mean()) ** 2).sum())
+        slope = float(((x - x.mean()) * (y - y.mean())).sum() / sxx)
+        err = 0.0
+        if len(x) > 2:
+            r = y - y.mean() - slope * (x - x.mean())
+            err = math.sqrt(float((r * r).sum()) / (len(x) - 2) / sxx)
+        starts.append(a)
+        rates.append(slope)
+        errors.append(err)
+    return np.array(starts), np.array(rates), np.array(errors)
 
 
 def plot_creep(run, summary, out_dir, written):
@@ -863,13 +878,39 @@ def plot_creep(run, summary, out_dir, written):
     h2, l2 = b2.get_legend_handles_labels()
     b.legend(hb + h2, lb + l2, loc="upper left")
     b.set_title("damage and cracks by mode")
-    # Strain rates over windows in log time.
-    ok = t < end if failed else np.ones_like(t, dtype=bool)
-    for e, col, name in ((ea, "tab:red", "axial"), (-el, "tab:blue", "lateral")):
-        rt, rr = _window_rates(t[ok], e[ok], end)
-        pos = rr > 0
+    # Strain rates over fixed windows in linear time, the servo's jitter taken out (as the
+    # protocol does: d sigma / E axially, nu d sigma / E laterally, secant E and nu at the load-up).
+    # The curve starts at the end of the load-up (time 0), the last record before the hold.
+    first = int(np.argmax(hold))
+    with_start = hold.copy()
+    if first > 0:
+        with_start[first - 1] = True
+    tr = run.col("real_time")[with_start] - t0
+    if first > 0:
+        tr[0] = 0.0
+    ear, elr = run.col("axial_strain")[with_start], run.col("lateral_strain")[with_start]
+    ok = tr < end if failed else np.ones_like(tr, dtype=bool)
+    e0 = _number(summary, "strain_at_load_up")
+    l0 = _number(summary, "lateral_strain_at_load_up")
+    target_pa = _number(summary, "target_stress_MPa") * 1e6
+    jitter = np.zeros_like(tr)
+    nu = 0.0
+    if math.isfinite(e0) and e0 > 0 and math.isfinite(target_pa):
+        jitter = (run.col("platen_stress")[with_start] - target_pa) / (target_pa / e0)
+        nu = -l0 / e0 if math.isfinite(l0) else 0.0
+    windows = int(_number(summary, "strain_rate_windows")) if math.isfinite(
+        _number(summary, "strain_rate_windows")) else 20
+    windows = max(windows, 20)
+    for e, col, name in ((ear - jitter, "tab:red", "axial"),
+                         (-elr - nu * jitter, "tab:blue", "lateral")):
+        ws, wr, we = _window_rates(tr[ok], e[ok], end, windows)
+        pos = wr > 0
         if pos.any():
-            c.loglog(rt[pos], rr[pos], color=col, lw=1.4, label=f"{name} strain rate")
+            mid = (ws[pos] + 0.5 * end / windows) / 3600.0
+            c.errorbar(mid, wr[pos], yerr=we[pos], color=col, lw=1.2, marker="o", ms=3,
+                       capsize=2, label=f"{name} strain rate ({windows} windows)")
+    if c.get_legend_handles_labels()[0]:
+        c.set_yscale("log")
     for key, col in (("min_axial_strain_rate_per_s", "tab:red"),
                      ("min_lateral_strain_rate_per_s", "tab:blue")):
         v = _number(summary, key)
@@ -878,7 +919,7 @@ def plot_creep(run, summary, out_dir, written):
     v = _number(summary, "min_axial_strain_rate_per_s")
     c.set_title(f"strain rates (minimum axial {v:.3g} 1/s)" if math.isfinite(v)
                 else "strain rates")
-    c.set_xlabel("real time (s)")
+    c.set_xlabel("real time (h)")
     c.set_ylabel("strain rate (1/s)")
     if c.get_legend_handles_labels()[0]:
         c.legend(loc="best")

@@ -704,9 +704,12 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     const double modulus = r.strain_at_load_up > 0 ? target / r.strain_at_load_up : 0.0;
     const double poisson =
         r.strain_at_load_up > 0 ? -r.lateral_at_load_up / r.strain_at_load_up : 0.0;
+    // The curve starts at the end of the load-up (time 0), the last record before the hold.
     std::vector<double> t, axial, expansion;
     for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
-      if (r.series[c_phase][i] < 1) continue;
+      const bool start = i + 1 < r.series[c_phase].size() && r.series[c_phase][i] < 1 &&
+                         r.series[c_phase][i + 1] >= 1;
+      if (r.series[c_phase][i] < 1 && !start) continue;
       const double jitter =
           modulus > 0 ? (r.series[c_platen_stress][i] - target) / modulus : 0.0;
       t.push_back(r.series[c_real_time][i] - t0);

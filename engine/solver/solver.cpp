@@ -1579,6 +1579,18 @@ void Solver::save_state(StateBag& b) const {
   b.put("solver.duz", im.duz);
   b.put("solver.inverse_mass", im.inverse_mass);
   b.put("solver.grain_active", im.grain_active);
+  if (im.local_now) {
+    // The grains at rest keep the forces their zones and sub-contacts last gave their grid
+    // points; the next cycles gather them without computing them again.
+    b.put("solver.zone_fx", im.zone_fx);
+    b.put("solver.zone_fy", im.zone_fy);
+    b.put("solver.zone_fz", im.zone_fz);
+    b.put("solver.zone_applied", im.zone_applied);
+    b.put("solver.contact_fx", im.contact_fx);
+    b.put("solver.contact_fy", im.contact_fy);
+    b.put("solver.contact_fz", im.contact_fz);
+    b.put("solver.contact_magnitude", im.contact_magnitude);
+  }
   const LocalStats& st = im.local_stats;
   b.put("solver.local_stats",
         std::vector<double>{static_cast<double>(st.local_cycles),
@@ -1664,6 +1676,14 @@ void Solver::load_state(const StateBag& b) {
                            static_cast<model::ContactState>(fmode[i])});
   // The active set's runs, as the last measuring cycle left them.
   if (flags[3] != 0) {
+    b.get("solver.zone_fx", im.zone_fx, im.zone_fx.size());
+    b.get("solver.zone_fy", im.zone_fy, im.zone_fy.size());
+    b.get("solver.zone_fz", im.zone_fz, im.zone_fz.size());
+    b.get("solver.zone_applied", im.zone_applied, im.zone_applied.size());
+    b.get("solver.contact_fx", im.contact_fx, im.contact_fx.size());
+    b.get("solver.contact_fy", im.contact_fy, im.contact_fy.size());
+    b.get("solver.contact_fz", im.contact_fz, im.contact_fz.size());
+    b.get("solver.contact_magnitude", im.contact_magnitude, im.contact_magnitude.size());
     im.rebuild_runs();
   } else {
     im.local_now = false;
