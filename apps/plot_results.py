@@ -1035,7 +1035,7 @@ def plot_face(run, summary, out_dir, written):
         else:
             frames.append((name, label, cycle, value))
     frames = frames[:4]
-    ncol = max(len(frames), 2)
+    ncol = max(len(frames), 3)  # the second row: order, front in cycles, front in real time
     fig, axes = plt.subplots(2, ncol, figsize=(4.2 * ncol, 7.8), layout="constrained",
                              squeeze=False)
     tri = Triangulation(uv[:, 0], uv[:, 1], tris) if len(tris) else None
@@ -1058,14 +1058,16 @@ def plot_face(run, summary, out_dir, written):
                  label="shear stress on the face (MPa)" if shear
                  else "normal stress on the face (MPa, tension positive)")
     # Where and when the sub-contacts broke.
+    tf = _number(summary, "time_to_failure_s")
     cr = face["cracks"]
-    a, b = axes[1][0], axes[1][1]
-    for ax in axes[1][2:]:
+    a, b, g = axes[1][0], axes[1][1], axes[1][2]
+    for ax in axes[1][3:]:
         ax.axis("off")
     n = len(cr.get("cycle", []))
     if n == 0:
         _note(a, "no sub-contact broke")
         _note(b, "no sub-contact broke")
+        _note(g, "no sub-contact broke")
     else:
         cycle = cr["cycle"].astype(np.float64)
         pre = cycle == 0  # the pre-existing crack, of zero strength from the start
@@ -1116,6 +1118,23 @@ def plot_face(run, summary, out_dir, written):
             h2, l2 = b2.get_legend_handles_labels()
             b.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
         b.set_title("the crack front against mechanical cycles", fontsize=9)
+        # The front against real time (the paper's Fig. 9 reads it so): the broken share of the
+        # face when each sub-contact broke, and the real times of 10 % and 90 % of it.
+        rt = np.sort(cr["real_time"][~pre])
+        share = (pre.sum() + np.arange(1, len(rt) + 1)) / n
+        g.step(rt, share, where="post", color="k", lw=1.5, label="broken share of the face")
+        spread = ""
+        if len(rt):
+            k10 = min(max(int(math.ceil(0.1 * n)) - int(pre.sum()) - 1, 0), len(rt) - 1)
+            k90 = min(max(int(math.ceil(0.9 * n)) - int(pre.sum()) - 1, 0), len(rt) - 1)
+            for k, name in ((k10, "10 %"), (k90, "90 %")):
+                g.axvline(rt[k], color="0.5", lw=0.8, ls=":")
+            if math.isfinite(tf) and tf > 0:
+                spread = f": 10-90 % over {(rt[k90] - rt[k10]) / tf:.2f} t_f"
+        g.set_xlabel("real time (s)")
+        g.set_ylabel("broken share of the sub-contacts")
+        g.set_ylim(0, 1.05)
+        g.set_title("the crack front against real time" + spread, fontsize=9)
     tf = _number(summary, "time_to_failure_s")
     head = "the shared face"
     if summary.get("failed") and math.isfinite(tf):

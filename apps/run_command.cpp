@@ -362,21 +362,15 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("target_stress_MPa", r.target * 1e-6);
     summary.emplace_back("target_fraction_of_ucs",
                          or_null(scene.creep.ucs > 0, r.target / scene.creep.ucs));
-    summary.emplace_back("min_axial_strain_rate_per_s", or_null(r.axial.valid, r.axial.min_rate));
-    summary.emplace_back("min_axial_strain_rate_time_s",
-                         or_null(r.axial.valid, r.axial.min_rate_time));
-    summary.emplace_back("min_axial_strain_rate_error_per_s",
-                         or_null(r.axial.valid, r.axial.min_rate_error));
-    summary.emplace_back("initial_axial_strain_rate_per_s",
-                         or_null(r.axial.valid, r.axial.initial_rate));
-    summary.emplace_back("min_lateral_strain_rate_per_s",
-                         or_null(r.lateral.valid, r.lateral.min_rate));
-    summary.emplace_back("min_lateral_strain_rate_error_per_s",
-                         or_null(r.lateral.valid, r.lateral.min_rate_error));
-    summary.emplace_back("min_lateral_strain_rate_time_s",
-                         or_null(r.lateral.valid, r.lateral.min_rate_time));
-    summary.emplace_back("initial_lateral_strain_rate_per_s",
-                         or_null(r.lateral.valid, r.lateral.initial_rate));
+    for (const auto& [name, curve] :
+         {std::pair{"axial", &r.axial}, std::pair{"lateral", &r.lateral}}) {
+      const std::string key = std::string(name) + "_strain_rate";
+      summary.emplace_back("min_" + key + "_per_s", or_null(curve->valid, curve->min_rate));
+      summary.emplace_back("min_" + key + "_time_s", or_null(curve->valid, curve->min_rate_time));
+      summary.emplace_back("min_" + key + "_error_per_s",
+                           or_null(curve->valid, curve->min_rate_error));
+      summary.emplace_back("initial_" + key + "_per_s", or_null(curve->valid, curve->initial_rate));
+    }
     summary.emplace_back("strain_rate_windows", static_cast<std::int64_t>(r.axial.windows));
     summary.emplace_back("mean_axial_strain_rate_per_s", r.axial.mean_rate);
     summary.emplace_back("mean_lateral_strain_rate_per_s", r.lateral.mean_rate);

@@ -125,8 +125,9 @@ void validate(const CreepSpec& s, const model::Model& m) {
   check_value(d, !of_peak || s.ucs > 0, "corrosion.threshold_of", s.ucs, "pressure (Pa)",
               "protocol.ucs > 0", "a threshold of the peak strength needs the specimen's UCS");
   auto lowest = [&](double absolute, double largest) {
-    return absolute > 0 ? absolute : of_peak ? k.threshold_fraction * k.peak_strength
-                                             : k.threshold_fraction * largest;
+    return absolute > 0 ? absolute
+           : of_peak    ? k.threshold_fraction * k.peak_strength
+                        : k.threshold_fraction * largest;
   };
   const double s0t = lowest(k.threshold_tension, t_max), s0s = lowest(k.threshold_shear, c_max);
   const bool tension = k.law.b1_tension > 0 && s0t < t_max;
@@ -710,8 +711,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       const bool start = i + 1 < r.series[c_phase].size() && r.series[c_phase][i] < 1 &&
                          r.series[c_phase][i + 1] >= 1;
       if (r.series[c_phase][i] < 1 && !start) continue;
-      const double jitter =
-          modulus > 0 ? (r.series[c_platen_stress][i] - target) / modulus : 0.0;
+      const double jitter = modulus > 0 ? (r.series[c_platen_stress][i] - target) / modulus : 0.0;
       t.push_back(r.series[c_real_time][i] - t0);
       axial.push_back(r.series[c_axial][i] - jitter);
       expansion.push_back(-r.series[c_lateral][i] - poisson * jitter);

@@ -61,7 +61,7 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
   s0_shear_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     s0_tension_[i] = spec.threshold_tension > 0 ? spec.threshold_tension
-                     : of_peak ? peak
+                     : of_peak                  ? peak
                                : spec.threshold_fraction * m.contacts.tensile_strength0[i];
     s0_shear_[i] = spec.threshold_shear > 0 ? spec.threshold_shear
                    : of_peak                ? peak

@@ -1280,7 +1280,9 @@ void Solver::cycle(long n) {
   }
 }
 
-void Solver::set_cycle_hook(CycleHook hook) { impl_->hook = std::move(hook); }
+void Solver::set_cycle_hook(CycleHook hook) {
+  impl_->hook = std::move(hook);
+}
 
 void Solver::set_local(const LocalRelaxation& settings) {
   std::vector<Diagnostic> d;

@@ -263,9 +263,8 @@ TEST_CASE(
   TempDir scenes;
   const fs::path scene = scenes.path / "creep-coupled.toml";
   std::ofstream(scene) << text;
-  kill_and_resume(scene,
-                  {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"},
-                  400);
+  kill_and_resume(
+      scene, {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"}, 400);
 }
 
 TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for bit",

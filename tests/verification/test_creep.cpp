@@ -65,6 +65,17 @@ struct Pulled {
   }
 };
 
+/// The event integrator's time to failure of the cubes held at 0.6 T (exact up to the zoning).
+double event_time() {
+  Pulled p(1);
+  solver::Solver s(p.m, p.settings, p.conditions);
+  p.pull(s, 0.6);
+  const solver::Corrosion corrosion(p.m, {law});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::event;
+  return solver::Creep(s, p.m, corrosion, cs).step().dt;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -202,13 +213,8 @@ TEST_CASE("Adaptive creep capped per step converges on the event time as the cap
     REQUIRE_FALSE(s.failures().empty());
     return std::make_pair(s.failures().front().real_time, steps);
   };
-  Pulled p(1);
-  solver::Solver s(p.m, p.settings, p.conditions);
-  p.pull(s, 0.6);
-  const solver::Corrosion corrosion(p.m, {law});
-  solver::CreepSettings cs;
-  cs.integrator = solver::CreepIntegrator::event;
-  const double exact = solver::Creep(s, p.m, corrosion, cs).step().dt;
+  const double exact = event_time();
+  const double strength = Pulled(1).m.contacts.tensile_strength[0];
   double previous_error = HUGE_VAL;
   for (const double cap : {0.1, 0.03, 0.01}) {
     const auto [t, steps] = adaptive(cap);
@@ -218,7 +224,7 @@ TEST_CASE("Adaptive creep capped per step converges on the event time as the cap
     // Late by at most one step, and a step loses at most `cap` of the strength T.
     CHECK(error >= -1e-9);
     CHECK(t - exact <=
-          cap * p.strength / (law.b1_tension * std::exp(law.b2_tension * 0.6 * p.strength)) * 1.05);
+          cap * strength / (law.b1_tension * std::exp(law.b2_tension * 0.6 * strength)) * 1.05);
     CHECK(error <= previous_error);
     previous_error = error;
   }
@@ -271,13 +277,7 @@ TEST_CASE(
     "The coupled integrator fails the held cubes at (T - s) / v_D within one measuring "
     "interval, converging as max_step falls, bit-identical at 1 and 2 threads",
     "[verification][creep][fast]") {
-  Pulled p(1);
-  solver::Solver s(p.m, p.settings, p.conditions);
-  p.pull(s, 0.6);
-  const solver::Corrosion corrosion(p.m, {law});
-  solver::CreepSettings cs;
-  cs.integrator = solver::CreepIntegrator::event;
-  const double exact = solver::Creep(s, p.m, corrosion, cs).step().dt;
+  const double exact = event_time();
   double previous = HUGE_VAL;
   for (const double max_step : {100.0, 10.0, 1.0}) {
     const CoupledRun r = coupled(max_step);
@@ -296,9 +296,10 @@ TEST_CASE(
   CHECK(one.sn == two.sn);
 }
 
-TEST_CASE("The coupled integrator's dt shrinks while the model is out of balance and grows "
-          "while it is in balance, within its bounds",
-          "[verification][creep][fast]") {
+TEST_CASE(
+    "The coupled integrator's dt shrinks while the model is out of balance and grows "
+    "while it is in balance, within its bounds",
+    "[verification][creep][fast]") {
   Pulled p(1);
   solver::Solver s(p.m, p.settings, p.conditions);
   p.pull(s, 0.6);
@@ -411,8 +412,7 @@ TEST_CASE(
     "A row of bonds of rising strength under a constant force: the front advances over real "
     "time as the closed form says, then runs away, under the event and coupled integrators",
     "[verification][creep][slow]") {
-  for (const auto integrator :
-       {solver::CreepIntegrator::event, solver::CreepIntegrator::coupled}) {
+  for (const auto integrator : {solver::CreepIntegrator::event, solver::CreepIntegrator::coupled}) {
     Row row;
     const std::vector<double> expected = row.closed_form();
     solver::Settings settings;
@@ -420,8 +420,8 @@ TEST_CASE(
     NoOutput out;
     const protocols::CreepResult r =
         protocols::run_creep(row.m, nullptr, settings, row_spec(integrator), out);
-    INFO(solver::integrator_name(integrator) << ": " << r.stop_reason << " at "
-                                             << r.time_to_failure << " s");
+    INFO(solver::integrator_name(integrator)
+         << ": " << r.stop_reason << " at " << r.time_to_failure << " s");
     REQUIRE(r.failed);
     const double tf = (Row::t0 + row.gradient * test::cube_edge -
                        2 * std::sqrt(Row::stress * test::cube_edge * row.gradient)) /
@@ -459,8 +459,8 @@ TEST_CASE(
     // The front advances over real time: a third of the bonds or more fail before 0.9 t_f,
     // starting at (T0 - F / A) / B1.
     CHECK(stable * 3 >= c.size());
-    const double earliest = *std::min_element(c.failure_real_time.begin(),
-                                              c.failure_real_time.end());
+    const double earliest =
+        *std::min_element(c.failure_real_time.begin(), c.failure_real_time.end());
     CHECK(earliest == Approx(first).epsilon(0.03));
     CHECK(r.time_to_failure == Approx(discrete_tf).epsilon(0.05));
   }

@@ -59,6 +59,15 @@ SmallCreep& small_creep() {
   return s;
 }
 
+/// The small specimen's creep spec at 95 % with the paper's constants (B1 = 1.8e-3 MPa/s,
+/// B2 = 3.5e-8 1/Pa in both modes).
+protocols::CreepSpec paper_constants_at_95(const SmallCreep& s) {
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.stress_fraction = 0.95;
+  spec.corrosion.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};
+  return spec;
+}
+
 }  // namespace
 
 TEST_CASE("A creep test loads to its target, holds it and fails later at a higher stress",
@@ -161,9 +170,7 @@ TEST_CASE(
     "one does once its ratio threshold is tight, bit-identical at 1 and 2 threads",
     "[creep]") {
   SmallCreep& s = small_creep();
-  protocols::CreepSpec spec = s.scene.creep;
-  spec.stress_fraction = 0.95;
-  spec.corrosion.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};
+  protocols::CreepSpec spec = paper_constants_at_95(s);
   Recorder event_rec;
   const protocols::CreepResult event = s.run(spec, event_rec);
   REQUIRE(event.failed);
@@ -201,16 +208,13 @@ TEST_CASE(
     "the specimen holds longer than with 0.4 of each boundary's own strength",
     "[creep]") {
   SmallCreep& s = small_creep();
-  protocols::CreepSpec spec = s.scene.creep;
-  spec.stress_fraction = 0.95;
-  spec.corrosion.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};
+  protocols::CreepSpec spec = paper_constants_at_95(s);
   Recorder own_rec, peak_rec;
   const protocols::CreepResult own = s.run(spec, own_rec);
   spec.corrosion.threshold_of = solver::ThresholdOf::peak;
   const protocols::CreepResult peak = s.run(spec, peak_rec);
-  INFO("own strength: " << own.stop_reason << " at " << own.time_to_failure
-                        << " s; peak: " << peak.stop_reason << " at " << peak.time_to_failure
-                        << " s");
+  INFO("own strength: " << own.stop_reason << " at " << own.time_to_failure << " s; peak: "
+                        << peak.stop_reason << " at " << peak.time_to_failure << " s");
   REQUIRE(own.failed);
   // s0 = 0.4 x 71 MPa = 28 MPa is above every tensile strength: only shear corrodes, and only
   // where the shear above friction exceeds 28 MPa (measured: 1,927 s against 216 s).
