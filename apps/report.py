@@ -441,15 +441,25 @@ class Report:
             ra, rl = num(s, "min_axial_strain_rate_per_s"), num(s, "min_lateral_strain_rate_per_s")
             ca = factor_verdict(ra / rate_a, RATE_FACTOR) if s else "none"
             cl = factor_verdict(abs(rl) / rate_l, RATE_FACTOR) if s else "none"
+            # The failure pattern (the cracks after the load-up): a localisation index of 1 is an
+            # even spread; the paper saw "a macroscopic shear fracture" (a steep band).
+            li = num(s, "localisation_index")
+            la = num(s, "localisation_band_angle_to_axis_deg")
+            lp = num(s, "localisation_planarity")
+            pattern = (f"index {li:.2f}, band {la:.0f}&deg; to the axis, planarity {lp:.2f}"
+                       if math.isfinite(li) else "&ndash;")
             rows.append(
                 f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
                 f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
                 f"<td class='{cls}'>{ours_tf}</td><td class='{cls}'>{ratio}</td>"
                 f"<td>{fmt(rate_a)}</td><td class='{ca}'>{fmt(ra)}</td>"
-                f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}</td></tr>")
+                f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}</td>"
+                f"<td>{pattern}</td></tr>")
         return ("<table><tr><th rowspan=2>level</th><th colspan=2>creep stress (MPa)</th>"
                 "<th colspan=4>time to failure (s)</th><th colspan=2>min axial rate (1/s)</th>"
-                "<th colspan=2>min lateral rate (1/s)</th></tr><tr><th>paper</th><th>ours</th>"
+                "<th colspan=2>min lateral rate (1/s)</th>"
+                "<th rowspan=2>failure pattern (cracks of the hold; the paper: a macroscopic "
+                "shear fracture)</th></tr><tr><th>paper</th><th>ours</th>"
                 "<th>lab</th><th>paper's model</th><th>ours</th><th>ours / lab</th>"
                 "<th>paper's model</th><th>ours</th><th>paper's model</th><th>ours</th></tr>"
                 + "".join(rows) + "</table>")

@@ -380,6 +380,12 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                          std::string(std::array{"compression", "tension",
                                                 "shear"}[static_cast<int>(scene.creep.loading)]));
     summary.emplace_back("precracked_sub_contacts", static_cast<std::int64_t>(r.precracked));
+    // The failure pattern: how localised the cracks after the load-up are (null for too few).
+    const monitor::Localisation& l = r.localisation;
+    summary.emplace_back("localisation_cracks", static_cast<std::int64_t>(l.cracks));
+    summary.emplace_back("localisation_index", or_null(l.valid, l.index));
+    summary.emplace_back("localisation_band_angle_to_axis_deg", or_null(l.valid, l.angle_to_axis));
+    summary.emplace_back("localisation_planarity", or_null(l.valid, l.planarity));
     summary.emplace_back("load_peak_MPa", r.load_peak * 1e-6);
     summary.emplace_back("failed_in_load_up", r.failed_in_load_up);
     summary.emplace_back("strain_at_load_up", r.strain_at_load_up);

@@ -430,16 +430,19 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     servo.use_traction(m, std::move(points), std::move(weights));
   }
 
+  // Where cracks can form, on the intact model, for the localisation of the hold's cracks.
+  const std::vector<monitor::Point> sites =
+      compression ? monitor::crack_sites(m) : std::vector<monitor::Point>{};
   CreepResult r;
   r.target = target;
   r.series.assign(c_count, {});
   if (spec.precrack_width > 0 && !resume) {
     // The notch: broken before anything moves, the first entries of the crack catalogue.
-    const std::vector<monitor::Point> sites = monitor::crack_sites(m);
+    const std::vector<monitor::Point> centres = monitor::crack_sites(m);
     const double x_min = *std::min_element(m.points.x0.begin(), m.points.x0.end());
-    for (std::size_t i = 0; i < sites.size(); ++i) {
+    for (std::size_t i = 0; i < centres.size(); ++i) {
       if (m.contacts.state[i] != model::ContactState::intact) continue;
-      if (sites[i][0] - x_min <= spec.precrack_width) {
+      if (centres[i][0] - x_min <= spec.precrack_width) {
         solver.break_sub_contact(static_cast<std::uint32_t>(i),
                                  model::ContactState::broken_tension);
         ++r.precracked;
@@ -698,6 +701,14 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
   r.real_time = solver.real_time();
   r.cracks_tensile = catalogue.tensile();
   r.cracks_shear = catalogue.shear();
+  if (compression) {
+    // The cracks after the load-up (the catalogue is in order of failure).
+    std::vector<monitor::Point> hold;
+    for (std::size_t i = r.cracks_at_load_up; i < catalogue.size(); ++i)
+      hold.push_back(catalogue.cracks()[i].position);
+    r.localisation =
+        monitor::localisation(hold, sites, 2.0 * monitor::equivalent_grain_diameter(m));
+  }
   {
     // The creep curves from the end of the load-up, the servo's jitter taken out: a platen
     // stress off the target by d sigma adds d sigma / E to the axial strain and nu d sigma / E to

@@ -43,6 +43,7 @@
 #include "engine/model/model.hpp"
 #include "engine/monitor/derived.hpp"
 #include "engine/monitor/gauges.hpp"
+#include "engine/monitor/localisation.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/solver/corrosion.hpp"
 #include "engine/solver/creep.hpp"
@@ -125,6 +126,10 @@ struct CreepResult {
   double hold_work = 0;
   double largest_active_fraction = 0;  ///< the largest active set of any step / all zones
   double real_time = 0;                ///< the clock at the end (s)
+  /// How localised the cracks of the hold and the failure are (compression only; bands two
+  /// grain diameters wide, as the UCS's after its peak): the paper's "macroscopic shear fracture"
+  /// against a spread of cracks (monitor/localisation.hpp).
+  monitor::Localisation localisation;
   monitor::CreepCurve axial;           ///< the axial creep curve (from the end of the load-up)
   monitor::CreepCurve lateral;         ///< the lateral one (expansion counted positive)
   /// "failure: <why>", "failure during the load-up", "load-up did not settle", "time limit",

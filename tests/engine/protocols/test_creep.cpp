@@ -179,6 +179,12 @@ TEST_CASE(
   const protocols::CreepResult a = s.run(spec, one, 1);
   const protocols::CreepResult b = s.run(spec, two, 2);
   REQUIRE(a.failed);
+  // The failure pattern of the hold's cracks (a spread on this 150-grain specimen, measured
+  // index 1.04 at 80 %, where a fracture zone scores 2 or more).
+  REQUIRE(a.localisation.valid);
+  CHECK(a.localisation.cracks > 20);
+  CHECK(a.localisation.index > 0.5);
+  CHECK(a.localisation.index == b.localisation.index);
   CHECK(a.time_to_failure == b.time_to_failure);
   CHECK(a.cycles == b.cycles);
   REQUIRE(one.rows.size() == two.rows.size());
