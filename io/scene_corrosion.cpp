@@ -193,6 +193,13 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   reader.read_quantity(t, path, "threshold_shear", threshold, k.threshold_shear);
   if (const auto i = reader.read_choice(t, path, "threshold_of", {"sub_contact", "peak"}))
     k.threshold_of = *i == 0 ? solver::ThresholdOf::sub_contact : solver::ThresholdOf::peak;
+  // [protocol] is read first: the peak strength is its ucs.
+  if (const toml::node* node = t.get("threshold_of");
+      node && k.threshold_of == solver::ThresholdOf::peak && !(scene.creep.ucs > 0)) {
+    reader.report({&node->source(), "corrosion.threshold_of", reader.written(*node), "",
+                   "\"sub_contact\", or \"peak\" with protocol.ucs",
+                   "a threshold of the peak strength needs the specimen's UCS (protocol.ucs)"});
+  }
   if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event", "coupled"}))
     s.integrator = std::array{solver::CreepIntegrator::adaptive, solver::CreepIntegrator::event,
                               solver::CreepIntegrator::coupled}[*i];

@@ -1019,6 +1019,10 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(problem_of("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nthreshold_of = "
                    "\"ucs\"\n")
             .key == "corrosion.threshold_of");
+  // The peak strength is protocol.ucs: refused without it, before any run.
+  CHECK(problem_of("[protocol]\nkind = \"creep\"\nstress = \"40 MPa\"\n[corrosion]\nthreshold_of = "
+                   "\"peak\"\n")
+            .key == "corrosion.threshold_of");
   CHECK(d.creep.corrosion.threshold_of == gbm::solver::ThresholdOf::sub_contact);
   CHECK(d.creep.integrator.local);
   CHECK(d.creep.integrator.sweep_cycles == 20);
