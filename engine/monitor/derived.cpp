@@ -147,9 +147,18 @@ CreepCurve creep_curve(std::span<const double> time, std::span<const double> str
   }
   const std::vector<double>& w = c.window_rate;
   c.windows = w.size();
-  std::size_t at = w.size();
-  for (std::size_t k = 0; k < w.size(); ++k)
-    if (w[k] > 0 && (at == w.size() || w[k] < w[at])) at = k;
+  // The minimum over the windows whose rate stands clear of its error (rate > 2 errors); over
+  // every positive one when none does.
+  const auto smallest = [&](bool significant) {
+    std::size_t at = w.size();
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      if (!(w[k] > 0) || (significant && !(w[k] > 2 * c.window_error[k]))) continue;
+      if (at == w.size() || w[k] < w[at]) at = k;
+    }
+    return at;
+  };
+  std::size_t at = smallest(true);
+  if (at == w.size()) at = smallest(false);
   if (at == w.size()) return c;
   c.valid = true;
   c.min_rate = w[at];

@@ -41,8 +41,9 @@ CompressionProperties compression_properties(std::span<const double> stress,
 ///   count. A rate of fixed-length windows does not fall as the noise of a long curve is averaged
 ///   over longer windows, as one over windows in log time does; the caller takes the servo's
 ///   jitter out of the strain first (the protocol subtracts (sigma - sigma_target) / E);
-/// - the minimum positive rate of those windows, with its error and the start of its window, and
-///   the rate of the first window (the start of the hold);
+/// - the minimum positive rate of those windows whose rate exceeds twice its error (of every
+///   positive one when none does), with its error and the start of its window, and the rate of
+///   the first window (the start of the hold);
 /// - the phases: primary (decelerating) creep ends at the start of the first window whose rate is
 ///   within `band` x the minimum; tertiary (accelerating) creep starts at the end of the last
 ///   window past the minimum whose rate is still within it. Secondary creep lies between.

@@ -130,3 +130,24 @@ TEST_CASE("A creep curve's rates over fixed windows are not fooled by jitter in 
   // The first window's rate, the start of the hold.
   CHECK(c.initial_rate == Approx(r).epsilon(0.15));
 }
+
+TEST_CASE("A creep curve's minimum rate passes over windows whose rate is within its error",
+          "[monitor][fast]") {
+  // A steady rate r with one window of large scatter whose slope happens to be small: the
+  // minimum is taken over the windows that stand clear of their errors.
+  const double r = 1e-10, step = 100, end = 1e6;
+  std::vector<double> t, e;
+  for (double x = 0; x <= end; x += step) {
+    t.push_back(x);
+    double v = 3e-3 + r * x;
+    // Window 5 (2.5e5 to 3e5 s): noise of 100 times the rate's rise over a record interval, and
+    // a flat trend there.
+    if (x > 2.5e5 && x < 3e5)
+      v = 3e-3 + r * 2.5e5 + (static_cast<long>(x / step) % 2 ? 1 : -1) * 1e-6;
+    e.push_back(v);
+  }
+  const monitor::CreepCurve c = monitor::creep_curve(t, e, end);
+  REQUIRE(c.valid);
+  CHECK(c.min_rate == Approx(r).epsilon(0.2));
+  CHECK(c.min_rate > 2 * c.min_rate_error);
+}
