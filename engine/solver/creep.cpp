@@ -166,9 +166,13 @@ CreepStep Creep::coupled_step(std::size_t before) {
       solver_.set_local(local);
     }
   });
+  // The hook refers to this frame: removed on every way out, a SolverError's included.
+  struct Unhook {
+    Solver& solver;
+    ~Unhook() { solver.set_cycle_hook({}); }
+  } unhook{solver_};
   const SolveResult r = relaxation_ ? relaxation_(0.0, settings_.step_cycles)
                                     : solver_.solve(0.0, settings_.step_cycles);
-  solver_.set_cycle_hook({});
   const LocalStats after = solver_.local_stats();
   s.zone_cycles = after.zone_cycles - before_stats.zone_cycles;
   s.largest_active_zones = std::max(largest, after.largest_active_zones);
