@@ -441,6 +441,12 @@ class Report:
             ra, rl = num(s, "min_axial_strain_rate_per_s"), num(s, "min_lateral_strain_rate_per_s")
             ca = factor_verdict(ra / rate_a, RATE_FACTOR) if s else "none"
             cl = factor_verdict(abs(rl) / rate_l, RATE_FACTOR) if s else "none"
+            # Each minimum with its standard error (monitor::creep_curve).
+            ea = num(s, "min_axial_strain_rate_error_per_s")
+            el = num(s, "min_lateral_strain_rate_error_per_s")
+
+            def pm(e):
+                return f" &plusmn; {fmt(e)}" if math.isfinite(e) and e > 0 else ""
             # The failure pattern (the cracks after the load-up): a localisation index of 1 is an
             # even spread; the paper saw "a macroscopic shear fracture" (a steep band).
             li = num(s, "localisation_index")
@@ -452,8 +458,8 @@ class Report:
                 f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
                 f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
                 f"<td class='{cls}'>{ours_tf}</td><td class='{cls}'>{ratio}</td>"
-                f"<td>{fmt(rate_a)}</td><td class='{ca}'>{fmt(ra)}</td>"
-                f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}</td>"
+                f"<td>{fmt(rate_a)}</td><td class='{ca}'>{fmt(ra)}{pm(ea)}</td>"
+                f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}{pm(el)}</td>"
                 f"<td>{pattern}</td></tr>")
         return ("<table><tr><th rowspan=2>level</th><th colspan=2>creep stress (MPa)</th>"
                 "<th colspan=4>time to failure (s)</th><th colspan=2>min axial rate (1/s)</th>"
