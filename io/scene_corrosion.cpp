@@ -39,32 +39,27 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   constexpr std::string_view path = "protocol";
   protocols::CreepSpec& c = scene.creep;
   reader.check_keys(t, path,
-                    {"kind",
-                     "loading",
-                     "boundary",
-                     "precrack_width",
-                     "stress",
-                     "stress_fraction",
-                     "ucs",
-                     "load_rate",
-                     "load_response",
-                     "hold_tolerance",
-                     "hold_deadband",
-                     "load_cycles",
-                     "record_interval",
-                     "fail_drop",
-                     "creep_strain_limit",
-                     "lateral_limit",
-                     "max_time",
-                     "max_steps",
-                     "max_cycles",
-                     "snapshot_times",
-                     "gauge_end_offset"});
+                    {"kind",           "loading",         "boundary",        "shear_normal",
+                     "precrack_width", "stress",          "stress_fraction", "ucs",
+                     "load_rate",      "load_response",   "hold_tolerance",  "hold_deadband",
+                     "load_cycles",    "record_interval", "fail_drop",       "creep_strain_limit",
+                     "lateral_limit",  "max_time",        "max_steps",       "max_cycles",
+                     "snapshot_times", "gauge_end_offset"});
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];
   if (const auto b = reader.read_choice(t, path, "boundary", {"platens", "traction"}))
     c.traction = *b == 1;
+  if (const auto n = reader.read_choice(t, path, "shear_normal", {"fixed", "free", "unloaded"}))
+    c.shear_normal = std::array{protocols::ShearNormal::fixed, protocols::ShearNormal::free,
+                                protocols::ShearNormal::unloaded}[*n];
+  if (const toml::node* node = t.get("shear_normal");
+      node && c.shear_normal != protocols::ShearNormal::fixed &&
+      (c.loading != protocols::CreepLoading::shear || c.traction)) {
+    reader.report({&node->source(), "protocol.shear_normal", reader.written(*node), "",
+                   "\"fixed\" unless loading = \"shear\" on platens",
+                   "only a shear platen can be left free along the normal"});
+  }
   reader.read_quantity(t, path, "precrack_width",
                        {dimensions::length, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1 m"},
                        c.precrack_width);

@@ -88,6 +88,10 @@ void validate(const CreepSpec& s, const model::Model& m) {
               "\"platens\" for compression",
               "a traction boundary loads the two-block tests (tension or shear); the uniaxial "
               "test is loaded by its platens");
+  check_value(
+      d, s.shear_normal == ShearNormal::fixed || (s.loading == CreepLoading::shear && !s.traction),
+      "protocol.shear_normal", 1, "", "\"fixed\" unless loading = \"shear\" on platens",
+      "only a shear platen can be left free along the normal");
   check_value(d, s.hold_deadband >= 0 && s.hold_deadband < s.hold_tolerance,
               "protocol.hold_deadband", s.hold_deadband, "dimensionless",
               ">= 0 and < hold_tolerance",
@@ -296,6 +300,14 @@ class Servo {
       return;
     }
     const double response = spec_.load_response * solver_.time_step();
+    if (spec_.loading == CreepLoading::shear && spec_.shear_normal == ShearNormal::unloaded) {
+      // The top platen follows the face's opening or closing so that its normal force is zero:
+      // a compressive reaction (negative) lifts it.
+      const double normal = solver_.boundary_force(geometry::Boundary::top).z() / g_.area;
+      const double lift =
+          std::clamp(-normal / (modulus_ * response), -spec_.load_rate, spec_.load_rate);
+      solver_.set_velocity(geometry::Boundary::top, 2, lift * g_.height);
+    }
     const double rate = std::abs(error()) <= deadband_
                             ? 0.0
                             : std::clamp((target_ - stress()) / (modulus_ * response),
@@ -417,7 +429,10 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     if (spec.loading == CreepLoading::shear) {
       for (const Boundary b : {Boundary::top, Boundary::bottom}) {
         conditions.push_back({b, 1, Drive::fixed, 0.0});
-        conditions.push_back({b, 2, Drive::fixed, 0.0});
+        if (b == Boundary::bottom || spec.shear_normal == ShearNormal::fixed)
+          conditions.push_back({b, 2, Drive::fixed, 0.0});
+        else if (spec.shear_normal == ShearNormal::unloaded)
+          conditions.push_back({b, 2, Drive::velocity, 0.0});
       }
     }
   }

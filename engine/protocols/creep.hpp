@@ -55,6 +55,9 @@ namespace gbm::protocols {
 /// along z, or shear along x with z and y held (the paper's two-block tests, Figs. 7-9).
 enum class CreepLoading { compression, tension, shear };
 
+/// How the shear test's top platen moves along the face's normal (CreepSpec::shear_normal).
+enum class ShearNormal { fixed, free, unloaded };
+
 struct CreepSpec {
   CreepLoading loading = CreepLoading::compression;
   /// A notch before the load-up: every intact sub-contact whose centre lies within this distance
@@ -66,6 +69,12 @@ struct CreepSpec {
   /// the target and the hold keeps constant, instead of by a rigid platen under the servo. The
   /// blocks can then bend: a notched face opens at the notch, and a shear load makes a couple.
   bool traction = false;
+  /// Shear on rigid platens only, the top platen along z (the normal of the bonded face): held
+  /// (`fixed`, the default), each of its grid points free (`free`: the top block may open, close
+  /// and tilt), or moved as one rigid platen so that its normal force stays zero (`unloaded`: a
+  /// servo on the normal reaction, as a direct-shear box with no normal load). The platens move
+  /// as one along x and are held along y in every case.
+  ShearNormal shear_normal = ShearNormal::fixed;
   /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
   /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.
   double stress = 0.0;

@@ -1019,6 +1019,14 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(problem_of("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nthreshold_of = "
                    "\"ucs\"\n")
             .key == "corrosion.threshold_of");
+  // The shear platen's normal: a choice, for a shear test on platens only.
+  CHECK(parse_scene("[protocol]\nkind = \"creep\"\nloading = \"shear\"\nstress = \"4 MPa\"\n"
+                    "shear_normal = \"unloaded\"\n",
+                    "n.toml")
+            .creep.shear_normal == gbm::protocols::ShearNormal::unloaded);
+  CHECK(problem_of("[protocol]\nkind = \"creep\"\nloading = \"tension\"\nstress = \"4 MPa\"\n"
+                   "shear_normal = \"free\"\n")
+            .key == "protocol.shear_normal");
   // The peak strength is protocol.ucs: refused without it, before any run.
   CHECK(problem_of("[protocol]\nkind = \"creep\"\nstress = \"40 MPa\"\n[corrosion]\nthreshold_of = "
                    "\"peak\"\n")

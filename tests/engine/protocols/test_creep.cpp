@@ -423,3 +423,35 @@ TEST_CASE("On a traction boundary the blocks hold a constant load and fail by co
   CHECK(strength.load_peak < 0.9 * 7.6e6);
   CHECK(strength.load_peak > 0.3 * 7.6e6);
 }
+
+TEST_CASE(
+    "In shear, a top platen held along the normal, one free and one unloaded by its servo give "
+    "the two blocks different strengths",
+    "[creep][slow]") {
+  TwoBlock& s = two_block();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.loading = protocols::CreepLoading::shear;
+  spec.precrack_width = 0;
+  spec.stress = 60e6;  // above the strength: the load-up breaks the blocks
+  spec.corrosion.law = {};
+  spec.corrosion.threshold_tension = 0;
+  std::vector<double> peak;
+  for (const auto normal : {protocols::ShearNormal::fixed, protocols::ShearNormal::unloaded,
+                            protocols::ShearNormal::free}) {
+    spec.shear_normal = normal;
+    const protocols::CreepResult r = s.run(spec);
+    INFO("shear_normal " << static_cast<int>(normal) << ": " << r.stop_reason << ", peak "
+                         << r.load_peak);
+    CHECK(r.failed_in_load_up);
+    peak.push_back(r.load_peak);
+  }
+  // Measured on the refined scene (289 sub-contacts): 21.8 MPa held or unloaded (the face fails
+  // in shear either way: the platen's normal force is not what holds it), 1.42 MPa free (the top
+  // block tilts and the face opens in tension from one edge).
+  CHECK(peak[1] == Approx(peak[0]).epsilon(0.1));
+  CHECK(peak[2] < 0.2 * peak[0]);
+  // Only a shear test on platens takes the option.
+  spec.loading = protocols::CreepLoading::tension;
+  spec.shear_normal = protocols::ShearNormal::unloaded;
+  CHECK_THROWS_AS(s.run(spec), InputError);
+}
