@@ -844,8 +844,11 @@ def plot_creep(run, summary, out_dir, written):
     a.set_xlabel("real time (h)")
     a.set_ylabel(f"strain since the load-up ({unit}, compression positive)")
     if failed and len(da) > 2:
-        # The failing step runs away; the scale is that of the creep before it.
-        before = np.concatenate([da[:-1], dl[:-1], dv[:-1]]) * k
+        # The failing step runs away (over several short steps under the coupled integrator);
+        # the scale is that of the creep before the last 2 % of the time to failure.
+        keep = t < 0.98 * end
+        keep = keep if keep.sum() >= 2 else np.arange(len(da)) < len(da) - 1
+        before = np.concatenate([da[keep], dl[keep], dv[keep]]) * k
         lo, hi = float(np.nanmin(before)), float(np.nanmax(before))
         pad = 0.15 * (hi - lo) if hi > lo else 1.0
         a.set_ylim(lo - pad, hi + pad)
