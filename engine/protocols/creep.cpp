@@ -114,37 +114,8 @@ void validate(const CreepSpec& s, const model::Model& m) {
   for (const double t : s.snapshot_times)
     check_value(d, t >= 0 && std::isfinite(t), "protocol.snapshot_times", t, "time (s)", ">= 0",
                 "snapshots are taken at real times of the hold");
-  // A threshold at or above every strength keeps its mode from corroding (the reading of s0 as a
-  // fraction of the peak strength leaves the tensile mode idle, for one); only a spec in which no
-  // mode can corrode at all is refused.
-  const auto& c = m.contacts;
-  double t_max = 0, c_max = 0;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    if (c.state[i] != model::ContactState::intact) continue;
-    t_max = std::max(t_max, c.tensile_strength0[i]);
-    c_max = std::max(c_max, c.cohesion0[i]);
-  }
-  const solver::CorrosionSpec k = corrosion_spec(s);
-  const bool of_peak = k.threshold_of == solver::ThresholdOf::peak;
-  check_value(d, !of_peak || s.ucs > 0, "corrosion.threshold_of", s.ucs, "pressure (Pa)",
-              "protocol.ucs > 0", "a threshold of the peak strength needs the specimen's UCS");
-  auto lowest = [&](double absolute, double largest) {
-    return absolute > 0 ? absolute
-           : of_peak    ? k.threshold_fraction * k.peak_strength
-                        : k.threshold_fraction * largest;
-  };
-  const double s0t = lowest(k.threshold_tension, t_max), s0s = lowest(k.threshold_shear, c_max);
-  const bool tension = k.law.b1_tension > 0 && s0t < t_max;
-  const bool shear = k.law.b1_shear > 0 && s0s < c_max;
-  const bool rates = k.law.b1_tension > 0 || k.law.b1_shear > 0;
-  check_value(d, !rates || tension || shear || (of_peak && s.ucs <= 0),
-              k.threshold_tension > 0 ? "corrosion.threshold_tension"
-              : k.threshold_shear > 0 ? "corrosion.threshold_shear"
-                                      : "corrosion.threshold_fraction",
-              std::min(s0t, s0s), "pressure (Pa)",
-              "below the largest tensile strength (" + std::to_string(t_max) +
-                  " Pa) or cohesion (" + std::to_string(c_max) + " Pa)",
-              "a threshold above every strength in both modes: nothing can corrode");
+  // The thresholds against the strengths (a spec in which no mode can corrode is refused) are
+  // checked by solver::Corrosion, which fixes them, before any cycling.
   if (!d.empty()) throw InputError(std::move(d));
 }
 

@@ -4,6 +4,7 @@
 
 #include "engine/solver/corrosion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -67,6 +68,35 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
                    : of_peak                ? peak
                                             : spec.threshold_fraction * m.contacts.cohesion0[i];
   }
+  // A threshold at or above every strength keeps its mode idle (0.4 of the peak strength leaves
+  // the tensile mode idle, for one); a spec with rates in which no mode can ever corrode is
+  // refused.
+  const auto& c = m.contacts;
+  bool can_corrode = false;
+  double t_max = 0, c_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (c.state[i] != model::ContactState::intact) continue;
+    t_max = std::max(t_max, c.tensile_strength0[i]);
+    c_max = std::max(c_max, c.cohesion0[i]);
+    can_corrode = can_corrode || (l.b1_tension > 0 && s0_tension_[i] < c.tensile_strength0[i]) ||
+                  (l.b1_shear > 0 && s0_shear_[i] < c.cohesion0[i]);
+  }
+  const bool rates = l.b1_tension > 0 || l.b1_shear > 0;
+  check_setting(d, !rates || n == 0 || can_corrode,
+                spec.threshold_tension > 0 ? "corrosion.threshold_tension"
+                : spec.threshold_shear > 0 ? "corrosion.threshold_shear"
+                : of_peak                  ? "corrosion.threshold_of"
+                                           : "corrosion.threshold_fraction",
+                spec.threshold_tension > 0 ? spec.threshold_tension
+                : spec.threshold_shear > 0 ? spec.threshold_shear
+                : of_peak                  ? peak
+                                           : spec.threshold_fraction,
+                spec.threshold_tension > 0 || spec.threshold_shear > 0 || of_peak ? "pressure (Pa)"
+                                                                                  : "dimensionless",
+                "below the largest tensile strength (" + std::to_string(t_max) +
+                    " Pa) or cohesion (" + std::to_string(c_max) + " Pa)",
+                "a threshold above every strength in both modes: nothing can corrode");
+  if (!d.empty()) throw InputError(std::move(d));
 }
 
 kernels::ReactionStress Corrosion::reaction(const model::Model& m, std::size_t i) {
