@@ -819,9 +819,18 @@ def plot_creep(run, summary, out_dir, written):
     hold = phase >= 1
     fig, axes = plt.subplots(2, 2, figsize=(12, 8.5), layout="constrained")
     (a, b), (c, d) = axes
-    if not hold.any():
-        for ax in axes.flat:
-            _note(ax, "no creep step recorded")
+    if not hold.any() or hold.sum() < 2:
+        # One step has no curve: the event integrator's single step of a face that fails at once.
+        why = ("no creep step recorded" if not hold.any() else
+               "one creep step: the specimen failed within it,\nso there is no creep curve"
+               + (" (face.png shows the front)" if summary.get("loading") in ("tension", "shear")
+                  else ""))
+        _note(axes.flat[0], why)
+        for ax in list(axes.flat)[1:]:
+            ax.axis("off")
+        tf = _number(summary, "time_to_failure_s")
+        fig.suptitle(_title(run, "creep") + (f": failed after {tf:.4g} s" if math.isfinite(tf)
+                                             else ""))
         _save(fig, out_dir, "creep.png", written)
         return
     t0 = run.col("real_time")[hold][0] - run.col("dt")[hold][0]
