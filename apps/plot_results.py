@@ -817,22 +817,23 @@ def plot_creep(run, summary, out_dir, written):
     """Strains, damage, strain rates and cracks against real time (the paper's Figs. 10-11)."""
     phase = run.col("phase")
     hold = phase >= 1
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5), layout="constrained")
-    (a, b), (c, d) = axes
     if not hold.any() or hold.sum() < 2:
         # One step has no curve: the event integrator's single step of a face that fails at once.
+        # One small panel with the reason and no axes, so that it does not read as empty plots.
         why = ("no creep step recorded" if not hold.any() else
                "one creep step: the specimen failed within it,\nso there is no creep curve"
-               + (" (face.png shows the front)" if summary.get("loading") in ("tension", "shear")
+               + ("\n(face.png shows the front)" if summary.get("loading") in ("tension", "shear")
                   else ""))
-        _note(axes.flat[0], why)
-        for ax in list(axes.flat)[1:]:
-            ax.axis("off")
+        fig, ax = plt.subplots(figsize=(6, 2.2), layout="constrained")
+        _note(ax, why)
+        ax.axis("off")
         tf = _number(summary, "time_to_failure_s")
         fig.suptitle(_title(run, "creep") + (f": failed after {tf:.4g} s" if math.isfinite(tf)
                                              else ""))
         _save(fig, out_dir, "creep.png", written)
         return
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5), layout="constrained")
+    (a, b), (c, d) = axes
     t0 = run.col("real_time")[hold][0] - run.col("dt")[hold][0]
     t = run.col("real_time")[hold] - t0
     hours = t / 3600.0

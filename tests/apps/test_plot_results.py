@@ -40,6 +40,15 @@ BRAZILIAN_COLUMNS = [
     ("tensile_stress", "Pa"), ("cracks_tensile", ""), ("cracks_shear", ""), ("max_ratio", ""),
 ]
 
+CREEP_COLUMNS = [
+    ("phase", ""), ("step", ""), ("cycle", ""), ("time", "s"), ("real_time", "s"), ("dt", "s"),
+    ("axial_strain", ""), ("lateral_strain", ""), ("volumetric_strain", ""),
+    ("axial_stress", "Pa"), ("platen_stress", "Pa"), ("platen_strain", ""),
+    ("broken_fraction", ""), ("cracks_tensile", ""), ("cracks_shear", ""),
+    ("axial_strain_rate", "1/s"), ("lateral_strain_rate", "1/s"), ("max_ratio", ""),
+    ("step_cycles", ""), ("forced", ""), ("step_work", ""), ("active_fraction", ""),
+]
+
 SCENE = """# synthetic scene for tests
 [scene]
 name = "{name}"
@@ -120,6 +129,40 @@ def cylinder_points(rng, n, radius, height, axis=2, centre=(0.0, 0.0, 0.0)):
     p = np.zeros((n, 3))
     p[:, others[0]], p[:, others[1]], p[:, axis] = a, b, h
     return p + np.asarray(centre)
+
+
+def creep_run(rng, steps, load=20, tf=2.0e5):
+    """A creep record: a load-up to 40 MPa, then `steps` event steps of a decelerating, then
+    accelerating strain (primary, secondary, tertiary) up to failure at tf."""
+    n = load + steps
+    phase = np.concatenate([np.zeros(load), np.ones(steps)])
+    t_hold = tf * (1 - (1 - np.linspace(0, 1, steps + 1)[1:]) ** 1.5) if steps else np.zeros(0)
+    real = np.concatenate([np.zeros(load), t_hold])
+    dt = np.concatenate([np.zeros(load), np.diff(np.concatenate([[0.0], t_hold]))])
+    e0 = 3.4e-3
+    x = t_hold / tf
+    creep = 1.5e-5 * (1 - np.exp(-x / 0.05)) + 2e-5 * x + 4e-5 * x ** 12
+    ea = np.concatenate([np.linspace(0.0, e0, load), e0 + creep])
+    el = -0.26 * ea - np.concatenate([np.zeros(load), 2.5 * creep])
+    stress = np.concatenate([np.linspace(0.0, 40e6, load), np.full(steps, 40e6)])
+    cracks = np.concatenate([np.linspace(0, 2e4, load), 2e4 + 1.5e4 * (creep / creep.max())
+                             if steps else np.zeros(0)])
+    series = {
+        "phase": phase, "step": np.concatenate([np.zeros(load), np.arange(1, steps + 1)]),
+        "cycle": np.arange(n) * 100.0, "time": np.arange(n) * 100.0, "real_time": real, "dt": dt,
+        "axial_strain": ea, "lateral_strain": el, "volumetric_strain": ea + 2 * el,
+        "axial_stress": stress * 0.997, "platen_stress": stress + rng.normal(0, 2e3, n),
+        "platen_strain": ea * 1.02, "broken_fraction": cracks / 1.5e5,
+        "cracks_tensile": np.floor(0.8 * cracks), "cracks_shear": np.floor(0.2 * cracks),
+        "axial_strain_rate": np.zeros(n), "lateral_strain_rate": np.zeros(n),
+        "max_ratio": np.full(n, 1e-4), "step_cycles": np.full(n, 100.0),
+        "forced": np.concatenate([np.zeros(load), np.ones(steps)]),
+        "step_work": np.full(n, 40.0), "active_fraction": np.full(n, 0.4),
+    }
+    summary = {"failed": True, "time_to_failure_s": tf, "target_stress_MPa": 40.0,
+               "strain_at_load_up": e0, "lateral_strain_at_load_up": -0.26 * e0,
+               "loading": "compression", "integrator": "event", "creep_steps": steps}
+    return series, summary
 
 
 def ucs_run(rng, n=300):
@@ -303,7 +346,25 @@ def main():
                       cracks=None, snapshots=None, scene="")
         check_pngs("interrupted", d, ucs_png, run_script(d))
 
-        # 4. a missing run folder, and a folder without results.h5: exit code 2
+        # 4. creep: a curve of 200 steps draws four panels; one step (a face that fails at once)
+        #    draws one note instead of empty axes
+        for label, steps, loading in (("creep", 200, "compression"), ("creep_one_step", 1,
+                                                                         "tension")):
+            d = os.path.join(root, label)
+            os.makedirs(d, exist_ok=True)
+            series, summary = creep_run(rng, steps)
+            summary["loading"] = loading
+            write_results(os.path.join(d, "results.h5"), "creep", CREEP_COLUMNS, series,
+                          snapshots=None, scene="")
+            with open(os.path.join(d, "summary.json"), "w", encoding="utf-8") as fh:
+                json.dump(summary, fh)
+            check_pngs(label, d, ["creep.png"], run_script(d))
+        # The one-step figure is one small panel, the curve's four large ones.
+        small = os.path.getsize(os.path.join(root, "creep_one_step", "creep.png"))
+        large = os.path.getsize(os.path.join(root, "creep", "creep.png"))
+        check(small < large / 2, f"creep one step: {small} bytes against the curve's {large}")
+
+        # 5. a missing run folder, and a folder without results.h5: exit code 2
         for label, path in (("missing folder", os.path.join(root, "does_not_exist")),
                             ("no results.h5", os.path.join(root, "empty"))):
             if label == "no results.h5":
@@ -312,7 +373,7 @@ def main():
             check(p.returncode == 2, f"{label}: exit code {p.returncode}, expected 2")
             check("results" in p.stderr, f"{label}: unclear message: {p.stderr.strip()!r}")
 
-        # 5. a wrong format attribute: exit code 2
+        # 6. a wrong format attribute: exit code 2
         d = os.path.join(root, "wrong_format")
         os.makedirs(d, exist_ok=True)
         write_results(os.path.join(d, "results.h5"), "ucs", UCS_COLUMNS, interrupted_run(),
