@@ -38,13 +38,13 @@ void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
 void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "protocol";
   protocols::CreepSpec& c = scene.creep;
-  reader.check_keys(t, path,
-                    {"kind",           "loading",         "boundary",        "shear_normal",
-                     "precrack_width", "stress",          "stress_fraction", "ucs",
-                     "load_rate",      "load_response",   "hold_tolerance",  "hold_deadband",
-                     "load_cycles",    "record_interval", "fail_drop",       "creep_strain_limit",
-                     "lateral_limit",  "max_time",        "max_steps",       "max_cycles",
-                     "snapshot_times", "gauge_end_offset"});
+  reader.check_keys(
+      t, path, {"kind",           "loading",          "boundary",          "shear_normal",
+                "precrack_width", "stress",           "stress_fraction",   "ucs",
+                "load_rate",      "load_response",    "hold_tolerance",    "hold_deadband",
+                "load_cycles",    "record_interval",  "fail_drop",         "creep_strain_limit",
+                "lateral_limit",  "max_time",         "max_steps",         "max_cycles",
+                "snapshot_times", "gauge_end_offset", "gauge_axial_pairs", "gauge_lateral_pairs"});
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];
@@ -115,11 +115,7 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   read_long(reader, t, path, "max_steps", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.max_steps);
   read_long(reader, t, path, "max_cycles", {1, 1'000'000'000'000, ">= 1 and <= 1e12"},
             c.max_cycles);
-  reader.read_quantity(t, path, "gauge_end_offset",
-                       {dimensions::length,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                        "> 0 and <= 1 m"},
-                       c.gauges.end_offset);
+  read_gauges(reader, t, path, c.gauges);
   reader.read_quantity_array(
       t, path, "snapshot_times",
       {dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s (real times)"},

@@ -59,6 +59,8 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                        "max_cycles",
                        "snapshots",
                        "gauge_end_offset",
+                       "gauge_axial_pairs",
+                       "gauge_lateral_pairs",
                        "post_peak",
                        "relax_ratio",
                        "relax_cycles",
@@ -172,11 +174,7 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   if (ucs) {
     apply(scene.ucs);
     check_adaptive(scene.ucs);
-    reader.read_quantity(t, path, "gauge_end_offset",
-                         {dimensions::length,
-                          {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                          "> 0 and <= 1 m"},
-                         scene.ucs.gauges.end_offset);
+    read_gauges(reader, t, path, scene.ucs.gauges);
     if (const auto post =
             reader.read_choice(t, path, "post_peak", {"continue", "relax", "lateral"})) {
       scene.ucs.post_peak =
@@ -213,6 +211,20 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                           "> 0 and <= 30 deg"},
                          scene.brazilian.contact_half_angle);
   }
+}
+
+void read_gauges(SceneReader& reader, const toml::table& t, std::string_view path,
+                 monitor::GaugeSpec& gauges) {
+  reader.read_quantity(t, path, "gauge_end_offset",
+                       {dimensions::length,
+                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
+                        "> 0 and <= 1 m"},
+                       gauges.end_offset);
+  std::int64_t pairs = 0;
+  if (reader.read_integer(t, path, "gauge_axial_pairs", {1, 64, ">= 1 and <= 64"}, pairs))
+    gauges.axial_pairs = static_cast<int>(pairs);
+  if (reader.read_integer(t, path, "gauge_lateral_pairs", {1, 64, ">= 1 and <= 64"}, pairs))
+    gauges.lateral_pairs = static_cast<int>(pairs);
 }
 
 }  // namespace gbm::io::detail

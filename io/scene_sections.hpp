@@ -47,6 +47,10 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene);
 
 /// [protocol]: the keys of the kind it names (UCS, Brazilian or creep).
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene);
+/// The gauge keys of [protocol] (UCS and creep): gauge_end_offset, gauge_axial_pairs,
+/// gauge_lateral_pairs.
+void read_gauges(SceneReader& reader, const toml::table& t, std::string_view path,
+                 monitor::GaugeSpec& gauges);
 
 // scene_corrosion.cpp
 

@@ -69,5 +69,5 @@ add_dependencies(gbm_tests gbm)
 catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
 
 # The plot script, on synthetic run folders (Debian's python3-matplotlib and python3-h5py).
-add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian and interrupted runs"
+add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian, creep and interrupted runs"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_plot_results.py)

@@ -6,7 +6,7 @@ Run from the repository root (needs Debian's Python with numpy, h5py and matplot
 
 Builds synthetic results.h5 files that follow the layout in io/results.hpp (a UCS run with a clear
 peak and growing cracks, a Brazilian run, a UCS run interrupted after 2 records with no cracks and
-no snapshots), runs the script on each and checks the PNG files it writes; checks that a missing
+no snapshots, a creep run of 200 steps and one of a single step), runs the script on each and checks the PNG files it writes; checks that a missing
 run folder and a wrong format give exit code 2. With --keep DIR the run folders (and their PNGs)
 are written under DIR and kept; otherwise a temporary folder is used and removed. Exits non-zero
 on failure.

@@ -972,7 +972,7 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   const Scene s = parse_scene(
       "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\nstress_fraction = 0.85\n"
       "load_rate = \"2e-7 1/s\"\nhold_tolerance = 2e-3\nmax_time = \"100 h\"\n"
-      "snapshot_times = [\"1 h\", \"1e5 s\"]\n"
+      "snapshot_times = [\"1 h\", \"1e5 s\"]\ngauge_lateral_pairs = 12\ngauge_axial_pairs = 4\n"
       "[corrosion]\nb1_tension = \"1.8e-3 MPa/s\"\nb2 = \"3.5e-8 1/Pa\"\nb1_shear = \"2e-3 "
       "MPa/s\"\n"
       "threshold_fraction = 0.5\nintegrator = \"event\"\nwindow = 0.01\nrelax_cycles = 5000\n"
@@ -987,6 +987,8 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(c.max_time == Approx(3.6e5));
   REQUIRE(c.snapshot_times.size() == 2);
   CHECK(c.snapshot_times[0] == Approx(3600));
+  CHECK(c.gauges.lateral_pairs == 12);
+  CHECK(c.gauges.axial_pairs == 4);
   // B1 in Pa/s, B2 in 1/Pa: a shared key sets both modes, a mode's own key one.
   CHECK(c.corrosion.law.b1_tension == Approx(1.8e3));
   CHECK(c.corrosion.law.b1_shear == Approx(2e3));
@@ -1107,6 +1109,14 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
   SECTION("a target fraction of 1") {
     check_problem(problem_of(creep + "stress_fraction = 1\n"), "protocol.stress_fraction", 4,
                   false);
+  }
+  SECTION("gauge pairs out of range, in a creep and in a UCS scene") {
+    check_problem(problem_of(creep + "gauge_lateral_pairs = 0\n"), "protocol.gauge_lateral_pairs",
+                  4, false);
+    check_problem(problem_of(creep + "gauge_axial_pairs = 65\n"), "protocol.gauge_axial_pairs", 4,
+                  false);
+    check_problem(problem_of("[protocol]\nkind = \"ucs\"\ngauge_lateral_pairs = 1.5\n"),
+                  "protocol.gauge_lateral_pairs", 3, false);
   }
   SECTION("no target at all") {
     const auto d = problems_of("[protocol]\nkind = \"creep\"\n");

@@ -145,3 +145,41 @@ TEST_CASE("Gauges read a uniform strain and a uniform stress exactly", "[monitor
   CHECK(r.volumetric_strain == Approx(e * (1 - 2 * nu)).epsilon(1e-9));
   CHECK(r.axial_stress == Approx(5e6).epsilon(1e-12));
 }
+
+TEST_CASE("More lateral pairs read the same uniform strain and dilute one point's jump",
+          "[monitor][fast]") {
+  model::Model m = small_cylinder();
+  monitor::GaugeSpec twelve;
+  twelve.lateral_pairs = 12;
+  const monitor::Gauges g3 = monitor::place_gauges(m);
+  const monitor::Gauges g12 = monitor::place_gauges(m, twelve);
+  REQUIRE(g3.lateral.size() == 3);
+  REQUIRE(g12.lateral.size() == 12);
+  const double e = 1e-3, nu = 0.25;
+  strain_uniformly(m, e, nu);
+  CHECK(monitor::read_gauges(m, g12).lateral_strain == Approx(-nu * e).epsilon(1e-9));
+
+  // A crack that opens at one gauge point (moving it outwards by delta) changes a mean over N
+  // pairs by delta / (N d0) for each pair that uses the point: 12 pairs dilute it about fourfold.
+  const std::uint32_t point = g3.lateral[0].a;
+  const auto uses = [&](const monitor::Gauges& g) {
+    double weight = 0;
+    for (const auto& pair : g.lateral)
+      weight += static_cast<double>((pair.a == point) + (pair.b == point)) / pair.length0;
+    return weight / static_cast<double>(g.lateral.size());
+  };
+  const double before3 = monitor::read_gauges(m, g3).lateral_strain;
+  const double before12 = monitor::read_gauges(m, g12).lateral_strain;
+  const double delta = 1e-6;
+  const double cx = 0.5 * (m.points.x[g3.lateral[0].a] + m.points.x[g3.lateral[0].b]);
+  const double cy = 0.5 * (m.points.y[g3.lateral[0].a] + m.points.y[g3.lateral[0].b]);
+  const double rx = m.points.x[point] - cx, ry = m.points.y[point] - cy;
+  const double r = std::hypot(rx, ry);
+  m.points.x[point] += delta * rx / r;
+  m.points.y[point] += delta * ry / r;
+  const double jump3 = monitor::read_gauges(m, g3).lateral_strain - before3;
+  const double jump12 = monitor::read_gauges(m, g12).lateral_strain - before12;
+  CHECK(jump3 == Approx(-delta * uses(g3)).epsilon(1e-3));
+  CHECK(jump12 == Approx(-delta * uses(g12)).epsilon(1e-3));
+  CHECK(std::abs(jump12) < 0.5 * std::abs(jump3));
+}
