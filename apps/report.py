@@ -71,6 +71,10 @@ TABLE3 = {
 HUNDRED_HOURS = 3.6e5
 TF_FACTOR = 1.5  # issue target: every level within a factor of 1.5 of the lab
 RATE_FACTOR = 3.0  # minimum rates: within a factor of 3 of the paper's model
+# The paper's creep before the runaway at 80 %: the axial strain from 3.57e-3 at the start of the
+# hold to 3.64e-3 at the onset of tertiary creep, and a damage of 0.17 at the end of the load-up.
+PAPER_CREEP_80 = 7e-5
+CREEP_FACTOR = 2.0  # issue target: the 80 % creep strain within a factor of 2 of the paper's
 
 # The speed-accuracy knobs of docs/tradeoffs.md, with the default each takes when a scene leaves
 # it out and what the measurements there say about it.
@@ -454,20 +458,34 @@ class Report:
             lp = num(s, "localisation_planarity")
             pattern = (f"index {li:.2f}, band {la:.0f}&deg; to the axis, planarity {lp:.2f}"
                        if math.isfinite(li) else "&ndash;")
+            # The creep before the runaway (0.98 t_f): how much the hold strained the specimen,
+            # and the broken share of its sub-contacts from the load-up to then.
+            cs = num(s, "axial_creep_strain_before_runaway")
+            b0, b1 = num(s, "broken_fraction_at_load_up"), num(s, "broken_fraction_before_runaway")
+            cc = (factor_verdict(cs / PAPER_CREEP_80, CREEP_FACTOR)
+                  if s and level == 0.80 else "")
+            creep = (f"{fmt(cs)}; broken {b0 * 100:.1f} % &rarr; {b1 * 100:.1f} %"
+                     if math.isfinite(cs) and math.isfinite(b0) and math.isfinite(b1)
+                     else "&ndash;")
+            paper_creep = f"{fmt(PAPER_CREEP_80)}; D 0.17 at the load-up" if level == 0.80 else ""
             rows.append(
                 f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
                 f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
                 f"<td class='{cls}'>{ours_tf}</td><td class='{cls}'>{ratio}</td>"
                 f"<td>{fmt(rate_a)}</td><td class='{ca}'>{fmt(ra)}{pm(ea)}</td>"
                 f"<td>{fmt(rate_l)}</td><td class='{cl}'>{fmt(abs(rl))}{pm(el)}</td>"
+                f"<td>{paper_creep}</td><td class='{cc}'>{creep}</td>"
                 f"<td>{pattern}</td></tr>")
         return ("<table><tr><th rowspan=2>level</th><th colspan=2>creep stress (MPa)</th>"
                 "<th colspan=4>time to failure (s)</th><th colspan=2>min axial rate (1/s)</th>"
                 "<th colspan=2>min lateral rate (1/s)</th>"
+                "<th colspan=2>axial creep strain before the runaway (0.98 t_f); broken "
+                "sub-contacts from the load-up to then</th>"
                 "<th rowspan=2>failure pattern (cracks of the hold; the paper: a macroscopic "
                 "shear fracture)</th></tr><tr><th>paper</th><th>ours</th>"
                 "<th>lab</th><th>paper's model</th><th>ours</th><th>ours / lab</th>"
-                "<th>paper's model</th><th>ours</th><th>paper's model</th><th>ours</th></tr>"
+                "<th>paper's model</th><th>ours</th><th>paper's model</th><th>ours</th>"
+                "<th>paper's model</th><th>ours</th></tr>"
                 + "".join(rows) + "</table>")
 
     def settings(self):
@@ -618,7 +636,8 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 <span style="background:#fff1c2">within twice it</span><span style="background:#f8d3d6">outside</span>
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
-paper's model.</p></section>
+paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
+paper's (its only stated level).</p></section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

@@ -374,6 +374,11 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("strain_rate_windows", static_cast<std::int64_t>(r.axial.windows));
     summary.emplace_back("mean_axial_strain_rate_per_s", r.axial.mean_rate);
     summary.emplace_back("mean_lateral_strain_rate_per_s", r.lateral.mean_rate);
+    // The creep before the runaway (monitor::runaway_fraction of t_f): strains and damage.
+    summary.emplace_back("axial_creep_strain_before_runaway", r.axial.creep_strain);
+    summary.emplace_back("lateral_creep_strain_before_runaway", r.lateral.creep_strain);
+    summary.emplace_back("broken_fraction_at_load_up", r.broken_at_load_up);
+    summary.emplace_back("broken_fraction_before_runaway", r.broken_before_runaway);
     summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
     summary.emplace_back("tertiary_creep_start_s", or_null(r.axial.valid, r.axial.tertiary_start));
     summary.emplace_back("loading",

@@ -83,22 +83,27 @@ bool past_peak(std::span<const double> stress, double fraction) {
   return peak > 0 && stress.back() < fraction * peak;
 }
 
+double value_at(std::span<const double> time, std::span<const double> values, double x) {
+  const std::size_t n = std::min(time.size(), values.size());
+  if (n == 0) return 0.0;
+  const std::size_t j = static_cast<std::size_t>(
+      std::upper_bound(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(n), x) -
+      time.begin());
+  if (j == 0) return values[0];
+  if (j >= n) return values[n - 1];
+  const double t0 = time[j - 1], t1 = time[j];
+  return t1 > t0 ? values[j - 1] + (values[j] - values[j - 1]) * (x - t0) / (t1 - t0) : values[j];
+}
+
 CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
                        std::size_t windows, double band) {
   CreepCurve c;
   const std::size_t n = std::min(time.size(), strain.size());
   if (n < 2 || !(end > 0) || windows == 0) return c;
-  const auto strain_at = [&](double x) {
-    const std::size_t j = static_cast<std::size_t>(
-        std::upper_bound(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(n), x) -
-        time.begin());
-    if (j == 0) return strain[0];
-    if (j >= n) return strain[n - 1];
-    const double t0 = time[j - 1], t1 = time[j];
-    return t1 > t0 ? strain[j - 1] + (strain[j] - strain[j - 1]) * (x - t0) / (t1 - t0) : strain[j];
-  };
-  // The mean rate over the middle 80 % of the curve.
+  const auto strain_at = [&](double x) { return value_at(time, strain, x); };
+  // The mean rate over the middle 80 % of the curve, and the creep before the runaway.
   c.mean_rate = (strain_at(0.9 * end) - strain_at(0.1 * end)) / (0.8 * end);
+  c.creep_strain = strain_at(runaway_fraction * end) - strain[0];
   const double length = end / static_cast<double>(windows);
   const double last = time[n - 1];
   std::vector<double> x, y;

@@ -32,6 +32,14 @@ CompressionProperties compression_properties(std::span<const double> stress,
                                              std::span<const double> axial,
                                              std::span<const double> lateral);
 
+/// The share of the time to failure up to which a creep curve counts as creep, not runaway: the
+/// creep strain and the damage "before the runaway" are read at this fraction of `end`.
+inline constexpr double runaway_fraction = 0.98;
+
+/// The value at time x of a record sampled at `time` (non-decreasing), linear between records and
+/// held at the first and last values outside them; 0 for an empty record.
+double value_at(std::span<const double> time, std::span<const double> values, double x);
+
 /// What a creep curve (strain against real time at constant stress) shows, the paper's Fig. 10:
 /// - strain rates over `windows` windows of equal length in linear time, end / windows each: the
 ///   rate of a window is the least-squares slope of the strain on time over the records inside
@@ -48,7 +56,9 @@ CompressionProperties compression_properties(std::span<const double> stress,
 ///   within `band` x the minimum; tertiary (accelerating) creep starts at the end of the last
 ///   window past the minimum whose rate is still within it. Secondary creep lies between.
 /// - the mean rate over the middle of the curve: the secant from 10 % to 90 % of `end`, the
-///   strains interpolated linearly between records.
+///   strains interpolated linearly between records;
+/// - the creep strain before the runaway: the strain at runaway_fraction x `end` less the first
+///   record's (the paper's 3.57e-3 to 3.64e-3 at 80 %, about 7e-5, is read the same way).
 struct CreepCurve {
   double min_rate = 0;        ///< minimum strain rate (1/s); positive strain grows
   double min_rate_error = 0;  ///< its standard error (1/s)
@@ -57,6 +67,7 @@ struct CreepCurve {
   double primary_end = 0;     ///< (s)
   double tertiary_start = 0;  ///< (s)
   double mean_rate = 0;       ///< secant rate from 0.1 end to 0.9 end (1/s)
+  double creep_strain = 0;    ///< strain(runaway_fraction end) - strain(0)
   std::size_t windows = 0;    ///< windows the minimum was taken over
   bool valid = false;         ///< at least one window with a positive rate
   std::vector<double> window_start, window_rate, window_error;  ///< every counted window

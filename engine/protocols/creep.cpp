@@ -703,7 +703,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     const double poisson =
         r.strain_at_load_up > 0 ? -r.lateral_at_load_up / r.strain_at_load_up : 0.0;
     // The curve starts at the end of the load-up (time 0), the last record before the hold.
-    std::vector<double> t, axial, expansion;
+    std::vector<double> t, axial, expansion, broken;
     for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
       const bool start = i + 1 < r.series[c_phase].size() && r.series[c_phase][i] < 1 &&
                          r.series[c_phase][i + 1] >= 1;
@@ -712,6 +712,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       t.push_back(r.series[c_real_time][i] - t0);
       axial.push_back(r.series[c_axial][i] - jitter);
       expansion.push_back(-r.series[c_lateral][i] - poisson * jitter);
+      broken.push_back(r.series[c_broken][i]);
     }
     const double end = r.failed ? r.time_to_failure : (t.empty() ? 0.0 : t.back());
     // The failing step itself is the runaway, not part of the curve whose minimum is sought.
@@ -719,9 +720,14 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       t.pop_back();
       axial.pop_back();
       expansion.pop_back();
+      broken.pop_back();
     }
     r.axial = monitor::creep_curve(t, axial, end);
     r.lateral = monitor::creep_curve(t, expansion, end);
+    if (!broken.empty()) {
+      r.broken_at_load_up = broken.front();
+      r.broken_before_runaway = monitor::value_at(t, broken, monitor::runaway_fraction * end);
+    }
   }
   if (r.failed && previous) {
     previous->name = "before_failure";

@@ -139,8 +139,12 @@ struct CreepResult {
   /// grain diameters wide, as the UCS's after its peak): the paper's "macroscopic shear fracture"
   /// against a spread of cracks (monitor/localisation.hpp).
   monitor::Localisation localisation;
-  monitor::CreepCurve axial;           ///< the axial creep curve (from the end of the load-up)
-  monitor::CreepCurve lateral;         ///< the lateral one (expansion counted positive)
+  monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
+  monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
+  /// The damage as broken sub-contacts over all: at the end of the load-up, and before the
+  /// runaway (at monitor::runaway_fraction of the time to failure, or of the hold when it held).
+  double broken_at_load_up = 0;
+  double broken_before_runaway = 0;
   /// "failure: <why>", "failure during the load-up", "load-up did not settle", "time limit",
   /// "step limit", "cycle limit" or "no corrosion"
   std::string stop_reason;

@@ -101,6 +101,15 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   CHECK(html.find("Not drawn") == std::string::npos);
   CHECK(html.find("Table 1") != std::string::npos);
   CHECK(html.find("Table 3") != std::string::npos);
+  // Table 3 sets the creep before the runaway against the paper's 7e-5 at 80 %, from the runs'
+  // summaries: the damage rises from the load-up to then.
+  CHECK(html.find("axial creep strain before the runaway") != std::string::npos);
+  for (const char* run : {"01", "02", "03", "04"}) {
+    const std::string l = read_file(out / "ladder" / "runs" / run / "summary.json");
+    CHECK(json_number(l, "broken_fraction_before_runaway") >=
+          json_number(l, "broken_fraction_at_load_up"));
+    CHECK(json_number(l, "broken_fraction_at_load_up") > 0);
+  }
   CHECK(count_of(html, "src='data:image/png;base64,") >= 12);
   // No number that is not one, outside the embedded figures.
   // (std::regex recurses per character: the figures are cut out by hand first.)

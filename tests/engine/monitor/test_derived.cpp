@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -87,6 +88,23 @@ TEST_CASE("A creep curve gives its minimum strain rate and its three phases", "[
   const double secant = (strain(0.9 * tf) - strain(0.1 * tf)) / (0.8 * tf);
   CHECK(c.mean_rate == Approx(secant).epsilon(0.02));
   CHECK(c.mean_rate > c.min_rate);
+  // The creep before the runaway: the strain at 0.98 tf, interpolated between the records, less
+  // the first record's. Against the closed form it is high by the chord's error over one 2 %
+  // step of a curve that bends up there (a convex curve's chord lies above it): within 5 %.
+  const double at = monitor::runaway_fraction * tf;
+  CHECK(c.creep_strain == Approx(monitor::value_at(t, e, at) - e.front()).epsilon(1e-12));
+  CHECK(c.creep_strain == Approx(strain(at) - strain(0)).epsilon(0.05));
+  CHECK(c.creep_strain >= strain(at) - strain(0));
+  const std::size_t k =
+      static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), at) - t.begin());
+  REQUIRE(k > 0);
+  REQUIRE(k < t.size());
+  CHECK(monitor::value_at(t, e, at) ==
+        Approx(e[k - 1] + (e[k] - e[k - 1]) * (at - t[k - 1]) / (t[k] - t[k - 1])).epsilon(1e-12));
+  CHECK(monitor::value_at(t, e, t[k]) == e[k]);
+  CHECK(monitor::value_at(t, e, -1.0) == e.front());
+  CHECK(monitor::value_at(t, e, 2 * tf) == e.back());
+  CHECK(monitor::value_at(std::vector<double>{}, std::vector<double>{}, 1.0) == 0.0);
 
   // A curve that never accelerates has no tertiary phase before its end.
   std::vector<double> flat;

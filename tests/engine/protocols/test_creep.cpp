@@ -99,6 +99,13 @@ TEST_CASE("A creep test loads to its target, holds it and fails later at a highe
     CHECK(held + 1 == static_cast<std::size_t>(r.creep_steps));
     CHECK(r.strain_at_load_up > 0);
     CHECK(r.cracks_tensile > r.cracks_shear);  // tensile cracking dominates, as in the paper
+    // The damage grows through the hold, and is read from the record: the load-up's is the first
+    // hold row's predecessor, the one before the runaway lies between it and the last record's.
+    const std::size_t broken = column("broken_fraction");
+    CHECK(r.broken_at_load_up > 0);
+    CHECK(r.broken_before_runaway >= r.broken_at_load_up);
+    CHECK(r.broken_before_runaway <= rec.rows.back()[broken]);
+    CHECK(r.axial.creep_strain >= 0);
     CHECK(std::find(rec.snapshots.begin(), rec.snapshots.end(), "before_failure") !=
           rec.snapshots.end());
   }
