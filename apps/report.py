@@ -467,7 +467,7 @@ class Report:
             creep = (f"{fmt(cs)}; broken {b0 * 100:.1f} % &rarr; {b1 * 100:.1f} %"
                      if math.isfinite(cs) and math.isfinite(b0) and math.isfinite(b1)
                      else "&ndash;")
-            paper_creep = f"{fmt(PAPER_CREEP_80)}; D 0.17 at the load-up" if level == 0.80 else ""
+            paper_creep = f"{fmt(PAPER_CREEP_80)}; D 0.17 at the load-up" if level == 0.80 else "&ndash;"
             rows.append(
                 f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
                 f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
