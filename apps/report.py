@@ -460,14 +460,18 @@ class Report:
                        if math.isfinite(li) else "&ndash;")
             # The creep before the runaway (0.98 t_f): how much the hold strained the specimen,
             # and the broken share of its sub-contacts from the load-up to then.
+            # The paper's D is the load-up's cracks over the cracks at the end; ours the same.
             cs = num(s, "axial_creep_strain_before_runaway")
             b0, b1 = num(s, "broken_fraction_at_load_up"), num(s, "broken_fraction_before_runaway")
+            total = num(s, "cracks_tensile") + num(s, "cracks_shear")
+            d0 = num(s, "cracks_at_load_up") / total if total > 0 else math.nan
             cc = (factor_verdict(cs / PAPER_CREEP_80, CREEP_FACTOR)
                   if s and level == 0.80 else "")
-            creep = (f"{fmt(cs)}; broken {b0 * 100:.1f} % &rarr; {b1 * 100:.1f} %"
-                     if math.isfinite(cs) and math.isfinite(b0) and math.isfinite(b1)
-                     else "&ndash;")
-            paper_creep = f"{fmt(PAPER_CREEP_80)}; D 0.17 at the load-up" if level == 0.80 else "&ndash;"
+            creep = (f"{fmt(cs)}; D {d0:.2f} at the load-up; broken {b0 * 100:.1f} % &rarr; "
+                     f"{b1 * 100:.1f} %"
+                     if all(math.isfinite(v) for v in (cs, b0, b1, d0)) else "&ndash;")
+            paper_creep = (f"{fmt(PAPER_CREEP_80)}; D 0.17 at the load-up" if level == 0.80
+                           else "&ndash;")
             rows.append(
                 f"<tr><td>{level * 100:.0f} %</td><td>{stress}</td><td>{fmt(ours_stress)}</td>"
                 f"<td>{fmt(tf_lab) if tf_lab else 'no failure in 100 h'}</td><td>{fmt(tf_model)}</td>"
@@ -479,8 +483,9 @@ class Report:
         return ("<table><tr><th rowspan=2>level</th><th colspan=2>creep stress (MPa)</th>"
                 "<th colspan=4>time to failure (s)</th><th colspan=2>min axial rate (1/s)</th>"
                 "<th colspan=2>min lateral rate (1/s)</th>"
-                "<th colspan=2>axial creep strain before the runaway (0.98 t_f); broken "
-                "sub-contacts from the load-up to then</th>"
+                "<th colspan=2>axial creep strain before the runaway (0.98 t_f); damage D "
+                "(cracks over those at the end) at the load-up; broken sub-contacts from the "
+                "load-up to then</th>"
                 "<th rowspan=2>failure pattern (cracks of the hold; the paper: a macroscopic "
                 "shear fracture)</th></tr><tr><th>paper</th><th>ours</th>"
                 "<th>lab</th><th>paper's model</th><th>ours</th><th>ours / lab</th>"
