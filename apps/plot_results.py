@@ -1077,6 +1077,10 @@ def plot_face(run, summary, out_dir, written):
     for ax in axes[1][3:]:
         ax.axis("off")
     n = len(cr.get("cycle", []))
+    # The shares are of the whole face (a two-grain specimen's sub-contacts are all on it), not
+    # of the sub-contacts that broke.
+    face_n = _number(summary, "sub_contacts")
+    face_n = int(face_n) if math.isfinite(face_n) and face_n >= n else n
     if n == 0:
         _note(a, "no sub-contact broke")
         _note(b, "no sub-contact broke")
@@ -1114,7 +1118,7 @@ def plot_face(run, summary, out_dir, written):
         # the cycles of the failing relaxation.
         order = np.argsort(cycle[~pre], kind="stable")
         c = cycle[~pre][order] - start
-        b.plot(c, (pre.sum() + np.arange(1, len(c) + 1)) / n, color="k", lw=1.5,
+        b.plot(c, (pre.sum() + np.arange(1, len(c) + 1)) / face_n, color="k", lw=1.5,
                label="broken share of the face")
         b.set_xlabel(f"cycles after the first breakage (cycle {start:,.0f})")
         b.set_ylabel("broken share of the sub-contacts")
@@ -1132,18 +1136,18 @@ def plot_face(run, summary, out_dir, written):
             b.legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
         b.set_title("the crack front against mechanical cycles", fontsize=9)
         # The front against real time (the paper's Fig. 9 reads it so): the broken share of the
-        # face when each sub-contact broke, and the real times of 10 % and 90 % of it.
+        # face when each sub-contact broke, and the real times at which 10 % and 90 % of its
+        # intact sub-contacts had broken, as the run measured them (monitor::crack_front).
         rt = np.sort(cr["real_time"][~pre])
-        share = (pre.sum() + np.arange(1, len(rt) + 1)) / n
+        share = (pre.sum() + np.arange(1, len(rt) + 1)) / face_n
         g.step(rt, share, where="post", color="k", lw=1.5, label="broken share of the face")
-        spread = ""
-        if len(rt):
-            k10 = min(max(int(math.ceil(0.1 * n)) - int(pre.sum()) - 1, 0), len(rt) - 1)
-            k90 = min(max(int(math.ceil(0.9 * n)) - int(pre.sum()) - 1, 0), len(rt) - 1)
-            for k, name in ((k10, "10 %"), (k90, "90 %")):
-                g.axvline(rt[k], color="0.5", lw=0.8, ls=":")
-            if math.isfinite(tf) and tf > 0:
-                spread = f": 10-90 % over {(rt[k90] - rt[k10]) / tf:.2f} t_f"
+        for key in ("front_10_percent_s", "front_90_percent_s"):
+            t = _number(summary, key)
+            if math.isfinite(t):
+                g.axvline(t, color="0.5", lw=0.8, ls=":")
+        spread = _number(summary, "front_spread")
+        spread = (f": 10-90 % of the intact face over {spread:.2f} t_f"
+                  if math.isfinite(spread) else "")
         g.set_xlabel("real time (s)")
         g.set_ylabel("broken share of the sub-contacts")
         g.set_ylim(0, 1.05)

@@ -75,6 +75,10 @@ RATE_FACTOR = 3.0  # minimum rates: within a factor of 3 of the paper's model
 # hold to 3.64e-3 at the onset of tertiary creep, and a damage of 0.17 at the end of the load-up.
 PAPER_CREEP_80 = 7e-5
 CREEP_FACTOR = 2.0  # issue target: the 80 % creep strain within a factor of 2 of the paper's
+# The paper's two-block creep (its Fig. 9): the tension blocks at 2.2 MPa fail at 1.36e4 s with a
+# front that "gradually propagated over time"; the shear blocks' time is not stated.
+PAPER_TWO_BLOCK_TF = {"tension": 1.36e4, "shear": None}
+FRONT_SPREAD = 0.2  # issue target: 10 % and 90 % of the face broken at least 0.2 t_f apart
 
 # The speed-accuracy knobs of docs/tradeoffs.md, with the default each takes when a scene leaves
 # it out and what the measurements there say about it.
@@ -131,6 +135,9 @@ def fmt(v, digits=3):
     if a != 0 and (a >= 1e4 or a < 1e-2):
         m, e = f"{v:.{digits - 1}e}".split("e")
         return f"{m}&times;10<sup>{int(e)}</sup>"
+    r = float(f"{v:.{digits}g}")  # rounded to `digits` figures
+    if abs(r) >= 10**digits:  # where %g would switch to e-notation
+        return f"{r:,.0f}"
     return f"{v:.{digits}g}"
 
 
@@ -336,7 +343,8 @@ class Report:
             self.add("fig9", "Two blocks in tension: the crack front (Figs. 7 and 9)",
                      "The shared face's normal stress before and during the creep, the order in "
                      "which its sub-contacts broke from the 0.2 mm pre-crack, and the front's "
-                     "advance against cycles; below, the creep record.",
+                     "advance against cycles and against real time (the paper's scheme, whose "
+                     "clock spreads the face's one cascade); below, the creep record.",
                      [p.get("face.png"), p.get("creep.png")])
         if "shear" in tests:
             p = self.plot_run("shear", "shear")
@@ -415,6 +423,42 @@ class Report:
                 f"<td class='tol'>&plusmn;{tol * 100:.0f} % ({why})</td></tr>")
         return ("<table><tr><th>property</th><th>lab</th><th>paper's model</th><th>ours</th>"
                 "<th>ours / lab</th><th>tolerance</th></tr>" + "".join(rows) + "</table>")
+
+    def table_two_block(self):
+        """The two-block creep tests: time to failure and the crack front's spread in real time."""
+        tests = self.suite.get("tests", {})
+        rows = []
+        for test, load in (("tension", "2.2 MPa, notched"), ("shear", "3.6 MPa")):
+            if test not in tests:
+                continue
+            sm = self.summary(test) or {}
+            tf, paper = num(sm, "time_to_failure_s"), PAPER_TWO_BLOCK_TF[test]
+            v_tf = factor_verdict(tf / paper, TF_FACTOR) if paper else "none"
+            spread = num(sm, "front_spread")
+            # A failed run whose face never reached 90 % before the failure has no front: a miss.
+            v_sp = ("off" if math.isfinite(tf) else "none") if not math.isfinite(spread) else (
+                "ok" if spread >= FRONT_SPREAD else "near" if spread >= FRONT_SPREAD / 2 else "off")
+            t10, t90 = num(sm, "front_10_percent_s"), num(sm, "front_90_percent_s")
+            scheme = str(sm.get("integrator", "?"))
+            if scheme == "coupled":
+                scheme += f", max_step {fmt(num(sm, 'max_step_s'))} s"
+            reached = (f"{fmt(t10)} to {fmt(t90)} s" if math.isfinite(t90) else
+                       f"{fmt(t10)} s to (90 % not broken before the failure)")
+            rows.append(
+                f"<tr><td>{test} at {load}</td><td>{html.escape(scheme)}</td>"
+                f"<td>{fmt(paper) if paper else '&ndash;'}</td><td class='{v_tf}'>{fmt(tf)}</td>"
+                f"<td>{reached}</td><td class='{v_sp}'>{fmt(spread)}</td></tr>")
+        if not rows:
+            return ""
+        return ("<h2>Two-block creep (Fig. 9)</h2><table><tr><th>test</th><th>integrator</th>"
+                "<th>paper's t_f (s)</th><th>ours (s)</th><th>10 % to 90 % of the face broken"
+                "</th><th>spread / t_f</th></tr>" + "".join(rows) + "</table>"
+                f"<p class='note'>The time to failure within a factor of {TF_FACTOR} of the "
+                f"paper's; the front's spread at least {FRONT_SPREAD:g} t_f (the paper's front "
+                "\"gradually propagated over time\"). Under the coupled integrator the spread is "
+                "the scheme's, about 10 max_step; the exact event integrator breaks the face at "
+                "once (docs/corrosion.md, \"The paper's constants, both threshold readings and "
+                "the coupled integrator\").</p>")
 
     def table3(self):
         runs = self.folder("ladder", "runs")
@@ -642,7 +686,7 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
 paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
-paper's (its only stated level).</p></section>
+paper's (its only stated level).</p>{self.table_two_block()}</section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

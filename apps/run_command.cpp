@@ -385,6 +385,10 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                          std::string(std::array{"compression", "tension",
                                                 "shear"}[static_cast<int>(scene.creep.loading)]));
     summary.emplace_back("precracked_sub_contacts", static_cast<std::int64_t>(r.precracked));
+    // The crack front across a two-block face (null in compression, or where it was not reached).
+    summary.emplace_back("front_10_percent_s", r.front.t10);
+    summary.emplace_back("front_90_percent_s", r.front.t90);
+    summary.emplace_back("front_spread", r.front.spread);
     // The failure pattern: how localised the cracks after the load-up are (null for too few).
     const monitor::Localisation& l = r.localisation;
     summary.emplace_back("localisation_cracks", static_cast<std::int64_t>(l.cracks));

@@ -247,11 +247,14 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     if (test == "tension") single(test, "two-block-tension");
     if (test == "shear") single(test, "two-block-shear");
     if (test == "sweeps") {
-      // The coarser zoning of docs/corrosion.md's Fig. 8 (81 sub-contacts on the face).
+      // The coarser zoning of docs/corrosion.md's Fig. 8 (81 sub-contacts on the face), with the
+      // exact event integrator: the sweeps measure the law's times, which the coupled scheme
+      // the scene ships would round to its 10-cycle intervals of up to 3,000 s.
       for (const auto& load : sweep_loads) {
         const std::string tag = load.substr(0, load.find(' ')) + "MPa";
         const std::vector<std::string> sets{"zoning.max_edge=\"0.6 mm\"",
-                                            "protocol.stress=\"" + load + "\""};
+                                            "protocol.stress=\"" + load + "\"",
+                                            "corrosion.integrator=\"event\""};
         study(test, fs::path("sweeps") / ("b1-" + tag), "two-block-tension", "corrosion.b1_tension",
               sweep_b1, sets);
         study(test, fs::path("sweeps") / ("b2-" + tag), "two-block-tension", "corrosion.b2_tension",

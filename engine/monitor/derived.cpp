@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -93,6 +94,22 @@ double value_at(std::span<const double> time, std::span<const double> values, do
   if (j >= n) return values[n - 1];
   const double t0 = time[j - 1], t1 = time[j];
   return t1 > t0 ? values[j - 1] + (values[j] - values[j - 1]) * (x - t0) / (t1 - t0) : values[j];
+}
+
+CrackFront crack_front(std::span<const double> break_times, std::size_t intact,
+                       double time_to_failure) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> t(break_times.begin(), break_times.end());
+  std::sort(t.begin(), t.end());
+  // The k-th breakage, k = ceil(tenths x intact / 10) in integers.
+  const auto at = [&](std::size_t tenths) {
+    const std::size_t k = (tenths * intact + 9) / 10;
+    return k >= 1 && k <= t.size() ? t[k - 1] : nan;
+  };
+  CrackFront f{at(1), at(9), nan};
+  if (time_to_failure > 0 && std::isfinite(f.t10) && std::isfinite(f.t90))
+    f.spread = (f.t90 - f.t10) / time_to_failure;
+  return f;
 }
 
 CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,

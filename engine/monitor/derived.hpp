@@ -79,6 +79,23 @@ struct CreepCurve {
 CreepCurve creep_curve(std::span<const double> time, std::span<const double> strain, double end,
                        std::size_t windows = 20, double band = 2.0);
 
+/// How a crack front crosses a face over real time (the paper's Fig. 9): the real times at which
+/// 10 % and 90 % of the face's intact sub-contacts (those not broken at the start, the pre-crack
+/// excluded) have broken, and the spread between them over the time to failure. The 10 % point is
+/// the ceil(0.1 n)-th breakage of the n intact sub-contacts, the 90 % point the ceil(0.9 n)-th;
+/// a point the run did not reach is NaN, and so is the spread then.
+struct CrackFront {
+  double t10 = 0;     ///< (s)
+  double t90 = 0;     ///< (s)
+  double spread = 0;  ///< (t90 - t10) / time to failure
+};
+
+/// @param break_times real time of each breakage of the face's intact sub-contacts (s), any order
+/// @param intact the face's intact sub-contacts at the start
+/// @param time_to_failure (s), > 0 for a spread
+CrackFront crack_front(std::span<const double> break_times, std::size_t intact,
+                       double time_to_failure);
+
 /// Whether the test is past its peak: the last stress is below `fraction` of the peak so far.
 bool past_peak(std::span<const double> stress, double fraction);
 

@@ -646,7 +646,11 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       r.stop_reason = "time limit";
       break;
     }
-    previous = Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
+    // A coupled step is short, and the servo's failure test spans several: the state before the
+    // failure is the last at the start of a step with the load held (within hold_tolerance).
+    if (!coupled || servo.error() <= spec.hold_tolerance)
+      previous =
+          Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
     const solver::CreepStep s = creep.step();
     if (!s.corroding && !std::isfinite(s.dt)) {
       r.stop_reason = "no corrosion";
@@ -694,6 +698,16 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       hold.push_back(catalogue.cracks()[i].position);
     r.localisation =
         monitor::localisation(hold, sites, 2.0 * monitor::equivalent_grain_diameter(m));
+  } else if (r.failed) {
+    // The front across the shared face: the real times (from the start of the hold) at which
+    // the sub-contacts intact at the start broke; the catalogue is in order of failure.
+    std::vector<double> times;
+    for (std::size_t i = r.precracked; i < catalogue.size(); ++i)
+      times.push_back(catalogue.cracks()[i].real_time - t0);
+    const std::size_t bonded =
+        m.contact_faces.contact_offsets.empty() ? 0 : m.contact_faces.contact_offsets.back();
+    r.front = monitor::crack_front(times, bonded - std::min(bonded, r.precracked),
+                                   r.time_to_failure);
   }
   {
     // The creep curves from the end of the load-up, the servo's jitter taken out: a platen

@@ -139,6 +139,12 @@ struct CreepResult {
   /// grain diameters wide, as the UCS's after its peak): the paper's "macroscopic shear fracture"
   /// against a spread of cracks (monitor/localisation.hpp).
   monitor::Localisation localisation;
+  /// How the crack front crossed the shared face of a two-block test (tension or shear; the
+  /// whole contact is the face), from the real times of the hold's breakages: the paper's Fig. 9.
+  /// Not measured in compression (all NaN).
+  monitor::CrackFront front{std::numeric_limits<double>::quiet_NaN(),
+                            std::numeric_limits<double>::quiet_NaN(),
+                            std::numeric_limits<double>::quiet_NaN()};
   monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
   monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
   /// The damage as broken sub-contacts over all: at the end of the load-up, and before the

@@ -206,7 +206,8 @@ TEST_CASE("gbm study sweeps B2 on the two blocks, and plot_sweeps.py draws Fig. 
   const fs::path out = dir.path / "b2";
   const Run r = run_cli("study " + quoted(fs::path(GBM_SCENES) / "two-block-tension.toml") +
                             " --knob corrosion.b2_tension --values '\"3.5e-8 1/Pa\",\"3.5e-7 "
-                            "1/Pa\",\"1e-6 1/Pa\"' --set 'zoning.max_edge=\"0.6 mm\"' --threads 2 "
+                            "1/Pa\",\"1e-6 1/Pa\"' --set 'zoning.max_edge=\"0.6 mm\"' "
+                            "--set 'corrosion.integrator=\"event\"' --threads 2 "
                             "--jobs 2 --out " +
                             quoted(out),
                         dir);

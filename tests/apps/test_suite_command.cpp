@@ -69,6 +69,11 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
     CHECK(json_number(s, "time_to_failure_s") > 0);
     CHECK(std::isfinite(json_number(s, "time_to_failure_s")));
   }
+  // The tension blocks run the paper's scheme, whose clock spreads the face's cascade over real
+  // time (docs/corrosion.md): the front's 90 % point comes after its 10 % point, by the failure.
+  const std::string tension = read_file(out / "tension" / "summary.json");
+  CHECK(json_number(tension, "front_spread") > 0.1);
+  CHECK(json_number(tension, "front_90_percent_s") <= json_number(tension, "time_to_failure_s"));
   // The ladder: times to failure fall with the stress among the levels that failed; 70 % holds
   // the 100 h or fails later than 80 %.
   double previous = INFINITY;
@@ -101,6 +106,7 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   CHECK(html.find("Not drawn") == std::string::npos);
   CHECK(html.find("Table 1") != std::string::npos);
   CHECK(html.find("Table 3") != std::string::npos);
+  CHECK(html.find("Two-block creep (Fig. 9)") != std::string::npos);
   // Table 3 sets the creep before the runaway against the paper's 7e-5 at 80 %, from the runs'
   // summaries: the damage rises from the load-up to then.
   CHECK(html.find("axial creep strain before the runaway") != std::string::npos);

@@ -169,3 +169,30 @@ TEST_CASE("A creep curve's minimum rate passes over windows whose rate is within
   CHECK(c.min_rate == Approx(r).epsilon(0.2));
   CHECK(c.min_rate > 2 * c.min_rate_error);
 }
+
+TEST_CASE("A crack front's 10 % and 90 % points are the breakages that reach those shares",
+          "[monitor][fast]") {
+  // Ten intact sub-contacts breaking one a second from 1 s, given out of order: 10 % is the
+  // first breakage, 90 % the ninth.
+  const std::vector<double> times{5, 1, 9, 3, 2, 10, 4, 8, 7, 6};
+  const monitor::CrackFront f = monitor::crack_front(times, 10, 20.0);
+  CHECK(f.t10 == 1.0);
+  CHECK(f.t90 == 9.0);
+  CHECK(f.spread == Approx(0.4));
+  // 255 intact (the notched tension face): the 26th and the 230th breakage.
+  std::vector<double> many(255);
+  for (std::size_t i = 0; i < many.size(); ++i) many[i] = static_cast<double>(i + 1);
+  const monitor::CrackFront g = monitor::crack_front(many, 255, 1000.0);
+  CHECK(g.t10 == 26.0);
+  CHECK(g.t90 == 230.0);
+  // A face that breaks at once has no spread.
+  const monitor::CrackFront once = monitor::crack_front(std::vector<double>(10, 7.0), 10, 7.0);
+  CHECK(once.spread == 0.0);
+  // Points the run did not reach, no time to failure, or no face: NaN.
+  const monitor::CrackFront part = monitor::crack_front(std::vector<double>{1, 2, 3}, 10, 5.0);
+  CHECK(part.t10 == 1.0);
+  CHECK(std::isnan(part.t90));
+  CHECK(std::isnan(part.spread));
+  CHECK(std::isnan(monitor::crack_front(times, 10, 0.0).spread));
+  CHECK(std::isnan(monitor::crack_front({}, 0, 1.0).t10));
+}

@@ -23,9 +23,11 @@ namespace {
 struct Recorder : protocols::Observer {
   std::vector<std::vector<double>> rows;
   std::vector<std::string> snapshots;
+  std::vector<std::size_t> snapshot_cracks;  ///< the cracks that existed at each snapshot
   void record(std::span<const double> row) override { rows.emplace_back(row.begin(), row.end()); }
   void snapshot(const protocols::Snapshot& s, std::span<const monitor::Crack>) override {
     snapshots.push_back(s.name);
+    snapshot_cracks.push_back(s.cracks);
   }
 };
 
@@ -322,24 +324,29 @@ TEST_CASE("A local relaxation fails the specimen when a whole-model one does, fo
 namespace {
 
 /// The two-block tension scene, zoned coarsely (81 sub-contacts on the face) to run in seconds.
+/// Its spec runs the exact event integrator, whose laws the tests below check; the scene ships the
+/// paper's scheme (the coupled integrator), tested by itself at the end.
 struct TwoBlock {
   io::Scene scene;
   geometry::Mesh mesh;
-  protocols::CreepResult run(const protocols::CreepSpec& spec) {
+  solver::CreepSettings shipped;  ///< the scene's own integrator settings
+  protocols::CreepResult run(const protocols::CreepSpec& spec, Recorder* into = nullptr) {
     model::Model m = model::build_model(mesh, scene.material);
     Recorder rec;
-    return protocols::run_creep(m, &mesh, scene.solver, spec, rec);
+    return protocols::run_creep(m, &mesh, scene.solver, spec, into ? *into : rec);
   }
 };
 
 TwoBlock& two_block() {
   static TwoBlock s = [] {
     io::Scene scene = io::load_scene(GBM_SCENES "/two-block-tension.toml");
+    const solver::CreepSettings shipped = scene.creep.integrator;
+    scene.creep.integrator.integrator = solver::CreepIntegrator::event;
     scene.specimen.zoning.max_edge = 0.6e-3;
     scene.solver.threads = 2;
     geometry::Mesh mesh =
         geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
-    return TwoBlock{std::move(scene), std::move(mesh)};
+    return TwoBlock{std::move(scene), std::move(mesh), shipped};
   }();
   return s;
 }
@@ -461,4 +468,40 @@ TEST_CASE(
   spec.loading = protocols::CreepLoading::tension;
   spec.shear_normal = protocols::ShearNormal::unloaded;
   CHECK_THROWS_AS(s.run(spec), InputError);
+}
+
+TEST_CASE("Under the paper's scheme the two blocks' crack front crosses the face over real time",
+          "[creep]") {
+  TwoBlock& s = two_block();
+  protocols::CreepSpec spec = s.scene.creep;  // 2.2 MPa, the paper's B1t, B2t and threshold
+  // The exact integrator: the first breakage sets off the whole face within its relaxation, at
+  // one real time (docs/corrosion.md, "Two-block tests").
+  const protocols::CreepResult exact = s.run(spec);
+  REQUIRE(exact.failed);
+  CHECK(exact.front.t10 == exact.front.t90);
+  CHECK(exact.front.spread == 0);
+  // The scene's own scheme: real time runs with the cycles at up to 300 s a cycle, and the
+  // cascade's shrinking dt spreads the front over about 10 x 300 s. Measured at this zoning:
+  // t_f 15,038 s, 10 % of the intact face at 12,035 s, 90 % at 13,989 s (spread 0.13).
+  REQUIRE(s.shipped.integrator == solver::CreepIntegrator::coupled);
+  spec.integrator = s.shipped;
+  Recorder rec;
+  const protocols::CreepResult paper = s.run(spec, &rec);
+  INFO(paper.stop_reason << ": t_f " << paper.time_to_failure << " s, front " << paper.front.t10
+                         << " to " << paper.front.t90 << " s");
+  REQUIRE(paper.failed);
+  CHECK(paper.front.t10 >= exact.time_to_failure);  // never before the exact first breakage
+  CHECK(paper.front.t90 <= paper.time_to_failure);
+  CHECK(paper.front.spread > 0.05);
+  CHECK(paper.front.t90 - paper.front.t10 <= 10 * s.shipped.max_step * 1.01);
+  // The paper's 1.36e4 s within the issue's factor 1.5.
+  CHECK(paper.time_to_failure == Approx(1.36e4).epsilon(0.5));
+  // The snapshot before the failure shows the face before the servo lost the load, not after:
+  // the coupled integrator's failure test spans several of its short steps.
+  const auto at = [&](const std::string& name) {
+    const auto i = std::find(rec.snapshots.begin(), rec.snapshots.end(), name);
+    REQUIRE(i != rec.snapshots.end());
+    return rec.snapshot_cracks[static_cast<std::size_t>(i - rec.snapshots.begin())];
+  };
+  CHECK(at("before_failure") < at("end"));
 }
