@@ -637,6 +637,21 @@ class Report:
                       "is not the calibrated specimen's: Tables 1 and 3 are met by the full suite "
                       "(<code>gbm suite --full</code>), and the colours here show how far a "
                       "small specimen is from them.</p>" if mode == "quick" else "")
+        # Runs kept from an earlier suite may come from another build: their numbers are that
+        # build's, and a summary key a later build added reads as a dash.
+        others = {}
+        for r in s.get("runs", []):
+            b = (self.summary(r["folder"]) or {}).get("build")
+            if b and b != s.get("build"):
+                others.setdefault(str(b), []).append(str(r["folder"]))
+        if others:
+            quick_note += ("<p class='warn'><b>Runs from another build:</b> " + "; ".join(
+                f"{len(f)} run{'s' if len(f) > 1 else ''} of build <code>{html.escape(b)}</code> "
+                f"({html.escape(', '.join(sorted(f)[:4]))}{', ...' if len(f) > 4 else ''})"
+                for b, f in sorted(others.items())) +
+                " were kept from an earlier suite in this folder. Their numbers are that build's; "
+                "a value a later build adds reads &ndash;. Run the suite in a new folder for one "
+                "build's answers.</p>")
         problems = ("<div class='warn'><b>Not drawn:</b><ul>" + "".join(
             f"<li>{html.escape(p)}</li>" for p in self.problems) + "</ul></div>"
                     if self.problems else "")

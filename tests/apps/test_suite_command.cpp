@@ -161,6 +161,23 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   CHECK(again.code == 0);
   CHECK(again.err.find("33 kept from an earlier suite") != std::string::npos);
   CHECK(read_file(out / "ucs" / "summary.json") == ucs);
+  // One build's runs: no warning. A run kept from another build is named in the report.
+  CHECK(html.find("Runs from another build") == std::string::npos);
+  if (fs::exists("/usr/bin/python3")) {
+    std::string old = ucs;
+    const std::string key = json_key("build");
+    const std::size_t at = old.find(key);
+    REQUIRE(at != std::string::npos);
+    old.replace(at + key.size(), old.find(',', at) - at - key.size(), "\"0.0.0-older\"");
+    write_file(out / "ucs" / "summary.json", old);
+    const std::string report = "/usr/bin/python3 " +
+                               quoted(fs::path(GBM_APPS) / "report.py") + " " + quoted(out) +
+                               " > " + quoted(dir.path / "report.txt") + " 2>&1";
+    CHECK(std::system(report.c_str()) == 0);
+    const std::string warned = read_file(out / "report.html");
+    CHECK(warned.find("Runs from another build") != std::string::npos);
+    CHECK(warned.find("0.0.0-older") != std::string::npos);
+  }
 }
 
 TEST_CASE("gbm suite --only runs the tests named, and refuses bad options before running",
