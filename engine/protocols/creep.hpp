@@ -34,6 +34,7 @@
 ///   each of snapshot_times, the step before failure ("before_failure") and the end.
 /// Units: SI; real time in s; in quasi-static mode mechanical time is in cycles (dt = 1).
 
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
