@@ -208,7 +208,7 @@ def load_run(run_dir):
         if "cracks" in f and isinstance(f["cracks"], h5py.Group):
             g = f["cracks"]
             cols = {}
-            for n in ("mode", "x", "y", "z", "axial_strain", "time", "cycle"):
+            for n in ("mode", "x", "y", "z", "axial_strain", "time", "cycle", "real_time"):
                 if n in g and isinstance(g[n], h5py.Dataset):
                     cols[n] = np.asarray(g[n][()]).reshape(-1)
             if "mode" in cols:
@@ -874,18 +874,35 @@ def plot_creep(run, summary, out_dir, written):
         head += f": no failure in {end:.3g} s"
     a.set_title(head)
     a.legend(loc="best")
-    # Damage: the paper's D = cracks so far / cracks at the end.
-    cracks = run.col("cracks_tensile")[hold] + run.col("cracks_shear")[hold]
-    total = cracks[-1] if len(cracks) and cracks[-1] > 0 else 1.0
-    _plot(b, hours, cracks / total, color="k", lw=1.6, label="damage D")
+    # Damage: the paper's D = cracks so far / cracks at the end. From the crack catalogue's real
+    # times when it has them: a step at each crack, where a line between the records would spread
+    # a burst inside one long step over the whole step.
+    cr = run.cracks
+    b2 = b.twinx()
+    if "real_time" in cr and "mode" in cr and len(cr["mode"]):
+        order = np.argsort(cr["real_time"], kind="stable")
+        when = np.concatenate([[0.0], np.maximum(cr["real_time"][order] - t0, 0.0) / 3600.0,
+                               [hours[-1]]])
+        mode = np.asarray(cr["mode"])[order].astype(np.int64)
+        count = lambda sel: np.concatenate([[0], np.cumsum(sel), [int(np.sum(sel))]])
+        total = max(len(mode), 1)
+        b.step(when, count(np.ones(len(mode), bool)) / total, where="post", color="k", lw=1.6,
+               label="damage D")
+        b2.step(when, count(mode == TENSION), where="post", color="tab:orange", lw=1.2,
+                label="tensile cracks")
+        b2.step(when, count(mode == SHEAR), where="post", color="tab:purple", lw=1.2,
+                label="shear cracks")
+    else:
+        cracks = run.col("cracks_tensile")[hold] + run.col("cracks_shear")[hold]
+        total = cracks[-1] if len(cracks) and cracks[-1] > 0 else 1.0
+        _plot(b, hours, cracks / total, color="k", lw=1.6, label="damage D")
+        _plot(b2, hours, run.col("cracks_tensile")[hold], color="tab:orange", lw=1.2,
+              label="tensile cracks")
+        _plot(b2, hours, run.col("cracks_shear")[hold], color="tab:purple", lw=1.2,
+              label="shear cracks")
     b.set_xlabel("real time (h)")
     b.set_ylabel("damage D (cracks / cracks at the end)")
     b.set_ylim(0, 1.05)
-    b2 = b.twinx()
-    _plot(b2, hours, run.col("cracks_tensile")[hold], color="tab:orange", lw=1.2,
-          label="tensile cracks")
-    _plot(b2, hours, run.col("cracks_shear")[hold], color="tab:purple", lw=1.2,
-          label="shear cracks")
     b2.set_ylabel("cracks")
     hb, lb = b.get_legend_handles_labels()
     h2, l2 = b2.get_legend_handles_labels()
