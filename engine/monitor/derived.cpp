@@ -106,7 +106,9 @@ CrackFront crack_front(std::span<const double> break_times, std::size_t intact,
     const std::size_t k = (tenths * intact + 9) / 10;
     return k >= 1 && k <= t.size() ? t[k - 1] : nan;
   };
-  CrackFront f{at(1), at(9), nan};
+  CrackFront f;
+  f.t10 = at(1);
+  f.t90 = at(9);
   if (time_to_failure > 0 && std::isfinite(f.t10) && std::isfinite(f.t90))
     f.spread = (f.t90 - f.t10) / time_to_failure;
   return f;

@@ -10,6 +10,7 @@
 /// Units: stress in Pa, strains dimensionless.
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -85,9 +86,9 @@ CreepCurve creep_curve(std::span<const double> time, std::span<const double> str
 /// the ceil(0.1 n)-th breakage of the n intact sub-contacts, the 90 % point the ceil(0.9 n)-th;
 /// a point the run did not reach is NaN, and so is the spread then.
 struct CrackFront {
-  double t10 = 0;     ///< (s)
-  double t90 = 0;     ///< (s)
-  double spread = 0;  ///< (t90 - t10) / time to failure
+  double t10 = std::numeric_limits<double>::quiet_NaN();     ///< (s)
+  double t90 = std::numeric_limits<double>::quiet_NaN();     ///< (s)
+  double spread = std::numeric_limits<double>::quiet_NaN();  ///< (t90 - t10) / time to failure
 };
 
 /// @param break_times real time of each breakage of the face's intact sub-contacts (s), any order

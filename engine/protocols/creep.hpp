@@ -34,7 +34,6 @@
 ///   each of snapshot_times, the step before failure ("before_failure") and the end.
 /// Units: SI; real time in s; in quasi-static mode mechanical time is in cycles (dt = 1).
 
-#include <limits>
 #include <span>
 #include <string>
 #include <utility>
@@ -143,9 +142,7 @@ struct CreepResult {
   /// How the crack front crossed the shared face of a two-block test (tension or shear; the
   /// whole contact is the face), from the real times of the hold's breakages: the paper's Fig. 9.
   /// Not measured in compression (all NaN).
-  monitor::CrackFront front{std::numeric_limits<double>::quiet_NaN(),
-                            std::numeric_limits<double>::quiet_NaN(),
-                            std::numeric_limits<double>::quiet_NaN()};
+  monitor::CrackFront front;
   monitor::CreepCurve axial;    ///< the axial creep curve (from the end of the load-up)
   monitor::CreepCurve lateral;  ///< the lateral one (expansion counted positive)
   /// The damage as broken sub-contacts over all: at the end of the load-up, and before the
