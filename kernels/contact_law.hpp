@@ -130,6 +130,31 @@ inline void limit_broken(ContactStress& s) noexcept {
   if (magnitude2 > limit * limit) s.ts *= limit / std::sqrt(magnitude2);
 }
 
+/// What a bond loses when it breaks in `mode` (broken_tension or broken_shear): its tensile
+/// strength and cohesion; its friction falls to the residual. The one statement of this rule:
+/// contact_update, the vectorised pass (contact_pass.hpp) and a break forced from outside the
+/// law (Solver::break_sub_contact, by corrosion) all call it.
+inline void lose_bond(ContactState mode, ContactState& state, double& tensile_strength,
+                      double& cohesion, double& tan_friction, double tan_residual) noexcept {
+  state = mode;
+  tensile_strength = 0.0;
+  cohesion = 0.0;
+  tan_friction = tan_residual;
+}
+
+/// Breaks an intact sub-contact in `mode`: it loses its bond (lose_bond), and its stress takes
+/// the broken rule at once: a tensile crack carries nothing, a shear crack keeps its compression
+/// and its shear capped at sn tan(phi_r) (limit_broken).
+inline void break_bond(ContactStress& s, ContactState mode) noexcept {
+  lose_bond(mode, s.state, s.tensile_strength, s.cohesion, s.tan_friction, s.tan_residual_friction);
+  if (mode == ContactState::broken_tension) {
+    s.sn = 0.0;
+    s.ts.setZero();
+    return;
+  }
+  limit_broken(s);
+}
+
 /// One step of the sub-contact law (see the header for the equations and conventions).
 /// @param[in] p spring stiffnesses
 /// @param[in] normal_old unit normal (A to B) of the previous step
@@ -153,21 +178,12 @@ inline ContactEvent contact_update(const ContactLawParams& p, const Eigen::Vecto
   // Strength
   if (s.state == ContactState::intact) {
     if (-s.sn > s.tensile_strength) {
-      s.state = ContactState::broken_tension;
-      s.tensile_strength = 0.0;
-      s.cohesion = 0.0;
-      s.tan_friction = s.tan_residual_friction;
-      s.sn = 0.0;
-      s.ts.setZero();
+      break_bond(s, ContactState::broken_tension);
       return ContactEvent::broke_tension;
     }
     const double strength = shear_strength(s);
     if (s.ts.squaredNorm() > strength * strength) {
-      s.state = ContactState::broken_shear;
-      s.tensile_strength = 0.0;
-      s.cohesion = 0.0;
-      s.tan_friction = s.tan_residual_friction;
-      limit_broken(s);
+      break_bond(s, ContactState::broken_shear);
       return ContactEvent::broke_shear;
     }
     return ContactEvent::none;

@@ -252,12 +252,11 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
     const auto e = static_cast<std::uint8_t>(k.event[i]);
     c.event[first + i] = e;
     if (e == 0) continue;
-    // A bond broke: T = c = 0, friction residual, the state of its mode.
+    // A bond broke (its stress already follows the broken rule, above): it loses its bond.
     any = true;
-    c.tensile_strength[first + i] = 0.0;
-    c.cohesion[first + i] = 0.0;
-    c.tan_friction[first + i] = c.tan_residual[first + i];
-    c.state[first + i] = e == 1 ? ContactState::broken_tension : ContactState::broken_shear;
+    const std::size_t j = first + i;
+    lose_bond(e == 1 ? ContactState::broken_tension : ContactState::broken_shear, c.state[j],
+              c.tensile_strength[j], c.cohesion[j], c.tan_friction[j], c.tan_residual[j]);
   }
   return any ? 1 : 0;
 }

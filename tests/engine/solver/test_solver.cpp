@@ -12,6 +12,7 @@
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
 #include "engine/solver/step_graph.hpp"
+#include "kernels/contact_law.hpp"
 #include "kernels/grid_point.hpp"
 #include "kernels/tetrahedron.hpp"
 
@@ -194,6 +195,58 @@ TEST_CASE("Compression between platens relaxes towards equilibrium", "[solver][f
   const Eigen::Vector3d bottom = s.boundary_force(geometry::Boundary::bottom);
   CHECK(top.z() < 0);
   CHECK(top.z() == Approx(-bottom.z()).epsilon(1e-3));
+}
+
+TEST_CASE("A break forced from outside the law leaves the sub-contact as the law's own break does",
+          "[solver][fast]") {
+  // Solver::break_sub_contact (corrosion's breaks) and the contact law share one rule
+  // (kernels::break_bond): the same state, strengths, friction and stresses.
+  model::Model m = small_model(10);
+  solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+  s.cycle(200);
+  auto& c = m.contacts;
+  // Three intact sub-contacts with set stresses: compressed and sheared past its residual
+  // friction, compressed within it, and in tension.
+  const double sn[3] = {4e6, 4e6, -2e6};
+  const double tx[3] = {3e6, 1e5, 1e6};
+  const model::ContactState mode[3] = {model::ContactState::broken_shear,
+                                       model::ContactState::broken_shear,
+                                       model::ContactState::broken_tension};
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    REQUIRE(c.state[i] == model::ContactState::intact);
+    c.sn[i] = sn[i];
+    c.tx[i] = tx[i];
+    c.ty[i] = -0.5 * tx[i];
+    c.tz[i] = 0.25 * tx[i];
+    kernels::ContactStress law;
+    law.sn = c.sn[i];
+    law.ts = Eigen::Vector3d(c.tx[i], c.ty[i], c.tz[i]);
+    law.tensile_strength = c.tensile_strength[i];
+    law.cohesion = c.cohesion[i];
+    law.tan_friction = c.tan_friction[i];
+    law.tan_residual_friction = c.tan_residual[i];
+    law.state = c.state[i];
+    kernels::break_bond(law, mode[i]);
+    s.break_sub_contact(i, mode[i]);
+    INFO("sub-contact " << i);
+    CHECK(c.state[i] == mode[i]);
+    CHECK(c.tensile_strength[i] == 0.0);
+    CHECK(c.cohesion[i] == 0.0);
+    CHECK(c.tan_friction[i] == c.tan_residual[i]);
+    CHECK(c.sn[i] == Approx(law.sn).margin(1e-9));
+    CHECK(c.tx[i] == Approx(law.ts.x()).margin(1e-9));
+    CHECK(c.ty[i] == Approx(law.ts.y()).margin(1e-9));
+    CHECK(c.tz[i] == Approx(law.ts.z()).margin(1e-9));
+    CHECK(c.failure_cycle[i] == s.cycles());
+  }
+  // The physics of the rule: a tensile crack carries nothing; a shear crack keeps its
+  // compression, its shear capped at sn tan(phi_r) where it was above, untouched where below.
+  CHECK(c.sn[2] == 0.0);
+  CHECK(std::hypot(c.tx[2], c.ty[2], c.tz[2]) == 0.0);
+  CHECK(c.sn[0] == 4e6);
+  CHECK(std::hypot(c.tx[0], c.ty[0], c.tz[0]) == Approx(4e6 * c.tan_residual[0]).epsilon(1e-12));
+  CHECK(c.tx[1] == 1e5);
+  CHECK(s.failures().size() == 3);
 }
 
 TEST_CASE("The measured mass bound is the largest eigenvalue of diag(k)^-1 K", "[solver][fast]") {

@@ -1,0 +1,245 @@
+#pragma once
+/// @file solver_impl.hpp
+/// The solver's private state (Solver::Impl) and the block helpers its passes share. Included only
+/// by the solver's own sources: solver.cpp (the stage table and the cycle), validate.cpp,
+/// mass_scaling.cpp, pass_views.cpp, active_set.cpp, drives.cpp, energy.cpp and
+/// solver_state.cpp.
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "engine/solver/contact_search.hpp"
+#include "engine/solver/solver.hpp"
+#include "engine/solver/step_graph.hpp"
+#include "kernels/contact_law.hpp"
+#include "kernels/contact_pass.hpp"
+#include "kernels/grid_point.hpp"
+#include "kernels/point_pass.hpp"
+#include "kernels/zone_pass.hpp"
+
+namespace gbm::solver {
+
+namespace detail {
+
+/// Items per block: parallel loops and reductions work on fixed blocks of about this many items,
+/// so results do not depend on the number of threads.
+constexpr std::size_t block_size = 2048;
+
+/// Measured mass bound: Lanczos steps, and the margin on the eigenvalue they find.
+constexpr int lanczos_steps = 30;
+constexpr double measured_margin = 1.1;
+
+inline std::size_t block_count(std::size_t n) {
+  return (n + block_size - 1) / block_size;
+}
+
+inline std::string number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+/// Block boundaries over items 0..n of a CSR list: consecutive groups (grains, faces) are taken
+/// until a block holds at least block_size of the counted items (zones, sub-contacts), so a block
+/// never splits a group. Returns the first group of every block and n at the end.
+inline std::vector<std::uint32_t> group_blocks(const std::vector<std::uint32_t>& offsets) {
+  std::vector<std::uint32_t> blocks{0};
+  const std::size_t groups = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t g = 0; g < groups; ++g) {
+    if (offsets[g + 1] - offsets[blocks.back()] >= block_size)
+      blocks.push_back(static_cast<std::uint32_t>(g + 1));
+  }
+  if (blocks.back() != groups) blocks.push_back(static_cast<std::uint32_t>(groups));
+  return blocks;
+}
+
+/// Runs of consecutive ids from a sorted list, grouped in chunks of about block_size counted
+/// items (offsets: a CSR list of the items of each id); a run never crosses a chunk. The local
+/// relaxation's passes work chunk by chunk, each over its runs.
+struct Runs {
+  std::vector<std::uint32_t> first, last;  ///< [first, last) of each run
+  std::vector<std::uint32_t> chunks{0};    ///< first run of every chunk, then the run count
+  std::size_t count = 0;                   ///< the items counted
+  std::size_t chunk_count() const { return chunks.size() - 1; }
+};
+
+inline Runs make_runs(const std::vector<std::uint32_t>& ids,
+                      const std::vector<std::uint32_t>& offsets) {
+  Runs r;
+  std::size_t weight = 0;
+  for (const std::uint32_t id : ids) {
+    if (!r.first.empty() && r.last.back() == id && weight < block_size) {
+      r.last.back() = id + 1;
+    } else {
+      if (weight >= block_size) {
+        r.chunks.push_back(static_cast<std::uint32_t>(r.first.size()));
+        weight = 0;
+      }
+      r.first.push_back(id);
+      r.last.push_back(id + 1);
+    }
+    const std::size_t n = offsets[id + 1] - offsets[id];
+    weight += n;
+    r.count += n;
+  }
+  if (r.chunks.back() != r.first.size())
+    r.chunks.push_back(static_cast<std::uint32_t>(r.first.size()));
+  return r;
+}
+
+}  // namespace detail
+
+struct Solver::Impl {
+  model::Model& m;
+  Settings settings;
+  std::vector<BoundaryCondition> conditions;
+  double dt = 1.0;
+  double time = 0.0;
+  double real_time = 0.0;  // the creep clock (set_real_time)
+  long cycle = 0;
+  CycleHook hook;  // run before every cycle (set_cycle_hook)
+  double max_ratio = 0.0;
+  double mean_ratio = 0.0;
+  double runaway_step = 0.0;
+  double bulk = 0.0, shear = 0.0;
+  kernels::ContactLawParams contact_params{};
+  /// True on the cycle that measures: ratios, unbalanced forces, reactions (the last cycle of each
+  /// cycle(n) call).
+  bool measure = true;
+
+  // Zone stage
+  std::vector<double> grain_bulk, grain_shear;
+  std::vector<std::uint32_t> zone_blocks;  // first grain of every block, then the grain count
+  std::vector<double> zone_fx, zone_fy, zone_fz, zone_applied;  // per grid point
+  std::vector<std::uint8_t> zone_status;
+  std::vector<std::uint8_t> zone_block_bad;
+
+  // Sub-contact stage
+  std::size_t twin_contacts = 0;           // sub-contacts of the faces: [0, twin_contacts)
+  std::vector<std::uint32_t> face_blocks;  // first face of every block, then the face count
+  std::vector<double> contact_fx, contact_fy, contact_fz;
+  std::vector<double> contact_magnitude;  // |force| of each sub-contact, for the applied force
+  std::vector<std::uint8_t> contact_event;
+  std::vector<std::uint8_t> contact_block_event;  // face blocks, then blocks of general ones
+  std::vector<double> point_contact_weight;       // signed weight of each gather entry
+
+  // Grid-point stage
+  std::vector<double> dux, duy, duz;
+  std::vector<double> inverse_mass, real_mass;
+  std::vector<double> nodal_stiffness;  // k_i of mass scaling (N/m)
+  double largest_eigenvalue = 4.0;      // the bound on lambda_max(diag(k)^-1 K) the masses use
+  std::vector<std::uint8_t> drive_x, drive_y, drive_z;
+  std::vector<double> drive_vx, drive_vy, drive_vz;
+  std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
+  std::vector<kernels::PointSummary> point_blocks;
+  std::vector<double> load_x, load_y, load_z;  // external loads (N); empty until set_point_load
+  std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
+
+  std::vector<Failure> failures;
+  std::unique_ptr<ContactSearch> search;
+  long searches = 0;
+  /// Upper bound on how far any grid point has moved since the last search (m): the sum of the
+  /// largest step of every cycle, reset by an exact measurement when it passes skin / 2.
+  double moved_bound = 0.0;
+  std::unique_ptr<tbb::task_arena> arena;
+  std::unique_ptr<StepGraph> graph;
+
+  // Local relaxation (set_local)
+  LocalRelaxation local;
+  bool local_enabled = false;              // wake_ratio > 0 and no contact search
+  bool local_now = false;                  // this cycle runs over the active set
+  double mean_applied = 0.0;               // of the last measuring cycle (N)
+  std::vector<std::uint8_t> grain_active;  // 1: cycled (all 1 while whole-model cycles run)
+  std::vector<std::uint32_t> face_grain_a, face_grain_b;
+  std::vector<std::uint32_t> neighbour_offsets, neighbours;  // grains sharing a face
+  detail::Runs active_grains, idle_grains, active_faces;
+  std::vector<std::uint8_t> local_zone_bad, local_face_event;  // per chunk
+  LocalStats local_stats;
+
+  Impl(model::Model& model, const Settings& s, std::vector<BoundaryCondition> c)
+      : m(model), settings(s), conditions(std::move(c)) {
+    reaction.fill(Eigen::Vector3d::Zero());
+  }
+
+  /// Runs body(b) for b in [0, blocks), in parallel unless serial.
+  template <class Body>
+  void for_each_block(std::size_t blocks, const Body& body) const {
+    if (settings.serial) {
+      for (std::size_t b = 0; b < blocks; ++b) body(b);
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t b = r.begin(); b < r.end(); ++b) body(b);
+                      });
+  }
+  /// Runs body(b, begin, end) over fixed blocks of [first, n).
+  template <class Body>
+  void for_blocks(std::size_t first, std::size_t n, const Body& body) const {
+    const std::size_t count = n > first ? n - first : 0;
+    for_each_block(detail::block_count(count), [&](std::size_t b) {
+      body(b, first + b * detail::block_size,
+           first + std::min(count, (b + 1) * detail::block_size));
+    });
+  }
+
+  void validate() const;
+  void setup();
+  void size_contact_arrays();
+  /// The drive and prescribed-velocity columns of one component (0 = x, 1 = y, 2 = z).
+  std::vector<std::uint8_t>& drive_of(int component) {
+    return component == 0 ? drive_x : component == 1 ? drive_y : drive_z;
+  }
+  std::vector<double>& velocity_of(int component) {
+    return component == 0 ? drive_vx : component == 1 ? drive_vy : drive_vz;
+  }
+  bool broad_phase_due();
+  void broad_phase_stage();
+  void set_masses();
+  /// Largest eigenvalue of diag(stiffness)^-1 K, K the elastic stiffness of the bonded model at
+  /// the current configuration, by `steps` Lanczos steps (a lower bound that converges from below).
+  double scaled_eigenvalue(const std::vector<double>& stiffness, int steps);
+  /// The columns the zone and sub-contact passes read and write: the model's and the solver's
+  /// (state()), or the scratch copies of the eigenvalue measurement.
+  struct PassColumns {
+    std::span<const double> x, y, z, dux, duy, duz;
+    std::array<std::span<double>, 6> stress;  // xx, yy, zz, xy, yz, zx
+    std::span<std::uint8_t> zone_status;
+    std::span<double> zone_fx, zone_fy, zone_fz, zone_applied;
+    std::span<double> face_nx, face_ny, face_nz;
+    std::span<double> sn, tx, ty, tz, gap, tensile_strength, cohesion, tan_friction;
+    std::span<const double> tan_residual;
+    std::span<model::ContactState> state;
+    std::span<double> fx, fy, fz, magnitude;
+    std::span<std::uint8_t> event;
+  };
+  PassColumns state();
+  kernels::ZonePassView zone_view(const PassColumns& s);
+  kernels::ContactColumns contact_columns(const PassColumns& s, std::size_t begin, std::size_t end);
+  kernels::FaceContactView face_view(const PassColumns& s);
+  kernels::PointContactView general_view(const PassColumns& s);
+  kernels::PointPassView point_view();
+  void setup_local();
+  /// After a measuring cycle with the local relaxation on: the new active set (LocalRelaxation).
+  void update_active();
+  void rebuild_runs();  // the active set's runs from grain_active
+  void set_whole();
+  void zone_stage();
+  void contact_stage();
+  void point_stage();
+  void check_stage();
+  void ratio_stage();
+};
+
+}  // namespace gbm::solver
