@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/skip.hpp"
+
 namespace gbm::test {
 
 namespace fs = std::filesystem;

@@ -137,7 +137,7 @@ TEST_CASE("A snapshot of gbm run opens in ParaView's XDMF reader with its cells 
   for (const char* exe : {"/usr/bin/pvpython", "/usr/bin/pvbatch"})
     if (fs::exists(exe)) paraview = exe;
   if (paraview.empty()) {
-    WARN("ParaView is not installed (scripts/setup.sh --with-paraview): XDMF not opened");
+    GBM_SKIP("ParaView is not installed (scripts/setup.sh --with-paraview): XDMF not opened");
     return;
   }
   TempDir dir;
@@ -198,6 +198,12 @@ static void kill_and_resume(const fs::path& scene, const std::vector<std::string
       run_cli("run " + quoted(scene) + " --out " + quoted(reference) + " --threads 2 --quiet", dir);
   REQUIRE(ref.code == 0);
   CHECK_FALSE(fs::exists(reference / "checkpoint.h5"));  // removed once the run has ended
+  // Every snapshot named is one the run writes: a comparison of two missing files would pass.
+  for (const std::string& xdmf : snapshots) {
+    INFO(xdmf);
+    REQUIRE(fs::exists(reference / xdmf));
+    CHECK(fs::file_size(reference / xdmf) > 0);
+  }
   std::mt19937 random(20261222);
   int resumed = 0;
   for (int attempt = 0; attempt < 6 && resumed < 3; ++attempt) {
@@ -223,13 +229,16 @@ static void kill_and_resume(const fs::path& scene, const std::vector<std::string
     CHECK(without_timings(read_file(out / "summary.json")) ==
           without_timings(read_file(reference / "summary.json")));
     CHECK(read_file(out / "series.csv") == read_file(reference / "series.csv"));
-    for (const char* xdmf :
-         {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"})
+    for (const std::string& xdmf : snapshots) {
+      INFO(xdmf);
       CHECK(read_file(out / xdmf) == read_file(reference / xdmf));
+    }
     CHECK_FALSE(fs::exists(out / "checkpoint.h5"));
     CHECK_FALSE(fs::exists(out / "checkpoint.h5.tmp"));
     // Every dataset and attribute of results.h5 alike (hdf5-tools, from scripts/setup.sh).
-    if (fs::exists("/usr/bin/h5diff")) {
+    if (!fs::exists("/usr/bin/h5diff")) {
+      GBM_SKIP("h5diff is not installed (hdf5-tools, scripts/setup.sh): results.h5 not compared");
+    } else {
       const std::string diff = "/usr/bin/h5diff " + quoted(reference / "results.h5") + " " +
                                quoted(out / "results.h5") + " > " +
                                quoted(dir.path / "h5diff.txt") + " 2>&1";

@@ -187,7 +187,10 @@ TEST_CASE("gbm study runs a creep ladder, and the ladder and creep plots draw it
   // creep strain than at 80 %; on the default specimen they do (docs/corrosion.md, Table 3).
   CHECK(json_number(low, "mean_axial_strain_rate_per_s") > 0);
   CHECK(json_number(high, "mean_axial_strain_rate_per_s") > 0);
-  if (!fs::exists("/usr/bin/python3")) return;
+  if (!fs::exists("/usr/bin/python3")) {
+    GBM_SKIP("/usr/bin/python3 is missing: the figures were not drawn");
+    return;
+  }
   const std::string python = "/usr/bin/python3 ";
   const std::string ladder = python + quoted(fs::path(GBM_APPS) / "plot_ladder.py") + " " +
                              quoted(out) + " > " + quoted(dir.path / "ladder.txt") + " 2>&1";
@@ -222,7 +225,10 @@ TEST_CASE("gbm study sweeps B2 on the two blocks, and plot_sweeps.py draws Fig. 
     CHECK(t < previous);
     previous = t;
   }
-  if (!fs::exists("/usr/bin/python3")) return;
+  if (!fs::exists("/usr/bin/python3")) {
+    GBM_SKIP("/usr/bin/python3 is missing: the figures were not drawn");
+    return;
+  }
   const std::string plot = "/usr/bin/python3 " + quoted(fs::path(GBM_APPS) / "plot_sweeps.py") +
                            " " + quoted(dir.path / "fig8.png") + " " +
                            quoted(fs::path("2.2 MPa=" + out.string())) + " > " +

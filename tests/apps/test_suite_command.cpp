@@ -132,7 +132,8 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
 
   // In a real browser: every figure decodes, no script error, and it renders to a PNG.
   if (!fs::exists("/usr/bin/chromium")) {
-    WARN("chromium is not installed (scripts/setup.sh installs it): the report was not rendered");
+    GBM_SKIP(
+        "chromium is not installed (scripts/setup.sh installs it): the report was not rendered");
     return;
   }
   const std::string browser =
@@ -170,9 +171,9 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
     REQUIRE(at != std::string::npos);
     old.replace(at + key.size(), old.find(',', at) - at - key.size(), "\"0.0.0-older\"");
     write_file(out / "ucs" / "summary.json", old);
-    const std::string report = "/usr/bin/python3 " +
-                               quoted(fs::path(GBM_APPS) / "report.py") + " " + quoted(out) +
-                               " > " + quoted(dir.path / "report.txt") + " 2>&1";
+    const std::string report = "/usr/bin/python3 " + quoted(fs::path(GBM_APPS) / "report.py") +
+                               " " + quoted(out) + " > " + quoted(dir.path / "report.txt") +
+                               " 2>&1";
     CHECK(std::system(report.c_str()) == 0);
     const std::string warned = read_file(out / "report.html");
     CHECK(warned.find("Runs from another build") != std::string::npos);
@@ -222,21 +223,25 @@ TEST_CASE("gbm suite continues an interrupted creep run from its checkpoint", "[
   REQUIRE(first.code == 0);
   const fs::path run = out / "ladder" / "runs" / "01";
   const std::string summary = read_file(run / "summary.json");
-  // The 80 % run interrupted: killed after its first checkpoint.
-  fs::remove(run / "summary.json");
-  const pid_t pid = gbm::apps::spawn(GBM_CLI,
-                                     {"run", (run / "scene.toml").string(), "--out", run.string(),
-                                      "--threads", "1", "--quiet", "--checkpoint", "0.01"},
-                                     dir.path / "killed.log");
-  while (!fs::exists(run / "checkpoint.h5") && !fs::exists(run / "summary.json"))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  kill(pid, SIGKILL);
-  gbm::apps::wait_for(pid);
-  if (fs::exists(run / "summary.json")) {
-    WARN("the run ended before it was killed: nothing to resume");
-    return;
+  // The 80 % run interrupted: killed after its first checkpoint. A run that ends before the
+  // kill is tried again, killed sooner; one that always ends first fails the test.
+  bool killed = false;
+  for (const int delay_ms : {100, 20, 0}) {
+    fs::remove(run / "summary.json");
+    const pid_t pid = gbm::apps::spawn(GBM_CLI,
+                                       {"run", (run / "scene.toml").string(), "--out", run.string(),
+                                        "--threads", "1", "--quiet", "--checkpoint", "0.01"},
+                                       dir.path / "killed.log");
+    while (!fs::exists(run / "checkpoint.h5") && !fs::exists(run / "summary.json"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    gbm::apps::wait_for(pid);
+    killed = !fs::exists(run / "summary.json");
+    if (killed) break;
   }
+  INFO("the run ended before every kill: nothing to resume");
+  REQUIRE(killed);
   const Run again =
       run_cli("suite --quick --only ladder --threads 2 --no-report --out " + quoted(out), dir);
   INFO(again.err);
