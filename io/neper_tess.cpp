@@ -509,22 +509,6 @@ ImportedCells read_neper_tess(const std::string& path, double length_scale) {
 
 namespace {
 
-struct BoundingBox {
-  Eigen::Vector3d lo;
-  Eigen::Vector3d hi;
-};
-
-BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& x) {
-  BoundingBox b{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
-                Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
-  for (const auto& p : x) {
-    b.lo = b.lo.cwiseMin(p);
-    b.hi = b.hi.cwiseMax(p);
-  }
-  if (x.empty()) b.lo = b.hi = Eigen::Vector3d::Zero();
-  return b;
-}
-
 /// A group of boundary faces on one plane: one Neper domain face.
 struct DomainFace {
   Eigen::Vector3d normal;  ///< outward
@@ -579,7 +563,7 @@ const char* box_label(Boundary b) {
 Domain build_domain(const Tessellation& t,
                     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
   Domain d;
-  const BoundingBox box = bounding_box(t.vertices);
+  const geometry::BoundingBox box = geometry::bounding_box(t.vertices);
   const double tol =
       1e-9 * std::max((box.hi - box.lo).maxCoeff(), std::numeric_limits<double>::min());
   for (std::size_t f = 0; f < t.face_count(); ++f) {

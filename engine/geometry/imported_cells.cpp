@@ -117,22 +117,6 @@ std::pair<double, Eigen::Vector3d> grain_volume(const Tessellation& t, std::size
   return {volume, centroid};
 }
 
-struct BoundingBox {
-  Eigen::Vector3d lo;
-  Eigen::Vector3d hi;
-};
-
-BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& x) {
-  BoundingBox b{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
-                Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
-  for (const auto& p : x) {
-    b.lo = b.lo.cwiseMin(p);
-    b.hi = b.hi.cwiseMax(p);
-  }
-  if (x.empty()) b.lo = b.hi = Eigen::Vector3d::Zero();
-  return b;
-}
-
 /// Cosine above which a face normal counts as aligned with an axis.
 constexpr double axis_cosine = 1.0 - 1e-6;
 

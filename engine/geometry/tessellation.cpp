@@ -618,4 +618,15 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   return t;
 }
 
+BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points) {
+  BoundingBox b{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (const auto& p : points) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
+  if (points.empty()) b.lo = b.hi = Eigen::Vector3d::Zero();
+  return b;
+}
+
 }  // namespace gbm::geometry

@@ -177,4 +177,11 @@ Tessellation build_tessellation(const ImportedCells& cells);
 /// faces, V - E + F = 2) with positive volume.
 std::vector<std::string> check_tessellation(const Tessellation& t);
 
+/// The axis-aligned box [lo, hi] of a set of points; both corners zero when there are none.
+struct BoundingBox {
+  Eigen::Vector3d lo;
+  Eigen::Vector3d hi;
+};
+BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points);
+
 }  // namespace gbm::geometry

@@ -487,3 +487,15 @@ TEST_CASE("tessellate reports each stage to a progress callback, and keeps it",
   CHECK(report.progress);  // still set after the report was filled
   CHECK(report.iterations == 3);
 }
+
+TEST_CASE("The bounding box of a tessellation's vertices spans them, and is zero when empty",
+          "[geometry][fast]") {
+  const std::vector<Eigen::Vector3d> points = {
+      {0.5, -2.0, 3.0}, {-1.0, 4.0, 0.25}, {2.0, 1.0, -7.0}};
+  const gbm::geometry::BoundingBox b = gbm::geometry::bounding_box(points);
+  CHECK(b.lo == Eigen::Vector3d(-1.0, -2.0, -7.0));
+  CHECK(b.hi == Eigen::Vector3d(2.0, 4.0, 3.0));
+  const gbm::geometry::BoundingBox none = gbm::geometry::bounding_box({});
+  CHECK(none.lo == Eigen::Vector3d::Zero());
+  CHECK(none.hi == Eigen::Vector3d::Zero());
+}
