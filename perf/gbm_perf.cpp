@@ -446,42 +446,43 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
   const double bandwidth = triad_bandwidth(threads);
   const double hold_bytes_per_s =
       hold_s > 0 ? static_cast<double>(bytes) * r.hold_work / hold_s : 0;
-  std::cout
-      << "{\n"
-      << fmt::format("  \"benchmark\": \"creep\",\n  \"scene\": \"{}\",\n", path)
-      << fmt::format("  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n",
-                     m.grains.size(), m.zones.size(), m.contacts.size())
-      << fmt::format("  \"threads\": {},\n  \"stress_fraction\": {},\n", threads,
-                     spec.stress_fraction)
-      << fmt::format("  \"integrator\": \"{}\",\n  \"relaxation\": \"{}\",\n",
-                     gbm::solver::integrator_name(spec.integrator.integrator),
-                     spec.integrator.local ? "local" : "whole")
-      << fmt::format("  \"failed\": {},\n  \"time_to_failure_s\": {:.6g},\n",
-                     r.failed ? "true" : "false", r.time_to_failure)
-      << fmt::format("  \"real_time_s\": {:.6g},\n  \"stop_reason\": \"{}\",\n", r.real_time,
-                     r.stop_reason)
-      << fmt::format("  \"creep_steps\": {},\n  \"load_cycles\": {},\n  \"hold_cycles\": {},\n",
-                     r.creep_steps, r.load_cycles, r.hold_cycles)
-      << fmt::format("  \"hold_work_whole_cycles\": {:.1f},\n", r.hold_work)
-      << fmt::format(
-             "  \"mean_active_fraction\": {:.4f},\n  \"largest_active_fraction\": {:.4f},\n",
-             r.hold_cycles > 0 ? r.hold_work / static_cast<double>(r.hold_cycles) : 0.0,
-             r.largest_active_fraction)
-      << fmt::format("  \"setup_s\": {:.2f},\n  \"load_up_s\": {:.2f},\n  \"hold_s\": {:.2f},\n",
-                     setup_s, load_s, hold_s)
-      << fmt::format("  \"wall_s\": {:.2f},\n", since(start))
-      << fmt::format("  \"load_up_cycles_per_s\": {:.1f},\n",
-                     load_s > 0 ? static_cast<double>(r.load_cycles) / load_s : 0.0)
-      << fmt::format("  \"hold_cycles_per_s\": {:.1f},\n",
-                     hold_s > 0 ? static_cast<double>(r.hold_cycles) / hold_s : 0.0)
-      << fmt::format("  \"hold_zones_per_s\": {:.4g},\n",
-                     hold_s > 0 ? r.hold_work * zones / hold_s : 0.0)
-      << fmt::format("  \"bytes_per_cycle\": {},\n", bytes)
-      << fmt::format("  \"hold_bytes_per_s\": {:.4g},\n", hold_bytes_per_s)
-      << fmt::format("  \"triad_GBps\": {:.2f},\n", bandwidth)
-      << fmt::format("  \"hold_bandwidth_ratio\": {:.3f},\n",
-                     bandwidth > 0 ? hold_bytes_per_s / (bandwidth * 1e9) : 0.0)
-      << fmt::format("  \"peak_rss_MiB\": {:.1f}\n", peak) << "}\n";
+  std::cout << "{\n"
+            << fmt::format("  \"benchmark\": \"creep\",\n  \"scene\": \"{}\",\n", path)
+            << fmt::format("  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n",
+                           m.grains.size(), m.zones.size(), m.contacts.size())
+            << fmt::format("  \"threads\": {},\n  \"stress_fraction\": {},\n", threads,
+                           spec.stress_fraction)
+            << fmt::format("  \"integrator\": \"{}\",\n  \"relaxation\": \"{}\",\n",
+                           gbm::solver::integrator_name(spec.integrator.integrator),
+                           spec.integrator.local ? "local" : "whole")
+            << fmt::format("  \"failed\": {},\n  \"time_to_failure_s\": {:.6g},\n",
+                           r.failed ? "true" : "false", r.time_to_failure)
+            << fmt::format("  \"real_time_s\": {:.6g},\n  \"stop_reason\": \"{}\",\n", r.real_time,
+                           r.stop_reason)
+            << fmt::format(
+                   "  \"creep_steps\": {},\n  \"load_cycles\": {},\n  \"hold_cycles\": {},\n",
+                   r.creep_steps, r.load_cycles, r.hold_cycles)
+            << fmt::format("  \"hold_work_whole_cycles\": {:.1f},\n", r.hold_work)
+            << fmt::format(
+                   "  \"mean_active_fraction\": {:.4f},\n  \"largest_active_fraction\": {:.4f},\n",
+                   r.hold_cycles > 0 ? r.hold_work / static_cast<double>(r.hold_cycles) : 0.0,
+                   r.largest_active_fraction)
+            << fmt::format(
+                   "  \"setup_s\": {:.2f},\n  \"load_up_s\": {:.2f},\n  \"hold_s\": {:.2f},\n",
+                   setup_s, load_s, hold_s)
+            << fmt::format("  \"wall_s\": {:.2f},\n", since(start))
+            << fmt::format("  \"load_up_cycles_per_s\": {:.1f},\n",
+                           load_s > 0 ? static_cast<double>(r.load_cycles) / load_s : 0.0)
+            << fmt::format("  \"hold_cycles_per_s\": {:.1f},\n",
+                           hold_s > 0 ? static_cast<double>(r.hold_cycles) / hold_s : 0.0)
+            << fmt::format("  \"hold_zones_per_s\": {:.4g},\n",
+                           hold_s > 0 ? r.hold_work * zones / hold_s : 0.0)
+            << fmt::format("  \"bytes_per_cycle\": {},\n", bytes)
+            << fmt::format("  \"hold_bytes_per_s\": {:.4g},\n", hold_bytes_per_s)
+            << fmt::format("  \"triad_GBps\": {:.2f},\n", bandwidth)
+            << fmt::format("  \"hold_bandwidth_ratio\": {:.3f},\n",
+                           bandwidth > 0 ? hold_bytes_per_s / (bandwidth * 1e9) : 0.0)
+            << fmt::format("  \"peak_rss_MiB\": {:.1f}\n", peak) << "}\n";
   return 0;
 }
 
@@ -538,7 +539,9 @@ int main(int argc, char** argv) {
   double creep_fraction = 0;
   creep->add_option("--scene", creep_scene, "creep scene")->capture_default_str();
   creep->add_option("--threads", threads, "threads")->capture_default_str();
-  creep->add_option("--integrator", creep_integrator, "event, adaptive or coupled (default: the scene's)")
+  creep
+      ->add_option("--integrator", creep_integrator,
+                   "event, adaptive or coupled (default: the scene's)")
       ->check(CLI::IsMember({"event", "adaptive", "coupled"}));
   creep->add_option("--relaxation", creep_relaxation, "local or whole (default: the scene's)")
       ->check(CLI::IsMember({"local", "whole"}));

@@ -9,7 +9,7 @@ packages=(
   libhdf5-dev hdf5-tools catch2 libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libbenchmark-dev
   python3-matplotlib python3-h5py python3-numpy
-  chromium
+  chromium clang-format
 )
 # ParaView (pvpython) is optional: the test that opens a snapshot with its XDMF reader runs where
 # it is installed. `bash scripts/setup.sh --with-paraview` adds it.

@@ -706,8 +706,8 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       times.push_back(catalogue.cracks()[i].real_time - t0);
     const std::size_t bonded =
         m.contact_faces.contact_offsets.empty() ? 0 : m.contact_faces.contact_offsets.back();
-    r.front = monitor::crack_front(times, bonded - std::min(bonded, r.precracked),
-                                   r.time_to_failure);
+    r.front =
+        monitor::crack_front(times, bonded - std::min(bonded, r.precracked), r.time_to_failure);
   }
   {
     // The creep curves from the end of the load-up, the servo's jitter taken out: a platen
