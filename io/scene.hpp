@@ -12,9 +12,9 @@
 
 #include "engine/geometry/specimen.hpp"
 #include "engine/model/material.hpp"
-#include "engine/protocols/brazilian.hpp"
-#include "engine/protocols/creep.hpp"
-#include "engine/protocols/ucs.hpp"
+#include "engine/protocols/brazilian_spec.hpp"
+#include "engine/protocols/creep_spec.hpp"
+#include "engine/protocols/ucs_spec.hpp"
 #include "engine/solver/settings.hpp"
 
 namespace gbm::io {

@@ -71,3 +71,9 @@ catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
 # The plot script, on synthetic run folders (Debian's python3-matplotlib and python3-h5py).
 add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian, creep and interrupted runs"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_plot_results.py)
+
+# io's scene headers pull in plain spec headers only (tests/io/check_plain_headers.sh).
+get_target_property(GBM_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME "io:scene.hpp includes plain spec headers only, not the solver or the protocols"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/check_plain_headers.sh ${CMAKE_CXX_COMPILER}
+                 ${PROJECT_SOURCE_DIR} ${GBM_EIGEN_INCLUDE})

@@ -44,68 +44,13 @@
 #include "engine/monitor/derived.hpp"
 #include "engine/monitor/gauges.hpp"
 #include "engine/monitor/localisation.hpp"
+#include "engine/protocols/creep_spec.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/solver/corrosion.hpp"
 #include "engine/solver/creep.hpp"
 #include "engine/solver/settings.hpp"
 
 namespace gbm::protocols {
-
-/// How the platens load the specimen: compression along z (the uniaxial creep test), tension
-/// along z, or shear along x with z and y held (the paper's two-block tests, Figs. 7-9).
-enum class CreepLoading { compression, tension, shear };
-
-/// How the shear test's top platen moves along the face's normal (CreepSpec::shear_normal).
-enum class ShearNormal { fixed, free, unloaded };
-
-struct CreepSpec {
-  CreepLoading loading = CreepLoading::compression;
-  /// A notch before the load-up: every intact sub-contact whose centre lies within this distance
-  /// (m) of the specimen's lowest x is broken in tension (T = c = 0), as the paper's two-block
-  /// tension test's 0.2 mm pre-existing crack. 0: none.
-  double precrack_width = 0.0;
-  /// Tension and shear only: load the top face by a uniform traction (each grid point of it its
-  /// tributary share; the bottom face fixed, the top otherwise free), which the load-up raises to
-  /// the target and the hold keeps constant, instead of by a rigid platen under the servo. The
-  /// blocks can then bend: a notched face opens at the notch, and a shear load makes a couple.
-  bool traction = false;
-  /// Shear on rigid platens only, the top platen along z (the normal of the bonded face): held
-  /// (`fixed`, the default), each of its grid points free (`free`: the top block may open, close
-  /// and tilt), or moved as one rigid platen so that its normal force stays zero (`unloaded`: a
-  /// servo on the normal reaction, as a direct-shear box with no normal load). The platens move
-  /// as one along x and are held along y in every case.
-  ShearNormal shear_normal = ShearNormal::fixed;
-  /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
-  /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.
-  double stress = 0.0;
-  double stress_fraction = 0.8;
-  double ucs = 0.0;
-  /// Load-up: the fastest platen strain rate (1/s; per cycle in quasi-static mode), the servo's
-  /// time constant (cycles), the relative stress error within which the load counts as held, and
-  /// the most cycles the load-up may take.
-  double load_rate = 4e-7;
-  double load_response = 200;
-  double hold_tolerance = 1e-3;
-  /// Relative stress error within which the platens stand still during the hold (a fraction of
-  /// the target, below hold_tolerance): a breakage far from them then leaves them, and the grains
-  /// they drive, at rest for the local relaxation. 0: they always move.
-  double hold_deadband = 1e-4;
-  long load_cycles = 1'000'000;
-  long record_interval = 500;  ///< load-up cycles between records
-  /// Corrosion and its time integrator.
-  solver::CorrosionSpec corrosion;
-  solver::CreepSettings integrator;
-  /// Failure.
-  double fail_drop = 0.05;            ///< the stress shortfall of a servo that can no longer hold
-  double creep_strain_limit = 0.005;  ///< axial creep strain at which the specimen has failed
-  double lateral_limit = 0.005;       ///< lateral expansion at which the specimen has failed
-  /// Limits.
-  double max_time = 3.6e5;  ///< real time (s): the lab stopped its 70 % test after 100 h
-  long max_steps = 1'000'000;
-  long max_cycles = 200'000'000;
-  std::vector<double> snapshot_times;  ///< real times (s) of extra snapshots
-  monitor::GaugeSpec gauges;
-};
 
 /// The target stress of a spec (Pa).
 double creep_target(const CreepSpec& spec);

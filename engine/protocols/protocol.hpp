@@ -13,6 +13,7 @@
 #include "engine/core/diagnostics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/cracks.hpp"
+#include "engine/protocols/adaptive_rate.hpp"
 #include "engine/solver/solver.hpp"
 
 namespace gbm {
@@ -94,33 +95,6 @@ class SnapshotLadder {
   bool have_peak_ = false;
 };
 
-/// Adaptive loading rate (docs/protocols.md, "Adaptive loading rate"). With `on`, the rate of a
-/// loading protocol follows how fast the specimen cracks and how far it is from equilibrium:
-/// - the paper's unbalanced-force ratio (Eq. 9) is sampled every `sample_interval` cycles;
-/// - at every record the rate is multiplied by min(sqrt(crack_target / crack rate),
-///   sqrt(ratio_target / mean sampled ratio)), the crack rate being the sub-contacts broken per
-///   cycle over the record as a fraction of all sub-contacts; the factor is clamped to [0.5, 1.25]
-///   and the rate to [min_strain_rate, max_strain_rate];
-/// - the platens reach the new rate in equal steps at the samples of the next record, not at once,
-///   so that the change itself does not shake the specimen;
-/// - the brake: once the mean of a record's samples so far (two at least) passes ratio_target,
-///   the rate drops to min_strain_rate at once, so that the platens do not push on through the
-///   cascade of breakages at the peak.
-/// While the specimen is elastic the rate climbs to its maximum; once cracks form it follows the
-/// crack target, and where they run away (or the ratio rises above its target) it falls, by at
-/// most half per record, towards the minimum. It starts at the minimum.
-/// The defaults are the measured choice of docs/protocols.md: on the default specimen they give
-/// the UCS, E, Poisson's ratio and strain at peak of a fixed 5e-8 per cycle within 1 % in 40 %
-/// of its cycles.
-struct AdaptiveRate {
-  bool on = true;
-  double max_strain_rate = 4e-7;  ///< the largest rate (1/s; per cycle in quasi-static mode)
-  double min_strain_rate = 5e-8;  ///< the smallest rate (1/s; per cycle in quasi-static mode)
-  double crack_target = 6e-6;     ///< sub-contacts broken per cycle, as a fraction of all
-  double ratio_target = 0.1;      ///< the mean sampled Eq. 9 ratio above which the rate falls
-  long sample_interval = 10;      ///< cycles between ratio samples
-};
-
 /// The rate of one loading protocol over its records: fixed, or adaptive (AdaptiveRate).
 class RateController {
  public:
@@ -179,10 +153,6 @@ void check_value(std::vector<Diagnostic>& d, bool ok, const std::string& key, do
 void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displacement_per_cycle,
                    double stop_fraction, double strain_limit, long record_interval,
                    long max_cycles);
-
-/// The largest platen strain per cycle a quasi-static test accepts (docs/limits.md: at 1e-4 the
-/// loading modulus of a small specimen is 7 % high, at 1e-3 three times too high).
-inline constexpr double max_quasi_static_rate = 1e-4;
 
 /// In quasi-static mode (dt = 1, rates per cycle): the fixed strain rate and an adaptive rate's
 /// ceiling must not exceed max_quasi_static_rate. Throws InputError listing what does.

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/protocols/creep.hpp"
 #include "io/scene.hpp"
 
 namespace {
