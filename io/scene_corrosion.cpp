@@ -120,6 +120,8 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
       t, path, "snapshot_times",
       {dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s (real times)"},
       "[\"1e4 s\", \"1 d\"]", c.snapshot_times);
+  reader.refuse_repeated_names(t, path, "snapshot_times", c.snapshot_times,
+                               protocols::snapshot_time_name, "time, to the whole second,");
 }
 
 void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {

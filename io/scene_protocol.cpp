@@ -202,6 +202,8 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                                 {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
                                 "> 0 and <= 1 (fractions of the peak)"},
                                "[0.5, 1.0]", scene.ucs.snapshot_fractions);
+    reader.refuse_repeated_names(t, path, "snapshots", scene.ucs.snapshot_fractions,
+                                 protocols::fraction_name, "fraction, to the nearest percent,");
   } else {
     apply(scene.brazilian);
     check_adaptive(scene.brazilian);

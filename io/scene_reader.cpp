@@ -414,6 +414,27 @@ bool SceneReader::read_quantity_array(const toml::table& table, std::string_view
   return ok;
 }
 
+void SceneReader::refuse_repeated_names(const toml::table& table, std::string_view path,
+                                        std::string_view key, const std::vector<double>& values,
+                                        const std::function<std::string(double)>& name,
+                                        std::string_view what) {
+  const toml::node* node = table.get(key);
+  const toml::array* array = node != nullptr ? node->as_array() : nullptr;
+  if (array == nullptr || array->size() != values.size()) return;
+  const std::string full = child_path(path, key);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (name(values[i]) != name(values[j])) continue;
+      const toml::node& element = *array->get(i);
+      report({&element.source(), element_path(full, i), written(element), "",
+              "each " + std::string(what) + " once",
+              fmt::format("repeats {} (both name the snapshot \"{}\")", element_path(full, j),
+                          name(values[i]))});
+      break;
+    }
+  }
+}
+
 bool SceneReader::read_boolean(const toml::table& table, std::string_view path,
                                std::string_view key, bool& out) {
   const toml::node* node = table.get(key);

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
@@ -151,6 +152,12 @@ class SceneReader {
   bool read_quantity_array(const toml::table& table, std::string_view path, std::string_view key,
                            const QuantityRule& rule, const std::string& example,
                            std::vector<double>& out);
+  /// Refuses the elements of the array `key` (already read into `values`) whose `name` repeats
+  /// an earlier element's: each names one output (a snapshot file), so two with one name would
+  /// write it twice. `what` says what the name is, for the message.
+  void refuse_repeated_names(const toml::table& table, std::string_view path, std::string_view key,
+                             const std::vector<double>& values,
+                             const std::function<std::string(double)>& name, std::string_view what);
 
   /// Reads a string that must be one of `choices`; returns its index.
   std::optional<std::size_t> read_choice(const toml::table& table, std::string_view path,

@@ -667,7 +667,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     const monitor::GaugeReading g =
         record(1, step, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
     while (next_snapshot < times.size() && solver.real_time() - t0 >= times[next_snapshot]) {
-      snapshot("t_" + std::to_string(static_cast<long long>(times[next_snapshot])),
+      snapshot(snapshot_time_name(times[next_snapshot]),
                "real time " + std::to_string(times[next_snapshot]) + " s");
       ++next_snapshot;
     }

@@ -3,6 +3,7 @@
 /// The creep test's settings (creep.hpp runs them): a plain spec struct that io fills from the
 /// [protocol] and [corrosion] sections.
 
+#include <string>
 #include <vector>
 
 #include "engine/monitor/gauge_spec.hpp"
@@ -66,5 +67,12 @@ struct CreepSpec {
   std::vector<double> snapshot_times;  ///< real times (s) of extra snapshots
   monitor::GaugeSpec gauges;
 };
+
+/// The name of the snapshot at real time `t` (s) of CreepSpec::snapshot_times: "t_10000", to the
+/// whole second. Two times with one name would be one file written twice, so the scene reader
+/// refuses them.
+inline std::string snapshot_time_name(double t) {
+  return "t_" + std::to_string(static_cast<long long>(t));
+}
 
 }  // namespace gbm::protocols

@@ -225,11 +225,6 @@ std::string fraction_label(double fraction) {
   return std::to_string(static_cast<int>(std::lround(100.0 * fraction))) + " % of peak";
 }
 
-std::string fraction_name(double fraction) {
-  if (fraction >= 1.0) return "peak";
-  return "pre_peak_" + std::to_string(static_cast<int>(std::lround(100.0 * fraction)));
-}
-
 namespace {
 
 template <class S, class V>

@@ -161,7 +161,5 @@ void check_quasi_static_rate(const AdaptiveRate& a, double strain_rate,
 
 /// A percentage label, e.g. "50 % of peak".
 std::string fraction_label(double fraction);
-/// A snapshot name, e.g. "peak" for 1, "pre_peak_50" for 0.5.
-std::string fraction_name(double fraction);
 
 }  // namespace gbm::protocols

@@ -3,6 +3,8 @@
 /// The uniaxial compression test's settings (ucs.hpp runs them): a plain spec struct that io
 /// fills from the [protocol] section.
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "engine/monitor/gauge_spec.hpp"
@@ -57,5 +59,13 @@ struct UcsSpec {
   /// material's UCS: set it to about 0.8 of the expected UCS of another rock.
   double lateral_from = 40e6;
 };
+
+/// The name of the snapshot at `fraction` of the peak: "peak" for 1, "pre_peak_50" for 0.5, to the
+/// nearest percent. Two fractions with one name would be one file written twice, so the scene
+/// reader refuses them.
+inline std::string fraction_name(double fraction) {
+  if (fraction >= 1.0) return "peak";
+  return "pre_peak_" + std::to_string(static_cast<int>(std::lround(100.0 * fraction)));
+}
 
 }  // namespace gbm::protocols

@@ -1129,3 +1129,26 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
                   false);
   }
 }
+
+TEST_CASE("Snapshots that would share a name are refused, naming the element they repeat",
+          "[io][fast]") {
+  // A UCS snapshot is named by its fraction to the nearest percent: 1.0 twice, or 0.501 beside
+  // 0.5, would write one file twice.
+  const Diagnostic same = problem_of("[protocol]\nsnapshots = [0.5, 1.0, 1.0]\n");
+  check_problem(same, "protocol.snapshots[2]", 2, false);
+  CHECK(same.value == "1.0");
+  CHECK(same.message.find("protocol.snapshots[1]") != std::string::npos);
+  CHECK(same.message.find("\"peak\"") != std::string::npos);
+  const Diagnostic near = problem_of("[protocol]\nsnapshots = [0.5, 0.501]\n");
+  check_problem(near, "protocol.snapshots[1]", 2, false);
+  CHECK(near.message.find("pre_peak_50") != std::string::npos);
+  CHECK(parse_scene("[protocol]\nsnapshots = [0.5, 0.51, 1.0]\n", "ok.toml")
+            .ucs.snapshot_fractions.size() == 3);
+  // A creep snapshot is named by its real time to the whole second.
+  const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\nsnapshot_times = ";
+  const Diagnostic time = problem_of(creep + "[\"1e4 s\", \"10000.4 s\"]\n");
+  check_problem(time, "protocol.snapshot_times[1]", 4, false);
+  CHECK(time.message.find("\"t_10000\"") != std::string::npos);
+  CHECK(parse_scene(creep + "[\"1e4 s\", \"10001 s\"]\n", "ok.toml").creep.snapshot_times.size() ==
+        2);
+}
