@@ -630,6 +630,7 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
     return servo.settle(ratio, max_cycles, failing);
   });
   creep.set_time_limit(t0 + spec.max_time);
+  creep.set_cycle_limit(spec.max_cycles);
   std::optional<Snapshot> previous;  // the state after the last step: "before failure"
   std::vector<double> times = spec.snapshot_times;
   std::sort(times.begin(), times.end());

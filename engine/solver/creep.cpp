@@ -39,39 +39,40 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
       time_(m.contacts.size(), 0.0) {
   std::vector<Diagnostic> d;
   const CreepSettings& s = settings;
-  check_setting(d, s.min_step > 0 && std::isfinite(s.min_step), "creep.min_step", s.min_step,
+  check_setting(d, s.min_step > 0 && std::isfinite(s.min_step), "corrosion.min_step", s.min_step,
                 "time (s)", "> 0", "the shortest creep step must be positive");
-  check_setting(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "creep.max_step",
+  check_setting(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "corrosion.max_step",
                 s.max_step, "time (s)", ">= creep.min_step",
                 "the longest creep step must not be below the shortest");
-  check_setting(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "creep.first_step",
+  check_setting(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "corrosion.first_step",
                 s.first_step, "time (s)", ">= creep.min_step and <= creep.max_step",
                 "the first creep step must lie between the bounds");
-  check_setting(d, s.shrink > 0 && s.shrink < 1, "creep.shrink", s.shrink, "dimensionless",
+  check_setting(d, s.shrink > 0 && s.shrink < 1, "corrosion.shrink", s.shrink, "dimensionless",
                 "> 0 and < 1", "the step must shrink when out of balance");
-  check_setting(d, s.grow > 1 && std::isfinite(s.grow), "creep.grow", s.grow, "dimensionless",
+  check_setting(d, s.grow > 1 && std::isfinite(s.grow), "corrosion.grow", s.grow, "dimensionless",
                 "> 1", "the step must grow when in balance");
-  check_setting(d, s.ratio_threshold > 0 && s.ratio_threshold < 1, "creep.ratio_threshold",
+  check_setting(d, s.ratio_threshold > 0 && s.ratio_threshold < 1, "corrosion.ratio_threshold",
                 s.ratio_threshold, "dimensionless", "> 0 and < 1", "Eq. 9's ratio is a fraction");
-  check_setting(d, s.max_loss >= 0 && s.max_loss < 1, "creep.max_loss", s.max_loss, "dimensionless",
-                ">= 0 and < 1",
+  check_setting(d, s.max_loss >= 0 && s.max_loss < 1, "corrosion.max_loss", s.max_loss,
+                "dimensionless", ">= 0 and < 1",
                 "0 turns the cap off; 1 would allow the whole strength in one step");
-  check_setting(d, s.window >= 0 && s.window <= 10, "creep.window", s.window, "dimensionless",
+  check_setting(d, s.window >= 0 && s.window <= 10, "corrosion.window", s.window, "dimensionless",
                 ">= 0 and <= 10", "the window is relative to the time of the next failure");
-  check_setting(d, s.relax_ratio > 0 && s.relax_ratio < 1, "creep.relax_ratio", s.relax_ratio,
+  check_setting(d, s.relax_ratio > 0 && s.relax_ratio < 1, "corrosion.relax_ratio", s.relax_ratio,
                 "dimensionless", "> 0 and < 1", "the relaxation's ratio target is a fraction");
-  check_setting(d, s.relax_cycles >= 2, "creep.relax_cycles", static_cast<double>(s.relax_cycles),
-                "cycles", ">= 2",
+  check_setting(d, s.relax_cycles >= 2, "corrosion.relax_cycles",
+                static_cast<double>(s.relax_cycles), "cycles", ">= 2",
                 "a relaxation needs a cycle to meet the new strengths and one to measure");
-  check_setting(d, s.wake_fraction > 0 && s.wake_fraction <= 1, "creep.wake_fraction",
+  check_setting(d, s.wake_fraction > 0 && s.wake_fraction <= 1, "corrosion.wake_fraction",
                 s.wake_fraction, "dimensionless", "> 0 and <= 1",
                 "a grain wakes at a fraction of the relaxation's ratio target");
-  check_setting(d, s.sweep_cycles >= 0, "creep.sweep_cycles", static_cast<double>(s.sweep_cycles),
-                "cycles", ">= 0", "the sweep is a number of whole-model cycles");
-  check_setting(d, s.ring >= 0 && s.ring <= 64, "creep.ring", s.ring, "layers", "0 to 64",
+  check_setting(d, s.sweep_cycles >= 0, "corrosion.sweep_cycles",
+                static_cast<double>(s.sweep_cycles), "cycles", ">= 0",
+                "the sweep is a number of whole-model cycles");
+  check_setting(d, s.ring >= 0 && s.ring <= 64, "corrosion.ring", s.ring, "layers", "0 to 64",
                 "the ring is a number of face-neighbour layers");
   check_setting(d, s.step_cycles >= measure_interval && s.step_cycles % measure_interval == 0,
-                "creep.step_cycles", static_cast<double>(s.step_cycles), "cycles",
+                "corrosion.step_cycles", static_cast<double>(s.step_cycles), "cycles",
                 ">= 10 and a multiple of 10",
                 "a coupled step is a whole number of the ratio's 10-cycle measuring intervals");
   if (!d.empty()) throw InputError(std::move(d));
@@ -86,6 +87,10 @@ LocalRelaxation Creep::local_settings() const {
   return local;
 }
 
+long Creep::within_limit(long n) const {
+  return std::clamp(cycle_limit_ - solver_.cycles(), 0L, n);
+}
+
 CreepStep Creep::relax(CreepStep s, std::size_t before) {
   // The first cycle runs over the whole model (set_local, or whole-model cycles): the contact law
   // meets the lowered strengths everywhere, even in a model already in balance, which solve()
@@ -94,7 +99,7 @@ CreepStep Creep::relax(CreepStep s, std::size_t before) {
   solver_.set_local(local);
   const LocalStats before_stats = solver_.local_stats();
   solver_.cycle(1);
-  const long cap = settings_.relax_cycles - 1;
+  const long cap = within_limit(settings_.relax_cycles - 1);
   const SolveResult r = relaxation_ ? relaxation_(settings_.relax_ratio, cap)
                                     : solver_.solve(settings_.relax_ratio, cap);
   const std::size_t largest = solver_.local_stats().largest_active_zones;
@@ -103,8 +108,8 @@ CreepStep Creep::relax(CreepStep s, std::size_t before) {
   long sweep = 0;
   double ratio = r.max_ratio;
   if (settings_.local && settings_.sweep_cycles > 0 && r.converged) {
-    const SolveResult w = relaxation_ ? relaxation_(0.0, settings_.sweep_cycles)
-                                      : solver_.solve(0.0, settings_.sweep_cycles);
+    const long n = within_limit(settings_.sweep_cycles);
+    const SolveResult w = relaxation_ ? relaxation_(0.0, n) : solver_.solve(0.0, n);
     sweep = w.cycles;
     ratio = w.max_ratio;
   }
@@ -171,8 +176,8 @@ CreepStep Creep::coupled_step(std::size_t before) {
     Solver& solver;
     ~Unhook() { solver.set_cycle_hook({}); }
   } unhook{solver_};
-  const SolveResult r = relaxation_ ? relaxation_(0.0, settings_.step_cycles)
-                                    : solver_.solve(0.0, settings_.step_cycles);
+  const long n = within_limit(settings_.step_cycles);
+  const SolveResult r = relaxation_ ? relaxation_(0.0, n) : solver_.solve(0.0, n);
   const LocalStats after = solver_.local_stats();
   s.zone_cycles = after.zone_cycles - before_stats.zone_cycles;
   s.largest_active_zones = std::max(largest, after.largest_active_zones);

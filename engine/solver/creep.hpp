@@ -78,6 +78,10 @@ class Creep {
   /// The coupled integrator stops its clock at this real time (s), so that a step does not run
   /// past a protocol's time limit; the cycles of that step still run. Infinite by default.
   void set_time_limit(double real_time) { time_limit_ = real_time; }
+  /// A step's relaxation, sweep and coupled cycles stop once the solver has run this many cycles
+  /// in all (the protocol's max_cycles), so that a cap holds inside a step; a step past the cap
+  /// still runs the one cycle that meets the lowered strengths. Unlimited by default.
+  void set_cycle_limit(long total_cycles) { cycle_limit_ = total_cycles; }
   /// The number of cycles between two measurements of the ratio, over which the coupled
   /// integrator applies one corrosion (the solver's and the servo's interval).
   static constexpr long measure_interval = 10;
@@ -110,6 +114,9 @@ class Creep {
   std::vector<double> time_;  ///< its time to failure at that rate (s; event)
   Relaxation relaxation_;
   double time_limit_ = std::numeric_limits<double>::infinity();
+  long cycle_limit_ = std::numeric_limits<long>::max();
+  /// n, or the cycles left before cycle_limit_ when fewer (never below 0).
+  long within_limit(long n) const;
   bool local_on_ = false;  ///< coupled: the local relaxation runs across steps
 };
 

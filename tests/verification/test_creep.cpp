@@ -177,22 +177,22 @@ TEST_CASE("Creep settings out of range are refused by key", "[verification][cree
   };
   solver::CreepSettings cs;
   cs.min_step = 0;
-  refused(cs, "creep.min_step");
+  refused(cs, "corrosion.min_step");
   cs = {};
   cs.first_step = 1e5;
-  refused(cs, "creep.first_step");
+  refused(cs, "corrosion.first_step");
   cs = {};
   cs.shrink = 1.2;
-  refused(cs, "creep.shrink");
+  refused(cs, "corrosion.shrink");
   cs = {};
   cs.grow = 0.9;
-  refused(cs, "creep.grow");
+  refused(cs, "corrosion.grow");
   cs = {};
   cs.max_loss = 1;
-  refused(cs, "creep.max_loss");
+  refused(cs, "corrosion.max_loss");
   cs = {};
   cs.window = -1;
-  refused(cs, "creep.window");
+  refused(cs, "corrosion.window");
 }
 
 TEST_CASE("Adaptive creep capped per step converges on the event time as the cap tightens",

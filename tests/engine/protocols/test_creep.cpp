@@ -161,6 +161,25 @@ TEST_CASE("Without corrosion a held specimen does not creep", "[creep]") {
   }
 }
 
+TEST_CASE("A creep test's cycle cap holds inside a step's relaxation and sweep", "[creep]") {
+  // A sweep of a million cycles after each local relaxation: without the cap inside the step the
+  // first step ran past max_cycles by a million cycles.
+  SmallCreep& s = small_creep();
+  protocols::CreepSpec spec = s.scene.creep;
+  spec.integrator.sweep_cycles = 1'000'000;
+  spec.max_cycles = 150'000;
+  Recorder rec;
+  const protocols::CreepResult r = s.run(spec, rec);
+  INFO("load-up " << r.load_cycles << " cycles, all " << r.cycles << ", " << r.creep_steps
+                  << " steps");
+  REQUIRE(r.load_cycles < spec.max_cycles);
+  CHECK(r.stop_reason == "cycle limit");
+  CHECK_FALSE(r.failed);
+  // At most the one cycle with which a step meets its lowered strengths runs past the cap.
+  CHECK(r.cycles <= spec.max_cycles + 1);
+  CHECK(r.creep_steps >= 1);
+}
+
 TEST_CASE("A creep test is bit-identical at 1 and 2 threads", "[creep]") {
   SmallCreep& s = small_creep();
   protocols::CreepSpec spec = s.scene.creep;
@@ -278,22 +297,22 @@ TEST_CASE("A creep spec out of range is refused before any cycling", "[creep]") 
   spec = s.scene.creep;
   spec.integrator.integrator = solver::CreepIntegrator::coupled;
   spec.integrator.step_cycles = 15;
-  CHECK(refused(spec, "creep.step_cycles"));
+  CHECK(refused(spec, "corrosion.step_cycles"));
   spec = s.scene.creep;
   spec.integrator.window = -0.1;
-  CHECK(refused(spec, "creep.window"));
+  CHECK(refused(spec, "corrosion.window"));
   spec = s.scene.creep;
   spec.hold_deadband = spec.hold_tolerance;  // the load would leave its tolerance unmoved
   CHECK(refused(spec, "protocol.hold_deadband"));
   spec = s.scene.creep;
   spec.integrator.wake_fraction = 0;
-  CHECK(refused(spec, "creep.wake_fraction"));
+  CHECK(refused(spec, "corrosion.wake_fraction"));
   spec = s.scene.creep;
   spec.integrator.ring = -1;
-  CHECK(refused(spec, "creep.ring"));
+  CHECK(refused(spec, "corrosion.ring"));
   spec = s.scene.creep;
   spec.integrator.sweep_cycles = -1;
-  CHECK(refused(spec, "creep.sweep_cycles"));
+  CHECK(refused(spec, "corrosion.sweep_cycles"));
   spec = s.scene.creep;
   spec.traction = true;  // the uniaxial test is loaded by its platens
   CHECK(refused(spec, "protocol.boundary"));
