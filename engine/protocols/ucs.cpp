@@ -246,6 +246,12 @@ UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Set
   }
   for (;;) {
     const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
+    // A post-peak relaxation may have run to the cap: no cycle is left for another record (whose
+    // rate would be 0 / 0).
+    if (n <= 0) {
+      r.stop_reason = "cycle limit";
+      break;
+    }
     const double time_before = solver.time();
     const double closure_before = closure;
     const double added = servo

@@ -367,3 +367,27 @@ TEST_CASE(
     CHECK(s.handbacks() == 0);
   }
 }
+
+TEST_CASE("A post-peak relaxation that runs to the cycle cap ends the test with finite records",
+          "[protocols]") {
+  // A 5 mm tall ucs-small whose post-peak relaxations sample the ratio every 50 cycles: a
+  // relaxation took the last cycles of max_cycles, and one more record of no cycles had a rate of
+  // 0 / 0 (NaN in series.csv).
+  io::Scene scene = io::load_scene(GBM_SCENES "/ucs-small.toml");
+  scene.specimen.domain.height = 0.005;
+  const geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  protocols::UcsSpec spec = scene.ucs;
+  spec.post_peak = protocols::PostPeak::relax;
+  spec.adaptive.sample_interval = 50;
+  spec.max_cycles = 30'000;
+  model::Model m = model::build_model(mesh, scene.material);
+  Recorder rec;
+  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, scene.solver, spec, rec);
+  CHECK(r.stop_reason == "cycle limit");
+  REQUIRE(r.relaxation_cycles > 0);
+  CHECK(r.cycles <= spec.max_cycles);
+  REQUIRE_FALSE(rec.rows.empty());
+  for (const auto& row : rec.rows)
+    for (const double v : row) REQUIRE(std::isfinite(v));
+}
