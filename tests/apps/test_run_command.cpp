@@ -80,6 +80,38 @@ TEST_CASE("gbm run rejects an impossible protocol before cycling", "[apps][fast]
   CHECK_FALSE(fs::exists(dir.path / "run" / "results.h5"));
 }
 
+TEST_CASE("A run that stops itself (exit 4) still writes summary.json with what it measured",
+          "[apps]") {
+  // ucs-small with a runaway guard a thousand times tighter than the default: the cycle stops
+  // itself on the rise, at about 43 of its 71 MPa.
+  TempDir dir;
+  std::string text = read_file(fs::path(GBM_SCENES) / "ucs-small.toml");
+  const std::size_t at = text.find("[protocol]");
+  REQUIRE(at != std::string::npos);
+  text.insert(at, "[solver]\nrunaway_fraction = 0.001\n\n");
+  const fs::path scene = dir.path / "runaway.toml";
+  write_file(scene, text);
+  const fs::path out = dir.path / "run";
+  const Run r = run_cli("run " + quoted(scene) + " --out " + quoted(out) + " --threads 1", dir);
+  CHECK(r.code == 4);
+  CHECK(r.err.find("a NaN or a runaway") != std::string::npos);
+  REQUIRE(fs::exists(out / "summary.json"));
+  const std::string summary = read_file(out / "summary.json");
+  INFO(summary);
+  CHECK(summary.find("\"stop_reason\": \"stopped: cycle ") != std::string::npos);
+  CHECK(json_number(summary, "records") > 10);
+  CHECK(json_number(summary, "cycles") > 1000);
+  // Stopped on the rise: no UCS is claimed, and the modulus of the elastic part is the full
+  // run's (11.63 GPa, tests/regression/small_scenes.json) within 2 %.
+  CHECK(summary.find("\"peak_passed\": false") != std::string::npos);
+  CHECK(summary.find("\"ucs_MPa\": null") != std::string::npos);
+  CHECK(json_number(summary, "E_GPa") == Approx(11.63).epsilon(0.02));
+  CHECK(json_number(summary, "largest_stress_MPa") > 20);
+  CHECK(json_number(summary, "largest_stress_MPa") < 71);
+  // The records up to the stop are kept.
+  CHECK(static_cast<double>(csv_rows(out / "series.csv")) == json_number(summary, "records"));
+}
+
 TEST_CASE("gbm scene and gbm run refuse a specimen no tessellation can zone, before building",
           "[apps][fast]") {
   TempDir dir;
