@@ -109,6 +109,19 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
   read_long(reader, t, path, "record_interval", {10, 1'000'000, ">= 10 and <= 1e6"},
             c.record_interval);
   reader.read_quantity(t, path, "fail_drop", open_fraction, c.fail_drop);
+  // The hold's three stress tolerances against each other, on the values after defaults.
+  reader.check_pair(t, path, c.hold_deadband < c.hold_tolerance,
+                    {"hold_deadband", "dimensionless",
+                     fmt::format(">= 0 and < hold_tolerance = {:g}", c.hold_tolerance)},
+                    {"hold_tolerance", "dimensionless",
+                     fmt::format("> hold_deadband = {:g} and < 0.1", c.hold_deadband)},
+                    "the platens' deadband must lie inside the tolerance of a held load");
+  reader.check_pair(
+      t, path, c.fail_drop > c.hold_tolerance,
+      {"fail_drop", "dimensionless",
+       fmt::format("> hold_tolerance = {:g} and < 1", c.hold_tolerance)},
+      {"hold_tolerance", "dimensionless", fmt::format("< fail_drop = {:g}", c.fail_drop)},
+      "a shortfall that counts as failure must exceed the tolerance of a held load");
   reader.read_quantity(t, path, "creep_strain_limit", open_fraction, c.creep_strain_limit);
   reader.read_quantity(t, path, "lateral_limit", open_fraction, c.lateral_limit);
   reader.read_quantity(t, path, "max_time", positive_time, c.max_time);
@@ -244,8 +257,23 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   order("max_step", s.max_step >= s.min_step,
         ">= min_step = " + display(s.min_step, dimensions::time),
         "the longest creep step must not be below the shortest");
-  order("first_step", s.first_step >= s.min_step && s.first_step <= s.max_step,
-        ">= min_step and <= max_step", "the first creep step must lie between the bounds");
+  const std::string first_range = ">= min_step = " + display(s.min_step, dimensions::time) +
+                                  " and <= max_step = " + display(s.max_step, dimensions::time);
+  const char* first_message = "the first creep step must lie between the bounds";
+  if (t.contains("first_step")) {
+    order("first_step", s.first_step >= s.min_step && s.first_step <= s.max_step, first_range,
+          first_message);
+  } else if (s.max_step >= s.min_step) {
+    // The default first step against a bound the scene moved past it.
+    reader.check_pair(
+        t, path, s.first_step <= s.max_step,
+        {"max_step", "time (s)", ">= first_step = " + display(s.first_step, dimensions::time)},
+        {"first_step", "", ""}, first_message);
+    reader.check_pair(
+        t, path, s.first_step >= s.min_step,
+        {"min_step", "time (s)", "<= first_step = " + display(s.first_step, dimensions::time)},
+        {"first_step", "", ""}, first_message);
+  }
 }
 
 }  // namespace gbm::io::detail

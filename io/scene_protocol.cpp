@@ -163,13 +163,12 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                          display(spec.adaptive.max_strain_rate, dimensions::rate),
                      "the adaptive rate's floor must not exceed its ceiling, max_strain_rate"});
     }
-    if (const toml::node* node = t.get("ratio_interval");
-        node && has_ratio_interval && spec.adaptive.sample_interval > spec.record_interval) {
-      reader.report({&node->source(), child_path(path, "ratio_interval"), reader.written(*node),
-                     "cycles",
-                     fmt::format(">= 1 and <= record_interval = {}", spec.record_interval),
-                     "the ratio must be sampled at least once per record"});
-    }
+    reader.check_pair(t, path, spec.adaptive.sample_interval <= spec.record_interval,
+                      {"ratio_interval", "cycles",
+                       fmt::format(">= 1 and <= record_interval = {}", spec.record_interval)},
+                      {"record_interval", "cycles",
+                       fmt::format(">= ratio_interval = {}", spec.adaptive.sample_interval)},
+                      "the ratio must be sampled at least once per record");
   };
   if (ucs) {
     apply(scene.ucs);

@@ -414,6 +414,18 @@ bool SceneReader::read_quantity_array(const toml::table& table, std::string_view
   return ok;
 }
 
+void SceneReader::check_pair(const toml::table& table, std::string_view path, bool ok,
+                             const PairSide& a, const PairSide& b, const std::string& message) {
+  if (ok) return;
+  for (const PairSide* side : {&a, &b}) {
+    const toml::node* node = table.get(side->key);
+    if (node == nullptr) continue;
+    report({&node->source(), child_path(path, side->key), written(*node), side->unit, side->range,
+            message});
+    return;
+  }
+}
+
 void SceneReader::refuse_repeated_names(const toml::table& table, std::string_view path,
                                         std::string_view key, const std::vector<double>& values,
                                         const std::function<std::string(double)>& name,

@@ -152,6 +152,20 @@ class SceneReader {
   bool read_quantity_array(const toml::table& table, std::string_view path, std::string_view key,
                            const QuantityRule& rule, const std::string& example,
                            std::vector<double>& out);
+  /// One side of a rule between two keys (check_pair): the key, its unit and the range it must
+  /// lie in given the other's value.
+  struct PairSide {
+    std::string_view key;
+    std::string unit;
+    std::string range;
+  };
+  /// A rule between two keys of one table, checked on the values after defaults, so that a scene
+  /// that writes only one of them is judged against the other's default: when `ok` is false it
+  /// is reported at `a` if the scene wrote it, else at `b` if it wrote that; nothing when it
+  /// wrote neither (the defaults agree).
+  void check_pair(const toml::table& table, std::string_view path, bool ok, const PairSide& a,
+                  const PairSide& b, const std::string& message);
+
   /// Refuses the elements of the array `key` (already read into `values`) whose `name` repeats
   /// an earlier element's: each names one output (a snapshot file), so two with one name would
   /// write it twice. `what` says what the name is, for the message.

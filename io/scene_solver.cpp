@@ -75,12 +75,16 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene) {
       t, path, "contact_gap", {dimensions::length, {.lower = 0.0}, ">= 0 and <= 2 skin"},
       s.contact_gap);
   const bool skin_valid = skin_ok || !t.contains("skin");
-  if (gap_ok && skin_valid && s.contact_gap > 2.0 * s.skin) {
-    const toml::node* node = t.get("contact_gap");
-    reader.report(
-        {&node->source(), child_path(path, "contact_gap"), reader.written(*node), "length (m)",
-         fmt::format(">= 0 and <= 2 skin = {}", display(2.0 * s.skin, dimensions::length)),
-         "the detection gap must not exceed twice the skin distance"});
+  const bool gap_valid = gap_ok || !t.contains("contact_gap");
+  if (skin_valid && gap_valid) {
+    reader.check_pair(
+        t, path, s.contact_gap <= 2.0 * s.skin,
+        {"contact_gap", "length (m)",
+         fmt::format(">= 0 and <= 2 skin = {}", display(2.0 * s.skin, dimensions::length))},
+        {"skin", "length (m)",
+         fmt::format(">= contact_gap / 2 = {} and <= 1 m",
+                     display(0.5 * s.contact_gap, dimensions::length))},
+        "the detection gap must not exceed twice the skin distance");
   }
 }
 

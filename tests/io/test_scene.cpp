@@ -1152,3 +1152,33 @@ TEST_CASE("Snapshots that would share a name are refused, naming the element the
   CHECK(parse_scene(creep + "[\"1e4 s\", \"10001 s\"]\n", "ok.toml").creep.snapshot_times.size() ==
         2);
 }
+
+TEST_CASE("A rule between two keys is judged on the values after defaults, at the key written",
+          "[io][fast]") {
+  // Each scene writes one key of a pair; the other keeps its default, and the pair breaks the
+  // rule: gbm scene refuses it (before, gbm run did, without a file or line).
+  const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n";
+  struct Case {
+    std::string text;
+    std::string key;
+    int line;
+  };
+  const Case cases[] = {
+      {"[protocol]\nrecord_interval = 7\n", "protocol.record_interval", 2},
+      {creep + "hold_tolerance = 1e-5\n", "protocol.hold_tolerance", 4},
+      {creep + "fail_drop = 1e-4\n", "protocol.fail_drop", 4},
+      {creep + "[corrosion]\nmax_step = \"1e-2 s\"\n", "corrosion.max_step", 5},
+      {creep + "[corrosion]\nmin_step = \"10 s\"\n", "corrosion.min_step", 5},
+      {"[solver]\ncontact_search = true\nskin = \"1e-9 m\"\n", "solver.skin", 3},
+  };
+  for (const Case& c : cases) {
+    INFO(c.text);
+    const Diagnostic d = problem_of(c.text);
+    check_problem(d, c.key, c.line, c.key.find("interval") == std::string::npos);
+    CHECK(d.range.find('=') != std::string::npos);  // it quotes the other key's value
+  }
+  // The same keys within the rule are accepted.
+  CHECK_NOTHROW(parse_scene("[protocol]\nrecord_interval = 10\n", "ok.toml"));
+  CHECK_NOTHROW(parse_scene(creep + "fail_drop = 0.01\nhold_tolerance = 5e-4\n", "ok.toml"));
+  CHECK_NOTHROW(parse_scene(creep + "[corrosion]\nmax_step = \"1 s\"\n", "ok.toml"));
+}
