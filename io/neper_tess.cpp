@@ -100,6 +100,24 @@ class TokenStream {
     return static_cast<std::size_t>(value);
   }
 
+  /// The next token as a count of records, which the rest of the file must have room for, a
+  /// token each at least: a declared count is checked against the file before anything is
+  /// allocated for it (a count of 1e9 in a small file is refused, not an out-of-memory). A count
+  /// within that bound but beyond what the file holds ends as "file ends inside".
+  std::size_t next_record_count(const std::string& what) {
+    const std::size_t value = next_count(what);
+    check_room(value, last(), what);
+    return value;
+  }
+
+  /// Fails at `at` unless the tokens left could hold `count` records.
+  void check_room(std::size_t count, const Token& at, const std::string& what) const {
+    const std::size_t left = tokens_.size() - pos_;
+    if (count <= left) return;
+    fail(at, "declares " + std::to_string(count) + " for " + what + ", more records than the " +
+                 std::to_string(left) + " tokens left in the file");
+  }
+
   /// The next token as a finite real number.
   double next_real(const std::string& what) {
     const Token& t = next(what);
@@ -257,6 +275,7 @@ void parse_cell(TokenStream& s, RawTess& raw) {
       for (std::size_t i = 0; i < raw.cell_count; ++i) s.next_integer("a cell identifier");
     } else if (sub.text == "*seed") {
       raw.seed_token = sub;
+      s.check_room(raw.cell_count, raw.cell_count_token, "the number of cells");
       raw.seeds.assign(raw.cell_count, std::nullopt);
       for (std::size_t i = 0; i < raw.cell_count; ++i) {
         const std::size_t index = read_record_id(s, "seed", raw.seeds);
@@ -273,7 +292,7 @@ void parse_cell(TokenStream& s, RawTess& raw) {
 }
 
 void parse_vertex(TokenStream& s, RawTess& raw) {
-  raw.vertices.assign(s.next_count("the number of vertices"), std::nullopt);
+  raw.vertices.assign(s.next_record_count("the number of vertices"), std::nullopt);
   for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
     const std::size_t index = read_record_id(s, "vertex", raw.vertices);
     Eigen::Vector3d x;
@@ -285,7 +304,7 @@ void parse_vertex(TokenStream& s, RawTess& raw) {
 
 void parse_edge(TokenStream& s, RawTess& raw) {
   raw.has_edges = true;
-  raw.edges.assign(s.next_count("the number of edges"), std::nullopt);
+  raw.edges.assign(s.next_record_count("the number of edges"), std::nullopt);
   for (std::size_t i = 0; i < raw.edges.size(); ++i) {
     const std::size_t index = read_record_id(s, "edge", raw.edges);
     IdRef a = read_ref(s, "the first vertex id of an edge");
@@ -296,18 +315,18 @@ void parse_edge(TokenStream& s, RawTess& raw) {
 }
 
 void parse_face(TokenStream& s, RawTess& raw) {
-  raw.faces.assign(s.next_count("the number of faces"), std::nullopt);
+  raw.faces.assign(s.next_record_count("the number of faces"), std::nullopt);
   for (std::size_t i = 0; i < raw.faces.size(); ++i) {
     const std::size_t index = read_record_id(s, "face", raw.faces);
     RawFace face;
     face.id_token = s.last();
     const std::string fid = face.id_token.text;
-    const std::size_t nv = s.next_count("the number of vertices of face " + fid);
+    const std::size_t nv = s.next_record_count("the number of vertices of face " + fid);
     if (nv < 3) s.fail(s.last(), "expected at least 3 vertices in face " + fid);
     for (std::size_t k = 0; k < nv; ++k) {
       face.vertices.push_back(read_ref(s, "a vertex id of face " + fid));
     }
-    const std::size_t ne = s.next_count("the number of edges of face " + fid);
+    const std::size_t ne = s.next_record_count("the number of edges of face " + fid);
     for (std::size_t k = 0; k < ne; ++k)
       face.edges.push_back(read_ref(s, "an edge id of face " + fid));
     for (int k = 0; k < 4; ++k) s.next_real("a coefficient of the equation of face " + fid);
@@ -320,13 +339,13 @@ void parse_face(TokenStream& s, RawTess& raw) {
 }
 
 void parse_polyhedron(TokenStream& s, RawTess& raw) {
-  raw.polyhedra.assign(s.next_count("the number of polyhedra"), std::nullopt);
+  raw.polyhedra.assign(s.next_record_count("the number of polyhedra"), std::nullopt);
   for (std::size_t i = 0; i < raw.polyhedra.size(); ++i) {
     const std::size_t index = read_record_id(s, "polyhedron", raw.polyhedra);
     RawPolyhedron p;
     p.id_token = s.last();
     const std::string pid = p.id_token.text;
-    const std::size_t nf = s.next_count("the number of faces of polyhedron " + pid);
+    const std::size_t nf = s.next_record_count("the number of faces of polyhedron " + pid);
     if (nf < 4) s.fail(s.last(), "expected at least 4 faces in polyhedron " + pid);
     for (std::size_t k = 0; k < nf; ++k) {
       p.faces.push_back(read_ref(s, "a signed face id of polyhedron " + pid));

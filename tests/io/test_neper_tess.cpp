@@ -335,6 +335,22 @@ TEST_CASE("read_neper_tess reports bad files with file and line", "[io][geometry
     CHECK(d.line > 0);
     CHECK(d.message.find("file ends inside **face") != std::string::npos);
   }
+  SECTION("a declared count the file cannot hold is refused before it is allocated") {
+    // 1e9 vertices or 4e9 faces in a file of a few hundred tokens: refused at the count's line,
+    // instead of an out-of-memory (exit 1) while the records were allocated.
+    const std::string text = read_text(std::string(GBM_TEST_DATA) + "/two_cubes.tess");
+    TempDir dir;
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{" **vertex\n 12\n", " **vertex\n 1000000000\n"},
+          {" **face\n 11\n", " **face\n 4000000000\n"}}) {
+      const fs::path path = dir.path / "huge.tess";
+      write_text(path, replace_once(text, from, to));
+      const gbm::Diagnostic d = diagnostic_of(path.string());
+      INFO(d.format());
+      CHECK(d.line == line_of(replace_once(text, from, to), to.substr(to.rfind(' ') + 1)));
+      CHECK(d.message.find("more records than the") != std::string::npos);
+    }
+  }
   SECTION("missing file") {
     const std::string path = std::string(GBM_TEST_DATA) + "/no_such_file.tess";
     const gbm::Diagnostic d = diagnostic_of(path);
