@@ -81,6 +81,23 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
   const toml::node_view<const toml::node> zoning = root["zoning"];
   const bool polyhedra = spec.domain.kind == geometry::DomainKind::polyhedra;
 
+  // The gauges' end offset, where the scene writes it, fits the specimen's height (the default
+  // is cut to fit a short specimen; a value the scene wrote is refused instead of being cut).
+  if (const toml::node* offset = root["protocol"]["gauge_end_offset"].node();
+      offset != nullptr && !polyhedra && spec.grains.tess_file.empty()) {
+    const double height = spec.domain.kind == geometry::DomainKind::box ? spec.domain.box_size.z()
+                                                                        : spec.domain.height;
+    const monitor::GaugeSpec& g =
+        scene.protocol == Scene::Protocol::creep ? scene.creep.gauges : scene.ucs.gauges;
+    const double most = monitor::max_end_offset_fraction * height;
+    if (scene.protocol != Scene::Protocol::brazilian && g.end_offset > most) {
+      reader.report(
+          {&offset->source(), "protocol.gauge_end_offset", reader.written(*offset), "length (m)",
+           "> 0 and <= a quarter of the specimen's height, " + display(most, dimensions::length),
+           "the axial gauges must sit inside the specimen's ends"});
+    }
+  }
+
   // Explicit polyhedra.
   const toml::node* polyhedron_list = specimen["polyhedron"].node();
   if (polyhedra && polyhedron_list == nullptr) {

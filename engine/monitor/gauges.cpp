@@ -144,7 +144,7 @@ Gauges place_gauges(const model::Model& m, const GaugeSpec& spec) {
     return Eigen::Vector3d(origin + (t > 0 ? t : g.radius) * u);
   };
 
-  const double offset = std::min(spec.end_offset, 0.25 * g.height);
+  const double offset = std::min(spec.end_offset, max_end_offset_fraction * g.height);
   for (int k = 0; k < spec.axial_pairs; ++k) {
     const double angle = 2.0 * std::numbers::pi * k / spec.axial_pairs;
     const Eigen::Vector3d low = on_surface(angle, lo.z() + offset);

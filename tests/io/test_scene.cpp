@@ -1182,3 +1182,24 @@ TEST_CASE("A rule between two keys is judged on the values after defaults, at th
   CHECK_NOTHROW(parse_scene(creep + "fail_drop = 0.01\nhold_tolerance = 5e-4\n", "ok.toml"));
   CHECK_NOTHROW(parse_scene(creep + "[corrosion]\nmax_step = \"1 s\"\n", "ok.toml"));
 }
+
+TEST_CASE("A gauge end offset the scene writes must fit a quarter of the specimen's height",
+          "[io][fast]") {
+  // On a 20 mm specimen the offset is cut to 5 mm: a written 9.9 mm or 1 m was silently the
+  // default's result. Now it is refused; the default is still cut to fit a short specimen.
+  const std::string cylinder =
+      "[specimen]\nshape = \"cylinder\"\ndiameter = \"10 mm\"\nheight = \"20 mm\"\n";
+  for (const char* value : {"\"9.9 mm\"", "\"1 m\""}) {
+    const Diagnostic d = problem_of(cylinder + "[protocol]\ngauge_end_offset = " + value + "\n");
+    check_problem(d, "protocol.gauge_end_offset", 6);
+    CHECK(d.range.find("0.005 m") != std::string::npos);
+  }
+  CHECK(parse_scene(cylinder + "[protocol]\ngauge_end_offset = \"5 mm\"\n", "ok.toml")
+            .ucs.gauges.end_offset == Approx(0.005));
+  CHECK_NOTHROW(parse_scene(cylinder, "default.toml"));
+  const Diagnostic creep =
+      problem_of(cylinder +
+                 "[protocol]\nkind = \"creep\"\nucs = \"70 MPa\"\ngauge_end_offset = "
+                 "\"6 mm\"\n");
+  check_problem(creep, "protocol.gauge_end_offset", 8);
+}
