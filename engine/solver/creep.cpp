@@ -42,10 +42,10 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
   check_setting(d, s.min_step > 0 && std::isfinite(s.min_step), "corrosion.min_step", s.min_step,
                 "time (s)", "> 0", "the shortest creep step must be positive");
   check_setting(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "corrosion.max_step",
-                s.max_step, "time (s)", ">= creep.min_step",
+                s.max_step, "time (s)", ">= min_step",
                 "the longest creep step must not be below the shortest");
   check_setting(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "corrosion.first_step",
-                s.first_step, "time (s)", ">= creep.min_step and <= creep.max_step",
+                s.first_step, "time (s)", ">= min_step and <= max_step",
                 "the first creep step must lie between the bounds");
   check_setting(d, s.shrink > 0 && s.shrink < 1, "corrosion.shrink", s.shrink, "dimensionless",
                 "> 0 and < 1", "the step must shrink when out of balance");
