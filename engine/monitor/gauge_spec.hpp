@@ -4,11 +4,11 @@
 
 namespace gbm::monitor {
 
-/// Where the gauges sit, as fractions of the specimen.
 /// The axial gauges' end offset is at most this fraction of the specimen's height: a longer one
 /// is cut to it (the default on a short specimen), or refused when a scene writes it.
 inline constexpr double max_end_offset_fraction = 0.25;
 
+/// Where the gauges sit, as fractions of the specimen.
 struct GaugeSpec {
   /// Axial pairs sit this far from the top and bottom ends (m); the paper's 10 mm. Clamped to a
   /// quarter of the height for short specimens.
