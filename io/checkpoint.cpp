@@ -13,7 +13,9 @@ namespace gbm::io {
 
 namespace {
 
-constexpr const char* kFormat = "gbm-checkpoint-1";
+// 2: the protocols' state by field name ("protocol.state.<field>"), written by the protocol
+// runner; 1 kept it as unnamed vectors read back by index.
+constexpr const char* kFormat = "gbm-checkpoint-2";
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("checkpoint " + path + ": " + what);
@@ -130,8 +132,11 @@ StateBag read_checkpoint(const std::string& path) {
     std::map<std::string, std::vector<std::uint8_t>> text;
     read_group(f, path, "text", text);
     const auto it = text.find("format");
-    if (it == text.end() || std::string(it->second.begin(), it->second.end()) != kFormat)
-      fail(path, std::string("not of format ") + kFormat);
+    if (it == text.end()) fail(path, std::string("no format: not a checkpoint of ") + kFormat);
+    const std::string format(it->second.begin(), it->second.end());
+    if (format != kFormat)
+      fail(path, "written in format " + format + "; this build reads " + kFormat +
+                     " only: run the scene again from its start");
     text.erase(it);
     for (const auto& [k, v] : text) b.text[k] = std::string(v.begin(), v.end());
     read_group(f, path, "f64", b.f64);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file checkpoint.hpp
 /// A run's checkpoint on disk: DIR/checkpoint.h5, every column of a StateBag as a dataset of its
-/// type (format "gbm-checkpoint-1"), written to a temporary file and renamed over the last one,
+/// type (format "gbm-checkpoint-2"), written to a temporary file and renamed over the last one,
 /// so that a run killed at any moment leaves either the previous checkpoint or the new one, whole.
 
 #include <string>

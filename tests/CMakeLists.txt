@@ -20,6 +20,7 @@ add_executable(gbm_tests
   engine/monitor/test_derived.cpp
   engine/monitor/test_localisation.cpp
   engine/protocols/test_protocol.cpp
+  engine/protocols/test_runner.cpp
   engine/protocols/test_ucs.cpp
   engine/protocols/test_extremes.cpp
   engine/protocols/test_brazilian.cpp

@@ -3,6 +3,7 @@
 
 #include "engine/protocols/creep.hpp"
 #include "engine/core/state.hpp"
+#include "engine/protocols/runner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -376,355 +377,380 @@ std::vector<std::pair<std::string, std::string>> creep_columns() {
           {"active_fraction", ""}};
 }
 
-CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                      const CreepSpec& spec, Observer& observer, const StateBag* resume) {
-  validate(spec, m);
-  // Corrosion and the integrator check their own settings before any cycling.
-  const solver::Corrosion corrosion(m, corrosion_spec(spec));
+namespace {
+
+/// The test's scalar state, written to a checkpoint by name.
+struct CreepState {
+  double t0 = 0.0;                  ///< real time at the end of the load-up (s)
+  double closure_at_load_up = 0.0;  ///< the platens' closure then (m)
+  double load_peak = 0.0;
+  double strain_at_load_up = 0.0;
+  double lateral_at_load_up = 0.0;
+  double hold_work = 0.0;
+  double largest_active_fraction = 0.0;
+  monitor::GaugeReading last{};  ///< the last record's reading
+  long step = 0;
+  std::size_t next_snapshot = 0;  ///< the next of the sorted snapshot_times
+  std::size_t cracks_at_load_up = 0;
+  long load_cycles = 0;
+  std::size_t precracked = 0;
+  long forced = 0;
+  long unconverged = 0;
+  long hold_cycles = 0;
+  /// The coupled integrator's steps are short: its shortfall is counted over the cycles since the
+  /// stress first fell short, across steps (-1: it is not short).
+  long short_since = -1;
+  bool lost = false;  ///< the servo could not hold the load (coupled)
+
+  template <class Self, class V>
+  static void fields(Self& s, V&& v) {
+    v("t0", s.t0);
+    v("closure_at_load_up", s.closure_at_load_up);
+    v("load_peak", s.load_peak);
+    v("strain_at_load_up", s.strain_at_load_up);
+    v("lateral_at_load_up", s.lateral_at_load_up);
+    v("hold_work", s.hold_work);
+    v("largest_active_fraction", s.largest_active_fraction);
+    v("last.axial_strain", s.last.axial_strain);
+    v("last.lateral_strain", s.last.lateral_strain);
+    v("last.volumetric_strain", s.last.volumetric_strain);
+    v("last.axial_stress", s.last.axial_stress);
+    v("step", s.step);
+    v("next_snapshot", s.next_snapshot);
+    v("cracks_at_load_up", s.cracks_at_load_up);
+    v("load_cycles", s.load_cycles);
+    v("precracked", s.precracked);
+    v("forced", s.forced);
+    v("unconverged", s.unconverged);
+    v("hold_cycles", s.hold_cycles);
+    v("short_since", s.short_since);
+    v("lost", s.lost);
+  }
+};
+
+/// The platens' conditions: the driven component on both platens (and y, and z but where the
+/// shear platen is free along the normal, held in shear); with a traction boundary the bottom
+/// block's base is fixed and the top face is loaded and otherwise free (a shear traction on it
+/// makes a couple about the bonded face, which the face carries in bending).
+std::vector<solver::BoundaryCondition> creep_conditions(const CreepSpec& spec, int c) {
   using geometry::Boundary;
   using solver::Drive;
-  // The uniaxial test reads the paper's gauges; the two-block tests the platens only.
-  const bool compression = spec.loading == CreepLoading::compression;
-  const std::optional<monitor::Gauges> gauges =
-      compression ? std::optional(monitor::place_gauges(m, spec.gauges)) : std::nullopt;
-  const Frame frame = frame_of(m, spec, gauges ? &*gauges : nullptr);
-  const int c = frame.component;
   std::vector<solver::BoundaryCondition> conditions;
   if (spec.traction) {
-    // The bottom block's base is fixed and the top face is loaded and otherwise free: a shear
-    // traction on it makes a couple about the bonded face, which the face carries in bending.
     for (int k = 0; k < 3; ++k) conditions.push_back({Boundary::bottom, k, Drive::fixed, 0.0});
-  } else {
-    conditions = {{Boundary::top, c, Drive::velocity, 0.0},
-                  {Boundary::bottom, c, Drive::velocity, 0.0}};
-    if (spec.loading == CreepLoading::shear) {
-      for (const Boundary b : {Boundary::top, Boundary::bottom}) {
-        conditions.push_back({b, 1, Drive::fixed, 0.0});
-        if (b == Boundary::bottom || spec.shear_normal == ShearNormal::fixed)
-          conditions.push_back({b, 2, Drive::fixed, 0.0});
-        else if (spec.shear_normal == ShearNormal::unloaded)
-          conditions.push_back({b, 2, Drive::velocity, 0.0});
-      }
+    return conditions;
+  }
+  conditions = {{Boundary::top, c, Drive::velocity, 0.0},
+                {Boundary::bottom, c, Drive::velocity, 0.0}};
+  if (spec.loading == CreepLoading::shear) {
+    for (const Boundary b : {Boundary::top, Boundary::bottom}) {
+      conditions.push_back({b, 1, Drive::fixed, 0.0});
+      if (b == Boundary::bottom || spec.shear_normal == ShearNormal::fixed)
+        conditions.push_back({b, 2, Drive::fixed, 0.0});
+      else if (spec.shear_normal == ShearNormal::unloaded)
+        conditions.push_back({b, 2, Drive::velocity, 0.0});
     }
   }
-  solver::Solver solver(m, settings, conditions, mesh);
-  solver::Creep creep(solver, m, corrosion, spec.integrator);
-  const double target = creep_target(spec);
-  Servo servo(solver, frame, target, m.material.grain.young, spec);
-  if (spec.traction) {
-    auto [points, weights] = top_face(m);
-    servo.use_traction(m, std::move(points), std::move(weights));
+  return conditions;
+}
+
+/// One creep test: the load-up, the hold's creep steps and their stop rules, over the runner.
+class CreepTest {
+ public:
+  CreepTest(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+            const CreepSpec& spec, const solver::Corrosion& corrosion, Observer& observer)
+      : m_(m),
+        spec_(spec),
+        compression_(spec.loading == CreepLoading::compression),
+        // The uniaxial test reads the paper's gauges; the two-block tests the platens only.
+        gauges_(compression_ ? std::optional(monitor::place_gauges(m, spec.gauges)) : std::nullopt),
+        frame_(frame_of(m, spec, gauges_ ? &*gauges_ : nullptr)),
+        solver_(m, settings, creep_conditions(spec, frame_.component), mesh),
+        creep_(solver_, m, corrosion, spec.integrator),
+        target_(creep_target(spec)),
+        servo_(solver_, frame_, target_, m.material.grain.young, spec),
+        coupled_(spec.integrator.integrator == solver::CreepIntegrator::coupled),
+        run_(m, solver_, observer, c_count) {
+    if (spec.traction) {
+      auto [points, weights] = top_face(m);
+      servo_.use_traction(m, std::move(points), std::move(weights));
+    }
+    // Where cracks can form, on the intact model, for the localisation of the hold's cracks.
+    if (compression_) sites_ = monitor::crack_sites(m);
+    times_ = spec.snapshot_times;
+    std::sort(times_.begin(), times_.end());
+    run_.add_part(part_of(creep_));  // before the solver's: it may turn the local relaxation on
+    run_.add_part(part_of(servo_));
   }
 
-  // Where cracks can form, on the intact model, for the localisation of the hold's cracks.
-  const std::vector<monitor::Point> sites =
-      compression ? monitor::crack_sites(m) : std::vector<monitor::Point>{};
-  CreepResult r;
-  r.target = target;
-  r.series.assign(c_count, {});
-  if (spec.precrack_width > 0 && !resume) {
-    // The notch: broken before anything moves, the first entries of the crack catalogue.
-    const std::vector<monitor::Point> centres = monitor::crack_sites(m);
-    const double x_min = *std::min_element(m.points.x0.begin(), m.points.x0.end());
+  CreepResult run(const StateBag* resume) {
+    CreepResult r;
+    r.target = target_;
+    bool loaded = true;
+    if (resume) {
+      // Continue from a checkpoint taken after a creep step.
+      run_.resume(*resume, s_);
+    } else {
+      precrack();
+      loaded = load_up(r);
+    }
+    if (loaded) r.stop_reason = hold();
+    finish(r);
+    return r;
+  }
+
+ private:
+  /// The notch: broken before anything moves, the first entries of the crack catalogue.
+  void precrack() {
+    if (!(spec_.precrack_width > 0)) return;
+    const std::vector<monitor::Point> centres = monitor::crack_sites(m_);
+    const double x_min = *std::min_element(m_.points.x0.begin(), m_.points.x0.end());
     for (std::size_t i = 0; i < centres.size(); ++i) {
-      if (m.contacts.state[i] != model::ContactState::intact) continue;
-      if (centres[i][0] - x_min <= spec.precrack_width) {
-        solver.break_sub_contact(static_cast<std::uint32_t>(i),
-                                 model::ContactState::broken_tension);
-        ++r.precracked;
+      if (m_.contacts.state[i] != model::ContactState::intact) continue;
+      if (centres[i][0] - x_min <= spec_.precrack_width) {
+        solver_.break_sub_contact(static_cast<std::uint32_t>(i),
+                                  model::ContactState::broken_tension);
+        ++s_.precracked;
       }
     }
   }
-  monitor::CrackCatalogue catalogue;
-  std::vector<double> row(c_count, 0.0);
-  const double sub_contacts = static_cast<double>(std::max<std::size_t>(m.contacts.size(), 1));
-  monitor::GaugeReading last{};
-  auto read = [&] {
-    if (gauges) return monitor::read_gauges(m, *gauges);
+
+  monitor::GaugeReading read() const {
+    if (gauges_) return monitor::read_gauges(m_, *gauges_);
     monitor::GaugeReading g;
-    g.axial_strain = servo.platen_strain();
-    g.axial_stress = servo.stress();
+    g.axial_strain = servo_.platen_strain();
+    g.axial_stress = servo_.stress();
     return g;
-  };
-  auto record = [&](int phase, long step, double dt, long step_cycles, std::size_t forced,
-                    double work, double active) {
+  }
+
+  /// One record: phase 0 (load-up) or 1 (a creep step of `dt`).
+  monitor::GaugeReading record(int phase, long step, double dt, long step_cycles,
+                               std::size_t forced, double work, double active) {
     const monitor::GaugeReading g = read();
-    const std::size_t before = catalogue.size();
-    catalogue.update(m, g.axial_strain);
+    run_.catalogue_cracks(g.axial_strain);
+    const auto& catalogue = run_.catalogue();
+    const double sub_contacts = static_cast<double>(std::max<std::size_t>(m_.contacts.size(), 1));
+    const monitor::GaugeReading& last = s_.last;
+    std::vector<double> row(c_count, 0.0);
     row[c_phase] = phase;
     row[c_step] = static_cast<double>(step);
-    row[c_cycle] = static_cast<double>(solver.cycles());
-    row[c_time] = solver.time();
-    row[c_real_time] = solver.real_time();
+    row[c_cycle] = static_cast<double>(solver_.cycles());
+    row[c_time] = solver_.time();
+    row[c_real_time] = solver_.real_time();
     row[c_dt] = dt;
     row[c_axial] = g.axial_strain;
     row[c_lateral] = g.lateral_strain;
     row[c_volumetric] = g.volumetric_strain;
     row[c_stress] = g.axial_stress;
-    row[c_platen_stress] = servo.stress();
-    row[c_platen_strain] = servo.platen_strain();
+    row[c_platen_stress] = servo_.stress();
+    row[c_platen_strain] = servo_.platen_strain();
     row[c_broken] = static_cast<double>(catalogue.size()) / sub_contacts;
     row[c_tensile] = static_cast<double>(catalogue.tensile());
     row[c_shear] = static_cast<double>(catalogue.shear());
     const bool timed = phase == 1 && dt > 0 && std::isfinite(dt);
     row[c_axial_rate] = timed ? (g.axial_strain - last.axial_strain) / dt : 0.0;
     row[c_lateral_rate] = timed ? -(g.lateral_strain - last.lateral_strain) / dt : 0.0;
-    row[c_ratio] = solver.max_ratio();
+    row[c_ratio] = solver_.max_ratio();
     row[c_step_cycles] = static_cast<double>(step_cycles);
     row[c_forced] = static_cast<double>(forced);
     row[c_step_work] = work;
     row[c_active_fraction] = active;
-    for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
-    if (catalogue.size() > before) observer.cracks(std::span(catalogue.cracks()).subspan(before));
-    observer.record(row);
-    last = g;
+    run_.record(row);
+    s_.last = g;
     return g;
-  };
-  std::vector<Snapshot> emitted;  // the snapshots written so far, for a checkpoint
-  auto snapshot = [&](const std::string& name, const std::string& label) {
-    Snapshot s =
-        Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
+  }
+
+  /// A snapshot of the model now; all but the end are written again on resuming.
+  void snapshot(const std::string& name, const std::string& label) {
+    Snapshot s = run_.take(servo_.stress());
     s.name = name;
     s.label = label;
-    observer.snapshot(s, catalogue.cracks());
-    if (name != "end") emitted.push_back(std::move(s));
-  };
-  // The state the hold starts from, or continues from after a checkpoint.
-  const double relax_ratio = spec.integrator.relax_ratio;
-  bool loaded = false;
-  double t0 = 0, closure_at_load_up = 0;
-  long step = 0;
-  std::size_t next_snapshot = 0;
-  // The coupled integrator's steps are short: its shortfall is counted over the cycles since the
-  // stress first fell short, across steps.
-  const bool coupled = spec.integrator.integrator == solver::CreepIntegrator::coupled;
-  long short_since = -1;
-  bool lost = false;  // the servo could not hold the load (coupled)
-  auto save = [&] {
-    StateBag b;
-    b.put("protocol.coupled", std::vector<std::int64_t>{short_since, lost ? 1 : 0});
-    model::save_state(m, b);
-    solver.save_state(b);
-    creep.save_state(b);
-    servo.save_state(b);
-    catalogue.save_state(b, "protocol.catalogue");
-    save_series(b, r.series);
-    b.put("protocol.values",
-          std::vector<double>{t0, closure_at_load_up, r.load_peak, r.strain_at_load_up,
-                              r.lateral_at_load_up, r.hold_work, r.largest_active_fraction,
-                              last.axial_strain, last.lateral_strain, last.volumetric_strain,
-                              last.axial_stress});
-    b.put("protocol.counts", std::vector<std::int64_t>{
-                                 step, static_cast<std::int64_t>(next_snapshot),
-                                 static_cast<std::int64_t>(r.cracks_at_load_up), r.load_cycles,
-                                 static_cast<std::int64_t>(r.precracked), r.forced, r.unconverged,
-                                 r.hold_cycles, static_cast<std::int64_t>(emitted.size())});
-    for (std::size_t k = 0; k < emitted.size(); ++k)
-      emitted[k].save_state(b, "protocol.snapshot." + std::to_string(k));
-    observer.checkpoint(b);
-  };
+    run_.snapshot(std::move(s), name != "end");
+  }
 
-  if (resume) {
-    // Continue from a checkpoint taken after a creep step: every state as it was then, and the
-    // output so far written again into the fresh run folder.
-    model::load_state(m, *resume);
-    creep.load_state(*resume);  // before the solver's: it may turn the local relaxation on
-    solver.load_state(*resume);
-    servo.load_state(*resume);
-    catalogue.load_state(*resume, "protocol.catalogue");
-    load_series(*resume, r.series);
-    std::vector<double> v;
-    resume->get("protocol.values", v, 11);
-    t0 = v[0];
-    closure_at_load_up = v[1];
-    r.load_peak = v[2];
-    r.strain_at_load_up = v[3];
-    r.lateral_at_load_up = v[4];
-    r.hold_work = v[5];
-    r.largest_active_fraction = v[6];
-    last = {v[7], v[8], v[9], v[10]};
-    std::vector<std::int64_t> n;
-    resume->get("protocol.counts", n, 9);
-    if (coupled) {
-      std::vector<std::int64_t> k;
-      resume->get("protocol.coupled", k, 2);
-      short_since = static_cast<long>(k[0]);
-      lost = k[1] != 0;
-    }
-    step = n[0];
-    next_snapshot = static_cast<std::size_t>(n[1]);
-    r.cracks_at_load_up = static_cast<std::size_t>(n[2]);
-    r.load_cycles = n[3];
-    r.precracked = static_cast<std::size_t>(n[4]);
-    r.forced = n[5];
-    r.unconverged = n[6];
-    r.hold_cycles = n[7];
-    for (std::int64_t k = 0; k < n[8]; ++k)
-      emitted.push_back(Snapshot::load_state(*resume, "protocol.snapshot." + std::to_string(k)));
-    replay(observer, r.series, catalogue);
-    for (const Snapshot& s : emitted) observer.snapshot(s, catalogue.cracks());
-    loaded = true;
-  } else {
-    // Load-up: the servo to the target, no corrosion. It settles to a tenth of the hold's
-    // tolerance, so that the hold starts at the target: a load-up that stopped at the edge of the
-    // tolerance would go on closing in on the target during the hold, and the strain (and the
-    // cracks) that this adds would read as creep.
-    servo.set_tolerance(0.1 * spec.hold_tolerance);
-    while (solver.cycles() < spec.load_cycles && solver.cycles() < spec.max_cycles) {
-      const long n = std::min({spec.record_interval, spec.load_cycles - solver.cycles(),
-                               spec.max_cycles - solver.cycles()});
-      const solver::SolveResult s = servo.settle(relax_ratio, n);
+  /// The servo to the target, no corrosion. It settles to a tenth of the hold's tolerance, so
+  /// that the hold starts at the target: a load-up that stopped at the edge of the tolerance
+  /// would go on closing in on the target during the hold, and the strain (and the cracks) that
+  /// this adds would read as creep. @return whether the load is held
+  bool load_up(CreepResult& r) {
+    bool loaded = false;
+    servo_.set_tolerance(0.1 * spec_.hold_tolerance);
+    while (solver_.cycles() < spec_.load_cycles && solver_.cycles() < spec_.max_cycles) {
+      const long n = std::min({spec_.record_interval, spec_.load_cycles - solver_.cycles(),
+                               spec_.max_cycles - solver_.cycles()});
+      const solver::SolveResult s = servo_.settle(spec_.integrator.relax_ratio, n);
       record(0, 0, 0.0, s.cycles, 0, static_cast<double>(s.cycles), 1.0);
-      r.load_peak = std::max(r.load_peak, servo.stress());
+      s_.load_peak = std::max(s_.load_peak, servo_.stress());
       if (s.converged) {
         loaded = true;
         break;
       }
       // On a traction boundary the load does not drop: the specimen runs away instead.
-      const bool runaway = servo.traction() && servo.platen_strain() > spec.creep_strain_limit;
-      if (runaway || (servo.stress() < (1 - spec.fail_drop) * r.load_peak && r.load_peak > 0 &&
-                      catalogue.size() > r.precracked)) {
+      const bool runaway = servo_.traction() && servo_.platen_strain() > spec_.creep_strain_limit;
+      if (runaway || (servo_.stress() < (1 - spec_.fail_drop) * s_.load_peak && s_.load_peak > 0 &&
+                      run_.catalogue().size() > s_.precracked)) {
         // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
         // target is above the specimen's strength.
         r.failed_in_load_up = true;
         break;
       }
     }
-    r.load_cycles = solver.cycles();
-    r.strain_at_load_up = last.axial_strain;
-    r.lateral_at_load_up = last.lateral_strain;
-    r.cracks_at_load_up = catalogue.size();
+    s_.load_cycles = solver_.cycles();
+    s_.strain_at_load_up = s_.last.axial_strain;
+    s_.lateral_at_load_up = s_.last.lateral_strain;
+    s_.cracks_at_load_up = run_.catalogue().size();
     snapshot("load_up", "end of the load-up");
     if (!loaded)
       r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
-
-    closure_at_load_up = servo.closure();
-    t0 = solver.real_time();
+    s_.closure_at_load_up = servo_.closure();
+    s_.t0 = solver_.real_time();
+    return loaded;
   }
 
-  // Hold: creep steps, each relaxed under the servo. The platens stand still while the stress is
-  // within hold_deadband, so that a breakage far from them leaves them (and the grains they
-  // drive) at rest for the local relaxation.
-  servo.set_tolerance(spec.hold_tolerance);
-  servo.set_deadband(spec.hold_deadband);
-  // A relaxation stops early once the specimen has failed: the strains are past their limits, or,
-  // after the servo has had time to respond, the stress is still more than fail_drop short.
-  auto failing = [&](long cycles) {
-    if (coupled) {
-      if (servo.error() <= spec.fail_drop) {
-        short_since = -1;
+  /// A relaxation stops early once the specimen has failed: the strains are past their limits,
+  /// or, after the servo has had time to respond, the stress is still more than fail_drop short.
+  bool failing(long cycles) {
+    if (coupled_) {
+      if (servo_.error() <= spec_.fail_drop) {
+        s_.short_since = -1;
       } else {
-        if (short_since < 0) short_since = solver.cycles();
-        lost = solver.cycles() - short_since >= 2 * static_cast<long>(spec.load_response);
+        if (s_.short_since < 0) s_.short_since = solver_.cycles();
+        s_.lost = solver_.cycles() - s_.short_since >= 2 * static_cast<long>(spec_.load_response);
       }
-      if (lost) return true;
-    } else if (servo.error() > spec.fail_drop &&
-               cycles >= 2 * static_cast<long>(spec.load_response)) {
+      if (s_.lost) return true;
+    } else if (servo_.error() > spec_.fail_drop &&
+               cycles >= 2 * static_cast<long>(spec_.load_response)) {
       return true;
     }
-    if ((servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
+    if ((servo_.closure() - s_.closure_at_load_up) / frame_.height > spec_.creep_strain_limit)
       return true;
-    return gauges && -monitor::lateral_strain(m, *gauges) > spec.lateral_limit;
-  };
-  creep.set_relaxation([&servo, &failing](double ratio, long max_cycles) {
-    return servo.settle(ratio, max_cycles, failing);
-  });
-  creep.set_time_limit(t0 + spec.max_time);
-  creep.set_cycle_limit(spec.max_cycles);
-  std::optional<Snapshot> previous;  // the state after the last step: "before failure"
-  std::vector<double> times = spec.snapshot_times;
-  std::sort(times.begin(), times.end());
-  while (loaded) {
-    if (step >= spec.max_steps) {
-      r.stop_reason = "step limit";
-      break;
-    }
-    if (solver.cycles() >= spec.max_cycles) {
-      r.stop_reason = "cycle limit";
-      break;
-    }
-    if (solver.real_time() - t0 >= spec.max_time) {
-      r.stop_reason = "time limit";
-      break;
-    }
+    return gauges_ && -monitor::lateral_strain(m_, *gauges_) > spec_.lateral_limit;
+  }
+
+  /// The hold: creep steps, each relaxed under the servo. The platens stand still while the
+  /// stress is within hold_deadband, so that a breakage far from them leaves them (and the grains
+  /// they drive) at rest for the local relaxation. @return the stop reason
+  std::string hold() {
+    servo_.set_tolerance(spec_.hold_tolerance);
+    servo_.set_deadband(spec_.hold_deadband);
+    creep_.set_relaxation([this](double ratio, long max_cycles) {
+      return servo_.settle(ratio, max_cycles, [this](long cycles) { return failing(cycles); });
+    });
+    creep_.set_time_limit(s_.t0 + spec_.max_time);
+    creep_.set_cycle_limit(spec_.max_cycles);
+    return run_.run([this] { return hold_step(); }, s_);
+  }
+
+  /// One creep step and the stop rules. @return the stop reason, empty to go on
+  std::string hold_step() {
+    if (s_.step >= spec_.max_steps) return "step limit";
+    if (solver_.cycles() >= spec_.max_cycles) return "cycle limit";
+    if (solver_.real_time() - s_.t0 >= spec_.max_time) return "time limit";
     // A coupled step is short, and the servo's failure test spans several: the state before the
     // failure is the last at the start of a step with the load held (within hold_tolerance).
-    if (!coupled || servo.error() <= spec.hold_tolerance)
-      previous =
-          Snapshot::take(m, solver.cycles(), solver.time(), servo.stress(), catalogue.size());
-    const solver::CreepStep s = creep.step();
-    if (!s.corroding && !std::isfinite(s.dt)) {
-      r.stop_reason = "no corrosion";
-      break;
-    }
-    ++step;
-    r.forced += static_cast<long>(s.forced);
-    if (!s.converged) ++r.unconverged;
-    const double zones = static_cast<double>(solver.zone_count());
-    r.hold_cycles += s.cycles;
-    r.hold_work += s.zone_cycles / zones;
+    if (!coupled_ || servo_.error() <= spec_.hold_tolerance) previous_ = run_.take(servo_.stress());
+    const solver::CreepStep s = creep_.step();
+    if (!s.corroding && !std::isfinite(s.dt)) return "no corrosion";
+    ++s_.step;
+    s_.forced += static_cast<long>(s.forced);
+    if (!s.converged) ++s_.unconverged;
+    const double zones = static_cast<double>(solver_.zone_count());
+    s_.hold_cycles += s.cycles;
+    s_.hold_work += s.zone_cycles / zones;
     const double active = static_cast<double>(s.largest_active_zones) / zones;
-    r.largest_active_fraction = std::max(r.largest_active_fraction, active);
+    s_.largest_active_fraction = std::max(s_.largest_active_fraction, active);
     const monitor::GaugeReading g =
-        record(1, step, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
-    while (next_snapshot < times.size() && solver.real_time() - t0 >= times[next_snapshot]) {
-      snapshot(snapshot_time_name(times[next_snapshot]),
-               "real time " + std::to_string(times[next_snapshot]) + " s");
-      ++next_snapshot;
+        record(1, s_.step, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
+    while (s_.next_snapshot < times_.size() &&
+           solver_.real_time() - s_.t0 >= times_[s_.next_snapshot]) {
+      snapshot(snapshot_time_name(times_[s_.next_snapshot]),
+               "real time " + std::to_string(times_[s_.next_snapshot]) + " s");
+      ++s_.next_snapshot;
     }
     std::string why;
-    if (coupled ? lost : !s.converged && servo.error() > spec.fail_drop)
+    if (coupled_ ? s_.lost : !s.converged && servo_.error() > spec_.fail_drop)
       why = "the servo cannot hold the load";
-    if (g.axial_strain - r.strain_at_load_up > spec.creep_strain_limit ||
-        (servo.closure() - closure_at_load_up) / frame.height > spec.creep_strain_limit)
+    if (g.axial_strain - s_.strain_at_load_up > spec_.creep_strain_limit ||
+        (servo_.closure() - s_.closure_at_load_up) / frame_.height > spec_.creep_strain_limit)
       why = "axial creep strain limit";
-    if (-g.lateral_strain > spec.lateral_limit) why = "lateral limit";
-    if (!why.empty()) {
-      r.failed = true;
-      r.time_to_failure = solver.real_time() - t0;
-      r.stop_reason = "failure: " + why;
-      break;
+    if (-g.lateral_strain > spec_.lateral_limit) why = "lateral limit";
+    if (why.empty()) return "";
+    failed_ = true;
+    time_to_failure_ = solver_.real_time() - s_.t0;
+    return "failure: " + why;
+  }
+
+  /// The result: counts, the failure pattern, the creep curves and the last snapshots.
+  void finish(CreepResult& r) {
+    const auto& catalogue = run_.catalogue();
+    r.failed = failed_;
+    r.time_to_failure = time_to_failure_;
+    r.strain_at_load_up = s_.strain_at_load_up;
+    r.lateral_at_load_up = s_.lateral_at_load_up;
+    r.cracks_at_load_up = s_.cracks_at_load_up;
+    r.load_cycles = s_.load_cycles;
+    r.load_peak = s_.load_peak;
+    r.precracked = s_.precracked;
+    r.forced = s_.forced;
+    r.unconverged = s_.unconverged;
+    r.hold_cycles = s_.hold_cycles;
+    r.hold_work = s_.hold_work;
+    r.largest_active_fraction = s_.largest_active_fraction;
+    r.creep_steps = s_.step;
+    r.cycles = solver_.cycles();
+    r.real_time = solver_.real_time();
+    r.cracks_tensile = catalogue.tensile();
+    r.cracks_shear = catalogue.shear();
+    r.series = run_.series();
+    pattern(r);
+    curves(r);
+    if (r.failed && previous_) {
+      previous_->name = "before_failure";
+      previous_->label = "the last step before failure";
+      run_.snapshot(std::move(*previous_), false);
     }
-    if (observer.checkpoint_due()) save();
+    snapshot("end", "end of the test (" + r.stop_reason + ")");
   }
-  r.creep_steps = step;
-  r.cycles = solver.cycles();
-  r.real_time = solver.real_time();
-  r.cracks_tensile = catalogue.tensile();
-  r.cracks_shear = catalogue.shear();
-  if (compression) {
-    // The cracks after the load-up (the catalogue is in order of failure).
-    std::vector<monitor::Point> hold;
-    for (std::size_t i = r.cracks_at_load_up; i < catalogue.size(); ++i)
-      hold.push_back(catalogue.cracks()[i].position);
-    r.localisation =
-        monitor::localisation(hold, sites, 2.0 * monitor::equivalent_grain_diameter(m));
-  } else if (r.failed) {
-    // The front across the shared face: the real times (from the start of the hold) at which
-    // the sub-contacts intact at the start broke; the catalogue is in order of failure.
-    std::vector<double> times;
-    for (std::size_t i = r.precracked; i < catalogue.size(); ++i)
-      times.push_back(catalogue.cracks()[i].real_time - t0);
-    const std::size_t bonded =
-        m.contact_faces.contact_offsets.empty() ? 0 : m.contact_faces.contact_offsets.back();
-    r.front =
-        monitor::crack_front(times, bonded - std::min(bonded, r.precracked), r.time_to_failure);
+
+  /// How localised the hold's cracks are (compression), or how the front crossed the face.
+  void pattern(CreepResult& r) const {
+    const auto& catalogue = run_.catalogue();
+    if (compression_) {
+      // The cracks after the load-up (the catalogue is in order of failure).
+      std::vector<monitor::Point> hold;
+      for (std::size_t i = r.cracks_at_load_up; i < catalogue.size(); ++i)
+        hold.push_back(catalogue.cracks()[i].position);
+      r.localisation =
+          monitor::localisation(hold, sites_, 2.0 * monitor::equivalent_grain_diameter(m_));
+    } else if (r.failed) {
+      // The front across the shared face: the real times (from the start of the hold) at which
+      // the sub-contacts intact at the start broke; the catalogue is in order of failure.
+      std::vector<double> times;
+      for (std::size_t i = r.precracked; i < catalogue.size(); ++i)
+        times.push_back(catalogue.cracks()[i].real_time - s_.t0);
+      const std::size_t bonded =
+          m_.contact_faces.contact_offsets.empty() ? 0 : m_.contact_faces.contact_offsets.back();
+      r.front =
+          monitor::crack_front(times, bonded - std::min(bonded, r.precracked), r.time_to_failure);
+    }
   }
-  {
-    // The creep curves from the end of the load-up, the servo's jitter taken out: a platen
-    // stress off the target by d sigma adds d sigma / E to the axial strain and nu d sigma / E to
-    // the lateral expansion, E and nu the specimen's secant values at the end of the load-up.
+
+  /// The creep curves from the end of the load-up, the servo's jitter taken out: a platen stress
+  /// off the target by d sigma adds d sigma / E to the axial strain and nu d sigma / E to the
+  /// lateral expansion, E and nu the specimen's secant values at the end of the load-up.
+  void curves(CreepResult& r) const {
+    const double target = target_;
     const double modulus = r.strain_at_load_up > 0 ? target / r.strain_at_load_up : 0.0;
     const double poisson =
         r.strain_at_load_up > 0 ? -r.lateral_at_load_up / r.strain_at_load_up : 0.0;
     // The curve starts at the end of the load-up (time 0), the last record before the hold.
+    const auto& phase = r.series[c_phase];
     std::vector<double> t, axial, expansion, broken;
-    for (std::size_t i = 0; i < r.series[c_phase].size(); ++i) {
-      const bool start = i + 1 < r.series[c_phase].size() && r.series[c_phase][i] < 1 &&
-                         r.series[c_phase][i + 1] >= 1;
-      if (r.series[c_phase][i] < 1 && !start) continue;
+    for (std::size_t i = 0; i < phase.size(); ++i) {
+      const bool start = i + 1 < phase.size() && phase[i] < 1 && phase[i + 1] >= 1;
+      if (phase[i] < 1 && !start) continue;
       const double jitter = modulus > 0 ? (r.series[c_platen_stress][i] - target) / modulus : 0.0;
-      t.push_back(r.series[c_real_time][i] - t0);
+      t.push_back(r.series[c_real_time][i] - s_.t0);
       axial.push_back(r.series[c_axial][i] - jitter);
       expansion.push_back(-r.series[c_lateral][i] - poisson * jitter);
       broken.push_back(r.series[c_broken][i]);
@@ -744,13 +770,34 @@ CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver:
       r.broken_before_runaway = monitor::value_at(t, broken, monitor::runaway_fraction * end);
     }
   }
-  if (r.failed && previous) {
-    previous->name = "before_failure";
-    previous->label = "the last step before failure";
-    observer.snapshot(*previous, catalogue.cracks());
-  }
-  snapshot("end", "end of the test (" + r.stop_reason + ")");
-  return r;
+
+  model::Model& m_;
+  const CreepSpec& spec_;
+  const bool compression_;
+  const std::optional<monitor::Gauges> gauges_;
+  const Frame frame_;
+  solver::Solver solver_;
+  solver::Creep creep_;
+  const double target_;
+  Servo servo_;
+  const bool coupled_;
+  Runner run_;
+  std::vector<monitor::Point> sites_;
+  std::vector<double> times_;         ///< snapshot_times, sorted
+  std::optional<Snapshot> previous_;  ///< the state after the last step: "before failure"
+  bool failed_ = false;
+  double time_to_failure_ = 0.0;
+  CreepState s_;
+};
+
+}  // namespace
+
+CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                      const CreepSpec& spec, Observer& observer, const StateBag* resume) {
+  validate(spec, m);
+  // Corrosion and the integrator check their own settings before any cycling.
+  const solver::Corrosion corrosion(m, corrosion_spec(spec));
+  return CreepTest(m, mesh, settings, spec, corrosion, observer).run(resume);
 }
 
 }  // namespace gbm::protocols

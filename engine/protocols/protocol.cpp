@@ -175,27 +175,6 @@ void RateController::update(std::size_t new_cracks, long cycles) {
       std::clamp(rate_ * std::clamp(factor, slowest, fastest), spec_.min_strain_rate, max_rate_);
 }
 
-double run_record(solver::Solver& solver, RateController& rate, long n, long record_interval,
-                  double length, double& speed, const std::function<void(double)>& drive) {
-  const long sample = rate.sample_cycles(record_interval);
-  const bool adaptive = rate.adaptive();
-  double closure = 0.0;
-  for (long done = 0; done < n;) {
-    const long k = std::min(sample, n - done);
-    if (adaptive) {
-      // The platens move to the new rate in equal steps over the record.
-      speed = rate.rate_within(done + k, n) * length;
-      drive(speed);
-    }
-    const double t0 = solver.time();
-    solver.cycle(k);
-    closure += speed * (solver.time() - t0);
-    rate.sample(solver.max_ratio());
-    done += k;
-  }
-  return closure;
-}
-
 void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,
                     double displacement_per_cycle, long record_interval) {
   if (!a.on) return;
@@ -300,27 +279,6 @@ void RateController::load_state(const StateBag& b, const std::string& prefix) {
   sum_ = v[2];
   samples_ = static_cast<long>(v[3]);
   last_mean_ = v[4];
-}
-
-void save_series(StateBag& b, const std::vector<std::vector<double>>& series) {
-  for (std::size_t k = 0; k < series.size(); ++k)
-    b.put("protocol.series." + std::to_string(k), series[k]);
-}
-
-void load_series(const StateBag& b, std::vector<std::vector<double>>& series) {
-  for (std::size_t k = 0; k < series.size(); ++k)
-    b.get("protocol.series." + std::to_string(k), series[k]);
-}
-
-void replay(Observer& observer, const std::vector<std::vector<double>>& series,
-            const monitor::CrackCatalogue& catalogue) {
-  std::vector<double> row(series.size());
-  const std::size_t records = series.empty() ? 0 : series[0].size();
-  for (std::size_t i = 0; i < records; ++i) {
-    for (std::size_t k = 0; k < series.size(); ++k) row[k] = series[k][i];
-    observer.record(row);
-  }
-  if (catalogue.size() > 0) observer.cracks(catalogue.cracks());
 }
 
 }  // namespace gbm::protocols

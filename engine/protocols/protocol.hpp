@@ -60,14 +60,6 @@ class Observer {
   virtual void checkpoint(const StateBag& state) {}
 };
 
-/// A protocol's records in a checkpoint ("protocol.series.K", one column per record column).
-void save_series(StateBag& b, const std::vector<std::vector<double>>& series);
-void load_series(const StateBag& b, std::vector<std::vector<double>>& series);
-
-/// On resuming: the records and cracks so far, written again to the observer (a fresh run folder).
-void replay(Observer& observer, const std::vector<std::vector<double>>& series,
-            const monitor::CrackCatalogue& catalogue);
-
 /// Keeps snapshots on the rising branch of a test so that, once the peak is known, the ones nearest
 /// given fractions of it are at hand. A rung is taken at a new running maximum at least `spacing`
 /// x max above the last rung; rungs below min(fractions) x max - spacing x max can never be
@@ -132,13 +124,6 @@ class RateController {
   long samples_ = 0;
   double last_mean_ = 0;
 };
-
-/// Cycles one record of `n` cycles in chunks of rate.sample_cycles(): before each chunk an
-/// adaptive rate is set (`drive(speed)` with speed = rate x `length`, the closure per unit time),
-/// after it the Eq. 9 ratio is sampled. `speed` holds the speed in force and is updated.
-/// @return the closure over the record: the sum of speed x time over the chunks (m)
-double run_record(solver::Solver& solver, RateController& rate, long n, long record_interval,
-                  double length, double& speed, const std::function<void(double)>& drive);
 
 /// The checks of an AdaptiveRate; none when it is off.
 void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,

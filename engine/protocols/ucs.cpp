@@ -3,6 +3,7 @@
 
 #include "engine/protocols/ucs.hpp"
 #include "engine/core/state.hpp"
+#include "engine/protocols/runner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -63,34 +64,6 @@ void validate(const UcsSpec& s) {
   if (!d.empty()) throw InputError(std::move(d));
 }
 
-/// One record under the lateral servo (UcsSpec::lateral_rate): in chunks of `sample` cycles the
-/// platens move at (target - expansion) / response, clamped to [-100, 1] x `fastest`, and the
-/// target grows at `lateral_rate`. `speed` is the closure speed in force (m per unit time).
-/// @return the closure over the record (m)
-double run_servo_record(solver::Solver& solver, const model::Model& m,
-                        const monitor::Gauges& gauges, RateController& rate, const UcsSpec& spec,
-                        long n, long sample, double fastest, double& target, double& speed,
-                        const std::function<void(double)>& drive) {
-  const double response = spec.lateral_response * solver.time_step();
-  double closure = 0.0;
-  for (long done = 0; done < n;) {
-    const long k = std::min(sample, n - done);
-    const double expansion = -monitor::lateral_strain(m, gauges);
-    const double strain_rate =
-        std::clamp((target - expansion) / response, -100.0 * fastest, fastest);
-    speed = strain_rate * gauges.height;
-    drive(speed);
-    const double t0 = solver.time();
-    solver.cycle(k);
-    const double dt = solver.time() - t0;
-    closure += speed * dt;
-    target += spec.lateral_rate * dt;
-    rate.sample(solver.max_ratio());
-    done += k;
-  }
-  return closure;
-}
-
 }  // namespace
 
 ServoTrigger lateral_trigger(std::span<const double> axial_strain,
@@ -146,229 +119,269 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
           {"strain_rate", "1/s"}};
 }
 
-UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
-                  const UcsSpec& spec, Observer& observer, const StateBag* resume) {
-  validate(spec);
-  check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
-                          settings.mode == solver::Mode::quasi_static);
+namespace {
+
+/// The test's scalar state, written to a checkpoint by name.
+struct UcsState {
+  double closure = 0.0;       ///< closure of the platens so far (m): the integral of their speed
+  double platen_speed = 0.0;  ///< the closure speed in force (m per unit time)
+  double peak = 0.0;          ///< the largest region stress so far (Pa)
+  double relaxed_time = 0.0;  ///< time spent with the platens stopped (PostPeak::relax)
+  double servo_target = 0.0;  ///< the lateral expansion the servo aims at (positive)
+  bool peak_passed = false;
+  bool servo = false;  ///< the lateral servo drives (PostPeak::lateral)
+  std::size_t cracks_tensile_pre_peak = 0;
+  std::size_t cracks_shear_pre_peak = 0;
+  long servo_cycle = -1;
+  long servo_handbacks = 0;
+  long relaxation_cycles = 0;
+
+  template <class Self, class V>
+  static void fields(Self& s, V&& v) {
+    v("closure", s.closure);
+    v("platen_speed", s.platen_speed);
+    v("peak", s.peak);
+    v("relaxed_time", s.relaxed_time);
+    v("servo_target", s.servo_target);
+    v("peak_passed", s.peak_passed);
+    v("servo", s.servo);
+    v("cracks_tensile_pre_peak", s.cracks_tensile_pre_peak);
+    v("cracks_shear_pre_peak", s.cracks_shear_pre_peak);
+    v("servo_cycle", s.servo_cycle);
+    v("servo_handbacks", s.servo_handbacks);
+    v("relaxation_cycles", s.relaxation_cycles);
+  }
+};
+
+/// The platens: each moves at half the closure speed; with friction their x and y are held.
+std::vector<solver::BoundaryCondition> platen_conditions(const UcsSpec& spec, double speed) {
   using geometry::Boundary;
   using solver::Drive;
-  const monitor::Gauges gauges = monitor::place_gauges(m, spec.gauges);
-  // The platens close at `closure_per_time`, each moving at half of it. With an adaptive rate
-  // the closure rate is set at every record from the controller's strain rate.
-  RateController rate(spec.adaptive, spec.strain_rate, m.contacts.size());
-  const double closure_per_time = spec.displacement_per_cycle > 0
-                                      ? spec.displacement_per_cycle  // dt = 1 in quasi-static mode
-                                      : rate.rate() * gauges.height;
-  const double v = 0.5 * closure_per_time;
-  std::vector<solver::BoundaryCondition> conditions{{Boundary::top, 2, Drive::velocity, -v},
-                                                    {Boundary::bottom, 2, Drive::velocity, v}};
+  const double v = 0.5 * speed;
+  std::vector<solver::BoundaryCondition> c{{Boundary::top, 2, Drive::velocity, -v},
+                                           {Boundary::bottom, 2, Drive::velocity, v}};
   if (spec.platen_friction) {
     for (const Boundary b : {Boundary::top, Boundary::bottom}) {
-      conditions.push_back({b, 0, Drive::fixed, 0.0});
-      conditions.push_back({b, 1, Drive::fixed, 0.0});
+      c.push_back({b, 0, Drive::fixed, 0.0});
+      c.push_back({b, 1, Drive::fixed, 0.0});
     }
   }
-  solver::Solver solver(m, settings, conditions, mesh);
-  // In dynamic mode the rate is per second; a displacement per cycle becomes a velocity.
-  double platen_speed = closure_per_time;
-  if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic)
-    platen_speed = spec.displacement_per_cycle / solver.time_step();
-  auto drive_platens = [&](double speed) {
-    solver.set_velocity(Boundary::top, 2, -0.5 * speed);
-    solver.set_velocity(Boundary::bottom, 2, 0.5 * speed);
-  };
-  drive_platens(platen_speed);
-  double closure = 0.0;  // closure of the platens so far (m): the integral of their speed
+  return c;
+}
 
-  UcsResult r;
-  r.series.assign(c_count, {});
-  // Where cracks can form, and the band width of the localisation measure, on the intact model.
-  const std::vector<monitor::Point> sites = monitor::crack_sites(m);
-  const double band_width = 2.0 * monitor::equivalent_grain_diameter(m);
-  monitor::CrackCatalogue catalogue;
-  SnapshotLadder ladder(spec.snapshot_fractions);
-  std::vector<double> row(c_count, 0.0);
-  double peak = 0;
-  bool peak_passed = false;
-  double relaxed_time = 0.0;  // time spent with the platens stopped (PostPeak::relax)
-  // The lateral servo (PostPeak::lateral): on once the specimen dilates or passes its peak.
-  bool servo = false;
-  double servo_target = 0.0;  // the lateral expansion it aims at (positive)
-  LateralSwitch lateral_switch(spec.lateral_from);
-  const long servo_sample = std::min(spec.adaptive.sample_interval, spec.record_interval);
-  const double fastest =
-      spec.adaptive.on ? spec.adaptive.max_strain_rate : platen_speed / gauges.height;
-  // The whole state after a record, for a checkpoint, and back.
-  auto save = [&] {
-    StateBag b;
-    model::save_state(m, b);
-    solver.save_state(b);
-    catalogue.save_state(b, "protocol.catalogue");
-    rate.save_state(b, "protocol.rate");
-    ladder.save_state(b, "protocol.ladder");
-    lateral_switch.save_state(b);
-    save_series(b, r.series);
-    b.put("protocol.values",
-          std::vector<double>{closure, platen_speed, peak, relaxed_time, servo_target});
-    b.put("protocol.counts",
-          std::vector<std::int64_t>{peak_passed ? 1 : 0, servo ? 1 : 0,
-                                    static_cast<std::int64_t>(r.cracks_tensile_pre_peak),
-                                    static_cast<std::int64_t>(r.cracks_shear_pre_peak),
-                                    r.servo_cycle, r.servo_handbacks, r.relaxation_cycles});
-    observer.checkpoint(b);
-  };
-  if (resume) {
-    model::load_state(m, *resume);
-    solver.load_state(*resume);
-    catalogue.load_state(*resume, "protocol.catalogue");
-    rate.load_state(*resume, "protocol.rate");
-    ladder.load_state(*resume, "protocol.ladder");
-    lateral_switch.load_state(*resume);
-    load_series(*resume, r.series);
-    std::vector<double> v;
-    resume->get("protocol.values", v, 5);
-    closure = v[0];
-    platen_speed = v[1];
-    peak = v[2];
-    relaxed_time = v[3];
-    servo_target = v[4];
-    std::vector<std::int64_t> n;
-    resume->get("protocol.counts", n, 7);
-    peak_passed = n[0] != 0;
-    servo = n[1] != 0;
-    r.cracks_tensile_pre_peak = static_cast<std::size_t>(n[2]);
-    r.cracks_shear_pre_peak = static_cast<std::size_t>(n[3]);
-    r.servo_cycle = n[4];
-    r.servo_handbacks = n[5];
-    r.relaxation_cycles = n[6];
-    replay(observer, r.series, catalogue);  // into the fresh run folder
+/// One UCS test: its drive, its records and its stop rules, over the runner.
+class UcsTest {
+ public:
+  UcsTest(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+          const UcsSpec& spec, Observer& observer)
+      : m_(m),
+        spec_(spec),
+        gauges_(monitor::place_gauges(m, spec.gauges)),
+        rate_(spec.adaptive, spec.strain_rate, m.contacts.size()),
+        // With an adaptive rate the closure rate is set at every record from the controller's.
+        closure_per_time_(spec.displacement_per_cycle > 0
+                              ? spec.displacement_per_cycle  // dt = 1 in quasi-static mode
+                              : rate_.rate() * gauges_.height),
+        solver_(m, settings, platen_conditions(spec, closure_per_time_), mesh),
+        run_(m, solver_, observer, c_count),
+        ladder_(spec.snapshot_fractions),
+        switch_(spec.lateral_from),
+        sites_(monitor::crack_sites(m)),
+        band_width_(2.0 * monitor::equivalent_grain_diameter(m)) {
+    // In dynamic mode the rate is per second; a displacement per cycle becomes a velocity.
+    s_.platen_speed = closure_per_time_;
+    if (spec.displacement_per_cycle > 0 && settings.mode == solver::Mode::dynamic)
+      s_.platen_speed = spec.displacement_per_cycle / solver_.time_step();
+    drive(s_.platen_speed);
+    fastest_ = spec.adaptive.on ? spec.adaptive.max_strain_rate : s_.platen_speed / gauges_.height;
+    run_.add_part(part_of(rate_, "protocol.rate"));
+    run_.add_part(part_of(ladder_, "protocol.ladder"));
+    run_.add_part(part_of(switch_));
   }
-  for (;;) {
-    const long n = std::min<long>(spec.record_interval, spec.max_cycles - solver.cycles());
+
+  UcsResult run(const StateBag* resume) {
+    if (resume) run_.resume(*resume, s_);
+    const std::string stop = run_.run([this] { return step(); }, s_);
+    return finish(stop);
+  }
+
+ private:
+  void drive(double speed) {
+    solver_.set_velocity(geometry::Boundary::top, 2, -0.5 * speed);
+    solver_.set_velocity(geometry::Boundary::bottom, 2, 0.5 * speed);
+  }
+
+  /// One record of cycles at the platens' rate, or under the lateral servo.
+  double cycle(long n) {
+    if (s_.servo) {
+      // The platens move at (target - expansion) / response, clamped to [-100, 1] x fastest,
+      // and the target grows at lateral_rate.
+      const double response = spec_.lateral_response * solver_.time_step();
+      const long sample = std::min(spec_.adaptive.sample_interval, spec_.record_interval);
+      return cycle_record(
+          solver_, rate_, n, sample, s_.platen_speed,
+          [&](long, long) {
+            const double expansion = -monitor::lateral_strain(m_, gauges_);
+            const double strain_rate =
+                std::clamp((s_.servo_target - expansion) / response, -100.0 * fastest_, fastest_);
+            s_.platen_speed = strain_rate * gauges_.height;
+            drive(s_.platen_speed);
+          },
+          [&](double dt) { s_.servo_target += spec_.lateral_rate * dt; });
+    }
+    return cycle_record(solver_, rate_, n, rate_.sample_cycles(spec_.record_interval),
+                        s_.platen_speed, [&](long done, long k) {
+                          // The platens move to the new rate in equal steps over the record.
+                          if (!rate_.adaptive()) return;
+                          s_.platen_speed = rate_.rate_within(done + k, n) * gauges_.height;
+                          drive(s_.platen_speed);
+                        });
+  }
+
+  /// One record and the stop rules. @return the stop reason, empty to go on
+  std::string step() {
+    const long n = std::min<long>(spec_.record_interval, spec_.max_cycles - solver_.cycles());
     // A post-peak relaxation may have run to the cap: no cycle is left for another record (whose
     // rate would be 0 / 0).
-    if (n <= 0) {
-      r.stop_reason = "cycle limit";
-      break;
-    }
-    const double time_before = solver.time();
-    const double closure_before = closure;
-    const double added = servo
-                             ? run_servo_record(solver, m, gauges, rate, spec, n, servo_sample,
-                                                fastest, servo_target, platen_speed, drive_platens)
-                             : run_record(solver, rate, n, spec.record_interval, gauges.height,
-                                          platen_speed, drive_platens);
+    if (n <= 0) return "cycle limit";
+    const double time_before = solver_.time();
+    const double closure_before = s_.closure;
+    const double added = cycle(n);
     // A fixed rate's closure is its speed times the time, as one product.
-    closure =
-        spec.adaptive.on || servo ? closure + added : platen_speed * (solver.time() - relaxed_time);
-    const double record_rate =
-        (closure - closure_before) / (solver.time() - time_before) / gauges.height;
-    const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
-    const std::size_t before = catalogue.size();
-    catalogue.update(m, g.axial_strain);
-    const double top = solver.boundary_force(Boundary::top).z();
-    const double bottom = solver.boundary_force(Boundary::bottom).z();
-    row[c_cycle] = static_cast<double>(solver.cycles());
-    row[c_time] = solver.time();
-    row[c_closure] = closure;
-    row[c_platen_strain] = closure / gauges.height;
+    s_.closure = spec_.adaptive.on || s_.servo
+                     ? s_.closure + added
+                     : s_.platen_speed * (solver_.time() - s_.relaxed_time);
+    const monitor::GaugeReading g = monitor::read_gauges(m_, gauges_);
+    const std::size_t fresh = run_.catalogue_cracks(g.axial_strain);
+    const auto& catalogue = run_.catalogue();
+    const double top = solver_.boundary_force(geometry::Boundary::top).z();
+    const double bottom = solver_.boundary_force(geometry::Boundary::bottom).z();
+    std::vector<double> row(c_count, 0.0);
+    row[c_cycle] = static_cast<double>(solver_.cycles());
+    row[c_time] = solver_.time();
+    row[c_closure] = s_.closure;
+    row[c_platen_strain] = s_.closure / gauges_.height;
     row[c_axial] = g.axial_strain;
     row[c_lateral] = g.lateral_strain;
     row[c_volumetric] = g.volumetric_strain;
     row[c_stress] = g.axial_stress;
-    row[c_platen_stress] = 0.5 * (bottom - top) / gauges.cross_section;
+    row[c_platen_stress] = 0.5 * (bottom - top) / gauges_.cross_section;
     row[c_tensile] = static_cast<double>(catalogue.tensile());
     row[c_shear] = static_cast<double>(catalogue.shear());
-    row[c_ratio] = solver.max_ratio();
-    rate.update(catalogue.size() - before, n);
-    row[c_sampled_ratio] = rate.mean_ratio();
-    row[c_rate] = record_rate;
-    for (std::size_t k = 0; k < c_count; ++k) r.series[k].push_back(row[k]);
-    if (catalogue.size() > before) {
-      observer.cracks(std::span(catalogue.cracks()).subspan(before));
+    row[c_ratio] = solver_.max_ratio();
+    rate_.update(fresh, n);
+    row[c_sampled_ratio] = rate_.mean_ratio();
+    row[c_rate] = (s_.closure - closure_before) / (solver_.time() - time_before) / gauges_.height;
+    run_.record(row);
+    if (g.axial_stress > s_.peak) {
+      s_.peak = g.axial_stress;
+      s_.cracks_tensile_pre_peak = catalogue.tensile();
+      s_.cracks_shear_pre_peak = catalogue.shear();
     }
-    observer.record(row);
-    if (g.axial_stress > peak) {
-      peak = g.axial_stress;
-      r.cracks_tensile_pre_peak = catalogue.tensile();
-      r.cracks_shear_pre_peak = catalogue.shear();
+    if (!s_.peak_passed)
+      ladder_.offer(m_, solver_.cycles(), solver_.time(), g.axial_stress, catalogue.size());
+    if (s_.peak > 0 && g.axial_stress < spec_.stop_fraction * s_.peak) {
+      s_.peak_passed = true;
+      return "post-peak";
     }
-    if (!peak_passed)
-      ladder.offer(m, solver.cycles(), solver.time(), g.axial_stress, catalogue.size());
-    if (peak > 0 && g.axial_stress < spec.stop_fraction * peak) {
-      peak_passed = true;
-      r.stop_reason = "post-peak";
-      break;
-    }
-    if (row[c_platen_strain] >= spec.strain_limit) {
-      r.stop_reason = "strain limit";
-      break;
-    }
-    if (servo && -row[c_lateral] >= spec.lateral_limit) {
-      r.stop_reason = "lateral limit";
-      break;
-    }
-    if (solver.cycles() >= spec.max_cycles) {
-      r.stop_reason = "cycle limit";
-      break;
-    }
-    if (spec.post_peak == PostPeak::lateral) {
-      const bool was = servo;
-      servo = lateral_switch.update(r.series[c_axial], r.series[c_lateral], g.axial_stress, peak,
-                                    catalogue.size() > 0);
-      if (servo && !was) {
-        servo_target = -g.lateral_strain;
-        r.servo_cycle = solver.cycles();
-      } else if (!servo && was) {
-        r.servo_cycle = -1;  // handed back: the dip was not the peak
-      }
-      r.servo_handbacks = lateral_switch.handbacks();
-    }
-    if (spec.post_peak == PostPeak::relax && g.axial_stress < 0.99 * peak &&
-        solver.max_ratio() > spec.relax_ratio) {
-      // Past the peak and out of balance: hold the platens while the model settles.
-      const double before_relax = solver.time();
-      drive_platens(0.0);
-      const long cap = std::min(spec.relax_cycles, spec.max_cycles - solver.cycles());
-      r.relaxation_cycles += solver.solve(spec.relax_ratio, cap).cycles;
-      drive_platens(platen_speed);
-      relaxed_time += solver.time() - before_relax;
-    }
-    if (observer.checkpoint_due()) save();
+    if (row[c_platen_strain] >= spec_.strain_limit) return "strain limit";
+    if (s_.servo && -row[c_lateral] >= spec_.lateral_limit) return "lateral limit";
+    if (solver_.cycles() >= spec_.max_cycles) return "cycle limit";
+    after_record(g);
+    return "";
   }
-  r.cycles = solver.cycles();
-  r.time = solver.time();
-  r.cracks_tensile = catalogue.tensile();
-  r.cracks_shear = catalogue.shear();
-  r.properties =
-      monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
-  r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
-                                             r.series[c_lateral]);
-  {
+
+  /// Past a record that did not stop the test: the lateral servo's switch, or a relaxation.
+  void after_record(const monitor::GaugeReading& g) {
+    if (spec_.post_peak == PostPeak::lateral) {
+      const bool was = s_.servo;
+      s_.servo = switch_.update(run_.column(c_axial), run_.column(c_lateral), g.axial_stress,
+                                s_.peak, run_.catalogue().size() > 0);
+      if (s_.servo && !was) {
+        s_.servo_target = -g.lateral_strain;
+        s_.servo_cycle = solver_.cycles();
+      } else if (!s_.servo && was) {
+        s_.servo_cycle = -1;  // handed back: the dip was not the peak
+      }
+      s_.servo_handbacks = switch_.handbacks();
+    }
+    if (spec_.post_peak == PostPeak::relax && g.axial_stress < 0.99 * s_.peak &&
+        solver_.max_ratio() > spec_.relax_ratio) {
+      // Past the peak and out of balance: hold the platens while the model settles.
+      const double before_relax = solver_.time();
+      drive(0.0);
+      const long cap = std::min(spec_.relax_cycles, spec_.max_cycles - solver_.cycles());
+      s_.relaxation_cycles += solver_.solve(spec_.relax_ratio, cap).cycles;
+      drive(s_.platen_speed);
+      s_.relaxed_time += solver_.time() - before_relax;
+    }
+  }
+
+  UcsResult finish(const std::string& stop) {
+    UcsResult r;
+    r.stop_reason = stop;
+    r.series = run_.series();
+    const auto& catalogue = run_.catalogue();
+    r.cycles = solver_.cycles();
+    r.time = solver_.time();
+    r.cracks_tensile = catalogue.tensile();
+    r.cracks_shear = catalogue.shear();
+    r.cracks_tensile_pre_peak = s_.cracks_tensile_pre_peak;
+    r.cracks_shear_pre_peak = s_.cracks_shear_pre_peak;
+    r.relaxation_cycles = s_.relaxation_cycles;
+    r.servo_cycle = s_.servo_cycle;
+    r.servo_handbacks = s_.servo_handbacks;
+    r.properties =
+        monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
+    r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
+                                               r.series[c_lateral]);
     // The catalogue is in order of failure: the first cracks_*_pre_peak entries came before the
     // peak record.
     const std::size_t pre = r.cracks_tensile_pre_peak + r.cracks_shear_pre_peak;
     std::vector<monitor::Point> before, after;
     for (std::size_t i = 0; i < catalogue.size(); ++i)
       (i < pre ? before : after).push_back(catalogue.cracks()[i].position);
-    r.localisation = monitor::localisation(after, sites, band_width);
-    r.localisation_pre_peak = monitor::localisation(before, sites, band_width);
-  }
-  for (const double f : spec.snapshot_fractions) {
-    if (const Snapshot* s = ladder.nearest(f)) {
-      Snapshot copy = *s;
-      copy.name = fraction_name(f);
-      copy.label = fraction_label(f) + (f < 1 ? ", pre-peak" : "");
-      observer.snapshot(copy, catalogue.cracks());
+    r.localisation = monitor::localisation(after, sites_, band_width_);
+    r.localisation_pre_peak = monitor::localisation(before, sites_, band_width_);
+    for (const double f : spec_.snapshot_fractions) {
+      if (const Snapshot* s = ladder_.nearest(f)) {
+        Snapshot copy = *s;
+        copy.name = fraction_name(f);
+        copy.label = fraction_label(f) + (f < 1 ? ", pre-peak" : "");
+        run_.snapshot(std::move(copy), false);
+      }
     }
+    Snapshot end = run_.take(r.series[c_stress].back());
+    end.name = "end";
+    end.label = "end of the test (" + r.stop_reason + ")";
+    run_.snapshot(std::move(end), false);
+    return r;
   }
-  Snapshot end = Snapshot::take(m, solver.cycles(), solver.time(), r.series[c_stress].back(),
-                                catalogue.size());
-  end.name = "end";
-  end.label = "end of the test (" + r.stop_reason + ")";
-  observer.snapshot(end, catalogue.cracks());
-  return r;
+
+  model::Model& m_;
+  const UcsSpec& spec_;
+  const monitor::Gauges gauges_;
+  RateController rate_;
+  const double closure_per_time_;
+  solver::Solver solver_;
+  Runner run_;
+  SnapshotLadder ladder_;
+  LateralSwitch switch_;
+  // Where cracks can form, and the band width of the localisation measure, on the intact model.
+  const std::vector<monitor::Point> sites_;
+  const double band_width_;
+  double fastest_ = 0.0;  ///< the servo's fastest platen strain rate
+  UcsState s_;
+};
+
+}  // namespace
+
+UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
+                  const UcsSpec& spec, Observer& observer, const StateBag* resume) {
+  validate(spec);
+  check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
+                          settings.mode == solver::Mode::quasi_static);
+  return UcsTest(m, mesh, settings, spec, observer).run(resume);
 }
 
 void LateralSwitch::save_state(StateBag& b) const {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <limits>
 
+#include <hdf5.h>
+
 #include "engine/core/state.hpp"
 #include "io/checkpoint.hpp"
 #include "tests/apps/cli_helpers.hpp"
@@ -61,4 +63,30 @@ TEST_CASE("A checkpoint replaces the last one whole, and a bad one is refused", 
                     Catch::Contains("not an HDF5 file"));
   CHECK_THROWS_WITH(io::read_checkpoint(path).scalar("solver.dt"),
                     Catch::Contains("no column solver.dt"));
+}
+
+TEST_CASE("A checkpoint of an earlier format is refused, naming both formats", "[io][fast]") {
+  TempDir dir;
+  const std::string path = (dir.path / "checkpoint.h5").string();
+  StateBag b;
+  b.put_scalar("solver.time", 1.0);
+  io::write_checkpoint(path, b);
+  // Format 1 kept the protocols' state as unnamed vectors: rewrite the file's format as that.
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t g = H5Gopen2(f, "text", H5P_DEFAULT);
+  REQUIRE(H5Ldelete(g, "format", H5P_DEFAULT) >= 0);
+  const std::string old = "gbm-checkpoint-1";
+  const hsize_t n = old.size();
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t d =
+      H5Dcreate2(g, "format", H5T_NATIVE_UINT8, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE(H5Dwrite(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, old.data()) >= 0);
+  H5Dclose(d);
+  H5Sclose(space);
+  H5Gclose(g);
+  H5Fclose(f);
+  CHECK_THROWS_WITH(io::read_checkpoint(path),
+                    Catch::Contains("written in format gbm-checkpoint-1") &&
+                        Catch::Contains("reads gbm-checkpoint-2"));
 }
