@@ -1,5 +1,6 @@
 # The gbm command line.
-add_executable(gbm main.cpp tessellate_command.cpp run_command.cpp calibrate_command.cpp
+add_executable(gbm main.cpp tessellate_command.cpp run_command.cpp protocol_table.cpp
+                   calibrate_command.cpp
                    calibrate_creep_command.cpp study_command.cpp jobs.cpp
                    suite_command.cpp)
 # gbm study draws its figure with this script (when /usr/bin/python3 is there).

@@ -3,6 +3,7 @@
 
 #include "apps/run_command.hpp"
 #include "apps/build_progress.hpp"
+#include "apps/protocol_table.hpp"
 #include "apps/run_progress.hpp"
 
 #include <algorithm>
@@ -53,16 +54,6 @@ class ScopeTimer {
  private:
   double& total_;
   std::chrono::steady_clock::time_point start_;
-};
-
-/// What the progress line needs of a protocol: the criteria that stop it.
-struct ProgressLimits {
-  std::string test;            ///< "ucs", "brazilian", "creep"
-  double strain_limit = NAN;   ///< UCS: platen strain
-  double lateral_limit = NAN;  ///< UCS under the lateral servo: lateral expansion
-  double stop_fraction = NAN;  ///< UCS, Brazilian: of the peak, after it
-  double target = NAN;         ///< creep: the held stress (Pa)
-  double max_time = NAN;       ///< creep: real time (s)
 };
 
 /// Streams a protocol's output into the run folder, and times it.
@@ -130,8 +121,7 @@ class FolderObserver : public protocols::Observer {
   /// cycles, crack counts and real time of the last record, the largest stress recorded, and for
   /// a compression test the peak, modulus and Poisson's ratio of the records so far.
   /// @return the cycles of the last record
-  long measured_so_far(std::vector<std::pair<std::string, io::SummaryValue>>& summary,
-                       bool compression) const {
+  long measured_so_far(Summary& summary, bool compression) const {
     const auto value = [&](std::size_t i) { return i < last_.size() ? last_[i] : 0.0; };
     summary.emplace_back("records", static_cast<std::int64_t>(stress_.size()));
     summary.emplace_back("cycles", static_cast<std::int64_t>(value(cycle_column_)));
@@ -311,27 +301,11 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   if (threads >= 0) settings.threads = threads;
   const auto built = clock::now();
 
-  const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
-  const bool creep = scene.protocol == io::Scene::Protocol::creep;
-  const auto columns = ucs     ? protocols::ucs_columns()
-                       : creep ? protocols::creep_columns()
-                               : protocols::brazilian_columns();
-  const std::string protocol = ucs ? "ucs" : creep ? "creep" : "brazilian";
+  const ProtocolRow& row = protocol_row(scene.protocol);
+  const auto columns = row.columns();
+  const std::string protocol = row.name;
   io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build, protocol);
-  ProgressLimits limits;
-  limits.test = protocol;
-  if (ucs) {
-    limits.strain_limit = scene.ucs.strain_limit;
-    if (scene.ucs.post_peak == protocols::PostPeak::lateral)
-      limits.lateral_limit = scene.ucs.lateral_limit;
-    limits.stop_fraction = scene.ucs.stop_fraction;
-  } else if (creep) {
-    limits.target =
-        scene.creep.stress > 0 ? scene.creep.stress : scene.creep.stress_fraction * scene.creep.ucs;
-    limits.max_time = scene.creep.max_time;
-  } else {
-    limits.stop_fraction = scene.brazilian.stop_fraction;
-  }
+  const ProgressLimits limits = row.limits(scene);
   StateBag identity;
   identity.put_text("run.scene", scene.text);
   identity.put_text("run.build", build);
@@ -339,7 +313,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   FolderObserver observer(writer, m, progress, columns, limits,
                           settings.contact_search ? 0.0 : checkpoints.interval_s,
                           std::move(identity));
-  std::vector<std::pair<std::string, io::SummaryValue>> summary;
+  Summary summary;
   summary.emplace_back("scene", scene.name);
   summary.emplace_back("protocol", protocol);
   summary.emplace_back("build", build);
@@ -368,156 +342,14 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
     summary.emplace_back("peak_rss_MiB", peak_rss_mib());
   };
   try {
-    if (ucs) {
-      const protocols::UcsResult r =
-          protocols::run_ucs(m, &mesh, settings, scene.ucs, observer, checkpoints.resume);
-      const auto& p = r.properties;
-      summary.emplace_back("ucs_MPa", p.peak * 1e-6);
-      summary.emplace_back("E_GPa", p.young_secant * 1e-9);
-      summary.emplace_back("E_tangent_GPa", p.young_tangent * 1e-9);
-      summary.emplace_back("poisson", p.poisson);
-      summary.emplace_back("strain_at_peak", p.strain_at_peak);
-      summary.emplace_back("platen_ucs_MPa", r.platen.peak * 1e-6);
-      summary.emplace_back("platen_E_GPa", r.platen.young_secant * 1e-9);
-      summary.emplace_back("platen_strain_at_peak", r.platen.strain_at_peak);
-      summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
-      summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
-      summary.emplace_back("cracks_tensile_pre_peak",
-                           static_cast<std::int64_t>(r.cracks_tensile_pre_peak));
-      summary.emplace_back("cracks_shear_pre_peak",
-                           static_cast<std::int64_t>(r.cracks_shear_pre_peak));
-      // Localisation (monitor/localisation.hpp): null where too few cracks.
-      const auto or_null = [](bool valid, double v) {
-        return valid ? v : std::numeric_limits<double>::quiet_NaN();
-      };
-      const monitor::Localisation& l = r.localisation;
-      summary.emplace_back("localisation_band_mm", l.band.width * 1e3);
-      summary.emplace_back("localisation_post_peak_cracks", static_cast<std::int64_t>(l.cracks));
-      summary.emplace_back("localisation_post_peak_share", or_null(l.valid, l.band.share));
-      summary.emplace_back("localisation_even_share", or_null(l.valid, l.even_share));
-      summary.emplace_back("localisation_index", or_null(l.valid, l.index));
-      summary.emplace_back("localisation_band_angle_to_axis_deg",
-                           or_null(l.valid, l.angle_to_axis));
-      summary.emplace_back("localisation_rotated_share", or_null(l.valid, l.rotated_share));
-      summary.emplace_back("localisation_planarity", or_null(l.valid, l.planarity));
-      summary.emplace_back("localisation_band_normal_x", or_null(l.valid, l.band.normal[0]));
-      summary.emplace_back("localisation_band_normal_y", or_null(l.valid, l.band.normal[1]));
-      summary.emplace_back("localisation_band_normal_z", or_null(l.valid, l.band.normal[2]));
-      summary.emplace_back("localisation_band_offset_mm", or_null(l.valid, l.band.offset * 1e3));
-      const monitor::Localisation& lp = r.localisation_pre_peak;
-      summary.emplace_back("localisation_pre_peak_share", or_null(lp.valid, lp.band.share));
-      summary.emplace_back("localisation_pre_peak_index", or_null(lp.valid, lp.index));
-      summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
-      summary.emplace_back("relaxation_cycles", static_cast<std::int64_t>(r.relaxation_cycles));
-      summary.emplace_back("servo_cycle", static_cast<std::int64_t>(r.servo_cycle));
-      summary.emplace_back("servo_handbacks", static_cast<std::int64_t>(r.servo_handbacks));
-      cycles = r.cycles;
-      summary.emplace_back("stop_reason", r.stop_reason);
-      summary.emplace_back("properties_valid", p.valid);
-    } else if (creep) {
-      const protocols::CreepResult r =
-          protocols::run_creep(m, &mesh, settings, scene.creep, observer, checkpoints.resume);
-      const auto or_null = [](bool valid, double v) {
-        return valid ? v : std::numeric_limits<double>::quiet_NaN();
-      };
-      const solver::CreepSettings& i = scene.creep.integrator;
-      summary.emplace_back("failed", r.failed);
-      summary.emplace_back("time_to_failure_s", or_null(r.failed, r.time_to_failure));
-      summary.emplace_back("target_stress_MPa", r.target * 1e-6);
-      summary.emplace_back("target_fraction_of_ucs",
-                           or_null(scene.creep.ucs > 0, r.target / scene.creep.ucs));
-      for (const auto& [name, curve] :
-           {std::pair{"axial", &r.axial}, std::pair{"lateral", &r.lateral}}) {
-        const std::string key = std::string(name) + "_strain_rate";
-        summary.emplace_back("min_" + key + "_per_s", or_null(curve->valid, curve->min_rate));
-        summary.emplace_back("min_" + key + "_time_s", or_null(curve->valid, curve->min_rate_time));
-        summary.emplace_back("min_" + key + "_error_per_s",
-                             or_null(curve->valid, curve->min_rate_error));
-        summary.emplace_back("initial_" + key + "_per_s",
-                             or_null(curve->valid, curve->initial_rate));
-      }
-      summary.emplace_back("strain_rate_windows", static_cast<std::int64_t>(r.axial.windows));
-      summary.emplace_back("mean_axial_strain_rate_per_s", r.axial.mean_rate);
-      summary.emplace_back("mean_lateral_strain_rate_per_s", r.lateral.mean_rate);
-      // The creep before the runaway (monitor::runaway_fraction of t_f): strains and damage.
-      summary.emplace_back("axial_creep_strain_before_runaway", r.axial.creep_strain);
-      summary.emplace_back("lateral_creep_strain_before_runaway", r.lateral.creep_strain);
-      summary.emplace_back("broken_fraction_at_load_up", r.broken_at_load_up);
-      summary.emplace_back("broken_fraction_before_runaway", r.broken_before_runaway);
-      summary.emplace_back("primary_creep_end_s", or_null(r.axial.valid, r.axial.primary_end));
-      summary.emplace_back("tertiary_creep_start_s",
-                           or_null(r.axial.valid, r.axial.tertiary_start));
-      summary.emplace_back("loading",
-                           std::string(std::array{"compression", "tension",
-                                                  "shear"}[static_cast<int>(scene.creep.loading)]));
-      summary.emplace_back("precracked_sub_contacts", static_cast<std::int64_t>(r.precracked));
-      // The crack front across a two-block face (null in compression, or where it was not reached).
-      summary.emplace_back("front_10_percent_s", r.front.t10);
-      summary.emplace_back("front_90_percent_s", r.front.t90);
-      summary.emplace_back("front_spread", r.front.spread);
-      // The failure pattern: how localised the cracks after the load-up are (null for too few).
-      const monitor::Localisation& l = r.localisation;
-      summary.emplace_back("localisation_cracks", static_cast<std::int64_t>(l.cracks));
-      summary.emplace_back("localisation_index", or_null(l.valid, l.index));
-      summary.emplace_back("localisation_band_angle_to_axis_deg",
-                           or_null(l.valid, l.angle_to_axis));
-      summary.emplace_back("localisation_planarity", or_null(l.valid, l.planarity));
-      summary.emplace_back("load_peak_MPa", r.load_peak * 1e-6);
-      summary.emplace_back("failed_in_load_up", r.failed_in_load_up);
-      summary.emplace_back("strain_at_load_up", r.strain_at_load_up);
-      summary.emplace_back("lateral_strain_at_load_up", r.lateral_at_load_up);
-      summary.emplace_back("cracks_at_load_up", static_cast<std::int64_t>(r.cracks_at_load_up));
-      summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
-      summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
-      summary.emplace_back("creep_steps", static_cast<std::int64_t>(r.creep_steps));
-      summary.emplace_back("forced_breakages", static_cast<std::int64_t>(r.forced));
-      summary.emplace_back("unconverged_relaxations", static_cast<std::int64_t>(r.unconverged));
-      summary.emplace_back("load_cycles", static_cast<std::int64_t>(r.load_cycles));
-      summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
-      summary.emplace_back("hold_cycles", static_cast<std::int64_t>(r.hold_cycles));
-      summary.emplace_back("hold_work_whole_cycles", r.hold_work);
-      summary.emplace_back(
-          "mean_active_fraction",
-          r.hold_cycles > 0 ? r.hold_work / static_cast<double>(r.hold_cycles) : 0.0);
-      summary.emplace_back("largest_active_fraction", r.largest_active_fraction);
-      summary.emplace_back("relaxation", std::string(i.local ? "local" : "whole"));
-      summary.emplace_back("real_time_s", r.real_time);
-      summary.emplace_back("integrator", std::string(solver::integrator_name(i.integrator)));
-      summary.emplace_back("threshold_of", std::string(scene.creep.corrosion.threshold_of ==
-                                                               solver::ThresholdOf::peak
-                                                           ? "peak"
-                                                           : "sub_contact"));
-      summary.emplace_back("min_step_s", i.min_step);
-      summary.emplace_back("max_step_s", i.max_step);
-      summary.emplace_back("ratio_threshold", i.ratio_threshold);
-      summary.emplace_back("step_cycles", static_cast<std::int64_t>(i.step_cycles));
-      summary.emplace_back("window", i.window);
-      summary.emplace_back("max_loss", i.max_loss);
-      summary.emplace_back("relax_ratio", i.relax_ratio);
-      cycles = r.cycles;
-      summary.emplace_back("stop_reason", r.stop_reason);
-    } else {
-      const protocols::BrazilianResult r = protocols::run_brazilian(
-          m, &mesh, settings, scene.brazilian, observer, checkpoints.resume);
-      summary.emplace_back("bts_MPa", r.tensile_strength * 1e-6);
-      summary.emplace_back("peak_load_kN", r.peak_load * 1e-3);
-      summary.emplace_back("closure_at_peak_mm", r.closure_at_peak * 1e3);
-      summary.emplace_back("diameter_mm", r.diameter * 1e3);
-      summary.emplace_back("thickness_mm", r.thickness * 1e3);
-      summary.emplace_back("strip_points", static_cast<std::int64_t>(r.strip_points));
-      summary.emplace_back("cracks_tensile", static_cast<std::int64_t>(r.cracks_tensile));
-      summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
-      summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
-      cycles = r.cycles;
-      summary.emplace_back("stop_reason", r.stop_reason);
-    }
+    cycles = row.run(scene, m, mesh, settings, observer, checkpoints.resume, summary);
   } catch (const solver::SolverError& e) {
     // The run stopped itself (a NaN or a runaway): its summary keeps what the records measured
     // up to the stop, with the reason, and the error still ends the command (exit 4).
     observer.finish();
     writer.close();
     summary.emplace_back("stop_reason", std::string("stopped: ") + e.what());
-    cycles = observer.measured_so_far(summary, ucs);
+    cycles = observer.measured_so_far(summary, row.compression);
     add_timings();
     io::write_summary(out_dir, summary);
     throw;

@@ -379,24 +379,14 @@ std::vector<std::pair<std::string, std::string>> creep_columns() {
 
 namespace {
 
-/// The test's scalar state, written to a checkpoint by name.
+/// The test's state: the result's counters so far and the hold's bookkeeping, written to a
+/// checkpoint by name.
 struct CreepState {
+  CreepResult r;                    ///< its scalars so far (the series live in the runner)
   double t0 = 0.0;                  ///< real time at the end of the load-up (s)
   double closure_at_load_up = 0.0;  ///< the platens' closure then (m)
-  double load_peak = 0.0;
-  double strain_at_load_up = 0.0;
-  double lateral_at_load_up = 0.0;
-  double hold_work = 0.0;
-  double largest_active_fraction = 0.0;
-  monitor::GaugeReading last{};  ///< the last record's reading
-  long step = 0;
-  std::size_t next_snapshot = 0;  ///< the next of the sorted snapshot_times
-  std::size_t cracks_at_load_up = 0;
-  long load_cycles = 0;
-  std::size_t precracked = 0;
-  long forced = 0;
-  long unconverged = 0;
-  long hold_cycles = 0;
+  monitor::GaugeReading last{};     ///< the last record's reading
+  std::size_t next_snapshot = 0;    ///< the next of the sorted snapshot_times
   /// The coupled integrator's steps are short: its shortfall is counted over the cycles since the
   /// stress first fell short, across steps (-1: it is not short).
   long short_since = -1;
@@ -406,23 +396,23 @@ struct CreepState {
   static void fields(Self& s, V&& v) {
     v("t0", s.t0);
     v("closure_at_load_up", s.closure_at_load_up);
-    v("load_peak", s.load_peak);
-    v("strain_at_load_up", s.strain_at_load_up);
-    v("lateral_at_load_up", s.lateral_at_load_up);
-    v("hold_work", s.hold_work);
-    v("largest_active_fraction", s.largest_active_fraction);
+    v("load_peak", s.r.load_peak);
+    v("strain_at_load_up", s.r.strain_at_load_up);
+    v("lateral_at_load_up", s.r.lateral_at_load_up);
+    v("hold_work", s.r.hold_work);
+    v("largest_active_fraction", s.r.largest_active_fraction);
     v("last.axial_strain", s.last.axial_strain);
     v("last.lateral_strain", s.last.lateral_strain);
     v("last.volumetric_strain", s.last.volumetric_strain);
     v("last.axial_stress", s.last.axial_stress);
-    v("step", s.step);
+    v("step", s.r.creep_steps);
     v("next_snapshot", s.next_snapshot);
-    v("cracks_at_load_up", s.cracks_at_load_up);
-    v("load_cycles", s.load_cycles);
-    v("precracked", s.precracked);
-    v("forced", s.forced);
-    v("unconverged", s.unconverged);
-    v("hold_cycles", s.hold_cycles);
+    v("cracks_at_load_up", s.r.cracks_at_load_up);
+    v("load_cycles", s.r.load_cycles);
+    v("precracked", s.r.precracked);
+    v("forced", s.r.forced);
+    v("unconverged", s.r.unconverged);
+    v("hold_cycles", s.r.hold_cycles);
     v("short_since", s.short_since);
     v("lost", s.lost);
   }
@@ -484,19 +474,17 @@ class CreepTest {
   }
 
   CreepResult run(const StateBag* resume) {
-    CreepResult r;
-    r.target = target_;
     bool loaded = true;
     if (resume) {
       // Continue from a checkpoint taken after a creep step.
       run_.resume(*resume, s_);
     } else {
       precrack();
-      loaded = load_up(r);
+      loaded = load_up();
     }
-    if (loaded) r.stop_reason = hold();
-    finish(r);
-    return r;
+    if (loaded) s_.r.stop_reason = hold();
+    finish();
+    return std::move(s_.r);
   }
 
  private:
@@ -510,7 +498,7 @@ class CreepTest {
       if (centres[i][0] - x_min <= spec_.precrack_width) {
         solver_.break_sub_contact(static_cast<std::uint32_t>(i),
                                   model::ContactState::broken_tension);
-        ++s_.precracked;
+        ++s_.r.precracked;
       }
     }
   }
@@ -572,7 +560,8 @@ class CreepTest {
   /// that the hold starts at the target: a load-up that stopped at the edge of the tolerance
   /// would go on closing in on the target during the hold, and the strain (and the cracks) that
   /// this adds would read as creep. @return whether the load is held
-  bool load_up(CreepResult& r) {
+  bool load_up() {
+    CreepResult& r = s_.r;
     bool loaded = false;
     servo_.set_tolerance(0.1 * spec_.hold_tolerance);
     while (solver_.cycles() < spec_.load_cycles && solver_.cycles() < spec_.max_cycles) {
@@ -580,25 +569,25 @@ class CreepTest {
                                spec_.max_cycles - solver_.cycles()});
       const solver::SolveResult s = servo_.settle(spec_.integrator.relax_ratio, n);
       record(0, 0, 0.0, s.cycles, 0, static_cast<double>(s.cycles), 1.0);
-      s_.load_peak = std::max(s_.load_peak, servo_.stress());
+      s_.r.load_peak = std::max(s_.r.load_peak, servo_.stress());
       if (s.converged) {
         loaded = true;
         break;
       }
       // On a traction boundary the load does not drop: the specimen runs away instead.
       const bool runaway = servo_.traction() && servo_.platen_strain() > spec_.creep_strain_limit;
-      if (runaway || (servo_.stress() < (1 - spec_.fail_drop) * s_.load_peak && s_.load_peak > 0 &&
-                      run_.catalogue().size() > s_.precracked)) {
+      if (runaway || (servo_.stress() < (1 - spec_.fail_drop) * s_.r.load_peak &&
+                      s_.r.load_peak > 0 && run_.catalogue().size() > s_.r.precracked)) {
         // Broken on the way up (a drop after sub-contacts broke, not a wave of the start): the
         // target is above the specimen's strength.
         r.failed_in_load_up = true;
         break;
       }
     }
-    s_.load_cycles = solver_.cycles();
-    s_.strain_at_load_up = s_.last.axial_strain;
-    s_.lateral_at_load_up = s_.last.lateral_strain;
-    s_.cracks_at_load_up = run_.catalogue().size();
+    s_.r.load_cycles = solver_.cycles();
+    s_.r.strain_at_load_up = s_.last.axial_strain;
+    s_.r.lateral_at_load_up = s_.last.lateral_strain;
+    s_.r.cracks_at_load_up = run_.catalogue().size();
     snapshot("load_up", "end of the load-up");
     if (!loaded)
       r.stop_reason = r.failed_in_load_up ? "failure during the load-up" : "load-up did not settle";
@@ -643,7 +632,7 @@ class CreepTest {
 
   /// One creep step and the stop rules. @return the stop reason, empty to go on
   std::string hold_step() {
-    if (s_.step >= spec_.max_steps) return "step limit";
+    if (s_.r.creep_steps >= spec_.max_steps) return "step limit";
     if (solver_.cycles() >= spec_.max_cycles) return "cycle limit";
     if (solver_.real_time() - s_.t0 >= spec_.max_time) return "time limit";
     // A coupled step is short, and the servo's failure test spans several: the state before the
@@ -651,16 +640,16 @@ class CreepTest {
     if (!coupled_ || servo_.error() <= spec_.hold_tolerance) previous_ = run_.take(servo_.stress());
     const solver::CreepStep s = creep_.step();
     if (!s.corroding && !std::isfinite(s.dt)) return "no corrosion";
-    ++s_.step;
-    s_.forced += static_cast<long>(s.forced);
-    if (!s.converged) ++s_.unconverged;
+    ++s_.r.creep_steps;
+    s_.r.forced += static_cast<long>(s.forced);
+    if (!s.converged) ++s_.r.unconverged;
     const double zones = static_cast<double>(solver_.zone_count());
-    s_.hold_cycles += s.cycles;
-    s_.hold_work += s.zone_cycles / zones;
+    s_.r.hold_cycles += s.cycles;
+    s_.r.hold_work += s.zone_cycles / zones;
     const double active = static_cast<double>(s.largest_active_zones) / zones;
-    s_.largest_active_fraction = std::max(s_.largest_active_fraction, active);
+    s_.r.largest_active_fraction = std::max(s_.r.largest_active_fraction, active);
     const monitor::GaugeReading g =
-        record(1, s_.step, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
+        record(1, s_.r.creep_steps, s.dt, s.cycles, s.forced, s.zone_cycles / zones, active);
     while (s_.next_snapshot < times_.size() &&
            solver_.real_time() - s_.t0 >= times_[s_.next_snapshot]) {
       snapshot(snapshot_time_name(times_[s_.next_snapshot]),
@@ -670,33 +659,21 @@ class CreepTest {
     std::string why;
     if (coupled_ ? s_.lost : !s.converged && servo_.error() > spec_.fail_drop)
       why = "the servo cannot hold the load";
-    if (g.axial_strain - s_.strain_at_load_up > spec_.creep_strain_limit ||
+    if (g.axial_strain - s_.r.strain_at_load_up > spec_.creep_strain_limit ||
         (servo_.closure() - s_.closure_at_load_up) / frame_.height > spec_.creep_strain_limit)
       why = "axial creep strain limit";
     if (-g.lateral_strain > spec_.lateral_limit) why = "lateral limit";
     if (why.empty()) return "";
-    failed_ = true;
-    time_to_failure_ = solver_.real_time() - s_.t0;
+    s_.r.failed = true;
+    s_.r.time_to_failure = solver_.real_time() - s_.t0;
     return "failure: " + why;
   }
 
   /// The result: counts, the failure pattern, the creep curves and the last snapshots.
-  void finish(CreepResult& r) {
+  void finish() {
+    CreepResult& r = s_.r;
     const auto& catalogue = run_.catalogue();
-    r.failed = failed_;
-    r.time_to_failure = time_to_failure_;
-    r.strain_at_load_up = s_.strain_at_load_up;
-    r.lateral_at_load_up = s_.lateral_at_load_up;
-    r.cracks_at_load_up = s_.cracks_at_load_up;
-    r.load_cycles = s_.load_cycles;
-    r.load_peak = s_.load_peak;
-    r.precracked = s_.precracked;
-    r.forced = s_.forced;
-    r.unconverged = s_.unconverged;
-    r.hold_cycles = s_.hold_cycles;
-    r.hold_work = s_.hold_work;
-    r.largest_active_fraction = s_.largest_active_fraction;
-    r.creep_steps = s_.step;
+    r.target = target_;
     r.cycles = solver_.cycles();
     r.real_time = solver_.real_time();
     r.cracks_tensile = catalogue.tensile();
@@ -785,8 +762,6 @@ class CreepTest {
   std::vector<monitor::Point> sites_;
   std::vector<double> times_;         ///< snapshot_times, sorted
   std::optional<Snapshot> previous_;  ///< the state after the last step: "before failure"
-  bool failed_ = false;
-  double time_to_failure_ = 0.0;
   CreepState s_;
 };
 

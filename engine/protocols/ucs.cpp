@@ -121,8 +121,10 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
 
 namespace {
 
-/// The test's scalar state, written to a checkpoint by name.
+/// The test's state: the result's counters so far and the drive's, written to a checkpoint by
+/// name.
 struct UcsState {
+  UcsResult r;                ///< its scalars so far (the series live in the runner)
   double closure = 0.0;       ///< closure of the platens so far (m): the integral of their speed
   double platen_speed = 0.0;  ///< the closure speed in force (m per unit time)
   double peak = 0.0;          ///< the largest region stress so far (Pa)
@@ -130,11 +132,6 @@ struct UcsState {
   double servo_target = 0.0;  ///< the lateral expansion the servo aims at (positive)
   bool peak_passed = false;
   bool servo = false;  ///< the lateral servo drives (PostPeak::lateral)
-  std::size_t cracks_tensile_pre_peak = 0;
-  std::size_t cracks_shear_pre_peak = 0;
-  long servo_cycle = -1;
-  long servo_handbacks = 0;
-  long relaxation_cycles = 0;
 
   template <class Self, class V>
   static void fields(Self& s, V&& v) {
@@ -145,11 +142,11 @@ struct UcsState {
     v("servo_target", s.servo_target);
     v("peak_passed", s.peak_passed);
     v("servo", s.servo);
-    v("cracks_tensile_pre_peak", s.cracks_tensile_pre_peak);
-    v("cracks_shear_pre_peak", s.cracks_shear_pre_peak);
-    v("servo_cycle", s.servo_cycle);
-    v("servo_handbacks", s.servo_handbacks);
-    v("relaxation_cycles", s.relaxation_cycles);
+    v("cracks_tensile_pre_peak", s.r.cracks_tensile_pre_peak);
+    v("cracks_shear_pre_peak", s.r.cracks_shear_pre_peak);
+    v("servo_cycle", s.r.servo_cycle);
+    v("servo_handbacks", s.r.servo_handbacks);
+    v("relaxation_cycles", s.r.relaxation_cycles);
   }
 };
 
@@ -275,8 +272,8 @@ class UcsTest {
     run_.record(row);
     if (g.axial_stress > s_.peak) {
       s_.peak = g.axial_stress;
-      s_.cracks_tensile_pre_peak = catalogue.tensile();
-      s_.cracks_shear_pre_peak = catalogue.shear();
+      s_.r.cracks_tensile_pre_peak = catalogue.tensile();
+      s_.r.cracks_shear_pre_peak = catalogue.shear();
     }
     if (!s_.peak_passed)
       ladder_.offer(m_, solver_.cycles(), solver_.time(), g.axial_stress, catalogue.size());
@@ -299,11 +296,11 @@ class UcsTest {
                                 s_.peak, run_.catalogue().size() > 0);
       if (s_.servo && !was) {
         s_.servo_target = -g.lateral_strain;
-        s_.servo_cycle = solver_.cycles();
+        s_.r.servo_cycle = solver_.cycles();
       } else if (!s_.servo && was) {
-        s_.servo_cycle = -1;  // handed back: the dip was not the peak
+        s_.r.servo_cycle = -1;  // handed back: the dip was not the peak
       }
-      s_.servo_handbacks = switch_.handbacks();
+      s_.r.servo_handbacks = switch_.handbacks();
     }
     if (spec_.post_peak == PostPeak::relax && g.axial_stress < 0.99 * s_.peak &&
         solver_.max_ratio() > spec_.relax_ratio) {
@@ -311,14 +308,14 @@ class UcsTest {
       const double before_relax = solver_.time();
       drive(0.0);
       const long cap = std::min(spec_.relax_cycles, spec_.max_cycles - solver_.cycles());
-      s_.relaxation_cycles += solver_.solve(spec_.relax_ratio, cap).cycles;
+      s_.r.relaxation_cycles += solver_.solve(spec_.relax_ratio, cap).cycles;
       drive(s_.platen_speed);
       s_.relaxed_time += solver_.time() - before_relax;
     }
   }
 
   UcsResult finish(const std::string& stop) {
-    UcsResult r;
+    UcsResult& r = s_.r;
     r.stop_reason = stop;
     r.series = run_.series();
     const auto& catalogue = run_.catalogue();
@@ -326,11 +323,6 @@ class UcsTest {
     r.time = solver_.time();
     r.cracks_tensile = catalogue.tensile();
     r.cracks_shear = catalogue.shear();
-    r.cracks_tensile_pre_peak = s_.cracks_tensile_pre_peak;
-    r.cracks_shear_pre_peak = s_.cracks_shear_pre_peak;
-    r.relaxation_cycles = s_.relaxation_cycles;
-    r.servo_cycle = s_.servo_cycle;
-    r.servo_handbacks = s_.servo_handbacks;
     r.properties =
         monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
     r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
@@ -355,7 +347,7 @@ class UcsTest {
     end.name = "end";
     end.label = "end of the test (" + r.stop_reason + ")";
     run_.snapshot(std::move(end), false);
-    return r;
+    return std::move(r);
   }
 
   model::Model& m_;
