@@ -289,6 +289,8 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
                       int threads, bool progress, const RunCheckpoints& checkpoints) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  // The specimen is built on as many threads as it will be cycled on (the same at any count).
+  geometry::set_geometry_threads(threads >= 0 ? threads : scene.solver.threads);
   BuildProgress building(progress, fmt::format("{} grains", scene.specimen.grains.count));
   geometry::TessellationReport tess_report;
   tess_report.progress = [&building](const std::string& stage) { building(stage); };

@@ -3,6 +3,7 @@ include(Catch)
 
 add_executable(gbm_tests
   main.cpp
+  engine/core/test_parallel.cpp
   engine/geometry/test_laguerre.cpp
   engine/geometry/test_polyhedron.cpp
   engine/geometry/test_tessellation.cpp
@@ -14,6 +15,7 @@ add_executable(gbm_tests
   engine/solver/test_solver.cpp
   engine/solver/test_local_relaxation.cpp
   engine/solver/test_contact_search.cpp
+  engine/solver/test_tbb_executor.cpp
   engine/solver/test_corrosion.cpp
   engine/monitor/test_gauges.cpp
   engine/monitor/test_cracks.cpp
@@ -59,7 +61,7 @@ add_executable(gbm_tests
   regression/test_small_scenes.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor
-                      gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5 fmt::fmt)
+                      gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5 fmt::fmt TBB::tbb)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GBM_SCENES="${PROJECT_SOURCE_DIR}/apps/scenes"

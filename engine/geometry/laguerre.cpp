@@ -15,11 +15,11 @@
 /// The iteration with the smallest sum of the two Kolmogorov-Smirnov distances is kept.
 
 #include "engine/geometry/laguerre.hpp"
+#include "engine/core/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -126,27 +126,12 @@ int geometry_threads() {
 }
 
 void for_blocks(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+  // One slice a worker, as even as the items allow, and none under 64 items.
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(geometry_threads()),
                                                     std::max<std::size_t>(n / 64, 1));
-  if (workers <= 1) {
-    body(0, n);
-    return;
-  }
-  std::vector<std::thread> threads;
-  std::vector<std::exception_ptr> errors(workers);
-  for (std::size_t w = 0; w < workers; ++w) {
-    threads.emplace_back([&, w] {
-      try {
-        body(n * w / workers, n * (w + 1) / workers);
-      } catch (...) {
-        errors[w] = std::current_exception();
-      }
-    });
-  }
-  for (auto& thread : threads) thread.join();
-  for (auto& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  parallel::ThreadExecutor(static_cast<int>(workers)).run(workers, [&](std::size_t w) {
+    body(n * w / workers, n * (w + 1) / workers);
+  });
 }
 
 ConvexDomain make_convex_domain(const DomainSpec& spec) {

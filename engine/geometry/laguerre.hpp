@@ -38,8 +38,10 @@ inline constexpr std::int64_t bounding_label = -1000000;
 
 ConvexDomain make_convex_domain(const DomainSpec& spec);
 
-/// Runs body(begin, end) over [0, n) split into contiguous blocks, one per worker thread
-/// (geometry_threads()). Each item must be independent, so results do not depend on the count.
+/// Runs body(begin, end) over [0, n) split into contiguous slices, one per worker thread
+/// (geometry_threads(), at least 64 items a slice), on a parallel::ThreadExecutor
+/// (engine/core/parallel.hpp). Each item must be independent, so results do not depend on the
+/// count.
 void for_blocks(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body);
 
 /// Power cells of `seeds` clipped to `domain`. Cells of hidden seeds (not vertices of the regular

@@ -13,14 +13,15 @@
 #include <utility>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/solver/tbb_executor.hpp"
 #include "kernels/proximity.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 namespace gbm::solver {
 
 namespace {
+
+/// The search's parallel loops run on TBB (in the solver's arena when the solver calls them).
+const detail::TbbExecutor executor;
 
 std::string number(double value) {
   std::ostringstream s;
@@ -262,21 +263,18 @@ SearchResult ContactSearch::search(model::Model& m) {
   constexpr std::size_t pairs_per_chunk = 64;
   const std::size_t chunks = (pairs.size() + pairs_per_chunk - 1) / pairs_per_chunk;
   std::vector<std::vector<NewContact>> made(chunks);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<std::uint64_t> added;
-        std::vector<NearTriangle> near;
-        for (std::size_t chunk = r.begin(); chunk < r.end(); ++chunk) {
-          const std::size_t last = std::min(pairs.size(), (chunk + 1) * pairs_per_chunk);
-          for (std::size_t k = chunk * pairs_per_chunk; k < last; ++k) {
-            const auto g = static_cast<std::uint32_t>(pairs[k] >> 32);
-            const auto h = static_cast<std::uint32_t>(pairs[k] & 0xffffffffu);
-            added.clear();
-            narrow_phase(m, g, h, added, near, made[chunk]);
-            narrow_phase(m, h, g, added, near, made[chunk]);
-          }
-        }
-      });
+  parallel::for_blocks(executor, 0, pairs.size(), pairs_per_chunk,
+                       [&](std::size_t chunk, std::size_t first, std::size_t last) {
+                         std::vector<std::uint64_t> added;
+                         std::vector<NearTriangle> near;
+                         for (std::size_t k = first; k < last; ++k) {
+                           const auto g = static_cast<std::uint32_t>(pairs[k] >> 32);
+                           const auto h = static_cast<std::uint32_t>(pairs[k] & 0xffffffffu);
+                           added.clear();
+                           narrow_phase(m, g, h, added, near, made[chunk]);
+                           narrow_phase(m, h, g, added, near, made[chunk]);
+                         }
+                       });
   auto& c = m.contacts;
   const double tan_residual = std::tan(m.material.contact.residual_friction);
   for (const auto& chunk : made) {
@@ -366,17 +364,16 @@ void ContactSearch::make_boxes(const model::Model& m) {
   box_lo_.assign(ng, Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
   box_hi_.assign(ng, Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity()));
   surface_positions_.resize(surface_points_.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, ng, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t g = r.begin(); g < r.end(); ++g) {
-          for (std::uint32_t k = surface_offsets_[g]; k < surface_offsets_[g + 1]; ++k) {
-            const Eigen::Vector3d x = position(m.points, surface_points_[k]);
-            surface_positions_[k] = x;
-            box_lo_[g] = box_lo_[g].cwiseMin(x);
-            box_hi_[g] = box_hi_[g].cwiseMax(x);
-          }
-        }
-      });
+  parallel::for_blocks(executor, 0, ng, 256, [&](std::size_t, std::size_t first, std::size_t last) {
+    for (std::size_t g = first; g < last; ++g) {
+      for (std::uint32_t k = surface_offsets_[g]; k < surface_offsets_[g + 1]; ++k) {
+        const Eigen::Vector3d x = position(m.points, surface_points_[k]);
+        surface_positions_[k] = x;
+        box_lo_[g] = box_lo_[g].cwiseMin(x);
+        box_hi_[g] = box_hi_[g].cwiseMax(x);
+      }
+    }
+  });
 }
 
 std::vector<std::uint64_t> ContactSearch::overlapping_pairs() const {

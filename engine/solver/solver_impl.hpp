@@ -15,12 +15,12 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "engine/solver/contact_search.hpp"
 #include "engine/solver/solver.hpp"
 #include "engine/solver/step_graph.hpp"
+#include "engine/solver/tbb_executor.hpp"
 #include "kernels/contact_law.hpp"
 #include "kernels/contact_pass.hpp"
 #include "kernels/grid_point.hpp"
@@ -172,26 +172,21 @@ struct Solver::Impl {
     reaction.fill(Eigen::Vector3d::Zero());
   }
 
-  /// Runs body(b) for b in [0, blocks), in parallel unless serial.
+  /// How the passes run their blocks: in order when serial, else over TBB in the arena.
+  const parallel::Executor& executor() const {
+    static const parallel::SerialExecutor serial;
+    static const detail::TbbExecutor tbb;
+    return settings.serial ? static_cast<const parallel::Executor&>(serial) : tbb;
+  }
+  /// Runs body(b) for b in [0, blocks) on the executor.
   template <class Body>
   void for_each_block(std::size_t blocks, const Body& body) const {
-    if (settings.serial) {
-      for (std::size_t b = 0; b < blocks; ++b) body(b);
-      return;
-    }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t b = r.begin(); b < r.end(); ++b) body(b);
-                      });
+    executor().run(blocks, body);
   }
   /// Runs body(b, begin, end) over fixed blocks of [first, n).
   template <class Body>
   void for_blocks(std::size_t first, std::size_t n, const Body& body) const {
-    const std::size_t count = n > first ? n - first : 0;
-    for_each_block(detail::block_count(count), [&](std::size_t b) {
-      body(b, first + b * detail::block_size,
-           first + std::min(count, (b + 1) * detail::block_size));
-    });
+    parallel::for_blocks(executor(), first, n, detail::block_size, body);
   }
 
   void validate() const;
