@@ -206,6 +206,17 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                    "\"sub_contact\", or \"peak\" with protocol.ucs",
                    "a threshold of the peak strength needs the specimen's UCS (protocol.ucs)"});
   }
+  // Of each sub-contact's own strength, a fraction of 1 puts every threshold at its strength:
+  // where neither mode has an absolute threshold, nothing could ever corrode (a threshold of the
+  // peak, or an absolute one, is checked against the model's strengths before any cycling).
+  if (const toml::node* node = t.get("threshold_fraction");
+      node && k.threshold_of == solver::ThresholdOf::sub_contact && k.threshold_fraction >= 1 &&
+      !(k.threshold_tension > 0) && !(k.threshold_shear > 0) &&
+      (k.law.b1_tension > 0 || k.law.b1_shear > 0)) {
+    reader.report({&node->source(), "corrosion.threshold_fraction", reader.written(*node),
+                   "dimensionless", ">= 0 and < 1 of each sub-contact's strength",
+                   "at 1 every threshold equals its sub-contact's strength: nothing can corrode"});
+  }
   if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event", "coupled"}))
     s.integrator = std::array{solver::CreepIntegrator::adaptive, solver::CreepIntegrator::event,
                               solver::CreepIntegrator::coupled}[*i];

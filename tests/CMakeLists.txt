@@ -40,6 +40,7 @@ add_executable(gbm_tests
   io/test_scene_fuzz.cpp
   apps/test_tessellate_command.cpp
   apps/test_run_command.cpp
+  apps/test_run_fuzz.cpp
   apps/test_calibrate_command.cpp
   apps/test_study_command.cpp
   apps/test_suite_command.cpp

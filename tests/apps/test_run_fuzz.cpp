@@ -1,0 +1,243 @@
+// A seeded run-time fuzz of valid scenes: the small UCS, Brazilian and creep scenes with one to
+// five keys set to values inside their documented ranges (docs/scenes.md; an endpoint now and
+// then). Every scene that `gbm scene` accepts must run to a clean end: no late refusal (exit 2),
+// no other failure (exit 1), a summary.json with its stop reason after every exit (0, or 4 for a
+// run the solver stopped), no NaN or infinity in summary.json or series.csv, and its caps held.
+// Each run is capped at a few thousand cycles so that the whole fuzz takes under a minute.
+// GBM_FUZZ_SEED=N in the environment draws another set, to explore.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "io/scene_edit.hpp"
+#include "tests/apps/cli_helpers.hpp"
+
+using namespace gbm;
+using gbm::test::TempDir;
+
+namespace {
+
+using Rng = std::mt19937_64;
+
+/// A key and how to draw a value of it in its documented range.
+struct Knob {
+  const char* key;
+  std::function<std::string(Rng&)> draw;
+};
+
+/// A uniform draw in [lo, hi], or one of the ends one time in eight.
+double in_range(Rng& rng, double lo, double hi, bool log_scale) {
+  const int end = static_cast<int>(rng() % 16);
+  if (end == 0) return lo;
+  if (end == 1) return hi;
+  const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  return log_scale ? lo * std::pow(hi / lo, u) : lo + (hi - lo) * u;
+}
+
+Knob number(const char* key, double lo, double hi, const char* unit = "", bool log = false) {
+  return {key, [=](Rng& rng) {
+            const double v = in_range(rng, lo, hi, log);
+            return *unit ? fmt::format("\"{:.6g} {}\"", v, unit) : fmt::format("{:.6g}", v);
+          }};
+}
+
+Knob integer(const char* key, long lo, long hi) {
+  return {key, [=](Rng& rng) {
+            return std::to_string(
+                lo + static_cast<long>(rng() % static_cast<unsigned long>(hi - lo + 1)));
+          }};
+}
+
+Knob choice(const char* key, std::vector<std::string> values) {
+  return {key, [=](Rng& rng) { return "\"" + values[rng() % values.size()] + "\""; }};
+}
+
+/// Keys every protocol reads, in the ranges docs/scenes.md gives (a smaller grain count and
+/// facet count, for time).
+std::vector<Knob> common() {
+  return {integer("specimen.facets", 3, 64),
+          integer("grains.count", 20, 200),
+          integer("grains.seed", 0, 1000),
+          number("grains.regularisation", 0.0, 0.5),
+          number("grains.morphology.diameq_sd", 0.0, 2.0),
+          number("material.grain.young", 1e9, 1e12, "Pa", true),
+          number("material.grain.poisson", -0.9, 0.49),
+          number("material.contact.tensile_strength", 1e5, 1e8, "Pa", true),
+          number("material.contact.friction", 0.0, 80.0, "deg"),
+          number("material.contact.strength_scatter", 0.0, 1.0),
+          number("solver.damping", 0.01, 0.99),
+          number("solver.safety", 0.05, 0.5),
+          number("solver.runaway_fraction", 1e-3, 10.0, "", true)};
+}
+
+std::vector<Knob> loading() {
+  return {choice("protocol.rate_control", {"fixed", "adaptive"}),
+          number("protocol.max_strain_rate", 1e-8, 1e-4, "1/s", true),
+          number("protocol.min_strain_rate", 1e-9, 1e-5, "1/s", true),
+          number("protocol.strain_rate", 1e-9, 1e-4, "1/s", true),
+          number("protocol.ratio_target", 1e-3, 0.99),
+          number("protocol.crack_target", 1e-7, 0.1, "1/s", true),
+          integer("protocol.ratio_interval", 1, 100),
+          number("protocol.stop_fraction", 0.05, 0.95),
+          number("protocol.strain_limit", 1e-4, 0.5, "", true),
+          integer("protocol.record_interval", 1, 200)};
+}
+
+std::vector<Knob> ucs() {
+  auto k = loading();
+  for (Knob n :
+       {choice("protocol.post_peak", {"continue", "relax", "lateral"}),
+        number("protocol.lateral_rate", 1e-9, 1e-5, "", true),
+        number("protocol.lateral_limit", 1e-4, 0.5, "", true),
+        number("protocol.lateral_from", 0.0, 1e8, "Pa"),
+        number("protocol.lateral_response", 1.0, 1e4),
+        number("protocol.relax_ratio", 1e-4, 0.5, "", true),
+        integer("protocol.relax_cycles", 1, 5000),
+        number("protocol.gauge_end_offset", 0.5, 5.0, "mm"),
+        integer("protocol.gauge_axial_pairs", 1, 8), integer("protocol.gauge_lateral_pairs", 1, 8)})
+    k.push_back(std::move(n));
+  return k;
+}
+
+std::vector<Knob> brazilian() {
+  auto k = loading();
+  k.push_back(number("protocol.contact_half_angle", 1.0, 30.0, "deg"));
+  return k;
+}
+
+std::vector<Knob> creep() {
+  return {number("protocol.stress_fraction", 0.3, 0.99),
+          number("protocol.load_rate", 1e-7, 1e-4, "1/s", true),
+          number("protocol.load_response", 1.0, 1e4),
+          number("protocol.hold_tolerance", 1e-5, 0.09, "", true),
+          number("protocol.hold_deadband", 0.0, 1e-3),
+          number("protocol.fail_drop", 0.01, 0.99),
+          number("protocol.creep_strain_limit", 1e-4, 0.5, "", true),
+          number("protocol.lateral_limit", 1e-4, 0.5, "", true),
+          number("protocol.precrack_width", 0.0, 2.0, "mm"),
+          integer("protocol.record_interval", 10, 2000),
+          choice("corrosion.integrator", {"adaptive", "event", "coupled"}),
+          number("corrosion.threshold_fraction", 0.0, 1.0),
+          number("corrosion.b1", 1e-9, 1e-1, "MPa/s", true),
+          number("corrosion.b2", 1e-9, 1e-6, "1/Pa", true),
+          choice("corrosion.relaxation", {"local", "whole"}),
+          integer("corrosion.ring", 0, 4),
+          integer("corrosion.sweep_cycles", 0, 200),
+          number("corrosion.window", 0.0, 10.0),
+          number("corrosion.max_loss", 0.0, 0.9),
+          number("corrosion.relax_ratio", 1e-5, 0.5, "", true),
+          integer("corrosion.relax_cycles", 2, 5000)};
+}
+
+struct Case {
+  const char* scene;
+  std::vector<Knob> knobs;
+  /// The caps every case runs under: set after the draws.
+  std::vector<std::pair<const char*, long>> caps;
+};
+
+/// The values that are not finite ("nan", "inf"): summary.json's values (after a key's colon;
+/// a quoted text may say "NaN") or series.csv's cells.
+std::vector<std::string> not_finite(const std::string& text, bool json) {
+  std::vector<std::string> bad;
+  std::stringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    if (json) {
+      const auto colon = line.find("\": ");
+      if (colon == std::string::npos) continue;
+      const std::string value = line.substr(colon + 3);
+      if (value.find('"') == std::string::npos) cells.push_back(value);
+    } else {
+      std::stringstream s(line);
+      std::string cell;
+      while (std::getline(s, cell, ',')) cells.push_back(cell);
+    }
+    for (const std::string& cell : cells)
+      for (const char* word : {"nan", "inf"})
+        if (cell.find(word) != std::string::npos) bad.push_back(line);
+  }
+  return bad;
+}
+
+}  // namespace
+
+TEST_CASE("Every valid scene of a seeded fuzz runs to a clean end and keeps what it measured",
+          "[apps][fuzz]") {
+  const std::vector<Case> cases{
+      {"ucs-small.toml", ucs(), {{"protocol.max_cycles", 4000}}},
+      {"brazilian-small.toml", brazilian(), {{"protocol.max_cycles", 3000}}},
+      {"creep-small.toml",
+       creep(),
+       {{"protocol.max_cycles", 40000},
+        {"protocol.max_steps", 40},
+        {"protocol.load_cycles", 20000}}}};
+  // GBM_FUZZ_SEED draws another set (to explore; the default set is the test's).
+  const char* seed = std::getenv("GBM_FUZZ_SEED");
+  Rng rng(seed != nullptr ? std::strtoull(seed, nullptr, 10) : 20261223);
+  constexpr int per_scene = 20;
+  int valid = 0, refused = 0, stopped = 0;
+  for (const Case& c : cases) {
+    const std::string base = test::read_file(std::string(GBM_SCENES) + "/" + c.scene);
+    std::vector<Knob> knobs = common();
+    knobs.insert(knobs.end(), c.knobs.begin(), c.knobs.end());
+    for (int k = 0; k < per_scene; ++k) {
+      std::string text = base;
+      std::string edits;
+      const int n = 1 + static_cast<int>(rng() % 5);
+      for (int e = 0; e < n; ++e) {
+        const Knob& knob = knobs[rng() % knobs.size()];
+        const std::string value = knob.draw(rng);
+        edits += std::string(knob.key) + " = " + value + "; ";
+        text = io::set_scene_key(text, knob.key, value, "fuzz");
+      }
+      for (const auto& [key, cap] : c.caps)
+        text = io::set_scene_key(text, key, std::to_string(cap), "fuzz");
+      INFO(c.scene << ": " << edits);
+      TempDir dir;
+      const auto scene = dir.path / "scene.toml";
+      test::write_file(scene, text);
+      const test::Run check = test::run_cli("scene " + test::quoted(scene), dir);
+      REQUIRE((check.code == 0 || check.code == 2));
+      if (check.code == 2) {
+        ++refused;
+        continue;
+      }
+      ++valid;
+      const auto out = dir.path / "run";
+      const test::Run run = test::run_cli(
+          "run " + test::quoted(scene) + " --out " + test::quoted(out) + " --threads 2 --quiet",
+          dir);
+      INFO("exit " << run.code << ": " << run.err);
+      CHECK((run.code == 0 || run.code == 4));  // not a late refusal (2), not a failure (1)
+      if (run.code == 4) ++stopped;
+      REQUIRE(std::filesystem::exists(out / "summary.json"));
+      const std::string summary = test::read_file(out / "summary.json");
+      CHECK(summary.find(test::json_key("stop_reason")) != std::string::npos);
+      CHECK(not_finite(summary, true).empty());
+      if (std::filesystem::exists(out / "series.csv")) {
+        const auto bad = not_finite(test::read_file(out / "series.csv"), false);
+        INFO("series.csv: " << (bad.empty() ? "" : bad.front()));
+        CHECK(bad.empty());
+      }
+      // The caps held.
+      CHECK(test::json_number(summary, "cycles") <= static_cast<double>(c.caps.front().second));
+      if (c.caps.size() > 1 && run.code == 0)
+        CHECK(test::json_number(summary, "creep_steps") <= static_cast<double>(c.caps[1].second));
+    }
+  }
+  // The fuzz must reach runs, not only refusals.
+  WARN("run-time fuzz: " << valid << " valid, " << refused << " refused by gbm scene, " << stopped
+                         << " stopped by the solver (exit 4)");
+  CHECK(valid >= 30);
+}
