@@ -98,7 +98,8 @@ double Solver::Impl::scaled_eigenvalue(const std::vector<double>& stiffness, int
   std::vector<model::ContactState> bonded(nc, model::ContactState::intact);
   std::vector<double> cfx(nc), cfy(nc), cfz(nc), magnitude(nc);
   std::vector<std::uint8_t> event(nc);
-  const double eps_scale = 1e-9 * std::max(runaway_step, 1e-12);  // m, far below any zone
+  const double eps_scale =
+      1e-9 * std::max(settings.runaway_fraction * shortest_edge, 1e-12);  // m, far below any zone
   auto apply = [&](const std::vector<double>& v, std::vector<double>& out) {
     for (std::size_t i = 0; i < np; ++i) {
       ux[i] = eps_scale * v[i];

@@ -36,7 +36,7 @@ struct Settings {
   int threads = 0;      ///< worker threads; 0 = all hardware threads
   bool serial = false;  ///< run the stage table on the calling thread (no flow graph)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< body acceleration (m/s2), real masses
-  /// A cycle stops with an error when a grid point moves more than this fraction of the shortest
+  /// A cycle stops with an error when a grid point moves more than this fraction of the median
   /// zone edge in one step (a runaway).
   double runaway_fraction = 0.25;
   /// Contact search between grains that were not neighbours (needs the mesh): a broad-phase stage

@@ -87,20 +87,30 @@ void Solver::Impl::setup() {
   point_blocks.assign(block_count(np), kernels::PointSummary{});
   grain_active.assign(ng, 1);  // whole-model cycles until set_local
 
-  // Runaway: no grid point may move more than a fraction of the shortest zone edge in one step.
-  double shortest = std::numeric_limits<double>::infinity();
+  // Runaway: no grid point may move more than a fraction of the median zone edge in one step.
+  // A blow-up grows by a factor every cycle and passes any such limit within a few; the median,
+  // not the shortest edge, so that a sliver zone of an unregularised specimen (edges of microns)
+  // does not stop a sound run at the peak's cascade. Inverted zones are caught on their own.
+  std::vector<double> edges;
+  edges.reserve(6 * nz);
   for (std::size_t z = 0; z < nz; ++z) {
     const std::uint32_t n[4] = {m.zones.n0[z], m.zones.n1[z], m.zones.n2[z], m.zones.n3[z]};
     for (int i = 0; i < 4; ++i) {
       for (int j = i + 1; j < 4; ++j) {
-        const double l =
-            std::hypot(m.points.x[n[i]] - m.points.x[n[j]], m.points.y[n[i]] - m.points.y[n[j]],
-                       m.points.z[n[i]] - m.points.z[n[j]]);
-        shortest = std::min(shortest, l);
+        edges.push_back(std::hypot(m.points.x[n[i]] - m.points.x[n[j]],
+                                   m.points.y[n[i]] - m.points.y[n[j]],
+                                   m.points.z[n[i]] - m.points.z[n[j]]));
       }
     }
   }
-  runaway_step = settings.runaway_fraction * (std::isfinite(shortest) ? shortest : 1.0);
+  shortest_edge = edges.empty() ? 1.0 : *std::min_element(edges.begin(), edges.end());
+  double median = 1.0;
+  if (!edges.empty()) {
+    auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
+    std::nth_element(edges.begin(), mid, edges.end());
+    median = *mid;
+  }
+  runaway_step = settings.runaway_fraction * median;
 
   set_masses();
 

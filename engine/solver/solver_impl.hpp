@@ -111,7 +111,8 @@ struct Solver::Impl {
   CycleHook hook;  // run before every cycle (set_cycle_hook)
   double max_ratio = 0.0;
   double mean_ratio = 0.0;
-  double runaway_step = 0.0;
+  double runaway_step = 0.0;   // runaway_fraction x the median zone edge (m)
+  double shortest_edge = 1.0;  // the shortest zone edge at set-up (m)
   double bulk = 0.0, shear = 0.0;
   kernels::ContactLawParams contact_params{};
   /// True on the cycle that measures: ratios, unbalanced forces, reactions (the last cycle of each

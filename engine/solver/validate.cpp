@@ -57,7 +57,7 @@ void Solver::Impl::validate() const {
         "above 0.5 the scaled masses allow omega dt > 2 and the cycle runs away");
   check(settings.runaway_fraction > 0 && std::isfinite(settings.runaway_fraction),
         "solver.runaway_fraction", settings.runaway_fraction, "dimensionless", "> 0",
-        "the runaway limit must be a positive fraction of the shortest zone edge");
+        "the runaway limit must be a positive fraction of the median zone edge");
   check(settings.gravity.allFinite(), "solver.gravity", settings.gravity.norm(),
         "acceleration (m/s2)", "finite", "gravity must be finite");
   check(settings.threads >= 0, "solver.threads", settings.threads, "", ">= 0",

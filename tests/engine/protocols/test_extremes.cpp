@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +45,13 @@ kind = "ucs"
 )toml";
 
 using Sets = std::vector<std::pair<std::string, std::string>>;
+
+std::string test_data_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 io::Scene scene_with(const Sets& sets) {
   std::string text = small_scene;
@@ -182,6 +191,27 @@ TEST_CASE("Extremes: sliver zones and tiny faces with regularisation off",
   CHECK(regular.worst_aspect > 100.0);
   check_stable(raw, 0.01);
   CHECK(raw.modulus_relaxed == Approx(regular.modulus_relaxed).epsilon(0.02));
+}
+
+TEST_CASE("Extremes: with regularisation off a UCS runs through its peak: slivers are no runaway",
+          "[protocols][extremes]") {
+  // ucs-small.toml with regularisation = 0 has zone edges of 2.3 um. Judged against the shortest
+  // edge, the runaway limit (0.58 um) stopped it at its peak's cascade of breakages, with a step
+  // of 0.63 um; judged against the median edge it runs on to its post-peak stop, as a limit of
+  // 4 x the old one does (58.2 MPa), and its modulus is the regularised specimen's.
+  std::string text = test_data_text(GBM_SCENES "/ucs-small.toml");
+  text = io::set_scene_key(text, "grains.regularisation", "0", "ucs-small");
+  const io::Scene scene = io::parse_scene(text, "ucs-small");
+  const geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  protocols::Observer quiet;
+  solver::Settings settings = scene.solver;
+  settings.threads = 2;
+  const protocols::UcsResult r = protocols::run_ucs(m, &mesh, settings, scene.ucs, quiet);
+  CHECK(r.stop_reason == "post-peak");
+  CHECK(r.properties.peak == Approx(58.0e6).epsilon(0.05));
+  CHECK(r.properties.young_secant == Approx(11.63e9).epsilon(0.03));  // the regularised E
 }
 
 TEST_CASE("Extremes: Poisson's ratio 0 and 0.49 of the grains", "[protocols][extremes][fast]") {
