@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/geometry/tessellation.hpp"
 #include "io/scene_reader.hpp"
 #include "io/scene_sections.hpp"
 #include "io/units.hpp"
@@ -197,6 +198,39 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
 
 /// Reads the sections in order, then checks them against each other.
 /// @throws InputError listing every problem.
+/// Grains the scene gives itself (explicit polyhedra, or a .tess file's cells) are assembled
+/// here, as `gbm tessellate` assembles them, so that `gbm scene` refuses a set that cannot make a
+/// specimen (a cell of no volume, two polyhedra in one place, a face used twice): the same checks,
+/// run once, in the engine. A generated specimen needs no such check.
+void check_given_grains(const Scene& scene, const toml::table& root) {
+  const geometry::SpecimenSpec& spec = scene.specimen;
+  const bool imported = spec.grains.imported_cells != nullptr;
+  if (!imported && spec.domain.kind != geometry::DomainKind::polyhedra) return;
+  const std::string key = imported ? "grains.tess_file" : "specimen.polyhedron";
+  const toml::node* node =
+      imported ? root["grains"]["tess_file"].node() : root["specimen"]["polyhedron"].node();
+  const int line = node != nullptr ? static_cast<int>(node->source().begin.line) : 0;
+  const int column = node != nullptr ? static_cast<int>(node->source().begin.column) : 0;
+  try {
+    (void)geometry::tessellate(spec);
+  } catch (const InputError& e) {
+    std::vector<Diagnostic> d = e.diagnostics();
+    for (Diagnostic& x : d) {
+      if (x.file.empty()) {
+        x.file = scene.source;
+        x.line = line;
+        x.column = column;
+      }
+    }
+    throw InputError(std::move(d));
+  } catch (const GeometryError& e) {
+    throw InputError(Diagnostic{scene.source, line, column, key,
+                                imported ? spec.grains.tess_file : "", "",
+                                "cells that make a specimen",
+                                std::string("the grains do not make a specimen: ") + e.what()});
+  }
+}
+
 Scene read_scene_text(std::string_view text, const std::string& source, fs::path base_dir) {
   SceneReader reader(text, source, std::move(base_dir));
   Scene scene;
@@ -228,6 +262,7 @@ Scene read_scene_text(std::string_view text, const std::string& source, fs::path
   }
   check_combinations(reader, root, scene, facts);
   reader.throw_problems();
+  check_given_grains(scene, root);
   return scene;
 }
 

@@ -238,7 +238,10 @@ void read_specimen(SceneReader& reader, const toml::table& t, Scene& scene) {
   reader.read_quantity(t, path, "diameter", specimen_length_rule(), domain.diameter);
   reader.read_quantity(t, path, "height", specimen_length_rule(), domain.height);
   std::int64_t facets = 0;
-  if (reader.read_integer(t, path, "facets", {3, 4096, ">= 3 and <= 4096"}, facets)) {
+  // At most geometry::max_facets (engine/geometry/specimen.hpp says why).
+  if (reader.read_integer(
+          t, path, "facets",
+          {3, geometry::max_facets, fmt::format(">= 3 and <= {}", geometry::max_facets)}, facets)) {
     domain.facets = static_cast<int>(facets);
   }
   if (const toml::node* size = t.get("size")) read_box_size(reader, *size, domain);

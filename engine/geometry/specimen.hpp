@@ -26,6 +26,11 @@ struct ConvexPolyhedronSpec {
   std::vector<Eigen::Vector3d> vertices;
 };
 
+/// The most facets a cylinder may have: clipping the cells costs about the square of the facets
+/// (150 grains: 1.2 s at 256, 16 s at 1,024, 249 s at 4,096), and 256 facets already hold the
+/// circle's area to 1e-4.
+inline constexpr int max_facets = 256;
+
 struct DomainSpec {
   DomainKind kind = DomainKind::cylinder;
   double diameter = 0.05;  ///< cylinder diameter (m)
@@ -33,7 +38,7 @@ struct DomainSpec {
   /// Number of flat facets that replace the curved surface of the cylinder. The facets are the
   /// sides of a regular polygon inscribed in the circle of `diameter`; every boundary grain is cut
   /// by the same planes, so neighbouring boundary faces match.
-  int facets = 64;
+  int facets = 64;                              ///< 3 to max_facets
   Eigen::Vector3d box_size{0.01, 0.01, 0.01};   ///< box edge lengths along x, y, z (m)
   std::vector<ConvexPolyhedronSpec> polyhedra;  ///< explicit grains, for kind == polyhedra
 };

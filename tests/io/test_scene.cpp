@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -471,7 +473,7 @@ TEST_CASE("range checks report key, line, value, unit and range", "[io][fast]") 
     const auto d = problem_of("[specimen]\nfacets = 2\n");
     check_problem(d, "specimen.facets", 2, false);
     CHECK(d.value == "2");
-    CHECK(d.range == ">= 3 and <= 4096");
+    CHECK(d.range == ">= 3 and <= 256");
   }
   SECTION("a box side of zero") {
     check_problem(problem_of("[specimen]\nshape = \"box\"\nsize = [\"1 mm\", 0, \"1 mm\"]\n"),
@@ -1202,4 +1204,63 @@ TEST_CASE("A gauge end offset the scene writes must fit a quarter of the specime
                  "[protocol]\nkind = \"creep\"\nucs = \"70 MPa\"\ngauge_end_offset = "
                  "\"6 mm\"\n");
   check_problem(creep, "protocol.gauge_end_offset", 8);
+}
+
+TEST_CASE("gbm scene assembles the grains a scene gives itself and refuses those that make none",
+          "[io][fast]") {
+  // Each was accepted by the scene reader and refused only when the specimen was built.
+  // A cube of edge `size` (m) at the origin.
+  auto cube = [](const std::string& size) {
+    std::string s = "[[specimen.polyhedron]]\nunit = \"m\"\nvertices = [";
+    for (int c = 0; c < 8; ++c) {
+      s += c > 0 ? ", [" : "[";
+      for (int k = 0; k < 3; ++k) s += std::string(k > 0 ? "," : "") + ((c >> k) & 1 ? size : "0");
+      s += "]";
+    }
+    return s + "]\n";
+  };
+  const std::string head = "[specimen]\nshape = \"polyhedra\"\n";
+  // A cube of 1e-100 m: its hull has no volume at the engine's tolerance.
+  try {
+    gbm::io::parse_scene(head + cube("1e-100"), "tiny.toml");
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(e.diagnostics().front().key == "specimen.polyhedron[0].vertices");
+    CHECK(e.diagnostics().front().file == "tiny.toml");
+    CHECK(e.diagnostics().front().line == 3);
+  }
+  // Two identical cubes do not make one specimen.
+  try {
+    gbm::io::parse_scene(head + cube("0.001") + cube("0.001"), "twin.toml");
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(e.diagnostics().front().key == "specimen.polyhedron");
+    CHECK_THAT(e.diagnostics().front().message, Catch::Contains("do not make a specimen"));
+  }
+  // One cube is a specimen.
+  CHECK(gbm::io::parse_scene(head + cube("0.001"), "one.toml").specimen.domain.polyhedra.size() ==
+        1);
+
+  // A .tess file scaled to 1e-300 m, and one flattened onto z = 0.
+  const fs::path dir = scratch_folder();
+  fs::copy_file(std::string(GBM_TEST_DATA) + "/two_cubes.tess", dir / "cells.tess");
+  write_file(dir / "unit.toml", "[grains]\ntess_file = \"cells.tess\"\ntess_unit = \"1e-300 m\"\n");
+  CHECK_THROWS_AS(gbm::io::load_scene((dir / "unit.toml").string()), InputError);
+  std::ifstream in(dir / "cells.tess");
+  std::string line, flat;
+  bool vertices = false;
+  while (std::getline(in, line)) {
+    if (line.find("**") != std::string::npos) vertices = line.find("**vertex") != std::string::npos;
+    std::istringstream words(line);
+    std::vector<std::string> w{std::istream_iterator<std::string>(words), {}};
+    if (vertices && w.size() == 5) line = w[0] + " " + w[1] + " " + w[2] + " 0 " + w[4];
+    flat += line + "\n";
+  }
+  write_file(dir / "flat.tess", flat);
+  write_file(dir / "flat.toml", "[grains]\ntess_file = \"flat.tess\"\n");
+  CHECK_THROWS_AS(gbm::io::load_scene((dir / "flat.toml").string()), InputError);
+  write_file(dir / "good.toml", "[grains]\ntess_file = \"cells.tess\"\ntess_unit = \"1 mm\"\n");
+  CHECK(gbm::io::load_scene((dir / "good.toml").string()).specimen.grains.imported_cells !=
+        nullptr);
+  fs::remove_all(dir);
 }
