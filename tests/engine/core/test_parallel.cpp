@@ -30,7 +30,7 @@ TEST_CASE("Each executor runs every block exactly once", "[parallel][fast]") {
   CHECK(order == std::vector<std::size_t>{0, 1, 2, 3, 4});
 }
 
-TEST_CASE("for_blocks splits [first, n) into the same fixed blocks on any executor",
+TEST_CASE("for_blocks splits a range into the same fixed blocks on any executor",
           "[parallel][fast]") {
   const parallel::SerialExecutor serial;
   const parallel::ThreadExecutor three(3);
