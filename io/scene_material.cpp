@@ -15,21 +15,12 @@ void read_material(SceneReader& reader, const toml::table& t, Scene& scene, Read
     constexpr std::string_view path = "material.grain";
     reader.check_keys(*g, path, {"young", "poisson", "density"});
     model::GrainMaterial& grain = scene.material.grain;
-    reader.read_quantity(*g, path, "young",
-                         {dimensions::pressure,
-                          {.lower = 0.0, .lower_inclusive = false, .upper = 1e13},
-                          "> 0 and <= 1e13 Pa"},
+    namespace b = model::bounds;
+    reader.read_quantity(*g, path, "young", rule_of(b::grain_young, dimensions::pressure),
                          grain.young);
-    reader.read_quantity(
-        *g, path, "poisson",
-        {dimensions::dimensionless,
-         {.lower = -1.0, .lower_inclusive = false, .upper = 0.5, .upper_inclusive = false},
-         "> -1 and < 0.5"},
-        grain.poisson);
-    reader.read_quantity(*g, path, "density",
-                         {dimensions::density,
-                          {.lower = 0.0, .lower_inclusive = false, .upper = 1e5},
-                          "> 0 and <= 1e5 kg/m3"},
+    reader.read_quantity(*g, path, "poisson", rule_of(b::grain_poisson, dimensions::dimensionless),
+                         grain.poisson);
+    reader.read_quantity(*g, path, "density", rule_of(b::grain_density, dimensions::density),
                          grain.density);
   }
   if (const toml::table* c = reader.section(t, "material", "contact")) {
@@ -38,28 +29,29 @@ void read_material(SceneReader& reader, const toml::table& t, Scene& scene, Read
                       {"normal_stiffness", "shear_stiffness", "tensile_strength", "cohesion",
                        "friction", "residual_friction", "strength_scatter", "strength_seed"});
     model::ContactMaterial& contact = scene.material.contact;
-    const QuantityRule stiffness{
-        dimensions::stiffness_per_area, {.lower = 0.0, .lower_inclusive = false}, "> 0"};
-    const QuantityRule strength{dimensions::pressure, {.lower = 0.0}, ">= 0"};
-    reader.read_quantity(*c, path, "normal_stiffness", stiffness, contact.normal_stiffness);
-    reader.read_quantity(*c, path, "shear_stiffness", stiffness, contact.shear_stiffness);
-    reader.read_quantity(*c, path, "tensile_strength", strength, contact.tensile_strength);
-    reader.read_quantity(*c, path, "cohesion", strength, contact.cohesion);
+    namespace b = model::bounds;
+    reader.read_quantity(*c, path, "normal_stiffness",
+                         rule_of(b::normal_stiffness, dimensions::stiffness_per_area),
+                         contact.normal_stiffness);
+    reader.read_quantity(*c, path, "shear_stiffness",
+                         rule_of(b::shear_stiffness, dimensions::stiffness_per_area),
+                         contact.shear_stiffness);
+    reader.read_quantity(*c, path, "tensile_strength",
+                         rule_of(b::tensile_strength, dimensions::pressure),
+                         contact.tensile_strength);
+    reader.read_quantity(*c, path, "cohesion", rule_of(b::cohesion, dimensions::pressure),
+                         contact.cohesion);
     const bool friction_given = c->contains("friction");
-    const bool friction_ok =
-        reader.read_quantity(*c, path, "friction",
-                             {dimensions::angle,
-                              {.lower = 0.0, .upper = 90.0 * degree, .upper_inclusive = false},
-                              ">= 0 and < 90 deg"},
-                             contact.friction);
+    const bool friction_ok = reader.read_quantity(
+        *c, path, "friction", rule_of(b::friction, dimensions::angle), contact.friction);
     facts.friction_valid = friction_ok || !friction_given;
     const bool residual_given = c->contains("residual_friction");
-    const bool residual_ok = reader.read_quantity(
-        *c, path, "residual_friction", {dimensions::angle, {.lower = 0.0}, ">= 0 and <= friction"},
-        contact.residual_friction);
+    const bool residual_ok = reader.read_quantity(*c, path, "residual_friction",
+                                                  rule_of(b::residual_friction, dimensions::angle),
+                                                  contact.residual_friction);
     facts.residual_valid = residual_ok || !residual_given;
     reader.read_quantity(*c, path, "strength_scatter",
-                         {dimensions::dimensionless, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1"},
+                         rule_of(b::strength_scatter, dimensions::dimensionless),
                          contact.strength_scatter);
     std::int64_t seed = 0;
     if (reader.read_integer(*c, path, "strength_seed",

@@ -9,6 +9,7 @@
 /// other. A section reader reports through `report` or the `read_*` helpers and never throws;
 /// `throw_problems` throws them all together at the end.
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -23,6 +24,7 @@
 
 #include <toml++/toml.h>
 
+#include "engine/core/bound.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "io/units.hpp"
 
@@ -31,19 +33,8 @@ namespace gbm::io::detail {
 inline constexpr double infinity = std::numeric_limits<double>::infinity();
 inline constexpr double degree = std::numbers::pi / 180.0;
 
-/// An interval of accepted values, in SI.
-struct Bounds {
-  double lower = -infinity;
-  bool lower_inclusive = true;
-  double upper = infinity;
-  bool upper_inclusive = true;
-
-  bool contains(double v) const {
-    const bool above = lower_inclusive ? v >= lower : v > lower;
-    const bool below = upper_inclusive ? v <= upper : v < upper;
-    return above && below;
-  }
-};
+/// An interval of accepted values, in SI (engine/core/bound.hpp).
+using Bounds = Interval;
 
 /// What a quantity key accepts: its dimension, interval and the interval in words.
 struct QuantityRule {
@@ -58,6 +49,22 @@ struct IntegerRule {
   std::int64_t upper;
   std::string range;
 };
+
+/// The rule of a key whose range is written beside its spec struct (engine/core/bound.hpp).
+inline QuantityRule rule_of(const Bound& b, Dimension dimension) {
+  return {dimension, b.interval, b.range};
+}
+/// The same for an integer key: the whole numbers of the bound's interval.
+inline IntegerRule integer_rule_of(const Bound& b) {
+  const auto end = [](double v, bool inclusive, double step) {
+    constexpr double most = 9.2e18;  // within std::int64_t
+    if (!(std::abs(v) < most)) return static_cast<std::int64_t>(v < 0 ? -most : most);
+    const double whole = step > 0 ? std::ceil(v) : std::floor(v);
+    return static_cast<std::int64_t>(whole == v && !inclusive ? whole + step : whole);
+  };
+  return {end(b.interval.lower, b.interval.lower_inclusive, 1.0),
+          end(b.interval.upper, b.interval.upper_inclusive, -1.0), b.range};
+}
 
 /// "a, b, c".
 std::string join(std::initializer_list<std::string_view> items);

@@ -22,23 +22,16 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene) {
     constexpr std::array modes{solver::Mode::quasi_static, solver::Mode::dynamic};
     s.mode = modes[*mode];
   }
-  reader.read_quantity(t, path, "damping",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
-                        ">= 0 and < 1"},
+  namespace b = solver::bounds;
+  reader.read_quantity(t, path, "damping", rule_of(b::damping, dimensions::dimensionless),
                        s.damping);
-  reader.read_quantity(t, path, "safety",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                        "> 0 and <= 1"},
-                       s.safety);
+  reader.read_quantity(t, path, "safety", rule_of(b::safety, dimensions::dimensionless), s.safety);
   if (const auto bound = reader.read_choice(t, path, "mass_bound", {"worst-case", "measured"})) {
     constexpr std::array bounds{solver::MassBound::worst_case, solver::MassBound::measured};
     s.mass_bound = bounds[*bound];
   }
   std::int64_t threads = 0;
-  if (reader.read_integer(t, path, "threads", {0, 1024, ">= 0 and <= 1024 (0 = all cores)"},
-                          threads)) {
+  if (reader.read_integer(t, path, "threads", integer_rule_of(b::threads), threads)) {
     s.threads = static_cast<int>(threads);
   }
   reader.read_boolean(t, path, "serial", s.serial);
@@ -61,19 +54,12 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene) {
     }
   }
   reader.read_quantity(t, path, "runaway_fraction",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 10.0},
-                        "> 0 and <= 10"},
-                       s.runaway_fraction);
+                       rule_of(b::runaway_fraction, dimensions::dimensionless), s.runaway_fraction);
   reader.read_boolean(t, path, "contact_search", s.contact_search);
-  const bool skin_ok = reader.read_quantity(t, path, "skin",
-                                            {dimensions::length,
-                                             {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                                             "> 0 and <= 1 m"},
-                                            s.skin);
+  const bool skin_ok =
+      reader.read_quantity(t, path, "skin", rule_of(b::skin, dimensions::length), s.skin);
   const bool gap_ok = reader.read_quantity(
-      t, path, "contact_gap", {dimensions::length, {.lower = 0.0}, ">= 0 and <= 2 skin"},
-      s.contact_gap);
+      t, path, "contact_gap", rule_of(b::contact_gap, dimensions::length), s.contact_gap);
   const bool skin_valid = skin_ok || !t.contains("skin");
   const bool gap_valid = gap_ok || !t.contains("contact_gap");
   if (skin_valid && gap_valid) {

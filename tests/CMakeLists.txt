@@ -4,6 +4,7 @@ include(Catch)
 add_executable(gbm_tests
   main.cpp
   engine/core/test_parallel.cpp
+  engine/core/test_bound.cpp
   engine/geometry/test_laguerre.cpp
   engine/geometry/test_polyhedron.cpp
   engine/geometry/test_tessellation.cpp

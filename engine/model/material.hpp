@@ -6,7 +6,10 @@
 /// micro-parameters (its Table 2), where the calibration started.
 
 #include <cstdint>
+#include <limits>
 #include <numbers>
+
+#include "engine/core/bound.hpp"
 
 namespace gbm::model {
 
@@ -43,6 +46,59 @@ struct Material {
   ContactMaterial contact;
   bool operator==(const Material&) const = default;
 };
+
+/// The material keys' accepted ranges (engine/core/bound.hpp): the scene reader and the
+/// solver's check of a model use these, and no other.
+namespace bounds {
+inline constexpr double infinity = std::numeric_limits<double>::infinity();
+inline constexpr double degree = std::numbers::pi / 180.0;
+inline constexpr Bound grain_young{"material.grain.young",
+                                   {.lower = 0.0, .lower_inclusive = false, .upper = 1e13},
+                                   "> 0 and <= 1e13 Pa",
+                                   "pressure (Pa)",
+                                   "the grain Young's modulus"};
+inline constexpr Bound grain_poisson{
+    "material.grain.poisson",
+    {.lower = -1.0, .lower_inclusive = false, .upper = 0.5, .upper_inclusive = false},
+    "> -1 and < 0.5",
+    "dimensionless",
+    "the grain Poisson's ratio"};
+inline constexpr Bound grain_density{"material.grain.density",
+                                     {.lower = 0.0, .lower_inclusive = false, .upper = 1e5},
+                                     "> 0 and <= 1e5 kg/m3",
+                                     "density (kg/m3)",
+                                     "the grain density"};
+/// Kn and Ks: positive and finite.
+inline constexpr Interval positive{
+    .lower = 0.0, .lower_inclusive = false, .upper = infinity, .upper_inclusive = false};
+inline constexpr Bound normal_stiffness{"material.contact.normal_stiffness", positive, "> 0",
+                                        "stiffness per area (Pa/m)", "the normal stiffness"};
+inline constexpr Bound shear_stiffness{"material.contact.shear_stiffness", positive, "> 0",
+                                       "stiffness per area (Pa/m)", "the shear stiffness"};
+/// T and c: not negative, finite.
+inline constexpr Interval strength{.lower = 0.0, .upper = infinity, .upper_inclusive = false};
+inline constexpr Bound tensile_strength{"material.contact.tensile_strength", strength, ">= 0",
+                                        "pressure (Pa)", "the tensile strength"};
+inline constexpr Bound cohesion{"material.contact.cohesion", strength, ">= 0", "pressure (Pa)",
+                                "the cohesion"};
+inline constexpr Bound friction{
+    "material.contact.friction", {.lower = 0.0, .upper = 90.0 * degree, .upper_inclusive = false},
+    ">= 0 and < 90 deg",         "deg",
+    "the friction angle",        1.0 / degree};
+/// And at most the friction angle (a rule between the two keys, checked where both are known).
+inline constexpr Bound residual_friction{
+    "material.contact.residual_friction",
+    {.lower = 0.0, .upper = 90.0 * degree, .upper_inclusive = false},
+    ">= 0 and <= friction",
+    "deg",
+    "the residual friction angle",
+    1.0 / degree};
+inline constexpr Bound strength_scatter{"material.contact.strength_scatter",
+                                        {.lower = 0.0, .upper = 1.0},
+                                        ">= 0 and <= 1",
+                                        "dimensionless",
+                                        "the strengths' scatter"};
+}  // namespace bounds
 
 /// The paper's Table 2 micro-parameters: grain E 12 GPa, nu 0.27; Kn 40 GPa/mm, Ks 20 GPa/mm;
 /// T 7.6 MPa, c 31.2 MPa, phi 27 deg, phi_r 6 deg; no scatter.

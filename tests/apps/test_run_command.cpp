@@ -82,13 +82,13 @@ TEST_CASE("gbm run rejects an impossible protocol before cycling", "[apps][fast]
 
 TEST_CASE("A run that stops itself (exit 4) still writes summary.json with what it measured",
           "[apps]") {
-  // ucs-small with a runaway guard a thousand times tighter than the default: the cycle stops
-  // itself on the rise, at about 43 of its 71 MPa.
+  // ucs-small with a runaway guard 2,500 times tighter than the default (1e-4 of the median zone
+  // edge): the cycle stops itself on the rise, at about 35 of its 71 MPa.
   TempDir dir;
   std::string text = read_file(fs::path(GBM_SCENES) / "ucs-small.toml");
   const std::size_t at = text.find("[protocol]");
   REQUIRE(at != std::string::npos);
-  text.insert(at, "[solver]\nrunaway_fraction = 0.001\n\n");
+  text.insert(at, "[solver]\nrunaway_fraction = 1e-4\n\n");
   const fs::path scene = dir.path / "runaway.toml";
   write_file(scene, text);
   const fs::path out = dir.path / "run";

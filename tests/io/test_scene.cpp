@@ -12,9 +12,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
+#include "engine/core/bound.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "engine/protocols/creep.hpp"
 #include "io/scene.hpp"
+#include "io/scene_edit.hpp"
 
 namespace {
 
@@ -1263,4 +1267,59 @@ TEST_CASE("gbm scene assembles the grains a scene gives itself and refuses those
   CHECK(gbm::io::load_scene((dir / "good.toml").string()).specimen.grains.imported_cells !=
         nullptr);
   fs::remove_all(dir);
+}
+
+TEST_CASE("The scene reader and the engine take a key's range from the one bound beside its spec",
+          "[io][fast]") {
+  // Each bound's ends, written into the default scene: an inclusive end is read, an open one is
+  // refused with the bound's own words; the engine's check (gbm::check) agrees on both.
+  struct Case {
+    const gbm::Bound& bound;
+    const char* unit;  // the SI unit the value is written in ("" for a number)
+  };
+  namespace mb = gbm::model::bounds;
+  namespace sb = gbm::solver::bounds;
+  const std::vector<Case> cases{{mb::grain_young, "Pa"},
+                                {mb::grain_poisson, ""},
+                                {mb::grain_density, "kg/m3"},
+                                {mb::normal_stiffness, "Pa/m"},
+                                {mb::shear_stiffness, "Pa/m"},
+                                {mb::tensile_strength, "Pa"},
+                                {mb::cohesion, "Pa"},
+                                {mb::friction, "rad"},
+                                {mb::strength_scatter, ""},
+                                {sb::damping, ""},
+                                {sb::safety, ""},
+                                {sb::runaway_fraction, ""}};
+  const std::string base(gbm::io::default_scene_text());
+  for (const Case& c : cases) {
+    for (const bool lower : {true, false}) {
+      const double end = lower ? c.bound.interval.lower : c.bound.interval.upper;
+      const bool inclusive =
+          lower ? c.bound.interval.lower_inclusive : c.bound.interval.upper_inclusive;
+      if (!std::isfinite(end)) continue;
+      // The quasi-static limits and residual friction <= friction are rules between keys: write
+      // the ends in dynamic mode, without residual friction.
+      std::string text = gbm::io::set_scene_key(base, "solver.mode", "dynamic", "bound");
+      text = gbm::io::set_scene_key(text, "material.contact.residual_friction", "0", "bound");
+      const std::string value =
+          *c.unit ? fmt::format("\"{:.17g} {}\"", end, c.unit) : fmt::format("{:.17g}", end);
+      text = gbm::io::set_scene_key(text, c.bound.key, value, "bound");
+      INFO(c.bound.key << " = " << value);
+      std::vector<Diagnostic> engine;
+      gbm::check(engine, c.bound, end);
+      CHECK(engine.empty() == inclusive);
+      if (inclusive) {
+        CHECK_NOTHROW(gbm::io::parse_scene(text, "bound"));
+      } else {
+        try {
+          gbm::io::parse_scene(text, "bound");
+          FAIL("expected an InputError");
+        } catch (const InputError& e) {
+          CHECK(e.diagnostics().front().key == c.bound.key);
+          CHECK(e.diagnostics().front().range == c.bound.range);
+        }
+      }
+    }
+  }
 }
