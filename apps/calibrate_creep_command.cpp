@@ -49,7 +49,9 @@ std::string run_calibrate_creep(const io::Scene& scene, const protocols::CreepCa
     c.integrator.integrator = solver::CreepIntegrator::event;
     c.stress_fraction = fraction;
     c.stress = 0;
-    c.max_time = 1e15;  // every level may fail: with the event integrator time costs nothing
+    // Every level may fail (with the event integrator time costs nothing): the longest hold a
+    // scene may ask for, 1e12 s.
+    c.max_time = protocols::creep_bounds::max_time.interval.upper;
     c.snapshot_times.clear();
     model::Model m = model::build_model(mesh, scene.material);
     const auto start = std::chrono::steady_clock::now();

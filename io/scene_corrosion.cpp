@@ -60,15 +60,13 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                    "\"fixed\" unless loading = \"shear\" on platens",
                    "only a shear platen can be left free along the normal"});
   }
-  reader.read_quantity(t, path, "precrack_width",
-                       {dimensions::length, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1 m"},
+  namespace b = protocols::creep_bounds;
+  reader.read_quantity(t, path, "precrack_width", rule_of(b::precrack_width, dimensions::length),
                        c.precrack_width);
-  const QuantityRule stress{dimensions::pressure,
-                            {.lower = 0.0, .lower_inclusive = false, .upper = 1e10},
-                            "> 0 and <= 10 GPa"};
-  reader.read_quantity(t, path, "stress", stress, c.stress);
-  reader.read_quantity(t, path, "stress_fraction", open_fraction, c.stress_fraction);
-  reader.read_quantity(t, path, "ucs", stress, c.ucs);
+  reader.read_quantity(t, path, "stress", rule_of(b::held_stress, dimensions::pressure), c.stress);
+  reader.read_quantity(t, path, "stress_fraction",
+                       rule_of(b::stress_fraction, dimensions::dimensionless), c.stress_fraction);
+  reader.read_quantity(t, path, "ucs", rule_of(b::ucs, dimensions::pressure), c.ucs);
   if (t.contains("stress") && t.contains("stress_fraction")) {
     const toml::node* node = t.get("stress_fraction");
     reader.report({&node->source(), "protocol.stress_fraction", reader.written(*node), "", "",
@@ -85,30 +83,18 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                    "a creep test needs its target: protocol.ucs (the specimen's UCS, measured "
                    "by a UCS test of the same scene) with stress_fraction, or protocol.stress"});
   }
-  reader.read_quantity(t, path, "load_rate",
-                       {dimensions::rate,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 1e-4},
-                        "> 0 and <= 1e-4 1/s (per cycle in quasi-static mode)"},
-                       c.load_rate);
-  reader.read_quantity(
-      t, path, "load_response",
-      {dimensions::dimensionless, {.lower = 1.0, .upper = 1e6}, ">= 1 and <= 1e6 cycles"},
-      c.load_response);
-  reader.read_quantity(
-      t, path, "hold_tolerance",
-      {dimensions::dimensionless,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 0.1, .upper_inclusive = false},
-       "> 0 and < 0.1"},
-      c.hold_tolerance);
+  reader.read_quantity(t, path, "load_rate", rule_of(b::load_rate, dimensions::rate), c.load_rate);
+  reader.read_quantity(t, path, "load_response",
+                       rule_of(b::load_response, dimensions::dimensionless), c.load_response);
+  reader.read_quantity(t, path, "hold_tolerance",
+                       rule_of(b::hold_tolerance, dimensions::dimensionless), c.hold_tolerance);
   reader.read_quantity(t, path, "hold_deadband",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .upper = 0.1, .upper_inclusive = false},
-                        ">= 0 and < hold_tolerance"},
-                       c.hold_deadband);
-  read_long(reader, t, path, "load_cycles", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.load_cycles);
-  read_long(reader, t, path, "record_interval", {10, 1'000'000, ">= 10 and <= 1e6"},
+                       rule_of(b::hold_deadband, dimensions::dimensionless), c.hold_deadband);
+  read_long(reader, t, path, "load_cycles", integer_rule_of(b::load_cycles), c.load_cycles);
+  read_long(reader, t, path, "record_interval", integer_rule_of(b::record_interval),
             c.record_interval);
-  reader.read_quantity(t, path, "fail_drop", open_fraction, c.fail_drop);
+  reader.read_quantity(t, path, "fail_drop", rule_of(b::fail_drop, dimensions::dimensionless),
+                       c.fail_drop);
   // The hold's three stress tolerances against each other, on the values after defaults.
   reader.check_pair(t, path, c.hold_deadband < c.hold_tolerance,
                     {"hold_deadband", "dimensionless",
@@ -122,17 +108,17 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
        fmt::format("> hold_tolerance = {:g} and < 1", c.hold_tolerance)},
       {"hold_tolerance", "dimensionless", fmt::format("< fail_drop = {:g}", c.fail_drop)},
       "a shortfall that counts as failure must exceed the tolerance of a held load");
-  reader.read_quantity(t, path, "creep_strain_limit", open_fraction, c.creep_strain_limit);
-  reader.read_quantity(t, path, "lateral_limit", open_fraction, c.lateral_limit);
-  reader.read_quantity(t, path, "max_time", positive_time, c.max_time);
-  read_long(reader, t, path, "max_steps", {1, 1'000'000'000, ">= 1 and <= 1e9"}, c.max_steps);
-  read_long(reader, t, path, "max_cycles", {1, 1'000'000'000'000, ">= 1 and <= 1e12"},
-            c.max_cycles);
+  reader.read_quantity(t, path, "creep_strain_limit",
+                       rule_of(b::creep_strain_limit, dimensions::dimensionless),
+                       c.creep_strain_limit);
+  reader.read_quantity(t, path, "lateral_limit",
+                       rule_of(b::lateral_limit, dimensions::dimensionless), c.lateral_limit);
+  reader.read_quantity(t, path, "max_time", rule_of(b::max_time, dimensions::time), c.max_time);
+  read_long(reader, t, path, "max_steps", integer_rule_of(b::max_steps), c.max_steps);
+  read_long(reader, t, path, "max_cycles", integer_rule_of(b::max_cycles), c.max_cycles);
   read_gauges(reader, t, path, c.gauges);
-  reader.read_quantity_array(
-      t, path, "snapshot_times",
-      {dimensions::time, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 s (real times)"},
-      "[\"1e4 s\", \"1 d\"]", c.snapshot_times);
+  reader.read_quantity_array(t, path, "snapshot_times", rule_of(b::snapshot_time, dimensions::time),
+                             "[\"1e4 s\", \"1 d\"]", c.snapshot_times);
   reader.refuse_repeated_names(t, path, "snapshot_times", c.snapshot_times,
                                protocols::snapshot_time_name, "time, to the whole second,");
 }

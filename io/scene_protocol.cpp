@@ -13,22 +13,6 @@
 #include <fmt/format.h>
 
 namespace gbm::io::detail {
-namespace {
-
-/// A platen strain rate (fixed, or the adaptive rate's ceiling): per unit time, which is per
-/// cycle in quasi-static mode.
-const QuantityRule loading_rate{
-    dimensions::rate,
-    {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-    "> 0 and < 0.01 1/s (per cycle in quasi-static mode)"};
-
-/// A dimensionless fraction strictly between 0 and 1 (targets, stop fractions, limits).
-const QuantityRule open_fraction{
-    dimensions::dimensionless,
-    {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-    "> 0 and < 1"};
-
-}  // namespace
 
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "protocol";
@@ -78,13 +62,12 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   double strain_rate = 0, displacement = 0, stop = 0, limit = 0;
   bool friction = false;
   std::int64_t interval = 0, max_cycles = 0;
-  const bool has_rate = reader.read_quantity(t, path, "strain_rate", loading_rate, strain_rate);
+  namespace b = protocols::bounds;
+  const bool has_rate = reader.read_quantity(
+      t, path, "strain_rate", rule_of(b::strain_rate, dimensions::rate), strain_rate);
   const bool has_displacement =
       reader.read_quantity(t, path, "displacement_per_cycle",
-                           {dimensions::length,
-                            {.lower = 0.0, .lower_inclusive = false, .upper = 1e-3},
-                            "> 0 and <= 1 mm"},
-                           displacement);
+                           rule_of(b::displacement_per_cycle, dimensions::length), displacement);
   if (t.contains("strain_rate") && t.contains("displacement_per_cycle")) {
     const toml::node* node = t.get("displacement_per_cycle");
     reader.report({&node->source(), child_path(path, "displacement_per_cycle"),
@@ -96,14 +79,10 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
     adaptive = *control == 1;
   double max_rate = 0, min_rate = 0, ratio_target = 0;
   std::int64_t ratio_interval = 0;
-  const bool has_max_rate =
-      reader.read_quantity(t, path, "max_strain_rate", loading_rate, max_rate);
+  const bool has_max_rate = reader.read_quantity(
+      t, path, "max_strain_rate", rule_of(b::max_strain_rate, dimensions::rate), max_rate);
   const bool has_min_rate = reader.read_quantity(
-      t, path, "min_strain_rate",
-      {dimensions::rate,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false},
-       "> 0 and <= max_strain_rate (per cycle in quasi-static mode)"},
-      min_rate);
+      t, path, "min_strain_rate", rule_of(b::min_strain_rate, dimensions::rate), min_rate);
   // A fixed rate or a displacement per cycle without rate_control means a fixed rate; with
   // rate_control = "adaptive" they are contradictions.
   if (!adaptive && (t.contains("strain_rate") || t.contains("displacement_per_cycle")))
@@ -120,24 +99,22 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
       }
     }
   }
-  const bool has_target =
-      reader.read_quantity(t, path, "ratio_target", open_fraction, ratio_target);
+  const bool has_target = reader.read_quantity(
+      t, path, "ratio_target", rule_of(b::ratio_target, dimensions::dimensionless), ratio_target);
   double crack_target = 0;
   const bool has_crack_target = reader.read_quantity(
-      t, path, "crack_target",
-      {dimensions::rate,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-       "> 0 and < 1 (share of sub-contacts per cycle in quasi-static mode)"},
-      crack_target);
+      t, path, "crack_target", rule_of(b::crack_target, dimensions::rate), crack_target);
   const bool has_ratio_interval = reader.read_integer(
-      t, path, "ratio_interval", {1, 1000000, ">= 1 and <= record_interval"}, ratio_interval);
+      t, path, "ratio_interval", integer_rule_of(b::ratio_interval), ratio_interval);
   const bool has_friction = reader.read_boolean(t, path, "platen_friction", friction);
-  const bool has_stop = reader.read_quantity(t, path, "stop_fraction", open_fraction, stop);
-  const bool has_limit = reader.read_quantity(t, path, "strain_limit", open_fraction, limit);
+  const bool has_stop = reader.read_quantity(
+      t, path, "stop_fraction", rule_of(b::stop_fraction, dimensions::dimensionless), stop);
+  const bool has_limit = reader.read_quantity(
+      t, path, "strain_limit", rule_of(b::strain_limit, dimensions::dimensionless), limit);
   const bool has_interval = reader.read_integer(t, path, "record_interval",
-                                                {1, 1000000, ">= 1 and <= 1000000"}, interval);
-  const bool has_max = reader.read_integer(t, path, "max_cycles",
-                                           {1, 1000000000000, ">= 1 and <= 1e12"}, max_cycles);
+                                                integer_rule_of(b::record_interval), interval);
+  const bool has_max =
+      reader.read_integer(t, path, "max_cycles", integer_rule_of(b::max_cycles), max_cycles);
   auto apply = [&](auto& spec) {
     if (has_rate) spec.strain_rate = strain_rate;
     if (has_displacement) spec.displacement_per_cycle = displacement;
@@ -180,26 +157,25 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
           std::array{protocols::PostPeak::keep_loading, protocols::PostPeak::relax,
                      protocols::PostPeak::lateral}[*post];
     }
-    reader.read_quantity(t, path, "lateral_rate", loading_rate, scene.ucs.lateral_rate);
-    reader.read_quantity(
-        t, path, "lateral_response",
-        {dimensions::dimensionless, {.lower = 1.0, .upper = 1e6}, ">= 1 and <= 1e6 cycles"},
-        scene.ucs.lateral_response);
-    reader.read_quantity(t, path, "lateral_limit", open_fraction, scene.ucs.lateral_limit);
-    reader.read_quantity(
-        t, path, "lateral_from",
-        {dimensions::pressure, {.lower = 0.0, .upper = 1e10}, ">= 0 and <= 10 GPa"},
-        scene.ucs.lateral_from);
-    reader.read_quantity(t, path, "relax_ratio", open_fraction, scene.ucs.relax_ratio);
+    reader.read_quantity(t, path, "lateral_rate", rule_of(b::lateral_rate, dimensions::rate),
+                         scene.ucs.lateral_rate);
+    reader.read_quantity(t, path, "lateral_response",
+                         rule_of(b::lateral_response, dimensions::dimensionless),
+                         scene.ucs.lateral_response);
+    reader.read_quantity(t, path, "lateral_limit",
+                         rule_of(b::lateral_limit, dimensions::dimensionless),
+                         scene.ucs.lateral_limit);
+    reader.read_quantity(t, path, "lateral_from", rule_of(b::lateral_from, dimensions::pressure),
+                         scene.ucs.lateral_from);
+    reader.read_quantity(t, path, "relax_ratio", rule_of(b::relax_ratio, dimensions::dimensionless),
+                         scene.ucs.relax_ratio);
     std::int64_t relax_cycles = 0;
-    if (reader.read_integer(t, path, "relax_cycles", {1, 100'000'000, ">= 1 and <= 1e8"},
+    if (reader.read_integer(t, path, "relax_cycles", integer_rule_of(b::relax_cycles),
                             relax_cycles)) {
       scene.ucs.relax_cycles = static_cast<long>(relax_cycles);
     }
     reader.read_quantity_array(t, path, "snapshots",
-                               {dimensions::dimensionless,
-                                {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                                "> 0 and <= 1 (fractions of the peak)"},
+                               rule_of(b::snapshot_fraction, dimensions::dimensionless),
                                "[0.5, 1.0]", scene.ucs.snapshot_fractions);
     reader.refuse_repeated_names(t, path, "snapshots", scene.ucs.snapshot_fractions,
                                  protocols::fraction_name, "fraction, to the nearest percent,");
@@ -207,9 +183,7 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
     apply(scene.brazilian);
     check_adaptive(scene.brazilian);
     reader.read_quantity(t, path, "contact_half_angle",
-                         {dimensions::angle,
-                          {.lower = 0.0, .lower_inclusive = false, .upper = 30.0 * degree},
-                          "> 0 and <= 30 deg"},
+                         rule_of(b::contact_half_angle, dimensions::angle),
                          scene.brazilian.contact_half_angle);
   }
 }

@@ -1,7 +1,10 @@
 #pragma once
 /// @file adaptive_rate.hpp
 /// The adaptive loading rate's settings (protocol.hpp's RateController runs them): a plain spec
-/// struct that io fills from a scene.
+/// struct that io fills from a scene; and the ranges of the keys every loading protocol (UCS,
+/// Brazilian) shares.
+
+#include "engine/core/bound.hpp"
 
 namespace gbm::protocols {
 
@@ -35,5 +38,60 @@ struct AdaptiveRate {
 /// The largest platen strain per cycle a quasi-static test accepts (docs/limits.md: at 1e-4 the
 /// loading modulus of a small specimen is 7 % high, at 1e-3 three times too high).
 inline constexpr double max_quasi_static_rate = 1e-4;
+
+/// The loading protocols' shared keys' ranges (engine/core/bound.hpp): the scene reader and the
+/// protocols' checks use these, and no other. Rules between keys (min_strain_rate <=
+/// max_strain_rate, ratio_interval <= record_interval, the quasi-static rate) are checked where
+/// both are known.
+namespace bounds {
+/// A platen strain rate: per unit time, which is per cycle in quasi-static mode.
+inline constexpr Interval loading_rate{
+    .lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false};
+inline constexpr Interval open_fraction{
+    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+inline constexpr Bound strain_rate{"protocol.strain_rate", loading_rate,
+                                   "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
+                                   "rate (1/s)", "the fixed loading rate"};
+inline constexpr Bound displacement_per_cycle{
+    "protocol.displacement_per_cycle",
+    {.lower = 0.0, .lower_inclusive = false, .upper = 1e-3},
+    "> 0 and <= 1 mm",
+    "length (m)",
+    "the platen displacement per cycle"};
+inline constexpr Bound stop_fraction{"protocol.stop_fraction", open_fraction, "> 0 and < 1",
+                                     "dimensionless",
+                                     "the fraction of the peak below which the test stops"};
+inline constexpr Bound strain_limit{"protocol.strain_limit", open_fraction, "> 0 and < 1",
+                                    "dimensionless", "the strain limit"};
+inline constexpr Bound record_interval{"protocol.record_interval",
+                                       {.lower = 1.0, .upper = 1e6},
+                                       ">= 1 and <= 1000000",
+                                       "cycles",
+                                       "the cycles between records"};
+inline constexpr Bound max_cycles{"protocol.max_cycles",
+                                  {.lower = 1.0, .upper = 1e12},
+                                  ">= 1 and <= 1e12",
+                                  "cycles",
+                                  "the cycle cap"};
+inline constexpr Bound max_strain_rate{"protocol.max_strain_rate", loading_rate,
+                                       "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
+                                       "rate (1/s)", "the adaptive rate's ceiling"};
+inline constexpr Bound min_strain_rate{
+    "protocol.min_strain_rate", loading_rate,
+    "> 0 and <= max_strain_rate (per cycle in quasi-static mode)", "rate (1/s)",
+    "the adaptive rate's floor"};
+inline constexpr Bound ratio_target{"protocol.ratio_target", open_fraction, "> 0 and < 1",
+                                    "dimensionless",
+                                    "the sampled ratio above which the adaptive rate falls"};
+inline constexpr Bound crack_target{
+    "protocol.crack_target", open_fraction,
+    "> 0 and < 1 (share of sub-contacts per cycle in quasi-static mode)",
+    "rate (1/s; per cycle quasi-static)", "the share of sub-contacts allowed to break per cycle"};
+inline constexpr Bound ratio_interval{"protocol.ratio_interval",
+                                      {.lower = 1.0, .upper = 1e6},
+                                      ">= 1 and <= record_interval",
+                                      "cycles",
+                                      "the cycles between ratio samples"};
+}  // namespace bounds
 
 }  // namespace gbm::protocols

@@ -40,10 +40,7 @@ void validate(const BrazilianSpec& s) {
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
                 s.record_interval, s.max_cycles);
   check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
-  const double deg = 180.0 / std::numbers::pi;
-  check_value(d, s.contact_half_angle > 0 && s.contact_half_angle <= std::numbers::pi / 6,
-              "protocol.contact_half_angle", s.contact_half_angle * deg, "deg", "> 0 and <= 30 deg",
-              "the loading strips cover a small arc");
+  check(d, bounds::contact_half_angle, s.contact_half_angle);
   if (!d.empty()) throw InputError(std::move(d));
 }
 

@@ -3,9 +3,21 @@
 /// The Brazilian test's settings (brazilian.hpp runs them): a plain spec struct that io fills
 /// from the [protocol] section.
 
+#include <numbers>
+
 #include "engine/protocols/adaptive_rate.hpp"
 
 namespace gbm::protocols {
+
+namespace bounds {
+inline constexpr Bound contact_half_angle{
+    "protocol.contact_half_angle",
+    {.lower = 0.0, .lower_inclusive = false, .upper = std::numbers::pi / 6},
+    "> 0 and <= 30 deg",
+    "deg",
+    "half the arc of each loading strip",
+    180.0 / std::numbers::pi};
+}  // namespace bounds
 
 struct BrazilianSpec {
   /// Adaptive loading rate (protocol.hpp), on by default; off: the rate is fixed.

@@ -52,39 +52,35 @@ solver::CorrosionSpec corrosion_spec(const CreepSpec& s) {
   return k;
 }
 
-void validate(const CreepSpec& s, const model::Model& m) {
+void validate(const CreepSpec& s) {
+  namespace b = creep_bounds;
   std::vector<Diagnostic> d;
-  check_value(d, s.stress >= 0 && std::isfinite(s.stress), "protocol.stress", s.stress,
-              "pressure (Pa)", ">= 0 (0: stress_fraction x ucs)", "the held axial stress");
-  if (!(s.stress > 0)) {
-    check_value(d, s.stress_fraction > 0 && s.stress_fraction < 1, "protocol.stress_fraction",
-                s.stress_fraction, "dimensionless", "> 0 and < 1",
-                "the held stress as a fraction of the UCS: at or above it the specimen fails "
-                "during the load-up");
-    check_value(d, s.ucs > 0 && std::isfinite(s.ucs), "protocol.ucs", s.ucs, "pressure (Pa)", "> 0",
-                "the specimen's UCS, measured by a UCS test of the same scene, is needed "
-                "for a target given as a fraction (or give protocol.stress)");
-  } else if (s.ucs > 0) {
-    check_value(d, s.stress < s.ucs, "protocol.stress", s.stress, "pressure (Pa)",
-                "> 0 and < protocol.ucs",
-                "a held stress at or above the UCS fails during the load-up");
+  // A held stress of 0 is not given: the target is stress_fraction x ucs.
+  if (s.stress != 0) {
+    check(d, b::held_stress, s.stress);
+    if (s.ucs > 0)
+      check_value(d, s.stress < s.ucs, "protocol.stress", s.stress, "pressure (Pa)",
+                  "> 0 and < protocol.ucs",
+                  "a held stress at or above the UCS fails during the load-up");
+  } else {
+    check(d, b::stress_fraction, s.stress_fraction);
+    check(d, b::ucs, s.ucs);
   }
-  check_value(d, s.precrack_width >= 0 && std::isfinite(s.precrack_width),
-              "protocol.precrack_width", s.precrack_width, "length (m)", ">= 0",
-              "the width of the notch broken before the load-up");
-  check_value(d, s.load_rate > 0 && s.load_rate < 1e-2, "protocol.load_rate", s.load_rate,
-              "rate (1/s; per cycle in quasi-static mode)", "> 0 and < 0.01",
-              "the load-up's fastest platen strain rate");
-  check_value(d, s.load_response >= 1 && s.load_response <= 1e6, "protocol.load_response",
-              s.load_response, "cycles", ">= 1 and <= 1e6", "the servo's time constant");
-  check_value(d, s.hold_tolerance > 0 && s.hold_tolerance < 0.1, "protocol.hold_tolerance",
-              s.hold_tolerance, "dimensionless", "> 0 and < 0.1",
-              "the relative stress error within which the load counts as held");
-  check_value(d, s.load_cycles >= 1, "protocol.load_cycles", static_cast<double>(s.load_cycles),
-              "cycles", ">= 1", "the most cycles the load-up may take");
-  check_value(d, s.record_interval >= 10, "protocol.record_interval",
-              static_cast<double>(s.record_interval), "cycles", ">= 10",
-              "load-up cycles between records");
+  check(d, b::precrack_width, s.precrack_width);
+  check(d, b::load_rate, s.load_rate);
+  check(d, b::load_response, s.load_response);
+  check(d, b::hold_tolerance, s.hold_tolerance);
+  check(d, b::hold_deadband, s.hold_deadband);
+  check(d, b::load_cycles, static_cast<double>(s.load_cycles));
+  check(d, b::record_interval, static_cast<double>(s.record_interval));
+  check(d, b::fail_drop, s.fail_drop);
+  check(d, b::creep_strain_limit, s.creep_strain_limit);
+  check(d, b::lateral_limit, s.lateral_limit);
+  check(d, b::max_time, s.max_time);
+  check(d, b::max_steps, static_cast<double>(s.max_steps));
+  check(d, b::max_cycles, static_cast<double>(s.max_cycles));
+  for (const double t : s.snapshot_times) check(d, b::snapshot_time, t);
+  // The rules between keys.
   check_value(d, !s.traction || s.loading != CreepLoading::compression, "protocol.boundary", 1, "",
               "\"platens\" for compression",
               "a traction boundary loads the two-block tests (tension or shear); the uniaxial "
@@ -93,28 +89,12 @@ void validate(const CreepSpec& s, const model::Model& m) {
       d, s.shear_normal == ShearNormal::fixed || (s.loading == CreepLoading::shear && !s.traction),
       "protocol.shear_normal", 1, "", "\"fixed\" unless loading = \"shear\" on platens",
       "only a shear platen can be left free along the normal");
-  check_value(d, s.hold_deadband >= 0 && s.hold_deadband < s.hold_tolerance,
-              "protocol.hold_deadband", s.hold_deadband, "dimensionless",
-              ">= 0 and < hold_tolerance",
+  check_value(d, !(s.hold_deadband >= s.hold_tolerance), "protocol.hold_deadband", s.hold_deadband,
+              "dimensionless", ">= 0 and < hold_tolerance",
               "the platens must move before the stress leaves its tolerance");
-  check_value(d, s.fail_drop > s.hold_tolerance && s.fail_drop < 1, "protocol.fail_drop",
-              s.fail_drop, "dimensionless", "> hold_tolerance and < 1",
+  check_value(d, !(s.fail_drop <= s.hold_tolerance), "protocol.fail_drop", s.fail_drop,
+              "dimensionless", "> hold_tolerance and < 1",
               "the stress shortfall at which the servo can no longer hold the load");
-  check_value(d, s.creep_strain_limit > 0 && s.creep_strain_limit < 1,
-              "protocol.creep_strain_limit", s.creep_strain_limit, "dimensionless", "> 0 and < 1",
-              "the axial creep strain at which the specimen has failed");
-  check_value(d, s.lateral_limit > 0 && s.lateral_limit < 1, "protocol.lateral_limit",
-              s.lateral_limit, "dimensionless", "> 0 and < 1",
-              "the lateral expansion at which the specimen has failed");
-  check_value(d, s.max_time > 0 && std::isfinite(s.max_time), "protocol.max_time", s.max_time,
-              "time (s)", "> 0", "the longest real time of the hold");
-  check_value(d, s.max_steps >= 1, "protocol.max_steps", static_cast<double>(s.max_steps), "steps",
-              ">= 1", "the most creep steps");
-  check_value(d, s.max_cycles >= 1, "protocol.max_cycles", static_cast<double>(s.max_cycles),
-              "cycles", ">= 1", "the most cycles of the whole test");
-  for (const double t : s.snapshot_times)
-    check_value(d, t >= 0 && std::isfinite(t), "protocol.snapshot_times", t, "time (s)", ">= 0",
-                "snapshots are taken at real times of the hold");
   // The thresholds against the strengths (a spec in which no mode can corrode is refused) are
   // checked by solver::Corrosion, which fixes them, before any cycling.
   if (!d.empty()) throw InputError(std::move(d));
@@ -769,7 +749,7 @@ class CreepTest {
 
 CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
                       const CreepSpec& spec, Observer& observer, const StateBag* resume) {
-  validate(spec, m);
+  validate(spec);
   // Corrosion and the integrator check their own settings before any cycling.
   const solver::Corrosion corrosion(m, corrosion_spec(spec));
   return CreepTest(m, mesh, settings, spec, corrosion, observer).run(resume);

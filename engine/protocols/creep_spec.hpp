@@ -6,11 +6,92 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/bound.hpp"
 #include "engine/monitor/gauge_spec.hpp"
 #include "engine/solver/corrosion_spec.hpp"
 #include "engine/solver/creep_settings.hpp"
 
 namespace gbm::protocols {
+
+/// The creep test's [protocol] keys' ranges (engine/core/bound.hpp): the scene reader and the
+/// protocol's check use these, and no other. Rules between keys (stress < ucs, hold_deadband <
+/// hold_tolerance < fail_drop, the loading against the boundary) are checked where both are known.
+namespace creep_bounds {
+inline constexpr Interval open_fraction{
+    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+inline constexpr Interval stress{.lower = 0.0, .lower_inclusive = false, .upper = 1e10};
+inline constexpr Bound precrack_width{"protocol.precrack_width",
+                                      {.lower = 0.0, .upper = 1.0},
+                                      ">= 0 and <= 1 m",
+                                      "length (m)",
+                                      "the width of the notch broken before the load-up"};
+inline constexpr Bound held_stress{"protocol.stress", stress, "> 0 and <= 10 GPa", "pressure (Pa)",
+                                   "the held axial stress"};
+inline constexpr Bound stress_fraction{"protocol.stress_fraction", open_fraction, "> 0 and < 1",
+                                       "dimensionless", "the held stress as a fraction of the UCS"};
+inline constexpr Bound ucs{"protocol.ucs", stress, "> 0 and <= 10 GPa", "pressure (Pa)",
+                           "the specimen's UCS, needed for a target given as a fraction"};
+inline constexpr Bound load_rate{"protocol.load_rate",
+                                 {.lower = 0.0, .lower_inclusive = false, .upper = 1e-4},
+                                 "> 0 and <= 1e-4 1/s (per cycle in quasi-static mode)",
+                                 "rate (1/s; per cycle in quasi-static mode)",
+                                 "the load-up's fastest platen strain rate"};
+inline constexpr Bound load_response{"protocol.load_response",
+                                     {.lower = 1.0, .upper = 1e6},
+                                     ">= 1 and <= 1e6 cycles",
+                                     "cycles",
+                                     "the servo's time constant"};
+inline constexpr Bound hold_tolerance{
+    "protocol.hold_tolerance",
+    {.lower = 0.0, .lower_inclusive = false, .upper = 0.1, .upper_inclusive = false},
+    "> 0 and < 0.1",
+    "dimensionless",
+    "the relative stress error within which the load counts as held"};
+inline constexpr Bound hold_deadband{"protocol.hold_deadband",
+                                     {.lower = 0.0, .upper = 0.1, .upper_inclusive = false},
+                                     ">= 0 and < hold_tolerance",
+                                     "dimensionless",
+                                     "the relative stress error within which the platens stand"};
+inline constexpr Bound load_cycles{"protocol.load_cycles",
+                                   {.lower = 1.0, .upper = 1e9},
+                                   ">= 1 and <= 1e9",
+                                   "cycles",
+                                   "the most cycles the load-up may take"};
+inline constexpr Bound record_interval{"protocol.record_interval",
+                                       {.lower = 10.0, .upper = 1e6},
+                                       ">= 10 and <= 1e6",
+                                       "cycles",
+                                       "the load-up cycles between records"};
+inline constexpr Bound fail_drop{"protocol.fail_drop", open_fraction, "> hold_tolerance and < 1",
+                                 "dimensionless",
+                                 "the stress shortfall at which the servo can no longer hold"};
+inline constexpr Bound creep_strain_limit{
+    "protocol.creep_strain_limit", open_fraction, "> 0 and < 1", "dimensionless",
+    "the axial creep strain at which the specimen has failed"};
+inline constexpr Bound lateral_limit{"protocol.lateral_limit", open_fraction, "> 0 and < 1",
+                                     "dimensionless",
+                                     "the lateral expansion at which the specimen has failed"};
+inline constexpr Bound max_time{"protocol.max_time",
+                                {.lower = 0.0, .lower_inclusive = false, .upper = 1e12},
+                                "> 0 and <= 1e12 s",
+                                "time (s)",
+                                "the longest real time of the hold"};
+inline constexpr Bound max_steps{"protocol.max_steps",
+                                 {.lower = 1.0, .upper = 1e9},
+                                 ">= 1 and <= 1e9",
+                                 "steps",
+                                 "the most creep steps"};
+inline constexpr Bound max_cycles{"protocol.max_cycles",
+                                  {.lower = 1.0, .upper = 1e12},
+                                  ">= 1 and <= 1e12",
+                                  "cycles",
+                                  "the most cycles of the whole test"};
+inline constexpr Bound snapshot_time{"protocol.snapshot_times",
+                                     {.lower = 0.0, .upper = 1e12},
+                                     ">= 0 and <= 1e12 s (real times)",
+                                     "time (s)",
+                                     "a real time of the hold at which a snapshot is kept"};
+}  // namespace creep_bounds
 
 /// How the platens load the specimen: compression along z (the uniaxial creep test), tension
 /// along z, or shear along x with z and y held (the paper's two-block tests, Figs. 7-9).

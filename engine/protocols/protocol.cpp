@@ -93,22 +93,15 @@ void check_value(std::vector<Diagnostic>& d, bool ok, const std::string& key, do
 void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displacement_per_cycle,
                    double stop_fraction, double strain_limit, long record_interval,
                    long max_cycles) {
-  if (!(displacement_per_cycle > 0)) {
-    check_value(d, strain_rate > 0 && strain_rate < 1e-2, "protocol.strain_rate", strain_rate,
-                "rate (1/s)", "> 0 and < 0.01", "the loading rate must be positive and small");
-  }
-  check_value(d, displacement_per_cycle >= 0 && std::isfinite(displacement_per_cycle),
-              "protocol.displacement_per_cycle", displacement_per_cycle, "length (m)", ">= 0",
-              "the platen displacement per cycle must not be negative");
-  check_value(d, stop_fraction > 0 && stop_fraction < 1, "protocol.stop_fraction", stop_fraction,
-              "dimensionless", "> 0 and < 1", "the test stops below this fraction of the peak");
-  check_value(d, strain_limit > 0 && strain_limit < 1, "protocol.strain_limit", strain_limit,
-              "dimensionless", "> 0 and < 1", "the strain limit must lie in (0, 1)");
-  check_value(d, record_interval >= 1, "protocol.record_interval",
-              static_cast<double>(record_interval), "cycles", ">= 1",
-              "records are at least one cycle apart");
-  check_value(d, max_cycles >= 1, "protocol.max_cycles", static_cast<double>(max_cycles), "cycles",
-              ">= 1", "the test needs at least one cycle");
+  // A displacement per cycle of 0 is not given: the strain rate drives.
+  if (displacement_per_cycle > 0 || !(displacement_per_cycle >= 0))
+    check(d, bounds::displacement_per_cycle, displacement_per_cycle);
+  else
+    check(d, bounds::strain_rate, strain_rate);
+  check(d, bounds::stop_fraction, stop_fraction);
+  check(d, bounds::strain_limit, strain_limit);
+  check(d, bounds::record_interval, static_cast<double>(record_interval));
+  check(d, bounds::max_cycles, static_cast<double>(max_cycles));
 }
 
 void check_quasi_static_rate(const AdaptiveRate& a, double strain_rate,
@@ -181,21 +174,17 @@ void check_adaptive(std::vector<Diagnostic>& d, const AdaptiveRate& a,
   check_value(d, !(displacement_per_cycle > 0), "protocol.rate_control", 1.0, "",
               "\"fixed\" with displacement_per_cycle",
               "an adaptive rate is a strain rate: remove displacement_per_cycle");
-  check_value(d, a.max_strain_rate > 0 && a.max_strain_rate < 1e-2, "protocol.max_strain_rate",
-              a.max_strain_rate, "rate (1/s)", "> 0 and < 0.01",
-              "the adaptive rate's ceiling must be positive and small");
-  check_value(d, a.min_strain_rate > 0 && a.min_strain_rate <= a.max_strain_rate,
-              "protocol.min_strain_rate", a.min_strain_rate, "rate (1/s)",
+  check(d, bounds::max_strain_rate, a.max_strain_rate);
+  check(d, bounds::min_strain_rate, a.min_strain_rate);
+  check_value(d, !(a.min_strain_rate > a.max_strain_rate), "protocol.min_strain_rate",
+              a.min_strain_rate, "rate (1/s)",
               fmt::format("> 0 and <= max_strain_rate = {:g} 1/s", a.max_strain_rate),
-              "the adaptive rate's floor must be positive and not above its ceiling");
-  check_value(d, a.ratio_target > 0 && a.ratio_target < 1, "protocol.ratio_target", a.ratio_target,
-              "dimensionless", "> 0 and < 1",
-              "the unbalanced-force ratio above which the rate falls");
-  check_value(d, a.crack_target > 0 && a.crack_target < 1, "protocol.crack_target", a.crack_target,
-              "rate (1/s; per cycle quasi-static)", "> 0 and < 1",
-              "the share of sub-contacts allowed to break per cycle");
-  check_value(d, a.sample_interval >= 1 && a.sample_interval <= record_interval,
-              "protocol.ratio_interval", static_cast<double>(a.sample_interval), "cycles",
+              "the adaptive rate's floor must not be above its ceiling");
+  check(d, bounds::ratio_target, a.ratio_target);
+  check(d, bounds::crack_target, a.crack_target);
+  check(d, bounds::ratio_interval, static_cast<double>(a.sample_interval));
+  check_value(d, !(a.sample_interval > record_interval), "protocol.ratio_interval",
+              static_cast<double>(a.sample_interval), "cycles",
               fmt::format(">= 1 and <= record_interval = {}", record_interval),
               "the ratio is sampled at least once per record");
 }

@@ -42,25 +42,13 @@ void validate(const UcsSpec& s) {
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
                 s.record_interval, s.max_cycles);
   check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
-  for (const double f : s.snapshot_fractions) {
-    check_value(d, f > 0 && f <= 1, "protocol.snapshots", f, "dimensionless", "> 0 and <= 1",
-                "snapshots are taken at fractions of the peak");
-  }
-  check_value(d, s.relax_ratio > 0 && s.relax_ratio < 1, "protocol.relax_ratio", s.relax_ratio,
-              "dimensionless", "> 0 and < 1", "the ratio to relax to past the peak");
-  check_value(d, s.lateral_rate > 0 && s.lateral_rate < 1e-2, "protocol.lateral_rate",
-              s.lateral_rate, "rate (1/s; per cycle in quasi-static mode)", "> 0 and < 0.01",
-              "the rate at which the lateral servo lets the specimen expand");
-  check_value(d, s.lateral_response >= 1 && s.lateral_response <= 1e6, "protocol.lateral_response",
-              s.lateral_response, "cycles", ">= 1 and <= 1e6", "the lateral servo's time constant");
-  check_value(d, s.lateral_limit > 0 && s.lateral_limit < 1, "protocol.lateral_limit",
-              s.lateral_limit, "dimensionless", "> 0 and < 1",
-              "the lateral expansion at which a servo-controlled test stops");
-  check_value(d, s.lateral_from >= 0 && std::isfinite(s.lateral_from), "protocol.lateral_from",
-              s.lateral_from, "pressure (Pa)", ">= 0",
-              "the axial stress at which the lateral servo takes over (0: automatic)");
-  check_value(d, s.relax_cycles >= 1, "protocol.relax_cycles", static_cast<double>(s.relax_cycles),
-              "cycles", ">= 1", "the cycles one relaxation may take");
+  for (const double f : s.snapshot_fractions) check(d, bounds::snapshot_fraction, f);
+  check(d, bounds::relax_ratio, s.relax_ratio);
+  check(d, bounds::lateral_rate, s.lateral_rate);
+  check(d, bounds::lateral_response, s.lateral_response);
+  check(d, bounds::lateral_limit, s.lateral_limit);
+  check(d, bounds::lateral_from, s.lateral_from);
+  check(d, bounds::relax_cycles, static_cast<double>(s.relax_cycles));
   if (!d.empty()) throw InputError(std::move(d));
 }
 

@@ -1275,11 +1275,26 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
   // refused with the bound's own words; the engine's check (gbm::check) agrees on both.
   struct Case {
     const gbm::Bound& bound;
-    const char* unit;  // the SI unit the value is written in ("" for a number)
+    const char* unit;    // the SI unit the value is written in ("" for a number)
+    bool creep = false;  // written into creep-small.toml, not the default scene
   };
   namespace mb = gbm::model::bounds;
   namespace sb = gbm::solver::bounds;
-  const std::vector<Case> cases{{mb::grain_young, "Pa"},
+  namespace pb = gbm::protocols::bounds;
+  namespace cb = gbm::protocols::creep_bounds;
+  const std::vector<Case> cases{{pb::stop_fraction, ""},
+                                {pb::strain_limit, ""},
+                                {pb::max_cycles, ""},
+                                {pb::ratio_target, ""},
+                                {pb::crack_target, "1/s"},
+                                {pb::max_strain_rate, "1/s"},
+                                {pb::min_strain_rate, "1/s"},
+                                {pb::relax_ratio, ""},
+                                {pb::lateral_limit, ""},
+                                {pb::lateral_response, ""},
+                                {pb::lateral_from, "Pa"},
+                                {pb::lateral_rate, "1/s"},
+                                {mb::grain_young, "Pa"},
                                 {mb::grain_poisson, ""},
                                 {mb::grain_density, "kg/m3"},
                                 {mb::normal_stiffness, "Pa/m"},
@@ -1290,18 +1305,35 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
                                 {mb::strength_scatter, ""},
                                 {sb::damping, ""},
                                 {sb::safety, ""},
-                                {sb::runaway_fraction, ""}};
-  const std::string base(gbm::io::default_scene_text());
+                                {sb::runaway_fraction, ""},
+                                {cb::precrack_width, "m", true},
+                                {cb::stress_fraction, "", true},
+                                {cb::ucs, "Pa", true},
+                                {cb::load_rate, "1/s", true},
+                                {cb::load_response, "", true},
+                                {cb::hold_tolerance, "", true},
+                                {cb::creep_strain_limit, "", true},
+                                {cb::lateral_limit, "", true},
+                                {cb::max_time, "s", true},
+                                {cb::max_steps, "", true},
+                                {cb::max_cycles, "", true},
+                                {cb::load_cycles, "", true}};
+  const std::string ucs(gbm::io::default_scene_text());
+  std::ifstream in(std::string(GBM_SCENES) + "/creep-small.toml");
+  const std::string creep{std::istreambuf_iterator<char>(in), {}};
   for (const Case& c : cases) {
+    const std::string& base = c.creep ? creep : ucs;
     for (const bool lower : {true, false}) {
       const double end = lower ? c.bound.interval.lower : c.bound.interval.upper;
       const bool inclusive =
           lower ? c.bound.interval.lower_inclusive : c.bound.interval.upper_inclusive;
       if (!std::isfinite(end)) continue;
-      // The quasi-static limits and residual friction <= friction are rules between keys: write
-      // the ends in dynamic mode, without residual friction.
+      // The quasi-static limits, residual friction <= friction and hold_tolerance < fail_drop
+      // are rules between keys: write the ends in dynamic mode, without residual friction, and
+      // with fail_drop at its largest.
       std::string text = gbm::io::set_scene_key(base, "solver.mode", "dynamic", "bound");
       text = gbm::io::set_scene_key(text, "material.contact.residual_friction", "0", "bound");
+      if (c.creep) text = gbm::io::set_scene_key(text, "protocol.fail_drop", "0.99", "bound");
       const std::string value =
           *c.unit ? fmt::format("\"{:.17g} {}\"", end, c.unit) : fmt::format("{:.17g}", end);
       text = gbm::io::set_scene_key(text, c.bound.key, value, "bound");
