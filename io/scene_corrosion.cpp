@@ -18,14 +18,6 @@ namespace {
 constexpr Dimension stress_rate = dimensions::pressure / dimensions::time;              // Pa/s
 constexpr Dimension inverse_stress = dimensions::dimensionless / dimensions::pressure;  // 1/Pa
 
-const QuantityRule open_fraction{
-    dimensions::dimensionless,
-    {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-    "> 0 and < 1"};
-
-const QuantityRule positive_time{
-    dimensions::time, {.lower = 0.0, .lower_inclusive = false, .upper = 1e12}, "> 0 and <= 1e12 s"};
-
 /// Reads an integer key into a long.
 void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
                std::string_view key, const IntegerRule& rule, long& out) {
@@ -154,11 +146,9 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "wake_fraction",
                      "ring",
                      "sweep_cycles"});
-  const QuantityRule b1{
-      stress_rate, {.lower = 0.0, .upper = 1e12}, ">= 0 and <= 1e12 Pa/s (e.g. \"1.8e-3 MPa/s\")"};
-  const QuantityRule b2{inverse_stress,
-                        {.lower = 0.0, .upper = 1e-3},
-                        ">= 0 and <= 1e-3 1/Pa (e.g. \"3.5e-8 1/Pa\")"};
+  namespace kb = solver::corrosion_bounds;
+  const QuantityRule b1 = rule_of(kb::b1_tension, stress_rate);
+  const QuantityRule b2 = rule_of(kb::b2_tension, inverse_stress);
   // b1 and b2 set both modes, as the paper's UCS specimen does; the per-mode keys override them.
   double v = 0;
   if (reader.read_quantity(t, path, "b1", b1, v)) k.law.b1_tension = k.law.b1_shear = v;
@@ -173,16 +163,15 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   }
   reader.read_quantity(t, path, "b1_tension", b1, k.law.b1_tension);
   reader.read_quantity(t, path, "b2_tension", b2, k.law.b2_tension);
-  reader.read_quantity(t, path, "b1_shear", b1, k.law.b1_shear);
-  reader.read_quantity(t, path, "b2_shear", b2, k.law.b2_shear);
+  reader.read_quantity(t, path, "b1_shear", rule_of(kb::b1_shear, stress_rate), k.law.b1_shear);
+  reader.read_quantity(t, path, "b2_shear", rule_of(kb::b2_shear, inverse_stress), k.law.b2_shear);
   reader.read_quantity(t, path, "threshold_fraction",
-                       {dimensions::dimensionless, {.lower = 0.0, .upper = 1.0}, ">= 0 and <= 1"},
+                       rule_of(kb::threshold_fraction, dimensions::dimensionless),
                        k.threshold_fraction);
-  const QuantityRule threshold{dimensions::pressure,
-                               {.lower = 0.0, .upper = 1e10},
-                               ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)"};
-  reader.read_quantity(t, path, "threshold_tension", threshold, k.threshold_tension);
-  reader.read_quantity(t, path, "threshold_shear", threshold, k.threshold_shear);
+  reader.read_quantity(t, path, "threshold_tension",
+                       rule_of(kb::threshold_tension, dimensions::pressure), k.threshold_tension);
+  reader.read_quantity(t, path, "threshold_shear",
+                       rule_of(kb::threshold_shear, dimensions::pressure), k.threshold_shear);
   if (const auto i = reader.read_choice(t, path, "threshold_of", {"sub_contact", "peak"}))
     k.threshold_of = *i == 0 ? solver::ThresholdOf::sub_contact : solver::ThresholdOf::peak;
   // [protocol] is read first: the peak strength is its ucs.
@@ -206,43 +195,32 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   if (const auto i = reader.read_choice(t, path, "integrator", {"adaptive", "event", "coupled"}))
     s.integrator = std::array{solver::CreepIntegrator::adaptive, solver::CreepIntegrator::event,
                               solver::CreepIntegrator::coupled}[*i];
-  read_long(reader, t, path, "step_cycles", {10, 100'000'000, ">= 10 and <= 1e8 cycles"},
-            s.step_cycles);
+  namespace ib = solver::creep_settings_bounds;
+  read_long(reader, t, path, "step_cycles", integer_rule_of(ib::step_cycles), s.step_cycles);
   if (const toml::node* node = t.get("step_cycles"); node && s.step_cycles % 10 != 0)
     reader.report({&node->source(), "corrosion.step_cycles", reader.written(*node), "cycles",
                    "a multiple of 10",
                    "a coupled step is a whole number of the ratio's 10-cycle measuring intervals"});
-  reader.read_quantity(t, path, "first_step", positive_time, s.first_step);
-  reader.read_quantity(t, path, "min_step", positive_time, s.min_step);
-  reader.read_quantity(t, path, "max_step", positive_time, s.max_step);
-  reader.read_quantity(t, path, "shrink", open_fraction, s.shrink);
-  reader.read_quantity(t, path, "grow",
-                       {dimensions::dimensionless,
-                        {.lower = 1.0, .lower_inclusive = false, .upper = 10.0},
-                        "> 1 and <= 10"},
-                       s.grow);
-  reader.read_quantity(t, path, "ratio_threshold", open_fraction, s.ratio_threshold);
-  reader.read_quantity(t, path, "max_loss",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
-                        ">= 0 and < 1 (0: off)"},
-                       s.max_loss);
-  reader.read_quantity(t, path, "window",
-                       {dimensions::dimensionless, {.lower = 0.0, .upper = 10.0}, ">= 0 and <= 10"},
-                       s.window);
-  reader.read_quantity(t, path, "relax_ratio", open_fraction, s.relax_ratio);
-  read_long(reader, t, path, "relax_cycles", {2, 100'000'000, ">= 2 and <= 1e8"}, s.relax_cycles);
+  const Dimension none = dimensions::dimensionless;
+  reader.read_quantity(t, path, "first_step", rule_of(ib::first_step, dimensions::time),
+                       s.first_step);
+  reader.read_quantity(t, path, "min_step", rule_of(ib::min_step, dimensions::time), s.min_step);
+  reader.read_quantity(t, path, "max_step", rule_of(ib::max_step, dimensions::time), s.max_step);
+  reader.read_quantity(t, path, "shrink", rule_of(ib::shrink, none), s.shrink);
+  reader.read_quantity(t, path, "grow", rule_of(ib::grow, none), s.grow);
+  reader.read_quantity(t, path, "ratio_threshold", rule_of(ib::ratio_threshold, none),
+                       s.ratio_threshold);
+  reader.read_quantity(t, path, "max_loss", rule_of(ib::max_loss, none), s.max_loss);
+  reader.read_quantity(t, path, "window", rule_of(ib::window, none), s.window);
+  reader.read_quantity(t, path, "relax_ratio", rule_of(ib::relax_ratio, none), s.relax_ratio);
+  read_long(reader, t, path, "relax_cycles", integer_rule_of(ib::relax_cycles), s.relax_cycles);
   if (const auto i = reader.read_choice(t, path, "relaxation", {"local", "whole"}))
     s.local = *i == 0;
-  reader.read_quantity(t, path, "wake_fraction",
-                       {dimensions::dimensionless,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                        "> 0 and <= 1 (of relax_ratio)"},
-                       s.wake_fraction);
+  reader.read_quantity(t, path, "wake_fraction", rule_of(ib::wake_fraction, none), s.wake_fraction);
   long ring = s.ring;
-  read_long(reader, t, path, "ring", {0, 64, "0 to 64 layers"}, ring);
+  read_long(reader, t, path, "ring", integer_rule_of(ib::ring), ring);
   s.ring = static_cast<int>(ring);
-  read_long(reader, t, path, "sweep_cycles", {0, 1'000'000, "0 to 1e6 cycles"}, s.sweep_cycles);
+  read_long(reader, t, path, "sweep_cycles", integer_rule_of(ib::sweep_cycles), s.sweep_cycles);
   // The adaptive steps' bounds against each other (the integrator checks them again before any
   // cycling, for specs built in code).
   auto order = [&](const char* key, bool ok, const std::string& range, const char* message) {

@@ -32,24 +32,14 @@ bool intact(const model::Model& m, std::uint32_t i) {
 Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(spec) {
   std::vector<Diagnostic> d;
   const kernels::CorrosionLaw& l = spec.law;
-  check_setting(d, l.b1_tension >= 0 && std::isfinite(l.b1_tension), "corrosion.b1_tension",
-                l.b1_tension, "stress rate (Pa/s)", ">= 0",
-                "a degradation rate cannot be negative");
-  check_setting(d, l.b1_shear >= 0 && std::isfinite(l.b1_shear), "corrosion.b1_shear", l.b1_shear,
-                "stress rate (Pa/s)", ">= 0", "a degradation rate cannot be negative");
-  check_setting(d, std::isfinite(l.b2_tension), "corrosion.b2_tension", l.b2_tension,
-                "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
-  check_setting(d, std::isfinite(l.b2_shear), "corrosion.b2_shear", l.b2_shear,
-                "inverse stress (1/Pa)", "finite", "the exponent's factor must be a number");
-  check_setting(d, spec.threshold_fraction >= 0 && spec.threshold_fraction <= 1,
-                "corrosion.threshold_fraction", spec.threshold_fraction, "dimensionless",
-                ">= 0 and <= 1", "the threshold is a fraction of the initial strength");
-  check_setting(d, spec.threshold_tension >= 0 && std::isfinite(spec.threshold_tension),
-                "corrosion.threshold_tension", spec.threshold_tension, "pressure (Pa)", ">= 0",
-                "a threshold stress cannot be negative");
-  check_setting(d, spec.threshold_shear >= 0 && std::isfinite(spec.threshold_shear),
-                "corrosion.threshold_shear", spec.threshold_shear, "pressure (Pa)", ">= 0",
-                "a threshold stress cannot be negative");
+  namespace b = corrosion_bounds;
+  check(d, b::b1_tension, l.b1_tension);
+  check(d, b::b1_shear, l.b1_shear);
+  check(d, b::b2_tension, l.b2_tension);
+  check(d, b::b2_shear, l.b2_shear);
+  check(d, b::threshold_fraction, spec.threshold_fraction);
+  check(d, b::threshold_tension, spec.threshold_tension);
+  check(d, b::threshold_shear, spec.threshold_shear);
   const bool of_peak = spec.threshold_of == ThresholdOf::peak;
   check_setting(d, !of_peak || (spec.peak_strength > 0 && std::isfinite(spec.peak_strength)),
                 "corrosion.threshold_of", spec.peak_strength, "pressure (Pa)",

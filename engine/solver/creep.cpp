@@ -39,41 +39,28 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
       time_(m.contacts.size(), 0.0) {
   std::vector<Diagnostic> d;
   const CreepSettings& s = settings;
-  check_setting(d, s.min_step > 0 && std::isfinite(s.min_step), "corrosion.min_step", s.min_step,
-                "time (s)", "> 0", "the shortest creep step must be positive");
-  check_setting(d, s.max_step >= s.min_step && std::isfinite(s.max_step), "corrosion.max_step",
-                s.max_step, "time (s)", ">= min_step",
-                "the longest creep step must not be below the shortest");
-  check_setting(d, s.first_step >= s.min_step && s.first_step <= s.max_step, "corrosion.first_step",
-                s.first_step, "time (s)", ">= min_step and <= max_step",
+  namespace b = creep_settings_bounds;
+  check(d, b::min_step, s.min_step);
+  check(d, b::max_step, s.max_step);
+  check(d, b::first_step, s.first_step);
+  check_setting(d, !(s.max_step < s.min_step), "corrosion.max_step", s.max_step, "time (s)",
+                ">= min_step", "the longest creep step must not be below the shortest");
+  check_setting(d, !(s.first_step < s.min_step || s.first_step > s.max_step),
+                "corrosion.first_step", s.first_step, "time (s)", ">= min_step and <= max_step",
                 "the first creep step must lie between the bounds");
-  check_setting(d, s.shrink > 0 && s.shrink < 1, "corrosion.shrink", s.shrink, "dimensionless",
-                "> 0 and < 1", "the step must shrink when out of balance");
-  check_setting(d, s.grow > 1 && std::isfinite(s.grow), "corrosion.grow", s.grow, "dimensionless",
-                "> 1", "the step must grow when in balance");
-  check_setting(d, s.ratio_threshold > 0 && s.ratio_threshold < 1, "corrosion.ratio_threshold",
-                s.ratio_threshold, "dimensionless", "> 0 and < 1", "Eq. 9's ratio is a fraction");
-  check_setting(d, s.max_loss >= 0 && s.max_loss < 1, "corrosion.max_loss", s.max_loss,
-                "dimensionless", ">= 0 and < 1",
-                "0 turns the cap off; 1 would allow the whole strength in one step");
-  check_setting(d, s.window >= 0 && s.window <= 10, "corrosion.window", s.window, "dimensionless",
-                ">= 0 and <= 10", "the window is relative to the time of the next failure");
-  check_setting(d, s.relax_ratio > 0 && s.relax_ratio < 1, "corrosion.relax_ratio", s.relax_ratio,
-                "dimensionless", "> 0 and < 1", "the relaxation's ratio target is a fraction");
-  check_setting(d, s.relax_cycles >= 2, "corrosion.relax_cycles",
-                static_cast<double>(s.relax_cycles), "cycles", ">= 2",
-                "a relaxation needs a cycle to meet the new strengths and one to measure");
-  check_setting(d, s.wake_fraction > 0 && s.wake_fraction <= 1, "corrosion.wake_fraction",
-                s.wake_fraction, "dimensionless", "> 0 and <= 1",
-                "a grain wakes at a fraction of the relaxation's ratio target");
-  check_setting(d, s.sweep_cycles >= 0, "corrosion.sweep_cycles",
-                static_cast<double>(s.sweep_cycles), "cycles", ">= 0",
-                "the sweep is a number of whole-model cycles");
-  check_setting(d, s.ring >= 0 && s.ring <= 64, "corrosion.ring", s.ring, "layers", "0 to 64",
-                "the ring is a number of face-neighbour layers");
-  check_setting(d, s.step_cycles >= measure_interval && s.step_cycles % measure_interval == 0,
-                "corrosion.step_cycles", static_cast<double>(s.step_cycles), "cycles",
-                ">= 10 and a multiple of 10",
+  check(d, b::shrink, s.shrink);
+  check(d, b::grow, s.grow);
+  check(d, b::ratio_threshold, s.ratio_threshold);
+  check(d, b::max_loss, s.max_loss);
+  check(d, b::window, s.window);
+  check(d, b::relax_ratio, s.relax_ratio);
+  check(d, b::relax_cycles, static_cast<double>(s.relax_cycles));
+  check(d, b::wake_fraction, s.wake_fraction);
+  check(d, b::sweep_cycles, static_cast<double>(s.sweep_cycles));
+  check(d, b::ring, s.ring);
+  check(d, b::step_cycles, static_cast<double>(s.step_cycles));
+  check_setting(d, s.step_cycles % measure_interval == 0, "corrosion.step_cycles",
+                static_cast<double>(s.step_cycles), "cycles", ">= 10 and a multiple of 10",
                 "a coupled step is a whole number of the ratio's 10-cycle measuring intervals");
   if (!d.empty()) throw InputError(std::move(d));
 }

@@ -1282,6 +1282,7 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
   namespace sb = gbm::solver::bounds;
   namespace pb = gbm::protocols::bounds;
   namespace cb = gbm::protocols::creep_bounds;
+  namespace ib = gbm::solver::creep_settings_bounds;
   const std::vector<Case> cases{{pb::stop_fraction, ""},
                                 {pb::strain_limit, ""},
                                 {pb::max_cycles, ""},
@@ -1317,7 +1318,18 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
                                 {cb::max_time, "s", true},
                                 {cb::max_steps, "", true},
                                 {cb::max_cycles, "", true},
-                                {cb::load_cycles, "", true}};
+                                {cb::load_cycles, "", true},
+                                {ib::shrink, "", true},
+                                {ib::grow, "", true},
+                                {ib::ratio_threshold, "", true},
+                                {ib::max_loss, "", true},
+                                {ib::window, "", true},
+                                {ib::step_cycles, "", true},
+                                {ib::relax_ratio, "", true},
+                                {ib::relax_cycles, "", true},
+                                {ib::wake_fraction, "", true},
+                                {ib::ring, "", true},
+                                {ib::sweep_cycles, "", true}};
   const std::string ucs(gbm::io::default_scene_text());
   std::ifstream in(std::string(GBM_SCENES) + "/creep-small.toml");
   const std::string creep{std::istreambuf_iterator<char>(in), {}};
