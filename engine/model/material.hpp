@@ -53,8 +53,8 @@ namespace bounds {
 inline constexpr double infinity = std::numeric_limits<double>::infinity();
 inline constexpr double degree = std::numbers::pi / 180.0;
 inline constexpr Bound grain_young{"material.grain.young",
-                                   {.lower = 0.0, .lower_inclusive = false, .upper = 1e13},
-                                   "> 0 and <= 1e13 Pa",
+                                   {.lower = 0.0, .lower_inclusive = false, .upper = 1e14},
+                                   "> 0 and <= 1e14 Pa",
                                    "pressure (Pa)",
                                    "the grain Young's modulus"};
 inline constexpr Bound grain_poisson{

@@ -31,12 +31,12 @@ TEST_CASE("check names the key, the value in its display unit, the unit and the 
   std::vector<Diagnostic> d;
   check(d, model::bounds::grain_young, 13e9);
   CHECK(d.empty());
-  check(d, model::bounds::grain_young, 2e13);
+  check(d, model::bounds::grain_young, 2e14);
   REQUIRE(d.size() == 1);
   CHECK(d[0].key == "material.grain.young");
-  CHECK(d[0].value == "2e+13");
+  CHECK(d[0].value == "2e+14");
   CHECK(d[0].unit == "pressure (Pa)");
-  CHECK(d[0].range == "> 0 and <= 1e13 Pa");
+  CHECK(d[0].range == "> 0 and <= 1e14 Pa");
   CHECK_THAT(d[0].message, Catch::Contains("the grain Young's modulus"));
   // An angle is stored in radians and shown in degrees.
   check(d, model::bounds::friction, std::numbers::pi / 2);
