@@ -25,11 +25,11 @@
 ///
 /// Fields are double, bool or integers; an integer or bool is written as a 64-bit integer.
 
-#include <concepts>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "engine/core/state.hpp"
