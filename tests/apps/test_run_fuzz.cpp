@@ -1,10 +1,12 @@
 // A seeded run-time fuzz of valid scenes: the small UCS, Brazilian and creep scenes with one to
-// five keys set to values inside their documented ranges (docs/scenes.md; an endpoint now and
-// then). Every scene that `gbm scene` accepts must run to a clean end: no late refusal (exit 2),
-// no other failure (exit 1), a summary.json with its stop reason after every exit (0, or 4 for a
-// run the solver stopped), no NaN or infinity in summary.json or series.csv, and its caps held.
-// Each run is capped at a few thousand cycles so that the whole fuzz takes under a minute.
-// GBM_FUZZ_SEED=N in the environment draws another set, to explore.
+// five keys set to values inside their ranges: the protocol's and the integrators' keys drawn
+// from the Bounds the scene reader and the engine check them with (engine/core/bound.hpp), the
+// rest from the ranges docs/scenes.md gives, narrowed for time (an end now and then). Every scene
+// that `gbm scene` accepts must run to a clean end: no late refusal (exit 2), no other failure
+// (exit 1), a summary.json with its stop reason after every exit (0, or 4 for a run the solver
+// stopped), no NaN or infinity in summary.json or series.csv, and its caps held. Each run is capped
+// at a few thousand cycles so that the whole fuzz takes under a minute. GBM_FUZZ_SEED=N in the
+// environment draws another set, to explore.
 
 #include <catch2/catch.hpp>
 
@@ -18,6 +20,9 @@
 
 #include <fmt/format.h>
 
+#include "engine/protocols/creep_spec.hpp"
+#include "engine/protocols/ucs_spec.hpp"
+#include "engine/solver/creep_settings.hpp"
 #include "io/scene_edit.hpp"
 #include "tests/apps/cli_helpers.hpp"
 
@@ -46,6 +51,30 @@ double in_range(Rng& rng, double lo, double hi, bool log_scale) {
 Knob number(const char* key, double lo, double hi, const char* unit = "", bool log = false) {
   return {key, [=](Rng& rng) {
             const double v = in_range(rng, lo, hi, log);
+            return *unit ? fmt::format("\"{:.6g} {}\"", v, unit) : fmt::format("{:.6g}", v);
+          }};
+}
+
+/// A key drawn from the Bound the scene reader and the engine check it with
+/// (engine/core/bound.hpp): anywhere in its interval (an open end is only approached), its
+/// inclusive ends one time in sixteen each. `log` draws the magnitude evenly, from `floor` when the
+/// lower end is 0.
+Knob bounded(const Bound& b, const char* unit = "", bool log = false, bool whole = false,
+             double floor = 0.0) {
+  return {b.key, [=, &b](Rng& rng) {
+            const double lo = log && !(b.interval.lower > 0) ? floor : b.interval.lower;
+            const double hi = b.interval.upper;
+            const int end = static_cast<int>(rng() % 16);
+            double v = 0.0;
+            if (end == 0 && b.interval.lower_inclusive) {
+              v = b.interval.lower;
+            } else if (end == 1 && b.interval.upper_inclusive) {
+              v = hi;
+            } else {
+              const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+              v = log ? lo * std::pow(hi / lo, u) : lo + (hi - lo) * u;
+            }
+            if (whole) return fmt::format("{:.0f}", std::floor(v));
             return *unit ? fmt::format("\"{:.6g} {}\"", v, unit) : fmt::format("{:.6g}", v);
           }};
 }
@@ -84,10 +113,10 @@ std::vector<Knob> loading() {
           number("protocol.max_strain_rate", 1e-8, 1e-4, "1/s", true),
           number("protocol.min_strain_rate", 1e-9, 1e-5, "1/s", true),
           number("protocol.strain_rate", 1e-9, 1e-4, "1/s", true),
-          number("protocol.ratio_target", 1e-3, 0.99),
-          number("protocol.crack_target", 1e-7, 0.1, "1/s", true),
+          bounded(protocols::bounds::ratio_target),
+          bounded(protocols::bounds::crack_target, "1/s", true, false, 1e-9),
           integer("protocol.ratio_interval", 1, 100),
-          number("protocol.stop_fraction", 0.05, 0.95),
+          bounded(protocols::bounds::stop_fraction),
           number("protocol.strain_limit", 1e-4, 0.5, "", true),
           integer("protocol.record_interval", 1, 200)};
 }
@@ -115,27 +144,33 @@ std::vector<Knob> brazilian() {
 }
 
 std::vector<Knob> creep() {
-  return {number("protocol.stress_fraction", 0.3, 0.99),
-          number("protocol.load_rate", 1e-7, 1e-4, "1/s", true),
-          number("protocol.load_response", 1.0, 1e4),
-          number("protocol.hold_tolerance", 1e-5, 0.09, "", true),
+  namespace cb = protocols::creep_bounds;
+  namespace ib = solver::creep_settings_bounds;
+  return {bounded(cb::stress_fraction),
+          bounded(cb::load_rate, "1/s", true, false, 1e-8),
+          bounded(cb::load_response),
+          bounded(cb::hold_tolerance, "", true, false, 1e-6),
           number("protocol.hold_deadband", 0.0, 1e-3),
-          number("protocol.fail_drop", 0.01, 0.99),
-          number("protocol.creep_strain_limit", 1e-4, 0.5, "", true),
-          number("protocol.lateral_limit", 1e-4, 0.5, "", true),
+          bounded(cb::fail_drop),
+          bounded(cb::creep_strain_limit, "", true, false, 1e-6),
+          bounded(cb::lateral_limit, "", true, false, 1e-6),
           number("protocol.precrack_width", 0.0, 2.0, "mm"),
+          bounded(ib::shrink),
+          bounded(ib::grow),
+          bounded(ib::ratio_threshold, "", true, false, 1e-8),
+          bounded(ib::wake_fraction),
           integer("protocol.record_interval", 10, 2000),
           choice("corrosion.integrator", {"adaptive", "event", "coupled"}),
           number("corrosion.threshold_fraction", 0.0, 1.0),
           number("corrosion.b1", 1e-9, 1e-1, "MPa/s", true),
           number("corrosion.b2", 1e-9, 1e-6, "1/Pa", true),
           choice("corrosion.relaxation", {"local", "whole"}),
-          integer("corrosion.ring", 0, 4),
-          integer("corrosion.sweep_cycles", 0, 200),
-          number("corrosion.window", 0.0, 10.0),
-          number("corrosion.max_loss", 0.0, 0.9),
-          number("corrosion.relax_ratio", 1e-5, 0.5, "", true),
-          integer("corrosion.relax_cycles", 2, 5000)};
+          bounded(ib::ring, "", false, true),
+          bounded(ib::sweep_cycles, "", true, true, 1.0),
+          bounded(ib::window),
+          bounded(ib::max_loss),
+          bounded(ib::relax_ratio, "", true, false, 1e-8),
+          bounded(ib::relax_cycles, "", true, true)};
 }
 
 struct Case {
@@ -184,7 +219,7 @@ TEST_CASE("Every valid scene of a seeded fuzz runs to a clean end and keeps what
         {"protocol.load_cycles", 20000}}}};
   // GBM_FUZZ_SEED draws another set (to explore; the default set is the test's).
   const char* seed = std::getenv("GBM_FUZZ_SEED");
-  Rng rng(seed != nullptr ? std::strtoull(seed, nullptr, 10) : 20261223);
+  Rng rng(seed != nullptr && *seed != 0 ? std::strtoull(seed, nullptr, 10) : 20261223);
   constexpr int per_scene = 20;
   int valid = 0, refused = 0, stopped = 0;
   for (const Case& c : cases) {
