@@ -107,7 +107,8 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                        rule_of(b::lateral_limit, dimensions::dimensionless), c.lateral_limit);
   reader.read_quantity(t, path, "max_time", rule_of(b::max_time, dimensions::time), c.max_time);
   read_long(reader, t, path, "max_steps", integer_rule_of(b::max_steps), c.max_steps);
-  read_long(reader, t, path, "max_cycles", integer_rule_of(b::max_cycles), c.max_cycles);
+  read_long(reader, t, path, "max_cycles", integer_rule_of(protocols::bounds::max_cycles),
+            c.max_cycles);
   read_gauges(reader, t, path, c.gauges);
   reader.read_quantity_array(t, path, "snapshot_times", rule_of(b::snapshot_time, dimensions::time),
                              "[\"1e4 s\", \"1 d\"]", c.snapshot_times);

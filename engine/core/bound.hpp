@@ -33,6 +33,19 @@ struct Interval {
   }
 };
 
+/// The intervals many keys share.
+namespace intervals {
+inline constexpr double infinity = std::numeric_limits<double>::infinity();
+/// (0, 1): fractions, targets, limits.
+inline constexpr Interval open_fraction{
+    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+/// (0, inf): positive and finite.
+inline constexpr Interval positive{
+    .lower = 0.0, .lower_inclusive = false, .upper = infinity, .upper_inclusive = false};
+/// [0, inf): not negative, finite.
+inline constexpr Interval non_negative{.lower = 0.0, .upper = infinity, .upper_inclusive = false};
+}  // namespace intervals
+
 /// One key's range.
 struct Bound {
   const char* key;      ///< the scene key, "material.grain.young"

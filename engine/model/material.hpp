@@ -50,7 +50,6 @@ struct Material {
 /// The material keys' accepted ranges (engine/core/bound.hpp): the scene reader and the
 /// solver's check of a model use these, and no other.
 namespace bounds {
-inline constexpr double infinity = std::numeric_limits<double>::infinity();
 inline constexpr double degree = std::numbers::pi / 180.0;
 inline constexpr Bound grain_young{"material.grain.young",
                                    {.lower = 0.0, .lower_inclusive = false, .upper = 1e14},
@@ -68,15 +67,13 @@ inline constexpr Bound grain_density{"material.grain.density",
                                      "> 0 and <= 1e5 kg/m3",
                                      "density (kg/m3)",
                                      "the grain density"};
-/// Kn and Ks: positive and finite.
-inline constexpr Interval positive{
-    .lower = 0.0, .lower_inclusive = false, .upper = infinity, .upper_inclusive = false};
+using intervals::positive;
 inline constexpr Bound normal_stiffness{"material.contact.normal_stiffness", positive, "> 0",
                                         "stiffness per area (Pa/m)", "the normal stiffness"};
 inline constexpr Bound shear_stiffness{"material.contact.shear_stiffness", positive, "> 0",
                                        "stiffness per area (Pa/m)", "the shear stiffness"};
 /// T and c: not negative, finite.
-inline constexpr Interval strength{.lower = 0.0, .upper = infinity, .upper_inclusive = false};
+inline constexpr Interval strength = intervals::non_negative;
 inline constexpr Bound tensile_strength{"material.contact.tensile_strength", strength, ">= 0",
                                         "pressure (Pa)", "the tensile strength"};
 inline constexpr Bound cohesion{"material.contact.cohesion", strength, ">= 0", "pressure (Pa)",

@@ -47,8 +47,7 @@ namespace bounds {
 /// A platen strain rate: per unit time, which is per cycle in quasi-static mode.
 inline constexpr Interval loading_rate{
     .lower = 0.0, .lower_inclusive = false, .upper = 1e-2, .upper_inclusive = false};
-inline constexpr Interval open_fraction{
-    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+using intervals::open_fraction;
 inline constexpr Bound strain_rate{"protocol.strain_rate", loading_rate,
                                    "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
                                    "rate (1/s)", "the fixed loading rate"};

@@ -6,6 +6,7 @@
 #include "engine/protocols/runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -183,7 +184,7 @@ class BrazilianTest {
     // The right strip pushes in -x (its reaction is negative), the left in +x.
     const double load =
         0.5 * (solver_.reaction(disc_.left).x() - solver_.reaction(disc_.right).x());
-    std::vector<double> row(c_count, 0.0);
+    std::array<double, c_count> row{};
     row[c_cycle] = static_cast<double>(solver_.cycles());
     row[c_time] = solver_.time();
     row[c_closure] = s_.closure;

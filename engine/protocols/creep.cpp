@@ -6,6 +6,7 @@
 #include "engine/protocols/runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -78,7 +79,7 @@ void validate(const CreepSpec& s) {
   check(d, b::lateral_limit, s.lateral_limit);
   check(d, b::max_time, s.max_time);
   check(d, b::max_steps, static_cast<double>(s.max_steps));
-  check(d, b::max_cycles, static_cast<double>(s.max_cycles));
+  check(d, bounds::max_cycles, static_cast<double>(s.max_cycles));
   for (const double t : s.snapshot_times) check(d, b::snapshot_time, t);
   // The rules between keys.
   check_value(d, !s.traction || s.loading != CreepLoading::compression, "protocol.boundary", 1, "",
@@ -499,7 +500,7 @@ class CreepTest {
     const auto& catalogue = run_.catalogue();
     const double sub_contacts = static_cast<double>(std::max<std::size_t>(m_.contacts.size(), 1));
     const monitor::GaugeReading& last = s_.last;
-    std::vector<double> row(c_count, 0.0);
+    std::array<double, c_count> row{};
     row[c_phase] = phase;
     row[c_step] = static_cast<double>(step);
     row[c_cycle] = static_cast<double>(solver_.cycles());

@@ -8,6 +8,7 @@
 
 #include "engine/core/bound.hpp"
 #include "engine/monitor/gauge_spec.hpp"
+#include "engine/protocols/adaptive_rate.hpp"
 #include "engine/solver/corrosion_spec.hpp"
 #include "engine/solver/creep_settings.hpp"
 
@@ -17,8 +18,7 @@ namespace gbm::protocols {
 /// protocol's check use these, and no other. Rules between keys (stress < ucs, hold_deadband <
 /// hold_tolerance < fail_drop, the loading against the boundary) are checked where both are known.
 namespace creep_bounds {
-inline constexpr Interval open_fraction{
-    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+using intervals::open_fraction;
 inline constexpr Interval stress{.lower = 0.0, .lower_inclusive = false, .upper = 1e10};
 inline constexpr Bound precrack_width{"protocol.precrack_width",
                                       {.lower = 0.0, .upper = 1.0},

@@ -6,6 +6,7 @@
 #include "engine/protocols/runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <span>
@@ -241,7 +242,7 @@ class UcsTest {
     const auto& catalogue = run_.catalogue();
     const double top = solver_.boundary_force(geometry::Boundary::top).z();
     const double bottom = solver_.boundary_force(geometry::Boundary::bottom).z();
-    std::vector<double> row(c_count, 0.0);
+    std::array<double, c_count> row{};
     row[c_cycle] = static_cast<double>(solver_.cycles());
     row[c_time] = solver_.time();
     row[c_closure] = s_.closure;

@@ -21,8 +21,7 @@ inline const char* integrator_name(CreepIntegrator i) {
 /// solver::Creep use these, and no other. min_step <= first_step <= max_step and step_cycles a
 /// multiple of 10 are rules of their own, checked where the values are known.
 namespace creep_settings_bounds {
-inline constexpr Interval open_fraction{
-    .lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false};
+using intervals::open_fraction;
 inline constexpr Interval positive_time{.lower = 0.0, .lower_inclusive = false, .upper = 1e12};
 inline constexpr Bound first_step{"corrosion.first_step", positive_time, "> 0 and <= 1e12 s",
                                   "time (s)", "the first creep step"};

@@ -1317,7 +1317,7 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
                                 {cb::lateral_limit, "", true},
                                 {cb::max_time, "s", true},
                                 {cb::max_steps, "", true},
-                                {cb::max_cycles, "", true},
+                                {pb::max_cycles, "", true},
                                 {cb::load_cycles, "", true},
                                 {ib::shrink, "", true},
                                 {ib::grow, "", true},
