@@ -28,14 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Largest specimen dimension accepted (m).
-constexpr double max_specimen_length = 10.0;
-
-QuantityRule specimen_length_rule() {
-  return {dimensions::length,
-          {.lower = 0.0, .lower_inclusive = false, .upper = max_specimen_length},
-          "> 0 and <= 10 m"};
-}
+namespace gb = geometry::bounds;
 
 /// Why the convex hull of `points` has no volume, or nullopt when it has.
 std::optional<std::string> degeneracy(const std::vector<Eigen::Vector3d>& points) {
@@ -80,7 +73,8 @@ void read_box_size(SceneReader& reader, const toml::node& node, geometry::Domain
   Eigen::Vector3d size = domain.box_size;
   bool ok = true;
   for (std::size_t i = 0; i < 3; ++i) {
-    ok = reader.to_quantity((*array)[i], element_path(path, i), specimen_length_rule(), size[i]) &&
+    ok = reader.to_quantity((*array)[i], element_path(path, i),
+                            rule_of(gb::box_edge, dimensions::length), size[i]) &&
          ok;
   }
   if (ok) domain.box_size = size;
@@ -109,9 +103,7 @@ bool read_polyhedron(SceneReader& reader, const toml::table& t, const std::strin
              : fmt::format("expected at least 4 points, got {}", points->size())});
     return false;
   }
-  const QuantityRule coordinate{dimensions::length,
-                                {.lower = -max_specimen_length, .upper = max_specimen_length},
-                                ">= -10 m and <= 10 m"};
+  const QuantityRule coordinate = rule_of(gb::vertex_coordinate, dimensions::length);
   bool ok = true;
   for (std::size_t i = 0; i < points->size(); ++i) {
     const toml::node& point_node = (*points)[i];
@@ -206,20 +198,12 @@ void read_morphology(SceneReader& reader, const toml::table& t, geometry::GrainS
   constexpr std::string_view path = "grains.morphology";
   reader.check_keys(t, path, {"diameq_sd", "roundness_mean", "roundness_sd", "iterations"});
   geometry::MorphologySpec& m = grains.morphology;
-  reader.read_quantity(t, path, "diameq_sd",
-                       {dimensions::dimensionless, {.lower = 0.0, .upper = 2.0}, ">= 0 and <= 2"},
-                       m.diameq_sd);
-  reader.read_quantity(
-      t, path, "roundness_mean",
-      {dimensions::dimensionless,
-       {.lower = 0.0, .lower_inclusive = false, .upper = 1.0, .upper_inclusive = false},
-       "> 0 and < 1"},
-      m.roundness_mean);
-  reader.read_quantity(t, path, "roundness_sd",
-                       {dimensions::dimensionless, {.lower = 0.0, .upper = 0.5}, ">= 0 and <= 0.5"},
-                       m.roundness_sd);
+  const auto ratio = [](const Bound& b) { return rule_of(b, dimensions::dimensionless); };
+  reader.read_quantity(t, path, "diameq_sd", ratio(gb::diameq_sd), m.diameq_sd);
+  reader.read_quantity(t, path, "roundness_mean", ratio(gb::roundness_mean), m.roundness_mean);
+  reader.read_quantity(t, path, "roundness_sd", ratio(gb::roundness_sd), m.roundness_sd);
   std::int64_t iterations = 0;
-  if (reader.read_integer(t, path, "iterations", {0, 10000, ">= 0 and <= 10000"}, iterations)) {
+  if (reader.read_integer(t, path, "iterations", integer_rule_of(gb::iterations), iterations)) {
     m.iterations = static_cast<int>(iterations);
   }
 }
@@ -235,13 +219,12 @@ void read_specimen(SceneReader& reader, const toml::table& t, Scene& scene) {
                                geometry::DomainKind::polyhedra};
     domain.kind = kinds[*shape];
   }
-  reader.read_quantity(t, path, "diameter", specimen_length_rule(), domain.diameter);
-  reader.read_quantity(t, path, "height", specimen_length_rule(), domain.height);
+  reader.read_quantity(t, path, "diameter", rule_of(gb::diameter, dimensions::length),
+                       domain.diameter);
+  reader.read_quantity(t, path, "height", rule_of(gb::height, dimensions::length), domain.height);
   std::int64_t facets = 0;
   // At most geometry::max_facets (engine/geometry/specimen.hpp says why).
-  if (reader.read_integer(
-          t, path, "facets",
-          {3, geometry::max_facets, fmt::format(">= 3 and <= {}", geometry::max_facets)}, facets)) {
+  if (reader.read_integer(t, path, "facets", integer_rule_of(gb::facets), facets)) {
     domain.facets = static_cast<int>(facets);
   }
   if (const toml::node* size = t.get("size")) read_box_size(reader, *size, domain);
@@ -255,11 +238,10 @@ void read_grains(SceneReader& reader, const toml::table& t, Scene& scene) {
       {"count", "seed", "method", "regularisation", "tess_file", "tess_unit", "morphology"});
   geometry::GrainSpec& grains = scene.specimen.grains;
   std::int64_t value = 0;
-  if (reader.read_integer(t, path, "count", {1, 2'000'000, ">= 1 and <= 2000000"}, value)) {
+  if (reader.read_integer(t, path, "count", integer_rule_of(gb::count), value)) {
     grains.count = static_cast<int>(value);
   }
-  if (reader.read_integer(t, path, "seed", {0, std::numeric_limits<std::int64_t>::max(), ">= 0"},
-                          value)) {
+  if (reader.read_integer(t, path, "seed", integer_rule_of(gb::seed), value)) {
     grains.seed = static_cast<std::uint64_t>(value);
   }
   if (const auto method = reader.read_choice(t, path, "method", {"laguerre", "poisson"})) {
@@ -267,7 +249,7 @@ void read_grains(SceneReader& reader, const toml::table& t, Scene& scene) {
     grains.method = methods[*method];
   }
   reader.read_quantity(t, path, "regularisation",
-                       {dimensions::dimensionless, {.lower = 0.0, .upper = 0.5}, ">= 0 and <= 0.5"},
+                       rule_of(gb::regularisation, dimensions::dimensionless),
                        grains.regularisation);
   read_tess_file(reader, t, grains);
   reader.read_length_scale(t, path, "tess_unit", grains.tess_length_scale);
@@ -284,11 +266,8 @@ void read_zoning(SceneReader& reader, const toml::table& t, Scene& scene, ReadFa
     constexpr std::array modes{geometry::ZoningMode::fan, geometry::ZoningMode::refined};
     zoning.mode = modes[*mode];
   }
-  facts.max_edge_ok = reader.read_quantity(t, path, "max_edge",
-                                           {dimensions::length,
-                                            {.lower = 0.0, .lower_inclusive = false},
-                                            "> 0 and <= the mean equivalent grain diameter"},
-                                           zoning.max_edge);
+  facts.max_edge_ok = reader.read_quantity(
+      t, path, "max_edge", rule_of(gb::max_edge, dimensions::length), zoning.max_edge);
 }
 
 }  // namespace gbm::io::detail

@@ -12,6 +12,7 @@ add_executable(gbm_tests
   engine/geometry/test_regularise.cpp
   engine/geometry/test_zoning.cpp
   engine/geometry/test_estimate.cpp
+  engine/geometry/test_specimen.cpp
   engine/model/test_model.cpp
   engine/solver/test_solver.cpp
   engine/solver/test_local_relaxation.cpp

@@ -2,6 +2,7 @@
 # the Tessellation of imported cells (the .tess file format itself is io/neper_tess). The only
 # target that includes CGAL.
 add_library(gbm_geometry
+  specimen.cpp
   tessellation.cpp
   estimate.cpp
   laguerre.cpp

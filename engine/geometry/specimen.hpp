@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/bound.hpp"
 #include "engine/geometry/imported_cells.hpp"
 
 namespace gbm::geometry {
@@ -93,5 +94,51 @@ struct SpecimenSpec {
   GrainSpec grains;
   ZoningSpec zoning;
 };
+
+/// The ranges of the specimen's, the grains' and the zoning's keys (engine/core/bound.hpp): io reads
+/// the scene with them and `validate` below checks a spec built in code with them.
+namespace bounds {
+/// The largest specimen dimension (m).
+inline constexpr double max_length = 10.0;
+inline constexpr Interval length{.lower = 0.0, .lower_inclusive = false, .upper = max_length};
+inline constexpr Bound diameter{"specimen.diameter", length, "> 0 and <= 10 m", "length (m)",
+                                "the cylinder's diameter"};
+inline constexpr Bound height{"specimen.height", length, "> 0 and <= 10 m", "length (m)",
+                              "the cylinder's height"};
+inline constexpr Bound box_edge{"specimen.size", length, "> 0 and <= 10 m", "length (m)",
+                                "an edge of the box"};
+inline constexpr Bound vertex_coordinate{"specimen.polyhedron.vertices",
+                                         {.lower = -max_length, .upper = max_length},
+                                         ">= -10 m and <= 10 m", "length (m)",
+                                         "a polyhedron vertex's coordinate"};
+inline constexpr Bound facets{"specimen.facets", {.lower = 3.0, .upper = double{max_facets}},
+                              ">= 3 and <= 256", "", "the cylinder's facet count"};
+inline constexpr Bound count{"grains.count", {.lower = 1.0, .upper = 2e6}, ">= 1 and <= 2000000",
+                             "", "the grain count"};
+inline constexpr Bound seed{"grains.seed", intervals::non_negative, ">= 0", "", "the random seed"};
+inline constexpr Bound regularisation{"grains.regularisation", {.lower = 0.0, .upper = 0.5},
+                                      ">= 0 and <= 0.5", "dimensionless",
+                                      "the shortest edge kept, as a fraction of the mean grain "
+                                      "diameter"};
+inline constexpr Bound diameq_sd{"grains.morphology.diameq_sd", {.lower = 0.0, .upper = 2.0},
+                                 ">= 0 and <= 2", "dimensionless",
+                                 "the relative spread of the equivalent diameters"};
+inline constexpr Bound roundness_mean{"grains.morphology.roundness_mean", intervals::open_fraction,
+                                      "> 0 and < 1", "dimensionless",
+                                      "the mean of 1 - sphericity"};
+inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd", {.lower = 0.0, .upper = 0.5},
+                                    ">= 0 and <= 0.5", "dimensionless",
+                                    "the spread of 1 - sphericity"};
+inline constexpr Bound iterations{"grains.morphology.iterations", {.lower = 0.0, .upper = 1e4},
+                                  ">= 0 and <= 10000", "", "the seed optimisation's iterations"};
+inline constexpr Bound max_edge{"zoning.max_edge", intervals::positive,
+                                "> 0 and <= the mean equivalent grain diameter", "length (m)",
+                                "the refined zoning's longest zone edge"};
+}  // namespace bounds
+
+/// Throws InputError naming each key of `spec` outside its bound (the scene reader has checked a
+/// scene's keys with the same bounds, with their file and line). The refined zoning's max_edge is
+/// checked against the grains once they are built (zone_specimen).
+void validate(const SpecimenSpec& spec);
 
 }  // namespace gbm::geometry

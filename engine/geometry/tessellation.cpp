@@ -568,6 +568,7 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   auto stage = [&](const std::string& what) {
     if (r.progress) r.progress(what);
   };
+  validate(spec);
   Tessellation t;
   std::vector<Plane> planes;
   const bool imported = spec.grains.imported_cells != nullptr;
@@ -580,10 +581,6 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   } else if (spec.domain.kind == DomainKind::polyhedra) {
     t = explicit_polyhedra(spec.domain);
   } else {
-    if (spec.grains.count < 1) {
-      throw InputError(Diagnostic{"", 0, 0, "grains.count", std::to_string(spec.grains.count), "",
-                                  ">= 1", "a specimen needs at least one grain"});
-    }
     const ConvexDomain domain = make_convex_domain(spec.domain);
     SeedSet seeds = generate_seeds(spec.grains, domain, &r);
     order_along_curve(seeds, domain);

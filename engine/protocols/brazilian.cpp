@@ -38,9 +38,7 @@ enum Column : std::size_t {
 
 void validate(const BrazilianSpec& s) {
   std::vector<Diagnostic> d;
-  check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
-                s.record_interval, s.max_cycles);
-  check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
+  check_loading(d, s);
   check(d, bounds::contact_half_angle, s.contact_half_angle);
   if (!d.empty()) throw InputError(std::move(d));
 }

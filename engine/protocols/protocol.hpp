@@ -139,6 +139,14 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
                    double stop_fraction, double strain_limit, long record_interval,
                    long max_cycles);
 
+/// The same checks, and the adaptive rate's, for a loading protocol's spec (UcsSpec, BrazilianSpec).
+template <class LoadingSpec>
+void check_loading(std::vector<Diagnostic>& d, const LoadingSpec& s) {
+  check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
+                s.record_interval, s.max_cycles);
+  check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
+}
+
 /// In quasi-static mode (dt = 1, rates per cycle): the fixed strain rate and an adaptive rate's
 /// ceiling must not exceed max_quasi_static_rate. Throws InputError listing what does.
 void check_quasi_static_rate(const AdaptiveRate& a, double strain_rate,

@@ -40,9 +40,7 @@ enum Column : std::size_t {
 
 void validate(const UcsSpec& s) {
   std::vector<Diagnostic> d;
-  check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,
-                s.record_interval, s.max_cycles);
-  check_adaptive(d, s.adaptive, s.displacement_per_cycle, s.record_interval);
+  check_loading(d, s);
   for (const double f : s.snapshot_fractions) check(d, bounds::snapshot_fraction, f);
   check(d, bounds::relax_ratio, s.relax_ratio);
   check(d, bounds::lateral_rate, s.lateral_rate);

@@ -1,5 +1,5 @@
 // A seeded run-time fuzz of valid scenes: the small UCS, Brazilian and creep scenes with one to
-// five keys set to values inside their ranges: the protocol's and the integrators' keys drawn
+// five keys set to values inside their ranges: the specimen's, material's, solver's, protocol's and integrators' keys drawn
 // from the Bounds the scene reader and the engine check them with (engine/core/bound.hpp), the
 // rest from the ranges docs/scenes.md gives, narrowed for time (an end now and then). Every scene
 // that `gbm scene` accepts must run to a clean end: no late refusal (exit 2), no other failure
@@ -20,9 +20,13 @@
 
 #include <fmt/format.h>
 
+#include "engine/geometry/specimen.hpp"
+#include "engine/model/material.hpp"
+#include "engine/protocols/brazilian_spec.hpp"
 #include "engine/protocols/creep_spec.hpp"
 #include "engine/protocols/ucs_spec.hpp"
 #include "engine/solver/creep_settings.hpp"
+#include "engine/solver/settings.hpp"
 #include "io/scene_edit.hpp"
 #include "tests/apps/cli_helpers.hpp"
 
@@ -58,17 +62,17 @@ Knob number(const char* key, double lo, double hi, const char* unit = "", bool l
 /// A key drawn from the Bound the scene reader and the engine check it with
 /// (engine/core/bound.hpp): anywhere in its interval (an open end is only approached), its
 /// inclusive ends one time in sixteen each. `log` draws the magnitude evenly, from `floor` when the
-/// lower end is 0.
+/// lower end is 0. An unbounded upper end is drawn up to `ceiling` (and never reached).
 Knob bounded(const Bound& b, const char* unit = "", bool log = false, bool whole = false,
-             double floor = 0.0) {
+             double floor = 0.0, double ceiling = intervals::infinity) {
   return {b.key, [=, &b](Rng& rng) {
             const double lo = log && !(b.interval.lower > 0) ? floor : b.interval.lower;
-            const double hi = b.interval.upper;
+            const double hi = std::isfinite(b.interval.upper) ? b.interval.upper : ceiling;
             const int end = static_cast<int>(rng() % 16);
             double v = 0.0;
             if (end == 0 && b.interval.lower_inclusive) {
               v = b.interval.lower;
-            } else if (end == 1 && b.interval.upper_inclusive) {
+            } else if (end == 1 && b.interval.upper_inclusive && std::isfinite(b.interval.upper)) {
               v = hi;
             } else {
               const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
@@ -90,46 +94,51 @@ Knob choice(const char* key, std::vector<std::string> values) {
   return {key, [=](Rng& rng) { return "\"" + values[rng() % values.size()] + "\""; }};
 }
 
-/// Keys every protocol reads, in the ranges docs/scenes.md gives (a smaller grain count and
-/// facet count, for time).
+/// Keys every protocol reads: the specimen's, the material's and the solver's from their Bounds
+/// (fewer grains and facets than their bounds allow, for time).
 std::vector<Knob> common() {
-  return {integer("specimen.facets", 3, 64),
+  namespace gb = geometry::bounds;
+  namespace mb = model::bounds;
+  namespace sb = solver::bounds;
+  return {integer("specimen.facets", static_cast<long>(gb::facets.interval.lower), 64),
           integer("grains.count", 20, 200),
           integer("grains.seed", 0, 1000),
-          number("grains.regularisation", 0.0, 0.5),
-          number("grains.morphology.diameq_sd", 0.0, 2.0),
-          number("material.grain.young", 1e9, 1e12, "Pa", true),
-          number("material.grain.poisson", -0.9, 0.49),
-          number("material.contact.tensile_strength", 1e5, 1e8, "Pa", true),
-          number("material.contact.friction", 0.0, 80.0, "deg"),
-          number("material.contact.strength_scatter", 0.0, 1.0),
-          number("solver.damping", 0.01, 0.99),
-          number("solver.safety", 0.05, 0.5),
-          number("solver.runaway_fraction", 1e-3, 10.0, "", true)};
+          bounded(gb::regularisation),
+          bounded(gb::diameq_sd),
+          bounded(mb::grain_young, "Pa", true, false, 1e8),
+          bounded(mb::grain_poisson),
+          bounded(mb::tensile_strength, "Pa", true, false, 1e4, 1e9),
+          bounded(mb::friction, "rad"),
+          bounded(mb::strength_scatter),
+          bounded(sb::damping),
+          bounded(sb::safety),
+          bounded(sb::runaway_fraction, "", true, false, 1e-3)};
 }
 
 std::vector<Knob> loading() {
+  namespace pb = protocols::bounds;
   return {choice("protocol.rate_control", {"fixed", "adaptive"}),
-          number("protocol.max_strain_rate", 1e-8, 1e-4, "1/s", true),
-          number("protocol.min_strain_rate", 1e-9, 1e-5, "1/s", true),
-          number("protocol.strain_rate", 1e-9, 1e-4, "1/s", true),
+          bounded(pb::max_strain_rate, "1/s", true, false, 1e-9),
+          bounded(pb::min_strain_rate, "1/s", true, false, 1e-10),
+          bounded(pb::strain_rate, "1/s", true, false, 1e-9),
           bounded(protocols::bounds::ratio_target),
           bounded(protocols::bounds::crack_target, "1/s", true, false, 1e-9),
           integer("protocol.ratio_interval", 1, 100),
           bounded(protocols::bounds::stop_fraction),
-          number("protocol.strain_limit", 1e-4, 0.5, "", true),
+          bounded(pb::strain_limit, "", true, false, 1e-4),
           integer("protocol.record_interval", 1, 200)};
 }
 
 std::vector<Knob> ucs() {
+  namespace pb = protocols::bounds;
   auto k = loading();
   for (Knob n :
        {choice("protocol.post_peak", {"continue", "relax", "lateral"}),
-        number("protocol.lateral_rate", 1e-9, 1e-5, "", true),
-        number("protocol.lateral_limit", 1e-4, 0.5, "", true),
-        number("protocol.lateral_from", 0.0, 1e8, "Pa"),
-        number("protocol.lateral_response", 1.0, 1e4),
-        number("protocol.relax_ratio", 1e-4, 0.5, "", true),
+        bounded(pb::lateral_rate, "1/s", true, false, 1e-9),
+        bounded(pb::lateral_limit, "", true, false, 1e-4),
+        bounded(pb::lateral_from, "Pa"),
+        bounded(pb::lateral_response, "", true),
+        bounded(pb::relax_ratio, "", true, false, 1e-4),
         integer("protocol.relax_cycles", 1, 5000),
         number("protocol.gauge_end_offset", 0.5, 5.0, "mm"),
         integer("protocol.gauge_axial_pairs", 1, 8), integer("protocol.gauge_lateral_pairs", 1, 8)})
@@ -139,7 +148,7 @@ std::vector<Knob> ucs() {
 
 std::vector<Knob> brazilian() {
   auto k = loading();
-  k.push_back(number("protocol.contact_half_angle", 1.0, 30.0, "deg"));
+  k.push_back(bounded(protocols::bounds::contact_half_angle, "rad"));
   return k;
 }
 
@@ -154,7 +163,7 @@ std::vector<Knob> creep() {
           bounded(cb::fail_drop),
           bounded(cb::creep_strain_limit, "", true, false, 1e-6),
           bounded(cb::lateral_limit, "", true, false, 1e-6),
-          number("protocol.precrack_width", 0.0, 2.0, "mm"),
+          bounded(cb::precrack_width, "m"),
           bounded(ib::shrink),
           bounded(ib::grow),
           bounded(ib::ratio_threshold, "", true, false, 1e-8),

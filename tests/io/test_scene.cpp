@@ -16,6 +16,7 @@
 
 #include "engine/core/bound.hpp"
 #include "engine/core/diagnostics.hpp"
+#include "engine/geometry/specimen.hpp"
 #include "engine/protocols/creep.hpp"
 #include "io/scene.hpp"
 #include "io/scene_edit.hpp"
@@ -1283,7 +1284,17 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
   namespace pb = gbm::protocols::bounds;
   namespace cb = gbm::protocols::creep_bounds;
   namespace ib = gbm::solver::creep_settings_bounds;
-  const std::vector<Case> cases{{pb::stop_fraction, ""},
+  namespace gb = gbm::geometry::bounds;
+  const std::vector<Case> cases{{gb::diameter, "m"},
+                                {gb::height, "m"},
+                                {gb::facets, ""},
+                                {gb::count, ""},
+                                {gb::regularisation, ""},
+                                {gb::diameq_sd, ""},
+                                {gb::roundness_mean, ""},
+                                {gb::roundness_sd, ""},
+                                {gb::iterations, ""},
+                                {pb::stop_fraction, ""},
                                 {pb::strain_limit, ""},
                                 {pb::max_cycles, ""},
                                 {pb::ratio_target, ""},
