@@ -30,8 +30,8 @@ void validate(const SpecimenSpec& spec) {
       break;
   }
   const GrainSpec& g = spec.grains;
-  const bool generated = domain.kind != DomainKind::polyhedra && g.tess_file.empty() &&
-                         g.imported_cells == nullptr;
+  const bool generated =
+      domain.kind != DomainKind::polyhedra && g.tess_file.empty() && g.imported_cells == nullptr;
   if (generated) {
     check(d, bounds::count, g.count);
     check(d, bounds::diameq_sd, g.morphology.diameq_sd);

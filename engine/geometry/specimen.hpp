@@ -95,8 +95,8 @@ struct SpecimenSpec {
   ZoningSpec zoning;
 };
 
-/// The ranges of the specimen's, the grains' and the zoning's keys (engine/core/bound.hpp): io reads
-/// the scene with them and `validate` below checks a spec built in code with them.
+/// The ranges of the specimen's, the grains' and the zoning's keys (engine/core/bound.hpp): io
+/// reads the scene with them and `validate` below checks a spec built in code with them.
 namespace bounds {
 /// The largest specimen dimension (m).
 inline constexpr double max_length = 10.0;
@@ -109,28 +109,40 @@ inline constexpr Bound box_edge{"specimen.size", length, "> 0 and <= 10 m", "len
                                 "an edge of the box"};
 inline constexpr Bound vertex_coordinate{"specimen.polyhedron.vertices",
                                          {.lower = -max_length, .upper = max_length},
-                                         ">= -10 m and <= 10 m", "length (m)",
+                                         ">= -10 m and <= 10 m",
+                                         "length (m)",
                                          "a polyhedron vertex's coordinate"};
-inline constexpr Bound facets{"specimen.facets", {.lower = 3.0, .upper = double{max_facets}},
-                              ">= 3 and <= 256", "", "the cylinder's facet count"};
-inline constexpr Bound count{"grains.count", {.lower = 1.0, .upper = 2e6}, ">= 1 and <= 2000000",
-                             "", "the grain count"};
+inline constexpr Bound facets{"specimen.facets",
+                              {.lower = 3.0, .upper = double{max_facets}},
+                              ">= 3 and <= 256",
+                              "",
+                              "the cylinder's facet count"};
+inline constexpr Bound count{
+    "grains.count", {.lower = 1.0, .upper = 2e6}, ">= 1 and <= 2000000", "", "the grain count"};
 inline constexpr Bound seed{"grains.seed", intervals::non_negative, ">= 0", "", "the random seed"};
-inline constexpr Bound regularisation{"grains.regularisation", {.lower = 0.0, .upper = 0.5},
-                                      ">= 0 and <= 0.5", "dimensionless",
+inline constexpr Bound regularisation{"grains.regularisation",
+                                      {.lower = 0.0, .upper = 0.5},
+                                      ">= 0 and <= 0.5",
+                                      "dimensionless",
                                       "the shortest edge kept, as a fraction of the mean grain "
                                       "diameter"};
-inline constexpr Bound diameq_sd{"grains.morphology.diameq_sd", {.lower = 0.0, .upper = 2.0},
-                                 ">= 0 and <= 2", "dimensionless",
+inline constexpr Bound diameq_sd{"grains.morphology.diameq_sd",
+                                 {.lower = 0.0, .upper = 2.0},
+                                 ">= 0 and <= 2",
+                                 "dimensionless",
                                  "the relative spread of the equivalent diameters"};
 inline constexpr Bound roundness_mean{"grains.morphology.roundness_mean", intervals::open_fraction,
-                                      "> 0 and < 1", "dimensionless",
-                                      "the mean of 1 - sphericity"};
-inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd", {.lower = 0.0, .upper = 0.5},
-                                    ">= 0 and <= 0.5", "dimensionless",
+                                      "> 0 and < 1", "dimensionless", "the mean of 1 - sphericity"};
+inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd",
+                                    {.lower = 0.0, .upper = 0.5},
+                                    ">= 0 and <= 0.5",
+                                    "dimensionless",
                                     "the spread of 1 - sphericity"};
-inline constexpr Bound iterations{"grains.morphology.iterations", {.lower = 0.0, .upper = 1e4},
-                                  ">= 0 and <= 10000", "", "the seed optimisation's iterations"};
+inline constexpr Bound iterations{"grains.morphology.iterations",
+                                  {.lower = 0.0, .upper = 1e4},
+                                  ">= 0 and <= 10000",
+                                  "",
+                                  "the seed optimisation's iterations"};
 inline constexpr Bound max_edge{"zoning.max_edge", intervals::positive,
                                 "> 0 and <= the mean equivalent grain diameter", "length (m)",
                                 "the refined zoning's longest zone edge"};

@@ -139,7 +139,8 @@ void check_loading(std::vector<Diagnostic>& d, double strain_rate, double displa
                    double stop_fraction, double strain_limit, long record_interval,
                    long max_cycles);
 
-/// The same checks, and the adaptive rate's, for a loading protocol's spec (UcsSpec, BrazilianSpec).
+/// The same checks, and the adaptive rate's, for a loading protocol's spec (UcsSpec,
+/// BrazilianSpec).
 template <class LoadingSpec>
 void check_loading(std::vector<Diagnostic>& d, const LoadingSpec& s) {
   check_loading(d, s.strain_rate, s.displacement_per_cycle, s.stop_fraction, s.strain_limit,

@@ -1,12 +1,12 @@
 // A seeded run-time fuzz of valid scenes: the small UCS, Brazilian and creep scenes with one to
-// five keys set to values inside their ranges: the specimen's, material's, solver's, protocol's and integrators' keys drawn
-// from the Bounds the scene reader and the engine check them with (engine/core/bound.hpp), the
-// rest from the ranges docs/scenes.md gives, narrowed for time (an end now and then). Every scene
-// that `gbm scene` accepts must run to a clean end: no late refusal (exit 2), no other failure
-// (exit 1), a summary.json with its stop reason after every exit (0, or 4 for a run the solver
-// stopped), no NaN or infinity in summary.json or series.csv, and its caps held. Each run is capped
-// at a few thousand cycles so that the whole fuzz takes under a minute. GBM_FUZZ_SEED=N in the
-// environment draws another set, to explore.
+// five keys set to values inside their ranges: the specimen's, material's, solver's, protocol's and
+// integrators' keys drawn from the Bounds the scene reader and the engine check them with
+// (engine/core/bound.hpp), the rest from the ranges docs/scenes.md gives, narrowed for time (an end
+// now and then). Every scene that `gbm scene` accepts must run to a clean end: no late refusal
+// (exit 2), no other failure (exit 1), a summary.json with its stop reason after every exit (0, or
+// 4 for a run the solver stopped), no NaN or infinity in summary.json or series.csv, and its caps
+// held. Each run is capped at a few thousand cycles so that the whole fuzz takes under a minute.
+// GBM_FUZZ_SEED=N in the environment draws another set, to explore.
 
 #include <catch2/catch.hpp>
 
@@ -135,10 +135,8 @@ std::vector<Knob> ucs() {
   for (Knob n :
        {choice("protocol.post_peak", {"continue", "relax", "lateral"}),
         bounded(pb::lateral_rate, "1/s", true, false, 1e-9),
-        bounded(pb::lateral_limit, "", true, false, 1e-4),
-        bounded(pb::lateral_from, "Pa"),
-        bounded(pb::lateral_response, "", true),
-        bounded(pb::relax_ratio, "", true, false, 1e-4),
+        bounded(pb::lateral_limit, "", true, false, 1e-4), bounded(pb::lateral_from, "Pa"),
+        bounded(pb::lateral_response, "", true), bounded(pb::relax_ratio, "", true, false, 1e-4),
         integer("protocol.relax_cycles", 1, 5000),
         number("protocol.gauge_end_offset", 0.5, 5.0, "mm"),
         integer("protocol.gauge_axial_pairs", 1, 8), integer("protocol.gauge_lateral_pairs", 1, 8)})

@@ -30,8 +30,7 @@ std::vector<std::string> refused_keys(const SpecimenSpec& spec) {
 
 }  // namespace
 
-TEST_CASE("The specimen check holds a spec built in code to its keys' bounds",
-          "[geometry][fast]") {
+TEST_CASE("The specimen check holds a spec built in code to its keys' bounds", "[geometry][fast]") {
   SpecimenSpec spec;
   CHECK(refused_keys(spec).empty());  // the defaults are in range
 
