@@ -191,9 +191,7 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
 void read_gauges(SceneReader& reader, const toml::table& t, std::string_view path,
                  monitor::GaugeSpec& gauges) {
   reader.read_quantity(t, path, "gauge_end_offset",
-                       {dimensions::length,
-                        {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                        "> 0 and <= 1 m"},
+                       {dimensions::length, Interval::open_closed(0.0, 1.0), "> 0 and <= 1 m"},
                        gauges.end_offset);
   std::int64_t pairs = 0;
   if (reader.read_integer(t, path, "gauge_axial_pairs", {1, 64, ">= 1 and <= 64"}, pairs))

@@ -43,8 +43,7 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "an array of 3 accelerations",
                      "expected [gx, gy, gz], for example [0, 0, \"-9.81 m/s2\"]"});
     } else {
-      const QuantityRule rule{dimensions::acceleration,
-                              {.lower = -1e6, .upper = 1e6},
+      const QuantityRule rule{dimensions::acceleration, Interval::closed(-1e6, 1e6),
                               ">= -1e6 and <= 1e6 m/s2 per component"};
       for (std::size_t i = 0; i < 3; ++i) {
         double value = 0.0;

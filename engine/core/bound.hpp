@@ -26,6 +26,12 @@ struct Interval {
   double upper = std::numeric_limits<double>::infinity();
   bool upper_inclusive = true;
 
+  /// [a, b], (a, b), (a, b] and [a, b).
+  static constexpr Interval closed(double a, double b) { return {a, true, b, true}; }
+  static constexpr Interval open(double a, double b) { return {a, false, b, false}; }
+  static constexpr Interval open_closed(double a, double b) { return {a, false, b, true}; }
+  static constexpr Interval closed_open(double a, double b) { return {a, true, b, false}; }
+
   constexpr bool contains(double v) const {
     const bool above = lower_inclusive ? v >= lower : v > lower;
     const bool below = upper_inclusive ? v <= upper : v < upper;

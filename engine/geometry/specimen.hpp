@@ -100,49 +100,35 @@ struct SpecimenSpec {
 namespace bounds {
 /// The largest specimen dimension (m).
 inline constexpr double max_length = 10.0;
-inline constexpr Interval length{.lower = 0.0, .lower_inclusive = false, .upper = max_length};
+inline constexpr Interval length = Interval::open_closed(0.0, max_length);
 inline constexpr Bound diameter{"specimen.diameter", length, "> 0 and <= 10 m", "length (m)",
                                 "the cylinder's diameter"};
 inline constexpr Bound height{"specimen.height", length, "> 0 and <= 10 m", "length (m)",
                               "the cylinder's height"};
 inline constexpr Bound box_edge{"specimen.size", length, "> 0 and <= 10 m", "length (m)",
                                 "an edge of the box"};
-inline constexpr Bound vertex_coordinate{"specimen.polyhedron.vertices",
-                                         {.lower = -max_length, .upper = max_length},
-                                         ">= -10 m and <= 10 m",
-                                         "length (m)",
-                                         "a polyhedron vertex's coordinate"};
-inline constexpr Bound facets{"specimen.facets",
-                              {.lower = 3.0, .upper = double{max_facets}},
-                              ">= 3 and <= 256",
-                              "",
-                              "the cylinder's facet count"};
-inline constexpr Bound count{
-    "grains.count", {.lower = 1.0, .upper = 2e6}, ">= 1 and <= 2000000", "", "the grain count"};
+inline constexpr Bound vertex_coordinate{
+    "specimen.polyhedron.vertices", Interval::closed(-max_length, max_length),
+    ">= -10 m and <= 10 m", "length (m)", "a polyhedron vertex's coordinate"};
+inline constexpr Bound facets{"specimen.facets", Interval::closed(3.0, double{max_facets}),
+                              ">= 3 and <= 256", "", "the cylinder's facet count"};
+inline constexpr Bound count{"grains.count", Interval::closed(1.0, 2e6), ">= 1 and <= 2000000", "",
+                             "the grain count"};
 inline constexpr Bound seed{"grains.seed", intervals::non_negative, ">= 0", "", "the random seed"};
-inline constexpr Bound regularisation{"grains.regularisation",
-                                      {.lower = 0.0, .upper = 0.5},
-                                      ">= 0 and <= 0.5",
-                                      "dimensionless",
+inline constexpr Bound regularisation{"grains.regularisation", Interval::closed(0.0, 0.5),
+                                      ">= 0 and <= 0.5", "dimensionless",
                                       "the shortest edge kept, as a fraction of the mean grain "
                                       "diameter"};
-inline constexpr Bound diameq_sd{"grains.morphology.diameq_sd",
-                                 {.lower = 0.0, .upper = 2.0},
-                                 ">= 0 and <= 2",
-                                 "dimensionless",
+inline constexpr Bound diameq_sd{"grains.morphology.diameq_sd", Interval::closed(0.0, 2.0),
+                                 ">= 0 and <= 2", "dimensionless",
                                  "the relative spread of the equivalent diameters"};
 inline constexpr Bound roundness_mean{"grains.morphology.roundness_mean", intervals::open_fraction,
                                       "> 0 and < 1", "dimensionless", "the mean of 1 - sphericity"};
-inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd",
-                                    {.lower = 0.0, .upper = 0.5},
-                                    ">= 0 and <= 0.5",
-                                    "dimensionless",
+inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd", Interval::closed(0.0, 0.5),
+                                    ">= 0 and <= 0.5", "dimensionless",
                                     "the spread of 1 - sphericity"};
-inline constexpr Bound iterations{"grains.morphology.iterations",
-                                  {.lower = 0.0, .upper = 1e4},
-                                  ">= 0 and <= 10000",
-                                  "",
-                                  "the seed optimisation's iterations"};
+inline constexpr Bound iterations{"grains.morphology.iterations", Interval::closed(0.0, 1e4),
+                                  ">= 0 and <= 10000", "", "the seed optimisation's iterations"};
 inline constexpr Bound max_edge{"zoning.max_edge", intervals::positive,
                                 "> 0 and <= the mean equivalent grain diameter", "length (m)",
                                 "the refined zoning's longest zone edge"};

@@ -51,21 +51,14 @@ struct Material {
 /// solver's check of a model use these, and no other.
 namespace bounds {
 inline constexpr double degree = std::numbers::pi / 180.0;
-inline constexpr Bound grain_young{"material.grain.young",
-                                   {.lower = 0.0, .lower_inclusive = false, .upper = 1e14},
-                                   "> 0 and <= 1e14 Pa",
-                                   "pressure (Pa)",
+inline constexpr Bound grain_young{"material.grain.young", Interval::open_closed(0.0, 1e14),
+                                   "> 0 and <= 1e14 Pa", "pressure (Pa)",
                                    "the grain Young's modulus"};
-inline constexpr Bound grain_poisson{
-    "material.grain.poisson",
-    {.lower = -1.0, .lower_inclusive = false, .upper = 0.5, .upper_inclusive = false},
-    "> -1 and < 0.5",
-    "dimensionless",
-    "the grain Poisson's ratio"};
-inline constexpr Bound grain_density{"material.grain.density",
-                                     {.lower = 0.0, .lower_inclusive = false, .upper = 1e5},
-                                     "> 0 and <= 1e5 kg/m3",
-                                     "density (kg/m3)",
+inline constexpr Bound grain_poisson{"material.grain.poisson", Interval::open(-1.0, 0.5),
+                                     "> -1 and < 0.5", "dimensionless",
+                                     "the grain Poisson's ratio"};
+inline constexpr Bound grain_density{"material.grain.density", Interval::open_closed(0.0, 1e5),
+                                     "> 0 and <= 1e5 kg/m3", "density (kg/m3)",
                                      "the grain density"};
 using intervals::positive;
 inline constexpr Bound normal_stiffness{"material.contact.normal_stiffness", positive, "> 0",
@@ -79,22 +72,19 @@ inline constexpr Bound tensile_strength{"material.contact.tensile_strength", str
 inline constexpr Bound cohesion{"material.contact.cohesion", strength, ">= 0", "pressure (Pa)",
                                 "the cohesion"};
 inline constexpr Bound friction{
-    "material.contact.friction", {.lower = 0.0, .upper = 90.0 * degree, .upper_inclusive = false},
+    "material.contact.friction", Interval::closed_open(0.0, 90.0 * degree),
     ">= 0 and < 90 deg",         "deg",
     "the friction angle",        1.0 / degree};
 /// And at most the friction angle (a rule between the two keys, checked where both are known).
-inline constexpr Bound residual_friction{
-    "material.contact.residual_friction",
-    {.lower = 0.0, .upper = 90.0 * degree, .upper_inclusive = false},
-    ">= 0 and <= friction",
-    "deg",
-    "the residual friction angle",
-    1.0 / degree};
+inline constexpr Bound residual_friction{"material.contact.residual_friction",
+                                         Interval::closed_open(0.0, 90.0 * degree),
+                                         ">= 0 and <= friction",
+                                         "deg",
+                                         "the residual friction angle",
+                                         1.0 / degree};
 inline constexpr Bound strength_scatter{"material.contact.strength_scatter",
-                                        {.lower = 0.0, .upper = 1.0},
-                                        ">= 0 and <= 1",
-                                        "dimensionless",
-                                        "the strengths' scatter"};
+                                        Interval::closed(0.0, 1.0), ">= 0 and <= 1",
+                                        "dimensionless", "the strengths' scatter"};
 }  // namespace bounds
 
 /// The paper's Table 2 micro-parameters: grain E 12 GPa, nu 0.27; Kn 40 GPa/mm, Ks 20 GPa/mm;

@@ -51,27 +51,19 @@ using intervals::open_fraction;
 inline constexpr Bound strain_rate{"protocol.strain_rate", loading_rate,
                                    "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
                                    "rate (1/s)", "the fixed loading rate"};
-inline constexpr Bound displacement_per_cycle{
-    "protocol.displacement_per_cycle",
-    {.lower = 0.0, .lower_inclusive = false, .upper = 1e-3},
-    "> 0 and <= 1 mm",
-    "length (m)",
-    "the platen displacement per cycle"};
+inline constexpr Bound displacement_per_cycle{"protocol.displacement_per_cycle",
+                                              Interval::open_closed(0.0, 1e-3), "> 0 and <= 1 mm",
+                                              "length (m)", "the platen displacement per cycle"};
 inline constexpr Bound stop_fraction{"protocol.stop_fraction", open_fraction, "> 0 and < 1",
                                      "dimensionless",
                                      "the fraction of the peak below which the test stops"};
 inline constexpr Bound strain_limit{"protocol.strain_limit", open_fraction, "> 0 and < 1",
                                     "dimensionless", "the strain limit"};
-inline constexpr Bound record_interval{"protocol.record_interval",
-                                       {.lower = 1.0, .upper = 1e6},
-                                       ">= 1 and <= 1000000",
-                                       "cycles",
+inline constexpr Bound record_interval{"protocol.record_interval", Interval::closed(1.0, 1e6),
+                                       ">= 1 and <= 1000000", "cycles",
                                        "the cycles between records"};
-inline constexpr Bound max_cycles{"protocol.max_cycles",
-                                  {.lower = 1.0, .upper = 1e12},
-                                  ">= 1 and <= 1e12",
-                                  "cycles",
-                                  "the cycle cap"};
+inline constexpr Bound max_cycles{"protocol.max_cycles", Interval::closed(1.0, 1e12),
+                                  ">= 1 and <= 1e12", "cycles", "the cycle cap"};
 inline constexpr Bound max_strain_rate{"protocol.max_strain_rate", loading_rate,
                                        "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
                                        "rate (1/s)", "the adaptive rate's ceiling"};
@@ -86,10 +78,8 @@ inline constexpr Bound crack_target{
     "protocol.crack_target", open_fraction,
     "> 0 and < 1 (share of sub-contacts per cycle in quasi-static mode)",
     "rate (1/s; per cycle quasi-static)", "the share of sub-contacts allowed to break per cycle"};
-inline constexpr Bound ratio_interval{"protocol.ratio_interval",
-                                      {.lower = 1.0, .upper = 1e6},
-                                      ">= 1 and <= record_interval",
-                                      "cycles",
+inline constexpr Bound ratio_interval{"protocol.ratio_interval", Interval::closed(1.0, 1e6),
+                                      ">= 1 and <= record_interval", "cycles",
                                       "the cycles between ratio samples"};
 }  // namespace bounds
 

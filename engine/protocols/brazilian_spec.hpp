@@ -10,13 +10,12 @@
 namespace gbm::protocols {
 
 namespace bounds {
-inline constexpr Bound contact_half_angle{
-    "protocol.contact_half_angle",
-    {.lower = 0.0, .lower_inclusive = false, .upper = std::numbers::pi / 6},
-    "> 0 and <= 30 deg",
-    "deg",
-    "half the arc of each loading strip",
-    180.0 / std::numbers::pi};
+inline constexpr Bound contact_half_angle{"protocol.contact_half_angle",
+                                          Interval::open_closed(0.0, std::numbers::pi / 6),
+                                          "> 0 and <= 30 deg",
+                                          "deg",
+                                          "half the arc of each loading strip",
+                                          180.0 / std::numbers::pi};
 }  // namespace bounds
 
 struct BrazilianSpec {

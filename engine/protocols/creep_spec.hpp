@@ -19,11 +19,9 @@ namespace gbm::protocols {
 /// hold_tolerance < fail_drop, the loading against the boundary) are checked where both are known.
 namespace creep_bounds {
 using intervals::open_fraction;
-inline constexpr Interval stress{.lower = 0.0, .lower_inclusive = false, .upper = 1e10};
-inline constexpr Bound precrack_width{"protocol.precrack_width",
-                                      {.lower = 0.0, .upper = 1.0},
-                                      ">= 0 and <= 1 m",
-                                      "length (m)",
+inline constexpr Interval stress = Interval::open_closed(0.0, 1e10);
+inline constexpr Bound precrack_width{"protocol.precrack_width", Interval::closed(0.0, 1.0),
+                                      ">= 0 and <= 1 m", "length (m)",
                                       "the width of the notch broken before the load-up"};
 inline constexpr Bound held_stress{"protocol.stress", stress, "> 0 and <= 10 GPa", "pressure (Pa)",
                                    "the held axial stress"};
@@ -31,36 +29,24 @@ inline constexpr Bound stress_fraction{"protocol.stress_fraction", open_fraction
                                        "dimensionless", "the held stress as a fraction of the UCS"};
 inline constexpr Bound ucs{"protocol.ucs", stress, "> 0 and <= 10 GPa", "pressure (Pa)",
                            "the specimen's UCS, needed for a target given as a fraction"};
-inline constexpr Bound load_rate{"protocol.load_rate",
-                                 {.lower = 0.0, .lower_inclusive = false, .upper = 1e-4},
+inline constexpr Bound load_rate{"protocol.load_rate", Interval::open_closed(0.0, 1e-4),
                                  "> 0 and <= 1e-4 1/s (per cycle in quasi-static mode)",
                                  "rate (1/s; per cycle in quasi-static mode)",
                                  "the load-up's fastest platen strain rate"};
-inline constexpr Bound load_response{"protocol.load_response",
-                                     {.lower = 1.0, .upper = 1e6},
-                                     ">= 1 and <= 1e6 cycles",
-                                     "cycles",
+inline constexpr Bound load_response{"protocol.load_response", Interval::closed(1.0, 1e6),
+                                     ">= 1 and <= 1e6 cycles", "cycles",
                                      "the servo's time constant"};
 inline constexpr Bound hold_tolerance{
-    "protocol.hold_tolerance",
-    {.lower = 0.0, .lower_inclusive = false, .upper = 0.1, .upper_inclusive = false},
-    "> 0 and < 0.1",
-    "dimensionless",
+    "protocol.hold_tolerance", Interval::open(0.0, 0.1), "> 0 and < 0.1", "dimensionless",
     "the relative stress error within which the load counts as held"};
-inline constexpr Bound hold_deadband{"protocol.hold_deadband",
-                                     {.lower = 0.0, .upper = 0.1, .upper_inclusive = false},
-                                     ">= 0 and < hold_tolerance",
-                                     "dimensionless",
+inline constexpr Bound hold_deadband{"protocol.hold_deadband", Interval::closed_open(0.0, 0.1),
+                                     ">= 0 and < hold_tolerance", "dimensionless",
                                      "the relative stress error within which the platens stand"};
-inline constexpr Bound load_cycles{"protocol.load_cycles",
-                                   {.lower = 1.0, .upper = 1e9},
-                                   ">= 1 and <= 1e9",
-                                   "cycles",
+inline constexpr Bound load_cycles{"protocol.load_cycles", Interval::closed(1.0, 1e9),
+                                   ">= 1 and <= 1e9", "cycles",
                                    "the most cycles the load-up may take"};
-inline constexpr Bound record_interval{"protocol.record_interval",
-                                       {.lower = 10.0, .upper = 1e6},
-                                       ">= 10 and <= 1e6",
-                                       "cycles",
+inline constexpr Bound record_interval{"protocol.record_interval", Interval::closed(10.0, 1e6),
+                                       ">= 10 and <= 1e6", "cycles",
                                        "the load-up cycles between records"};
 inline constexpr Bound fail_drop{"protocol.fail_drop", open_fraction, "> hold_tolerance and < 1",
                                  "dimensionless",
@@ -71,25 +57,16 @@ inline constexpr Bound creep_strain_limit{
 inline constexpr Bound lateral_limit{"protocol.lateral_limit", open_fraction, "> 0 and < 1",
                                      "dimensionless",
                                      "the lateral expansion at which the specimen has failed"};
-inline constexpr Bound max_time{"protocol.max_time",
-                                {.lower = 0.0, .lower_inclusive = false, .upper = 1e12},
-                                "> 0 and <= 1e12 s",
-                                "time (s)",
+inline constexpr Bound max_time{"protocol.max_time", Interval::open_closed(0.0, 1e12),
+                                "> 0 and <= 1e12 s", "time (s)",
                                 "the longest real time of the hold"};
-inline constexpr Bound max_steps{"protocol.max_steps",
-                                 {.lower = 1.0, .upper = 1e9},
-                                 ">= 1 and <= 1e9",
-                                 "steps",
-                                 "the most creep steps"};
-inline constexpr Bound max_cycles{"protocol.max_cycles",
-                                  {.lower = 1.0, .upper = 1e12},
-                                  ">= 1 and <= 1e12",
-                                  "cycles",
+inline constexpr Bound max_steps{"protocol.max_steps", Interval::closed(1.0, 1e9),
+                                 ">= 1 and <= 1e9", "steps", "the most creep steps"};
+inline constexpr Bound max_cycles{"protocol.max_cycles", Interval::closed(1.0, 1e12),
+                                  ">= 1 and <= 1e12", "cycles",
                                   "the most cycles of the whole test"};
-inline constexpr Bound snapshot_time{"protocol.snapshot_times",
-                                     {.lower = 0.0, .upper = 1e12},
-                                     ">= 0 and <= 1e12 s (real times)",
-                                     "time (s)",
+inline constexpr Bound snapshot_time{"protocol.snapshot_times", Interval::closed(0.0, 1e12),
+                                     ">= 0 and <= 1e12 s (real times)", "time (s)",
                                      "a real time of the hold at which a snapshot is kept"};
 }  // namespace creep_bounds
 

@@ -25,34 +25,26 @@ enum class PostPeak { keep_loading, relax, lateral };
 
 /// The UCS's own keys' ranges (engine/core/bound.hpp; the shared ones are in adaptive_rate.hpp).
 namespace bounds {
-inline constexpr Bound snapshot_fraction{"protocol.snapshots",
-                                         {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                                         "> 0 and <= 1 (fractions of the peak)",
-                                         "dimensionless",
+inline constexpr Bound snapshot_fraction{"protocol.snapshots", Interval::open_closed(0.0, 1.0),
+                                         "> 0 and <= 1 (fractions of the peak)", "dimensionless",
                                          "a snapshot's fraction of the peak"};
 inline constexpr Bound relax_ratio{"protocol.relax_ratio", open_fraction, "> 0 and < 1",
                                    "dimensionless", "the ratio to relax to past the peak"};
-inline constexpr Bound relax_cycles{"protocol.relax_cycles",
-                                    {.lower = 1.0, .upper = 1e8},
-                                    ">= 1 and <= 1e8",
-                                    "cycles",
+inline constexpr Bound relax_cycles{"protocol.relax_cycles", Interval::closed(1.0, 1e8),
+                                    ">= 1 and <= 1e8", "cycles",
                                     "the cycles one relaxation may take"};
 inline constexpr Bound lateral_rate{"protocol.lateral_rate", loading_rate,
                                     "> 0 and < 0.01 1/s (per cycle in quasi-static mode)",
                                     "rate (1/s; per cycle in quasi-static mode)",
                                     "the rate at which the lateral servo lets the specimen expand"};
-inline constexpr Bound lateral_response{"protocol.lateral_response",
-                                        {.lower = 1.0, .upper = 1e6},
-                                        ">= 1 and <= 1e6 cycles",
-                                        "cycles",
+inline constexpr Bound lateral_response{"protocol.lateral_response", Interval::closed(1.0, 1e6),
+                                        ">= 1 and <= 1e6 cycles", "cycles",
                                         "the lateral servo's time constant"};
 inline constexpr Bound lateral_limit{
     "protocol.lateral_limit", open_fraction, "> 0 and < 1", "dimensionless",
     "the lateral expansion at which a servo-controlled test stops"};
-inline constexpr Bound lateral_from{"protocol.lateral_from",
-                                    {.lower = 0.0, .upper = 1e10},
-                                    ">= 0 and <= 10 GPa",
-                                    "pressure (Pa)",
+inline constexpr Bound lateral_from{"protocol.lateral_from", Interval::closed(0.0, 1e10),
+                                    ">= 0 and <= 10 GPa", "pressure (Pa)",
                                     "the axial stress at which the lateral servo takes over"};
 }  // namespace bounds
 

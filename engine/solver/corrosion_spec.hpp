@@ -18,42 +18,28 @@ enum class ThresholdOf : std::uint8_t { sub_contact = 0, peak = 1 };
 /// The [corrosion] constants' ranges (engine/core/bound.hpp): the scene reader and
 /// solver::Corrosion use these, and no other.
 namespace corrosion_bounds {
-inline constexpr Bound b1_tension{"corrosion.b1_tension",
-                                  {.lower = 0.0, .upper = 1e12},
+inline constexpr Bound b1_tension{"corrosion.b1_tension", Interval::closed(0.0, 1e12),
                                   ">= 0 and <= 1e12 Pa/s (e.g. \"1.8e-3 MPa/s\")",
-                                  "stress rate (Pa/s)",
-                                  "B1 of the tensile mode"};
-inline constexpr Bound b1_shear{"corrosion.b1_shear",
-                                {.lower = 0.0, .upper = 1e12},
+                                  "stress rate (Pa/s)", "B1 of the tensile mode"};
+inline constexpr Bound b1_shear{"corrosion.b1_shear", Interval::closed(0.0, 1e12),
                                 ">= 0 and <= 1e12 Pa/s (e.g. \"1.8e-3 MPa/s\")",
-                                "stress rate (Pa/s)",
-                                "B1 of the shear mode"};
-inline constexpr Bound b2_tension{"corrosion.b2_tension",
-                                  {.lower = 0.0, .upper = 1e-3},
+                                "stress rate (Pa/s)", "B1 of the shear mode"};
+inline constexpr Bound b2_tension{"corrosion.b2_tension", Interval::closed(0.0, 1e-3),
                                   ">= 0 and <= 1e-3 1/Pa (e.g. \"3.5e-8 1/Pa\")",
-                                  "inverse stress (1/Pa)",
-                                  "B2 of the tensile mode"};
-inline constexpr Bound b2_shear{"corrosion.b2_shear",
-                                {.lower = 0.0, .upper = 1e-3},
+                                  "inverse stress (1/Pa)", "B2 of the tensile mode"};
+inline constexpr Bound b2_shear{"corrosion.b2_shear", Interval::closed(0.0, 1e-3),
                                 ">= 0 and <= 1e-3 1/Pa (e.g. \"3.5e-8 1/Pa\")",
-                                "inverse stress (1/Pa)",
-                                "B2 of the shear mode"};
-inline constexpr Bound threshold_fraction{"corrosion.threshold_fraction",
-                                          {.lower = 0.0, .upper = 1.0},
-                                          ">= 0 and <= 1",
-                                          "dimensionless",
-                                          "the threshold as a fraction of the strength"};
+                                "inverse stress (1/Pa)", "B2 of the shear mode"};
+inline constexpr Bound threshold_fraction{
+    "corrosion.threshold_fraction", Interval::closed(0.0, 1.0), ">= 0 and <= 1", "dimensionless",
+    "the threshold as a fraction of the strength"};
 inline constexpr Bound threshold_tension{
-    "corrosion.threshold_tension",
-    {.lower = 0.0, .upper = 1e10},
-    ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)",
-    "pressure (Pa)",
+    "corrosion.threshold_tension", Interval::closed(0.0, 1e10),
+    ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)", "pressure (Pa)",
     "the absolute threshold in tension"};
-inline constexpr Bound threshold_shear{"corrosion.threshold_shear",
-                                       {.lower = 0.0, .upper = 1e10},
+inline constexpr Bound threshold_shear{"corrosion.threshold_shear", Interval::closed(0.0, 1e10),
                                        ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)",
-                                       "pressure (Pa)",
-                                       "the absolute threshold in shear"};
+                                       "pressure (Pa)", "the absolute threshold in shear"};
 }  // namespace corrosion_bounds
 
 struct CorrosionSpec {

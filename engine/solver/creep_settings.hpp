@@ -22,7 +22,7 @@ inline const char* integrator_name(CreepIntegrator i) {
 /// multiple of 10 are rules of their own, checked where the values are known.
 namespace creep_settings_bounds {
 using intervals::open_fraction;
-inline constexpr Interval positive_time{.lower = 0.0, .lower_inclusive = false, .upper = 1e12};
+inline constexpr Interval positive_time = Interval::open_closed(0.0, 1e12);
 inline constexpr Bound first_step{"corrosion.first_step", positive_time, "> 0 and <= 1e12 s",
                                   "time (s)", "the first creep step"};
 inline constexpr Bound min_step{"corrosion.min_step", positive_time, "> 0 and <= 1e12 s",
@@ -31,49 +31,30 @@ inline constexpr Bound max_step{"corrosion.max_step", positive_time, "> 0 and <=
                                 "time (s)", "the longest creep step"};
 inline constexpr Bound shrink{"corrosion.shrink", open_fraction, "> 0 and < 1", "dimensionless",
                               "the step's factor when out of balance"};
-inline constexpr Bound grow{"corrosion.grow",
-                            {.lower = 1.0, .lower_inclusive = false, .upper = 10.0},
-                            "> 1 and <= 10",
-                            "dimensionless",
-                            "the step's factor when in balance"};
+inline constexpr Bound grow{"corrosion.grow", Interval::open_closed(1.0, 10.0), "> 1 and <= 10",
+                            "dimensionless", "the step's factor when in balance"};
 inline constexpr Bound ratio_threshold{"corrosion.ratio_threshold", open_fraction, "> 0 and < 1",
                                        "dimensionless", "Eq. 9's ratio that decides the step"};
-inline constexpr Bound max_loss{"corrosion.max_loss",
-                                {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
-                                ">= 0 and < 1 (0: off)",
-                                "dimensionless",
+inline constexpr Bound max_loss{"corrosion.max_loss", Interval::closed_open(0.0, 1.0),
+                                ">= 0 and < 1 (0: off)", "dimensionless",
                                 "the cap on the strength lost per step"};
-inline constexpr Bound window{"corrosion.window",
-                              {.lower = 0.0, .upper = 10.0},
-                              ">= 0 and <= 10",
-                              "dimensionless",
-                              "the event integrator's relative time window"};
-inline constexpr Bound step_cycles{"corrosion.step_cycles",
-                                   {.lower = 10.0, .upper = 1e8},
-                                   ">= 10 and <= 1e8 cycles",
-                                   "cycles",
+inline constexpr Bound window{"corrosion.window", Interval::closed(0.0, 10.0), ">= 0 and <= 10",
+                              "dimensionless", "the event integrator's relative time window"};
+inline constexpr Bound step_cycles{"corrosion.step_cycles", Interval::closed(10.0, 1e8),
+                                   ">= 10 and <= 1e8 cycles", "cycles",
                                    "the cycles of one coupled step"};
 inline constexpr Bound relax_ratio{"corrosion.relax_ratio", open_fraction, "> 0 and < 1",
                                    "dimensionless", "the relaxation's ratio target"};
-inline constexpr Bound relax_cycles{"corrosion.relax_cycles",
-                                    {.lower = 2.0, .upper = 1e8},
-                                    ">= 2 and <= 1e8",
-                                    "cycles",
+inline constexpr Bound relax_cycles{"corrosion.relax_cycles", Interval::closed(2.0, 1e8),
+                                    ">= 2 and <= 1e8", "cycles",
                                     "the most cycles of one relaxation"};
-inline constexpr Bound wake_fraction{"corrosion.wake_fraction",
-                                     {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                                     "> 0 and <= 1 (of relax_ratio)",
-                                     "dimensionless",
+inline constexpr Bound wake_fraction{"corrosion.wake_fraction", Interval::open_closed(0.0, 1.0),
+                                     "> 0 and <= 1 (of relax_ratio)", "dimensionless",
                                      "the fraction of the ratio target at which a grain wakes"};
-inline constexpr Bound ring{"corrosion.ring",
-                            {.lower = 0.0, .upper = 64.0},
-                            "0 to 64 layers",
-                            "layers",
-                            "the face-neighbour layers around the grains out of balance"};
-inline constexpr Bound sweep_cycles{"corrosion.sweep_cycles",
-                                    {.lower = 0.0, .upper = 1e6},
-                                    "0 to 1e6 cycles",
-                                    "cycles",
+inline constexpr Bound ring{"corrosion.ring", Interval::closed(0.0, 64.0), "0 to 64 layers",
+                            "layers", "the face-neighbour layers around the grains out of balance"};
+inline constexpr Bound sweep_cycles{"corrosion.sweep_cycles", Interval::closed(0.0, 1e6),
+                                    "0 to 1e6 cycles", "cycles",
                                     "the whole-model cycles after a local relaxation"};
 }  // namespace creep_settings_bounds
 

@@ -23,35 +23,19 @@ inline constexpr double max_quasi_static_safety = 0.5;
 /// check use these, and no other. The quasi-static limits above and contact_gap <= 2 skin are
 /// rules between keys, checked where both are known.
 namespace bounds {
-inline constexpr Bound damping{"solver.damping",
-                               {.lower = 0.0, .upper = 1.0, .upper_inclusive = false},
-                               ">= 0 and < 1",
-                               "dimensionless",
-                               "local damping"};
-inline constexpr Bound safety{"solver.safety",
-                              {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                              "> 0 and <= 1",
-                              "dimensionless",
-                              "the time-step safety factor"};
-inline constexpr Bound runaway_fraction{"solver.runaway_fraction",
-                                        {.lower = 0.0, .lower_inclusive = false, .upper = 10.0},
-                                        "> 0 and <= 10",
-                                        "dimensionless",
+inline constexpr Bound damping{"solver.damping", Interval::closed_open(0.0, 1.0), ">= 0 and < 1",
+                               "dimensionless", "local damping"};
+inline constexpr Bound safety{"solver.safety", Interval::open_closed(0.0, 1.0), "> 0 and <= 1",
+                              "dimensionless", "the time-step safety factor"};
+inline constexpr Bound runaway_fraction{"solver.runaway_fraction", Interval::open_closed(0.0, 10.0),
+                                        "> 0 and <= 10", "dimensionless",
                                         "the runaway limit's fraction of the median zone edge"};
-inline constexpr Bound threads{"solver.threads",
-                               {.lower = 0.0, .upper = 1024.0},
-                               ">= 0 and <= 1024 (0 = all cores)",
-                               "",
-                               "the thread count"};
-inline constexpr Bound skin{"solver.skin",
-                            {.lower = 0.0, .lower_inclusive = false, .upper = 1.0},
-                            "> 0 and <= 1 m",
-                            "length (m)",
-                            "the contact search's skin distance"};
-inline constexpr Bound contact_gap{"solver.contact_gap",
-                                   {.lower = 0.0, .upper = 2.0},
-                                   ">= 0 and <= 2 skin",
-                                   "length (m)",
+inline constexpr Bound threads{"solver.threads", Interval::closed(0.0, 1024.0),
+                               ">= 0 and <= 1024 (0 = all cores)", "", "the thread count"};
+inline constexpr Bound skin{"solver.skin", Interval::open_closed(0.0, 1.0), "> 0 and <= 1 m",
+                            "length (m)", "the contact search's skin distance"};
+inline constexpr Bound contact_gap{"solver.contact_gap", Interval::closed(0.0, 2.0),
+                                   ">= 0 and <= 2 skin", "length (m)",
                                    "the contact search's detection gap"};
 }  // namespace bounds
 
