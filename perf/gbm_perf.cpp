@@ -4,9 +4,12 @@
 /// counts, throughput, and the machine's memory bandwidth from a triad loop for reference.
 /// `gbm-perf cycle`: mechanical cycles of the bonded default cylinder between platens, at 1 thread
 /// and at --threads N; cycles per second, ns per zone and per sub-contact, bytes moved per cycle
-/// and the fraction of the triad bandwidth roofline reached. `gbm-perf creep`: a creep scene to
-/// failure (or a step cap) with either integrator and relaxation: load-up and hold times, creep
-/// steps, cycles, the hold's work and active-set sizes, peak memory.
+/// and the fraction of the triad bandwidth roofline reached; and each pass (zones, sub-contacts,
+/// grid points) placed against both of its limits: its time, bytes and operations per item beside
+/// the times per item that the triad and the measured vector peak allow (the operations and
+/// instructions per item from perf/pass_counts.py, which counts them under callgrind). `gbm-perf
+/// creep`: a creep scene to failure (or a step cap) with either integrator and relaxation: load-up
+/// and hold times, creep steps, cycles, the hold's work and active-set sizes, peak memory.
 
 #include <sys/resource.h>
 
@@ -14,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <span>
@@ -24,6 +28,7 @@
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
@@ -40,6 +45,33 @@ double peak_rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
+/// Runs work(k) for k = 0 .. threads-1, each on a thread of its own (std::thread), all released
+/// at once; returns the wall time from that common start to the last thread's end (s).
+template <class Work>
+double run_together(int threads, Work&& work) {
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> pool;
+  std::vector<double> end(threads, 0.0);
+  const auto origin = std::chrono::steady_clock::now();
+  for (int k = 0; k < threads; ++k) {
+    pool.emplace_back([&, k] {
+      ready.fetch_add(1);
+      while (!go.load(std::memory_order_acquire)) {
+      }
+      work(k);
+      end[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+    });
+  }
+  while (ready.load() < threads) {
+  }
+  const double start =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+  go.store(true, std::memory_order_release);
+  for (auto& th : pool) th.join();
+  return *std::max_element(end.begin(), end.end()) - start;
+}
+
 /// STREAM triad a[i] = b[i] + s c[i] with `threads` threads (std::thread, one static slice each),
 /// over arrays of 2^log2_elements doubles, far larger than the caches. Each thread first touches
 /// the pages of its own slice, as STREAM does, so they sit near the core that uses them. 24 bytes
@@ -53,32 +85,8 @@ double triad_bandwidth(int threads, int log2_elements = 26, int repeat = 10) {
   auto slice = [&](int k) {
     return std::pair<std::size_t, std::size_t>(n * k / t, n * (k + 1) / t);
   };
-  // One pass of `work` on every slice, concurrently; returns its wall time.
-  auto parallel = [&](auto&& work) {
-    std::atomic<int> ready{0};
-    std::atomic<bool> go{false};
-    std::vector<std::thread> pool;
-    std::vector<double> end(t, 0.0);
-    const auto origin = std::chrono::steady_clock::now();
-    for (int k = 0; k < t; ++k) {
-      pool.emplace_back([&, k] {
-        ready.fetch_add(1);
-        while (!go.load(std::memory_order_acquire)) {
-        }
-        const auto [begin, stop] = slice(k);
-        work(begin, stop);
-        end[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
-      });
-    }
-    while (ready.load() < t) {
-    }
-    const double start =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
-    go.store(true, std::memory_order_release);
-    for (auto& th : pool) th.join();
-    return *std::max_element(end.begin(), end.end()) - start;
-  };
-  parallel([&](std::size_t begin, std::size_t end) {
+  run_together(t, [&](int k) {
+    const auto [begin, end] = slice(k);
     for (std::size_t i = begin; i < end; ++i) {
       a[i] = 0.0;
       b[i] = 1.0;
@@ -87,7 +95,8 @@ double triad_bandwidth(int threads, int log2_elements = 26, int repeat = 10) {
   });
   double best = 0.0;
   for (int rep = 0; rep < repeat; ++rep) {
-    const double seconds = parallel([&](std::size_t begin, std::size_t end) {
+    const double seconds = run_together(t, [&](int k) {
+      const auto [begin, end] = slice(k);
       double* __restrict pa = a.get();
       const double* __restrict pb = b.get();
       const double* __restrict pc = c.get();
@@ -96,6 +105,35 @@ double triad_bandwidth(int threads, int log2_elements = 26, int repeat = 10) {
     best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / seconds / 1e9);
   }
   if (a[n / 2] != 7.0) std::fprintf(stderr, "triad check failed\n");
+  return best;
+}
+
+/// The cores' arithmetic peak for the engine's kind of arithmetic (GFLOP/s): multiplies and adds of
+/// doubles kept apart (the build contracts nothing into fused multiply-adds, -ffp-contract=off),
+/// in the widest vectors the build has. Each thread runs x = x * m + c on 192 independent lanes
+/// that stay in registers (24 zmm: enough chains to cover a multiply's and an add's latency on all
+/// four vector pipes; 64 lanes gave 74 GFLOP/s a core here, 128 gave 112 and 192 gives 116), 2
+/// operations a lane a step, from a common start; the best of `repeat` runs is kept.
+double vector_peak_gflops(int threads, int repeat = 5) {
+  constexpr int lanes = 192;
+  constexpr long steps = 4'000'000;
+  const int t = std::max(threads, 1);
+  std::vector<double> sink(static_cast<std::size_t>(t) * lanes, 0.0);
+  double best = 0.0;
+  for (int rep = 0; rep < repeat; ++rep) {
+    const double seconds = run_together(t, [&](int k) {
+      alignas(64) double x[lanes];
+      for (int i = 0; i < lanes; ++i) x[i] = 1.0 + 1e-3 * i;
+      const double m = 0.999999, c = 1e-7;  // x tends to 0.1: no overflow, no subnormals
+      for (long step = 0; step < steps; ++step) {
+#pragma GCC unroll 192
+        for (int i = 0; i < lanes; ++i) x[i] = x[i] * m + c;
+      }
+      std::copy(x, x + lanes, sink.begin() + static_cast<std::ptrdiff_t>(k) * lanes);
+    });
+    best = std::max(best, 2.0 * lanes * static_cast<double>(steps) * t / seconds / 1e9);
+  }
+  if (!(sink[0] > 0.0)) std::fprintf(stderr, "vector peak check failed\n");
   return best;
 }
 
@@ -201,8 +239,49 @@ struct CycleCase {
   }
 };
 
-int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search,
-                    int chunk) {
+/// Instructions and floating-point operations per item of each pass, as perf/pass_counts.py counted
+/// them under callgrind: {pass: {"instructions_per_item", "flops_per_item"}}; empty when `path`
+/// is empty or cannot be read.
+nlohmann::json read_pass_counts(const std::string& path) {
+  if (path.empty()) return nlohmann::json::object();
+  std::ifstream in(path);
+  if (!in) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    std::fprintf(stderr, "gbm-perf: %s is not JSON; pass counts left out\n", path.c_str());
+    return nlohmann::json::object();
+  }
+}
+
+/// One pass placed against both of its limits: its time per item at 1 and N threads, its bytes
+/// and operations per item, and the time per item that the triad and the vector peak allow.
+nlohmann::json place_pass(double items, double ms_1, double ms_n, double bytes_per_cycle,
+                          const nlohmann::json& counts, double triad_1, double triad_n,
+                          double peak_1, double peak_n) {
+  nlohmann::json j;
+  const double bytes = bytes_per_cycle / items;
+  j["items_per_cycle"] = items;
+  j["ns_per_item_1"] = 1e6 * ms_1 / items;
+  j["ns_per_item"] = 1e6 * ms_n / items;
+  j["bytes_per_item"] = bytes;
+  j["memory_bound_ns_1"] = bytes / triad_1;  // GB/s = bytes per ns
+  j["memory_bound_ns"] = bytes / triad_n;
+  if (counts.contains("flops_per_item")) {
+    const double flops = counts["flops_per_item"].get<double>();
+    j["flops_per_item"] = flops;
+    j["instructions_per_item"] = counts["instructions_per_item"];
+    j["arithmetic_bound_ns_1"] = flops / peak_1;  // GFLOP/s = operations per ns
+    j["arithmetic_bound_ns"] = flops / peak_n;
+    const double bound_1 = std::max(bytes / triad_1, flops / peak_1);
+    j["bound_1"] = bytes / triad_1 >= flops / peak_1 ? "memory" : "arithmetic";
+    j["fraction_of_bound_1"] = bound_1 / j["ns_per_item_1"].get<double>();
+  }
+  return j;
+}
+
+int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search, int chunk,
+                    const std::string& counts_path) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
@@ -216,12 +295,15 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
   std::vector<std::string> stage_names;
   std::vector<long> stage_runs;
   std::size_t bytes_plain = 0, bytes_measured = 0;
+  gbm::solver::PassBytes pass_plain, pass_measured;
   double model_rss = 0;
   std::size_t model_contacts = 0;  // sub-contacts in the model at the end (with search-made ones)
   for (int r = 0; r < std::max(repeat, 1); ++r) {
     CycleCase one(mesh, scene.material, 1, contact_search);
     bytes_plain = one.solver->bytes_per_cycle(false);
     bytes_measured = one.solver->bytes_per_cycle(true);
+    pass_plain = one.solver->bytes_per_pass(false);
+    pass_measured = one.solver->bytes_per_pass(true);
     model_rss = std::max(model_rss, peak_rss_mib());  // mesh + one model, before the second
     CycleCase many(mesh, scene.material, std::max(threads, 1), contact_search);
     for (int done = 0; done < cycles; done += chunk) {
@@ -277,6 +359,29 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
   const double zones = static_cast<double>(mesh.zones.size());
   const double contacts = static_cast<double>(std::max<std::size_t>(mesh.pair_front.size(), 1));
   const double points = static_cast<double>(mesh.points.size());
+  const double peak_1 = vector_peak_gflops(1);
+  const double peak_n = n_threads == 1 ? peak_1 : vector_peak_gflops(n_threads);
+  const nlohmann::json counts = read_pass_counts(counts_path);
+  auto average = [&](std::size_t plain, std::size_t measured) {
+    return (static_cast<double>(plain) * (chunk - 1) + static_cast<double>(measured)) / chunk;
+  };
+  auto counted = [&](const char* pass) {
+    return counts.contains("passes") && counts["passes"].contains(pass) ? counts["passes"][pass]
+                                                                        : nlohmann::json::object();
+  };
+  nlohmann::json passes;
+  const struct {
+    const char* name;
+    double items;
+    std::size_t plain, measured;
+  } pass_rows[] = {{"zones", zones, pass_plain.zones, pass_measured.zones},
+                   {"sub_contacts", contacts, pass_plain.sub_contacts, pass_measured.sub_contacts},
+                   {"grid_points", points, pass_plain.grid_points, pass_measured.grid_points}};
+  for (const auto& row : pass_rows) {
+    passes[row.name] = place_pass(row.items, stage_value(stage_ms_1, row.name),
+                                  stage_value(stage_ms, row.name), average(row.plain, row.measured),
+                                  counted(row.name), bandwidth_1, bandwidth_n, peak_1, peak_n);
+  }
   std::cout
       << "{\n"
       << "  \"benchmark\": \"cycle\",\n"
@@ -321,6 +426,16 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
                      bandwidth_n)
       << fmt::format("  \"roofline_fraction_1\": {:.4f},\n  \"roofline_fraction\": {:.4f},\n",
                      achieved_1 / bandwidth_1, achieved_n / bandwidth_n)
+      << fmt::format("  \"vector_peak_GFLOPs_1\": {:.2f},\n  \"vector_peak_GFLOPs\": {:.2f},\n",
+                     peak_1, peak_n)
+      << fmt::format("  \"pass_counts\": {},\n",
+                     counts.contains("passes")
+                         ? nlohmann::json{{"file", counts_path},
+                                          {"build", counts.value("build", "")},
+                                          {"grains", counts.value("grains", 0)}}
+                               .dump()
+                         : "null")
+      << fmt::format("  \"passes\": {},\n", passes.dump())
       << fmt::format("  \"peak_rss_MiB\": {:.1f},\n", model_rss)
       << fmt::format("  \"peak_rss_two_models_MiB\": {:.1f},\n", peak_rss_mib())
       << "  \"targets\": {\"speedup_2_threads_min\": 1.9, \"roofline_fraction_min\": 0.5, "
@@ -506,9 +621,14 @@ int main(int argc, char** argv) {
   cyc->add_option("--cycles", cycles, "timed cycles per run")->capture_default_str();
   cyc->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
   bool contact_search = false;
+  std::string counts_path = GBM_PASS_COUNTS;
   cyc->add_flag("--contact-search", contact_search,
                 "with contact search between grains that were not neighbours");
   int chunk = 10;
+  cyc->add_option("--counts", counts_path,
+                  "instructions and operations per item of each pass (perf/pass_counts.py); "
+                  "empty: none")
+      ->capture_default_str();
   cyc->add_option("--chunk", chunk, "cycles per timed chunk; the last of each measures")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -578,5 +698,5 @@ int main(int argc, char** argv) {
   }
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
   if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
-  return cycle_benchmark(grains, threads, cycles, repeat, contact_search, chunk);
+  return cycle_benchmark(grains, threads, cycles, repeat, contact_search, chunk, counts_path);
 }

@@ -74,6 +74,9 @@ target_compile_definitions(gbm_tests PRIVATE
 add_dependencies(gbm_tests gbm)
 catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
 
+# The pass counter's rules (perf/pass_counts.py): operations by lanes, callgrind's positions.
+add_test(NAME "perf:pass_counts.py counts an instruction's operations by its lanes and reads callgrind's positions"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/perf/test_pass_counts.py)
 # The plot script, on synthetic run folders (Debian's python3-matplotlib and python3-h5py).
 add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian, creep and interrupted runs"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_plot_results.py)

@@ -584,14 +584,18 @@ std::vector<StageTime> Solver::stage_times() const {
   return out;
 }
 std::size_t Solver::bytes_per_cycle(bool measured) const {
+  const PassBytes b = bytes_per_pass(measured);
+  return b.zones + b.sub_contacts + b.grid_points;
+}
+PassBytes Solver::bytes_per_pass(bool measured) const {
   auto& im = *impl_;
-  kernels::Traffic t;
   const Impl::PassColumns s = im.state();
-  kernels::count_traffic(im.zone_view(s), measured, t);
-  kernels::count_traffic(im.face_view(s), measured, t);
-  kernels::count_traffic(im.general_view(s), measured, t);
-  kernels::count_traffic(im.point_view(), measured, t);
-  return t.bytes;
+  kernels::Traffic zones, contacts, points;
+  kernels::count_traffic(im.zone_view(s), measured, zones);
+  kernels::count_traffic(im.face_view(s), measured, contacts);
+  kernels::count_traffic(im.general_view(s), measured, contacts);
+  kernels::count_traffic(im.point_view(), measured, points);
+  return {zones.bytes, contacts.bytes, points.bytes};
 }
 
 }  // namespace gbm::solver

@@ -68,6 +68,13 @@ struct Failure {
 };
 
 /// Time spent in one stage of the cycle.
+/// Compulsory memory traffic of one cycle, pass by pass (bytes; Solver::bytes_per_pass).
+struct PassBytes {
+  std::size_t zones = 0;
+  std::size_t sub_contacts = 0;
+  std::size_t grid_points = 0;
+};
+
 struct StageTime {
   std::string name;
   double seconds = 0;  ///< wall time in the stage's work (s)
@@ -205,6 +212,9 @@ class Solver {
   /// bound on what a cycle moves between memory and the cores. `measured`: of a cycle that
   /// measures (force magnitudes, unbalanced forces), otherwise of a plain one.
   std::size_t bytes_per_cycle(bool measured = false) const;
+  /// The same traffic pass by pass: the zones, the sub-contacts (bonded faces and search-made
+  /// contacts) and the grid points; their sum is bytes_per_cycle().
+  PassBytes bytes_per_pass(bool measured = false) const;
 
   /// Writes what cycling changes in the solver (its clocks, the last measured ratios and
   /// reactions, drives, loads, the last increments, the failures, the active set) into `b`

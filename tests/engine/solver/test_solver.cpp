@@ -502,3 +502,24 @@ TEST_CASE("The reaction of a set of driven grid points sums their boundary force
   const std::vector<std::uint32_t> bad{static_cast<std::uint32_t>(m.points.size())};
   CHECK_THROWS_AS(s.reaction(bad), InputError);
 }
+
+TEST_CASE("A cycle's compulsory traffic is the sum of its passes', and a measuring cycle's is more",
+          "[solver][fast]") {
+  model::Model m = small_model();
+  solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+  for (const bool measured : {false, true}) {
+    const solver::PassBytes b = s.bytes_per_pass(measured);
+    CHECK(b.zones + b.sub_contacts + b.grid_points == s.bytes_per_cycle(measured));
+    // A zone reads at least its four corner indices and its six stresses.
+    const double per_zone = static_cast<double>(b.zones) / static_cast<double>(m.zones.size());
+    CHECK(per_zone >= 4 * 4 + 6 * 8);
+    CHECK(per_zone < 1000);
+    CHECK(b.sub_contacts > 0);
+    // A grid point reads at least its position and writes its increment (3 + 3 doubles).
+    CHECK(static_cast<double>(b.grid_points) / static_cast<double>(m.points.size()) >= 6 * 8);
+  }
+  const solver::PassBytes plain = s.bytes_per_pass(false), measuring = s.bytes_per_pass(true);
+  CHECK(measuring.zones > plain.zones);  // the force norms of Eq. 9
+  CHECK(measuring.sub_contacts > plain.sub_contacts);
+  CHECK(measuring.grid_points >= plain.grid_points);
+}
