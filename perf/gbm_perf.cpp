@@ -271,6 +271,7 @@ nlohmann::json place_pass(double items, double ms_1, double ms_n, double bytes_p
     const double flops = counts["flops_per_item"].get<double>();
     j["flops_per_item"] = flops;
     j["instructions_per_item"] = counts["instructions_per_item"];
+    j["arithmetic_instructions_per_item"] = counts.value("arithmetic_instructions_per_item", 0.0);
     j["arithmetic_bound_ns_1"] = flops / peak_1;  // GFLOP/s = operations per ns
     j["arithmetic_bound_ns"] = flops / peak_n;
     const double bound_1 = std::max(bytes / triad_1, flops / peak_1);

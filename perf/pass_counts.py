@@ -33,10 +33,12 @@ import sys
 import tempfile
 
 PASSES = {
-    # pass -> (callgrind function-name pattern, the item it runs over in gbm-perf's JSON)
-    "zones": ("gbm::kernels::zone_pass", "zones"),
-    "sub_contacts": ("gbm::kernels::face_contact_pass", "sub_contacts"),
-    "grid_points": ("gbm::kernels::point_pass", "grid_points"),
+    # pass -> (its kernels' names, the item it runs over in gbm-perf's JSON); the sub-contacts'
+    # stage runs the bonded faces' kernel and, with contact search, the search-made contacts' one
+    "zones": (("gbm::kernels::zone_pass",), "zones"),
+    "sub_contacts": (("gbm::kernels::face_contact_pass", "gbm::kernels::point_contact_pass"),
+                     "sub_contacts"),
+    "grid_points": (("gbm::kernels::point_pass",), "grid_points"),
 }
 SOLVERS = 2  # gbm-perf cycle runs a 1-thread and an N-thread solver side by side
 
@@ -144,7 +146,7 @@ def count_run(binary, syms, grains, cycles):
         out = os.path.join(tmp, "callgrind.out")
         cmd = ["valgrind", "--tool=callgrind", "--dump-instr=yes", "--dump-line=no",
                "--compress-pos=no", "--collect-atstart=no", f"--callgrind-out-file={out}"]
-        cmd += [f"--toggle-collect=*{pattern}<*" for pattern, _ in PASSES.values()]
+        cmd += [f"--toggle-collect=*{k}<*" for kernels, _ in PASSES.values() for k in kernels]
         cmd += [binary, "cycle", "--grains", str(grains), "--threads", "1", "--cycles",
                 str(cycles), "--repeat", "1", "--chunk", "10", "--counts", ""]
         run = subprocess.run(cmd, capture_output=True, text=True)
@@ -153,14 +155,14 @@ def count_run(binary, syms, grains, cycles):
         bench = json.loads(run.stdout[run.stdout.index("{"):])
         costs = parse_callgrind(out)
     passes = {}
-    for name, (pattern, _) in PASSES.items():
+    for name, (kernels, _) in PASSES.items():
         instructions = 0
         flops = 0
         arithmetic = 0  # floating-point arithmetic instructions, a packed one counted once
         functions = []
         for fn, per_addr in costs.items():
             # callgrind names a template instance with its return type first: "bool gbm::...".
-            if pattern + "<" not in fn or not per_addr:
+            if not any(k + "<" in fn for k in kernels) or not per_addr:
                 continue
             functions.append(fn)
             instructions += sum(per_addr.values())

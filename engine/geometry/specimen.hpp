@@ -114,7 +114,9 @@ inline constexpr Bound facets{"specimen.facets", Interval::closed(3.0, double{ma
                               ">= 3 and <= 256", "", "the cylinder's facet count"};
 inline constexpr Bound count{"grains.count", Interval::closed(1.0, 2e6), ">= 1 and <= 2000000", "",
                              "the grain count"};
-inline constexpr Bound seed{"grains.seed", intervals::non_negative, ">= 0", "", "the random seed"};
+/// A whole number a scene can write (TOML's integers are 64-bit signed).
+inline constexpr Bound seed{"grains.seed", Interval::closed(0.0, 9.2e18), ">= 0 and <= 9.2e18", "",
+                            "the random seed"};
 inline constexpr Bound regularisation{"grains.regularisation", Interval::closed(0.0, 0.5),
                                       ">= 0 and <= 0.5", "dimensionless",
                                       "the shortest edge kept, as a fraction of the mean grain "
