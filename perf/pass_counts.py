@@ -10,7 +10,7 @@ divide or square root of doubles is one operation a lane (8 lanes in a zmm regis
 masked remainder is counted high. Divided by the items each pass runs over and the cycles run,
 this gives instructions and operations per zone, per sub-contact and per grid point. Two runs are
 counted, one with fewer timed cycles than the other, and the difference is divided: building a
-solver runs the kernels too (the first cycles, the mass bound), and the difference leaves that out.
+solver and warming it up run the kernels too, and the difference leaves that out.
 The timed cycles measure one in ten (--chunk 10), as gbm-perf cycle's timings do.
 
 Valgrind 3.19 runs no AVX-512, so the counts come from a build for x86-64-v3 (AVX2, no FMA
@@ -202,8 +202,9 @@ def main():
     syms = symbols(binary)
     short, long_ = (count_run(binary, syms, a.grains, c) for c in (a.cycles_short, a.cycles))
     bench = long_["bench"]
-    # The difference of two runs is the timed cycles' alone: building a solver also runs the
-    # kernels (the mass bound's estimate, the first cycles), which the shorter run has as well.
+    # The difference of two runs is the timed cycles' alone: building a solver and warming it up
+    # run the kernels too (a single 10-cycle run counted twice the instructions per zone), and
+    # the shorter run has that work as well.
     cycles = SOLVERS * (a.cycles - a.cycles_short)
     result = {"benchmark": "pass_counts", "build": "x86-64-v3 (AVX2), -ffp-contract=off",
               "grains": bench["grains"], "cycles_counted": cycles, "chunk": 10,
