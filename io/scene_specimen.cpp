@@ -64,7 +64,7 @@ void read_box_size(SceneReader& reader, const toml::node& node, geometry::Domain
   if (array == nullptr || array->size() != 3) {
     reader.report(
         {&node.source(), path, reader.written(node), dimension_name(dimensions::length),
-         "3 lengths, each > 0 and <= 10 m",
+         fmt::format("3 lengths, each {}", gb::box_edge.range),
          array == nullptr
              ? fmt::format("expected an array of 3 lengths [x, y, z], got {}", type_name(node))
              : fmt::format("expected 3 lengths [x, y, z], got {}", array->size())});
@@ -87,7 +87,8 @@ bool read_polyhedron(SceneReader& reader, const toml::table& t, const std::strin
   if (t.contains("unit") && !reader.read_length_scale(t, path, "unit", scale)) return false;
   const std::string vertices_path = child_path(path, "vertices");
   const toml::node* node = t.get("vertices");
-  const std::string range = ">= 4 points [x, y, z], each coordinate >= -10 m and <= 10 m";
+  const std::string range =
+      fmt::format(">= 4 points [x, y, z], each coordinate {}", gb::vertex_coordinate.range);
   const std::string unit = dimension_name(dimensions::length);
   if (node == nullptr) {
     reader.report({&t.source(), vertices_path, "", unit, range,
