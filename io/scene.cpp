@@ -162,12 +162,10 @@ void check_combinations(SceneReader& reader, const toml::table& root, const Scen
   // run again when a run starts (solver, protocols).
   if (scene.solver.mode == solver::Mode::quasi_static) {
     const toml::node* damping = root["solver"]["damping"].node();
-    if (scene.solver.damping >= 0 && scene.solver.damping < solver::min_quasi_static_damping) {
+    if (scene.solver.damping >= 0 && !solver::damping_settles(scene.solver.damping)) {
       reader.report({damping != nullptr ? &damping->source() : nullptr, "solver.damping",
                      damping != nullptr ? reader.written(*damping) : "", "",
-                     ">= 0.01 and < 1 in quasi-static mode",
-                     "without damping a quasi-static model never settles; use mode = \"dynamic\" "
-                     "for an undamped model"});
+                     solver::quasi_static_damping_range, solver::quasi_static_damping_message});
     }
     const toml::node* safety = root["solver"]["safety"].node();
     if (scene.solver.safety > solver::max_quasi_static_safety && scene.solver.safety <= 1) {

@@ -146,7 +146,8 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "relaxation",
                      "wake_fraction",
                      "ring",
-                     "sweep_cycles"});
+                     "sweep_cycles",
+                     "relax_damping"});
   namespace kb = solver::corrosion_bounds;
   const QuantityRule b1 = rule_of(kb::b1_tension, stress_rate);
   const QuantityRule b2 = rule_of(kb::b2_tension, inverse_stress);
@@ -222,6 +223,11 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   read_long(reader, t, path, "ring", integer_rule_of(ib::ring), ring);
   s.ring = static_cast<int>(ring);
   read_long(reader, t, path, "sweep_cycles", integer_rule_of(ib::sweep_cycles), s.sweep_cycles);
+  reader.read_quantity(t, path, "relax_damping", rule_of(ib::relax_damping, none), s.relax_damping);
+  if (const toml::node* node = t.get("relax_damping");
+      node != nullptr && !ib::relax_damping_settles(s.relax_damping))
+    reader.report({&node->source(), "corrosion.relax_damping", reader.written(*node),
+                   "dimensionless", ib::relax_damping.range, ib::relax_damping_message});
   // The adaptive steps' bounds against each other (the integrator checks them again before any
   // cycling, for specs built in code).
   auto order = [&](const char* key, bool ok, const std::string& range, const char* message) {

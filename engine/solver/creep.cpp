@@ -57,6 +57,9 @@ Creep::Creep(Solver& solver, model::Model& m, const Corrosion& corrosion,
   check(d, b::relax_cycles, static_cast<double>(s.relax_cycles));
   check(d, b::wake_fraction, s.wake_fraction);
   check(d, b::sweep_cycles, static_cast<double>(s.sweep_cycles));
+  check(d, b::relax_damping, s.relax_damping);
+  check_setting(d, b::relax_damping_settles(s.relax_damping), "corrosion.relax_damping",
+                s.relax_damping, "dimensionless", b::relax_damping.range, b::relax_damping_message);
   check(d, b::ring, s.ring);
   check(d, b::step_cycles, static_cast<double>(s.step_cycles));
   check_setting(d, s.step_cycles % measure_interval == 0, "corrosion.step_cycles",
@@ -178,6 +181,15 @@ CreepStep Creep::coupled_step(std::size_t before) {
 }
 
 CreepStep Creep::step() {
+  // The step's cycles run at the relaxation's damping, and the load's damping returns after.
+  struct Damping {
+    Solver& solver;
+    double saved;
+    Damping(Solver& s, double alpha) : solver(s), saved(s.damping()) {
+      if (alpha > 0.0) solver.set_damping(alpha);
+    }
+    ~Damping() { solver.set_damping(saved); }
+  } damping(solver_, settings_.relax_damping);
   CreepStep s;
   const std::size_t before = solver_.failures().size();
   if (settings_.integrator == CreepIntegrator::coupled) return coupled_step(before);

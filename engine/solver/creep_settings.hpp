@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "engine/core/bound.hpp"
+#include "engine/solver/settings.hpp"
 
 namespace gbm::solver {
 
@@ -53,6 +54,15 @@ inline constexpr Bound wake_fraction{"corrosion.wake_fraction", Interval::open_c
                                      "the fraction of the ratio target at which a grain wakes"};
 inline constexpr Bound ring{"corrosion.ring", Interval::closed(0.0, 64.0), "0 to 64 layers",
                             "layers", "the face-neighbour layers around the grains out of balance"};
+inline constexpr Bound relax_damping{"corrosion.relax_damping", Interval::closed_open(0.0, 1.0),
+                                     ">= 0.01 and < 1, or 0 (solver.damping)", "dimensionless",
+                                     "the local damping of the cycles after each creep step"};
+/// Inside relax_damping's interval, 0 (the solver's damping) or a damping that settles.
+inline constexpr bool relax_damping_settles(double alpha) {
+  return alpha == 0.0 || damping_settles(alpha);
+}
+inline constexpr const char* relax_damping_message =
+    "a creep step's relaxation must be damped to settle";
 inline constexpr Bound sweep_cycles{"corrosion.sweep_cycles", Interval::closed(0.0, 1e6),
                                     "0 to 1e6 cycles", "cycles",
                                     "the whole-model cycles after a local relaxation"};
@@ -85,6 +95,11 @@ struct CreepSettings {
   /// Whole-model cycles after each local relaxation, so that the far field, whose unbalanced
   /// forces stay below the wake ratio, follows the damage (0: none).
   long sweep_cycles = 20;
+  /// Local damping of every cycle a creep step runs (its relaxation, sweep and coupled cycles),
+  /// in [min_quasi_static_damping, 1); 0: the solver's damping (solver.damping), as in the
+  /// load-up. It sets how far each breakage's released energy overshoots, so it moves the time to
+  /// failure (docs/corrosion.md, "What a creep step's cycles cost").
+  double relax_damping = 0.0;
 };
 
 }  // namespace gbm::solver

@@ -14,6 +14,14 @@ enum class Mode { quasi_static, dynamic };
 /// The least local damping a quasi-static model accepts: undamped it never settles
 /// (docs/limits.md).
 inline constexpr double min_quasi_static_damping = 0.01;
+/// Whether a quasi-static model damped by `alpha` settles (false for NaN).
+inline constexpr bool damping_settles(double alpha) {
+  return alpha >= min_quasi_static_damping;
+}
+inline constexpr const char* quasi_static_damping_range = ">= 0.01 and < 1 in quasi-static mode";
+inline constexpr const char* quasi_static_damping_message =
+    "without damping a quasi-static model never settles; use mode = \"dynamic\" for an undamped "
+    "model";
 
 /// The largest safety factor a quasi-static model accepts: its masses give omega_max dt = 4 safety
 /// at most, and central differences are stable up to 2 (docs/limits.md).

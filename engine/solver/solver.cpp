@@ -452,6 +452,19 @@ void Solver::set_cycle_hook(CycleHook hook) {
   impl_->hook = std::move(hook);
 }
 
+void Solver::set_damping(double alpha) {
+  Settings s = impl_->settings;
+  s.damping = alpha;
+  std::vector<Diagnostic> d;
+  check_damping(d, s);
+  if (!d.empty()) throw InputError(std::move(d));
+  impl_->settings.damping = alpha;
+}
+
+double Solver::damping() const {
+  return impl_->settings.damping;
+}
+
 void Solver::set_local(const LocalRelaxation& settings) {
   std::vector<Diagnostic> d;
   auto check = [&d](bool ok, const std::string& key, double value, const std::string& range,

@@ -195,6 +195,11 @@ class Solver {
   /// Either way the next cycle runs over the whole model. @throws InputError for settings out of
   /// range.
   void set_local(const LocalRelaxation& settings);
+  /// The local damping factor of the cycles from now on (settings.damping at construction).
+  /// @throws InputError naming solver.damping when out of [0, 1), or below
+  ///   min_quasi_static_damping in quasi-static mode
+  void set_damping(double alpha);
+  double damping() const;
   const LocalStats& local_stats() const;
   std::size_t zone_count() const;
   /// Changes a prescribed velocity (e.g. a platen's), keeping the drive.

@@ -17,6 +17,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/task_arena.h>
 
+#include "engine/core/diagnostics.hpp"
 #include "engine/solver/contact_search.hpp"
 #include "engine/solver/solver.hpp"
 #include "engine/solver/step_graph.hpp"
@@ -97,6 +98,9 @@ inline Runs make_runs(const std::vector<std::uint32_t>& ids,
     r.chunks.push_back(static_cast<std::uint32_t>(r.first.size()));
   return r;
 }
+
+/// The damping factor's range, and its floor in quasi-static mode (validate.cpp).
+void check_damping(std::vector<Diagnostic>& d, const Settings& settings);
 
 }  // namespace detail
 

@@ -10,6 +10,15 @@ namespace gbm::solver {
 
 using namespace detail;
 
+void detail::check_damping(std::vector<Diagnostic>& d, const Settings& settings) {
+  gbm::check(d, bounds::damping, settings.damping);
+  // Undamped, a quasi-static model never settles (docs/limits.md: at 0 the ratio stays at 0.02;
+  // at 0.02 it falls below 1e-3 within 3,000 cycles).
+  if (settings.mode == Mode::quasi_static && !damping_settles(settings.damping))
+    d.push_back(Diagnostic{"", 0, 0, "solver.damping", number(settings.damping), "dimensionless",
+                           quasi_static_damping_range, quasi_static_damping_message});
+}
+
 void Solver::Impl::validate() const {
   std::vector<Diagnostic> d;
   auto check = [&d](bool ok, const std::string& key, double value, const std::string& unit,
@@ -31,13 +40,7 @@ void Solver::Impl::validate() const {
   gbm::check(d, mb::residual_friction, c.residual_friction);
   gbm::check(d, mb::strength_scatter, c.strength_scatter);
   namespace sb = bounds;
-  gbm::check(d, sb::damping, settings.damping);
-  // Undamped, a quasi-static model never settles (docs/limits.md: at 0 the ratio stays at 0.02;
-  // at 0.02 it falls below 1e-3 within 3,000 cycles).
-  check(settings.mode != Mode::quasi_static || settings.damping >= min_quasi_static_damping,
-        "solver.damping", settings.damping, "dimensionless", ">= 0.01 and < 1 in quasi-static mode",
-        "without damping a quasi-static model never settles; use mode = \"dynamic\" for an "
-        "undamped model");
+  check_damping(d, settings);
   gbm::check(d, sb::safety, settings.safety);
   // Quasi-static masses give omega_max dt = 4 safety at most; central differences need <= 2
   // (docs/limits.md: the default specimen runs away at 0.8 by cycle 15, the small one at 0.6).

@@ -174,6 +174,7 @@ std::vector<Knob> creep() {
           choice("corrosion.relaxation", {"local", "whole"}),
           bounded(ib::ring, "", false, true),
           bounded(ib::sweep_cycles, "", true, true, 1.0),
+          bounded(ib::relax_damping),
           bounded(ib::window),
           bounded(ib::max_loss),
           bounded(ib::relax_ratio, "", true, false, 1e-8),

@@ -984,7 +984,8 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
       "[corrosion]\nb1_tension = \"1.8e-3 MPa/s\"\nb2 = \"3.5e-8 1/Pa\"\nb1_shear = \"2e-3 "
       "MPa/s\"\n"
       "threshold_fraction = 0.5\nintegrator = \"event\"\nwindow = 0.01\nrelax_cycles = 5000\n"
-      "relaxation = \"whole\"\nwake_fraction = 0.5\nring = 2\nsweep_cycles = 40\n",
+      "relaxation = \"whole\"\nwake_fraction = 0.5\nring = 2\nsweep_cycles = 40\n"
+      "relax_damping = 0.9\n",
       "creep.toml");
   REQUIRE(s.protocol == Scene::Protocol::creep);
   const gbm::protocols::CreepSpec& c = s.creep;
@@ -1010,6 +1011,7 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
   CHECK(c.integrator.wake_fraction == Approx(0.5));
   CHECK(c.integrator.ring == 2);
   CHECK(c.integrator.sweep_cycles == 40);
+  CHECK(c.integrator.relax_damping == Approx(0.9));
   // The coupled integrator, its step and the threshold of the peak strength.
   const Scene k = parse_scene(
       "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n[corrosion]\nb1 = \"1.8e-3 MPa/s\"\n"
@@ -1100,6 +1102,9 @@ TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "
     check_problem(problem_of(creep + "[corrosion]\nring = 65\n"), "corrosion.ring", 5, false);
     check_problem(problem_of(creep + "[corrosion]\nsweep_cycles = -1\n"), "corrosion.sweep_cycles",
                   5, false);
+    // Inside [0, 1), but undamped enough never to settle.
+    check_problem(problem_of(creep + "[corrosion]\nrelax_damping = 0.005\n"),
+                  "corrosion.relax_damping", 5, false);
   }
   SECTION("snapshot times that are not an array, or not times") {
     check_problem(problem_of(creep + "snapshot_times = \"1 h\"\n"), "protocol.snapshot_times", 4,
@@ -1340,7 +1345,8 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
                                 {ib::relax_cycles, "", true},
                                 {ib::wake_fraction, "", true},
                                 {ib::ring, "", true},
-                                {ib::sweep_cycles, "", true}};
+                                {ib::sweep_cycles, "", true},
+                                {ib::relax_damping, "", true}};
   const std::string ucs(gbm::io::default_scene_text());
   std::ifstream in(std::string(GBM_SCENES) + "/creep-small.toml");
   const std::string creep{std::istreambuf_iterator<char>(in), {}};

@@ -193,6 +193,59 @@ TEST_CASE("Creep settings out of range are refused by key", "[verification][cree
   cs = {};
   cs.window = -1;
   refused(cs, "corrosion.window");
+  cs = {};
+  cs.relax_damping = 0.005;  // inside [0, 1) but below the quasi-static floor
+  refused(cs, "corrosion.relax_damping");
+  cs = {};
+  cs.relax_damping = 1.0;
+  refused(cs, "corrosion.relax_damping");
+}
+
+TEST_CASE(
+    "A creep step cycles at corrosion.relax_damping and hands the load's damping back; 0 is the "
+    "solver's",
+    "[verification][creep][fast]") {
+  struct Outcome {
+    solver::CreepStep step;
+    std::vector<double> z;     ///< grid-point heights after the step
+    std::vector<double> seen;  ///< the damping of every cycle of the step
+    double after = 0;          ///< the solver's damping after it
+  };
+  auto run = [](double relax_damping) {
+    Pulled p(1);
+    solver::Solver s(p.m, p.settings, p.conditions);
+    p.pull(s, 0.6);
+    const solver::Corrosion corrosion(p.m, {law});
+    solver::CreepSettings cs;
+    cs.integrator = solver::CreepIntegrator::event;
+    cs.relax_damping = relax_damping;
+    solver::Creep creep(s, p.m, corrosion, cs);
+    Outcome o;
+    s.set_cycle_hook([&] { o.seen.push_back(s.damping()); });
+    o.step = creep.step();
+    s.set_cycle_hook({});
+    o.after = s.damping();
+    o.z = p.m.points.z;
+    return o;
+  };
+  const double load = solver::Settings{}.damping;
+  const Outcome solver_own = run(0.0);
+  const Outcome same = run(load);
+  const Outcome heavier = run(0.95);
+  INFO("cycles of the step: " << solver_own.step.cycles << " at the solver's " << load << ", "
+                              << heavier.step.cycles << " at 0.95");
+  REQUIRE(solver_own.step.failures > 0);
+  // Every cycle of the step ran at its damping, and the load's came back after it.
+  REQUIRE_FALSE(heavier.seen.empty());
+  CHECK(std::all_of(heavier.seen.begin(), heavier.seen.end(), [](double a) { return a == 0.95; }));
+  CHECK(std::all_of(solver_own.seen.begin(), solver_own.seen.end(),
+                    [&](double a) { return a == load; }));
+  CHECK(heavier.after == load);
+  // The solver's own value is the default, bit for bit.
+  CHECK(same.step.cycles == solver_own.step.cycles);
+  CHECK(same.z == solver_own.z);
+  // Heavier damping slows the relaxation of the broken interface: more cycles to the same ratio.
+  CHECK(heavier.step.cycles > solver_own.step.cycles);
 }
 
 TEST_CASE("Adaptive creep capped per step converges on the event time as the cap tightens",
