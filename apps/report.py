@@ -98,8 +98,10 @@ KNOBS = [
     ("corrosion.window", 0, "1 is the cheapest within 5 % (3.7 % late, 129 steps for 324)"),
     ("corrosion.relaxation", "local", "local with 20 sweep cycles is 0.1 % from a whole-model "
      "relaxation in time to failure, with 0.43-0.83 of its creep strain"),
-    ("corrosion.sweep_cycles", 20, "0 is enough for times to failure alone; 50 for creep "
-     "curves within 8 % of a whole-model relaxation"),
+    ("corrosion.sweep_cycles", 20, "50 follows a tight whole-model relaxation within 8 % in "
+     "creep strain and 3.6 % in time to failure on three seeds; 0 moved one seed's time by 24 %"),
+    ("corrosion.relax_damping", 0, "0 keeps the solver's 0.7, at which B1 is fitted; 0.6 fails "
+     "5-18 % early, 0.8-0.9 up to 30 % late"),
 ]
 
 
