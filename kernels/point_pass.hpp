@@ -24,9 +24,9 @@
 ///
 /// DATA LAYOUT ASSUMPTIONS
 /// - contact_offsets (size points + 1) and contact_entries: entry = 4 x sub-contact + slot (0 =
-///   side A, 1..3 = b0..b2), ascending sub-contact id per grid point. Sub-contacts below
-///   `twin_contacts` are twin pairs (slot 0 or 1, weights -1 and +1, no weight read); for the
-///   others entry_weight holds the signed weight of each entry.
+///   side A, 1..3 = b0..b2), ascending sub-contact id per grid point; entry_weight holds the
+///   signed weight of every entry (-1 and +1 for a twin pair). Reading it for every entry is 23 %
+///   faster than telling a twin pair's sign from its slot (docs/solver.md, "Tried").
 /// - Drives: one byte per grid point and component, 0 = free (solver::Drive::free), otherwise
 ///   driven at drive_v; boundary holds one bit per boundary tag (tags 1..boundary_tags - 1).
 ///
@@ -61,9 +61,7 @@ struct PointPassView {
   std::span<const double> zone_fx, zone_fy, zone_fz;  ///< sum of zone corner forces (N)
   std::span<const double> zone_applied;               ///< sum of their magnitudes (N)
   std::span<const std::uint32_t> contact_offsets, contact_entries;
-  std::span<const double>
-      entry_weight;  ///< signed weight per entry (sub-contacts >= twin_contacts)
-  std::size_t twin_contacts = 0;
+  std::span<const double> entry_weight;                        ///< signed weight of every entry
   std::span<const double> contact_fx, contact_fy, contact_fz;  ///< force on side B (N)
   std::span<const double> contact_magnitude;                   ///< |force| (N), Measure
   // Masses, drives, boundary
@@ -109,10 +107,7 @@ inline void gather_force(const PointPassView& v, std::size_t i, bool gravity, do
     const std::uint32_t contact = entry / 4;
     const double fcx = v.contact_fx[contact], fcy = v.contact_fy[contact],
                  fcz = v.contact_fz[contact];
-    // A twin pair: -F on side A (slot 0), +F on side B; others: their signed weight.
-    const double sign = entry % 4 == 0 ? -1.0 : 1.0;
-    const bool twin = contact < v.twin_contacts;
-    const double w = twin ? sign : v.entry_weight[k];
+    const double w = v.entry_weight[k];
     force[0] += w * fcx;
     force[1] += w * fcy;
     force[2] += w * fcz;
@@ -270,10 +265,7 @@ inline void count_traffic(const PointPassView& v, bool measure, Traffic& t) {
   for (const auto& c : {v.zone_fx, v.zone_fy, v.zone_fz}) t.read(c);
   t.read(v.contact_offsets);
   t.read(v.contact_entries);
-  // Weights are read for the entries of general sub-contacts only.
-  std::size_t general = 0;
-  for (const std::uint32_t e : v.contact_entries) general += e / 4 >= v.twin_contacts;
-  t.bytes += general * sizeof(double);
+  t.read(v.entry_weight);
   for (const auto& c : {v.contact_fx, v.contact_fy, v.contact_fz}) t.read(c);
   t.read(v.inverse_mass);
   if (v.gravity_x != 0.0 || v.gravity_y != 0.0 || v.gravity_z != 0.0) t.read(v.real_mass);

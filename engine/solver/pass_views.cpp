@@ -158,7 +158,6 @@ kernels::PointPassView Solver::Impl::point_view() {
   v.contact_offsets = m.point_contact_offsets;
   v.contact_entries = m.point_contacts;
   v.entry_weight = point_contact_weight;
-  v.twin_contacts = twin_contacts;
   v.contact_fx = contact_fx;
   v.contact_fy = contact_fy;
   v.contact_fz = contact_fz;

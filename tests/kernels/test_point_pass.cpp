@@ -57,7 +57,6 @@ struct Points {
     v.contact_offsets = offsets;
     v.contact_entries = entries;
     v.entry_weight = weight;
-    v.twin_contacts = 1;
     v.contact_fx = cfx;
     v.contact_fy = cfy;
     v.contact_fz = cfz;
