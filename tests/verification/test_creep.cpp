@@ -65,15 +65,20 @@ struct Pulled {
   }
 };
 
+/// The cubes pulled to 0.6 T and held at one thread, with the paper's law over their interface.
+struct Held {
+  Pulled p{1};
+  solver::Solver s{p.m, p.settings, p.conditions};
+  double stress = p.pull(s, 0.6);
+  solver::Corrosion corrosion{p.m, {law}};
+};
+
 /// The event integrator's time to failure of the cubes held at 0.6 T (exact up to the zoning).
 double event_time() {
-  Pulled p(1);
-  solver::Solver s(p.m, p.settings, p.conditions);
-  p.pull(s, 0.6);
-  const solver::Corrosion corrosion(p.m, {law});
+  Held h;
   solver::CreepSettings cs;
   cs.integrator = solver::CreepIntegrator::event;
-  return solver::Creep(s, p.m, corrosion, cs).step().dt;
+  return solver::Creep(h.s, h.p.m, h.corrosion, cs).step().dt;
 }
 
 }  // namespace
@@ -212,20 +217,18 @@ TEST_CASE(
     double after = 0;          ///< the solver's damping after it
   };
   auto run = [](double relax_damping) {
-    Pulled p(1);
-    solver::Solver s(p.m, p.settings, p.conditions);
-    p.pull(s, 0.6);
-    const solver::Corrosion corrosion(p.m, {law});
+    Held h;
+    solver::Solver& s = h.s;
     solver::CreepSettings cs;
     cs.integrator = solver::CreepIntegrator::event;
     cs.relax_damping = relax_damping;
-    solver::Creep creep(s, p.m, corrosion, cs);
+    solver::Creep creep(s, h.p.m, h.corrosion, cs);
     Outcome o;
     s.set_cycle_hook([&] { o.seen.push_back(s.damping()); });
     o.step = creep.step();
     s.set_cycle_hook({});
     o.after = s.damping();
-    o.z = p.m.points.z;
+    o.z = h.p.m.points.z;
     return o;
   };
   const double load = solver::Settings{}.damping;
@@ -251,13 +254,11 @@ TEST_CASE(
 TEST_CASE("Adaptive creep capped per step converges on the event time as the cap tightens",
           "[verification][creep][fast]") {
   auto adaptive = [](double max_loss) {
-    Pulled p(1);
-    solver::Solver s(p.m, p.settings, p.conditions);
-    p.pull(s, 0.6);
-    const solver::Corrosion corrosion(p.m, {law});
+    Held h;
+    solver::Solver& s = h.s;
     solver::CreepSettings cs;
     cs.max_loss = max_loss;
-    solver::Creep creep(s, p.m, corrosion, cs);
+    solver::Creep creep(s, h.p.m, h.corrosion, cs);
     int steps = 0;
     while (s.failures().empty() && steps < 5000) {
       creep.step();
