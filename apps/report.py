@@ -96,8 +96,9 @@ KNOBS = [
     ("corrosion.integrator", "event", "event is exact as its window goes to 0; the paper's "
      "adaptive rule is 9.5 % late on 1,000 grains at 80 %"),
     ("corrosion.window", 0, "1 is the cheapest within 5 % (3.7 % late, 129 steps for 324)"),
-    ("corrosion.relaxation", "local", "local with 20 sweep cycles is 0.1 % from a whole-model "
-     "relaxation in time to failure, with 0.43-0.83 of its creep strain"),
+    ("corrosion.relaxation", "local", "local with 20 sweep cycles is -8 to +3 % from a tight "
+     "whole-model relaxation in time to failure on three seeds, with 0.58-0.85 of its axial "
+     "creep strain, for 0.32-0.41 of its work"),
     ("corrosion.sweep_cycles", 20, "50 follows a tight whole-model relaxation within 8 % in "
      "creep strain and 3.6 % in time to failure on three seeds; 0 moved one seed's time by 24 %"),
     ("corrosion.relax_damping", 0, "0 keeps the solver's 0.7, at which B1 is fitted; 0.6 fails "

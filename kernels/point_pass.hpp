@@ -25,8 +25,9 @@
 /// DATA LAYOUT ASSUMPTIONS
 /// - contact_offsets (size points + 1) and contact_entries: entry = 4 x sub-contact + slot (0 =
 ///   side A, 1..3 = b0..b2), ascending sub-contact id per grid point; entry_weight holds the
-///   signed weight of every entry (-1 and +1 for a twin pair). Reading it for every entry is 23 %
-///   faster than telling a twin pair's sign from its slot (docs/solver.md, "Tried").
+///   signed weight of every entry (-1 and +1 for a twin pair). Reading it for every entry makes
+///   the pass 19 % faster at one thread than telling a twin pair's sign from its slot
+///   (docs/solver.md, "What each pass's time is made of").
 /// - Drives: one byte per grid point and component, 0 = free (solver::Drive::free), otherwise
 ///   driven at drive_v; boundary holds one bit per boundary tag (tags 1..boundary_tags - 1).
 ///
