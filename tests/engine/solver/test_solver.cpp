@@ -341,6 +341,34 @@ TEST_CASE("Impossible parameters are rejected before cycling", "[solver][fast]")
   }
 }
 
+TEST_CASE(
+    "A damping set between cycles is checked as the settings' is, and leaves the solver as it was "
+    "when refused",
+    "[solver][fast]") {
+  model::Model m = small_model(10);
+  solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+  const double load = s.damping();
+  for (const double bad : {0.005, 1.0, -0.1, std::nan("")}) {
+    INFO("damping " << bad);
+    try {
+      s.set_damping(bad);
+      FAIL("not refused");
+    } catch (const InputError& e) {
+      REQUIRE_FALSE(e.diagnostics().empty());
+      CHECK(e.diagnostics().front().key == "solver.damping");
+    }
+    CHECK(s.damping() == load);
+  }
+  s.set_damping(0.9);
+  CHECK(s.damping() == 0.9);
+  // Cycled at 0.9 the model moves otherwise than at the load's damping.
+  model::Model other = small_model(10);
+  solver::Solver t(other, solver::Settings{}, platens(-1e-8));
+  s.cycle(50);
+  t.cycle(50);
+  CHECK(m.points.z != other.points.z);
+}
+
 TEST_CASE("A runaway stops the run with an error naming the grid point and the cycle",
           "[solver][fast]") {
   model::Model m = small_model(10);
