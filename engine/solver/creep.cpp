@@ -181,14 +181,18 @@ CreepStep Creep::coupled_step(std::size_t before) {
 }
 
 CreepStep Creep::step() {
-  // The step's cycles run at the relaxation's damping, and the load's damping returns after.
+  // The step's cycles run at the relaxation's damping, and the load's damping returns after
+  // (both values were checked, so neither call throws).
   struct Damping {
     Solver& solver;
     double saved;
-    Damping(Solver& s, double alpha) : solver(s), saved(s.damping()) {
-      if (alpha > 0.0) solver.set_damping(alpha);
+    bool set;
+    Damping(Solver& s, double alpha) : solver(s), saved(s.damping()), set(alpha > 0.0) {
+      if (set) solver.set_damping(alpha);
     }
-    ~Damping() { solver.set_damping(saved); }
+    ~Damping() {
+      if (set) solver.set_damping(saved);
+    }
   } damping(solver_, settings_.relax_damping);
   CreepStep s;
   const std::size_t before = solver_.failures().size();
