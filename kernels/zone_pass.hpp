@@ -46,6 +46,10 @@
 #include <cstdint>
 #include <span>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
 #include "kernels/tetrahedron.hpp"
 #include "kernels/traffic.hpp"
 
@@ -193,10 +197,123 @@ inline bool zone_item(const double (&p)[4][3], const double (&du)[4][3], double 
   return ok;
 }
 
+/// How zone_pass reads its zones' corners into the chunk's staging block (the same values, so
+/// the same bits, either way).
+enum class CornerStaging {
+  gather,   ///< one load a corner coordinate by grid-point index, element by element
+  permute,  ///< a grain's grid points held in vector registers and picked by permutes (AVX-512;
+            ///< grains of more than permute_points points, and builds without AVX-512, gather)
+  best      ///< permute where the build has AVX-512, else gather
+};
+
+/// The most grid points a grain may have for its corners to be picked by permutes: four 512-bit
+/// registers a coordinate.
+inline constexpr std::size_t permute_points = 32;
+
+/// Whether this build can pick corners by permutes (AVX-512 F and VL).
+inline constexpr bool permute_staging_available =
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    true;
+#else
+    false;
+#endif
+
+/// Fills pc[l][k][i] with coordinate k (x, y, z, dux, duy, duz) of corner l of zone chunk + i, for
+/// i < n: the chunk's corners, read once, for the arithmetic loop to read contiguously.
+template <CornerStaging Staging>
+inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t n,
+                          double (&pc)[4][6][zone_chunk],
+                          double (&moduli)[2][zone_chunk]) noexcept {
+  const double* const __restrict col[6] = {v.x.data(),   v.y.data(),   v.z.data(),
+                                           v.dux.data(), v.duy.data(), v.duz.data()};
+  const std::uint32_t* const __restrict node[4] = {v.n0.data(), v.n1.data(), v.n2.data(),
+                                                   v.n3.data()};
+  auto gather = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      for (int l = 0; l < 4; ++l) {
+        const std::uint32_t q = node[l][chunk + i];
+        for (int k = 0; k < 6; ++k) pc[l][k][i] = col[k][q];
+      }
+      const std::uint32_t grain = v.zone_grain[chunk + i];
+      moduli[0][i] = v.bulk[grain];
+      moduli[1][i] = v.shear[grain];
+    }
+  };
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  if constexpr (Staging != CornerStaging::gather) {
+    // Grain by grain: the grain's points (contiguous) in four registers a coordinate, each corner
+    // of eight zones picked from them by two two-register permutes and a blend.
+    std::size_t i = 0;
+    while (i < n) {
+      const std::uint32_t grain = v.zone_grain[chunk + i];
+      const std::size_t end = std::min<std::size_t>(n, v.grain_zone_offsets[grain + 1] - chunk);
+      const std::uint32_t base = v.grain_point_offsets[grain];
+      const std::size_t points = v.grain_point_offsets[grain + 1] - base;
+      if (points > permute_points) {
+        gather(i, end);
+        i = end;
+        continue;
+      }
+      const __m512d bulk = _mm512_set1_pd(v.bulk[grain]);
+      const __m512d shear = _mm512_set1_pd(v.shear[grain]);
+      const __m512i base_v = _mm512_set1_epi64(base);
+      const __m512i sixteen = _mm512_set1_epi64(16);
+      // Masks of the grain's points in each register (masked loads read nothing past them).
+      __mmask8 load_mask[4];
+      for (int r = 0; r < 4; ++r) {
+        const std::size_t first = 8 * static_cast<std::size_t>(r);
+        const std::size_t count = points > first ? std::min<std::size_t>(8, points - first) : 0;
+        load_mask[r] = static_cast<__mmask8>((1u << count) - 1u);
+      }
+      for (std::size_t group = i; group < end; group += 8) {
+        const std::size_t lanes = std::min<std::size_t>(8, end - group);
+        const auto lane_mask = static_cast<__mmask8>((1u << lanes) - 1u);
+        _mm512_mask_storeu_pd(moduli[0] + group, lane_mask, bulk);
+        _mm512_mask_storeu_pd(moduli[1] + group, lane_mask, shear);
+        __m512i idx[4];
+        __mmask8 high[4];
+        for (int l = 0; l < 4; ++l) {
+          const __m256i q = _mm256_maskz_loadu_epi32(lane_mask, node[l] + chunk + group);
+          idx[l] = _mm512_sub_epi64(_mm512_cvtepu32_epi64(q), base_v);
+          high[l] = _mm512_test_epi64_mask(idx[l], sixteen);
+        }
+        if (points <= 16) {
+          for (int k = 0; k < 6; ++k) {
+            const double* g = col[k] + base;
+            const __m512d r0 = _mm512_maskz_loadu_pd(load_mask[0], g);
+            const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + 8);
+            for (int l = 0; l < 4; ++l)
+              _mm512_mask_storeu_pd(pc[l][k] + group, lane_mask,
+                                    _mm512_permutex2var_pd(r0, idx[l], r1));
+          }
+          continue;
+        }
+        for (int k = 0; k < 6; ++k) {
+          const double* g = col[k] + base;
+          const __m512d r0 = _mm512_maskz_loadu_pd(load_mask[0], g);
+          const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + 8);
+          const __m512d r2 = _mm512_maskz_loadu_pd(load_mask[2], g + 16);
+          const __m512d r3 = _mm512_maskz_loadu_pd(load_mask[3], g + 24);
+          for (int l = 0; l < 4; ++l) {
+            const __m512d low = _mm512_permutex2var_pd(r0, idx[l], r1);
+            const __m512d upper = _mm512_permutex2var_pd(r2, idx[l], r3);
+            _mm512_mask_storeu_pd(pc[l][k] + group, lane_mask,
+                                  _mm512_mask_blend_pd(high[l], low, upper));
+          }
+        }
+      }
+      i = end;
+    }
+    return;
+  }
+#endif
+  gather(0, n);
+}
+
 /// Zone pass over the grains [grain_begin, grain_end): updates the stress and status of their
 /// zones and writes fx, fy, fz (and applied, when Measure) of their grid points.
 /// @return true when some zone of the range is inverted or degenerate
-template <bool Measure>
+template <bool Measure, CornerStaging Staging = CornerStaging::best>
 inline bool zone_pass(const ZonePassView& v, std::size_t grain_begin,
                       std::size_t grain_end) noexcept {
   const std::size_t point_begin = v.grain_point_offsets[grain_begin];
@@ -210,47 +327,43 @@ inline bool zone_pass(const ZonePassView& v, std::size_t grain_begin,
   const std::size_t zone_begin = v.grain_zone_offsets[grain_begin];
   const std::size_t zone_end = v.grain_zone_offsets[grain_end];
   // Raw pointers: the vectoriser sees through them more reliably than through spans.
-  const double* __restrict x = v.x.data();
-  const double* __restrict y = v.y.data();
-  const double* __restrict z = v.z.data();
-  const double* __restrict dux = v.dux.data();
-  const double* __restrict duy = v.duy.data();
-  const double* __restrict duz = v.duz.data();
   const std::uint32_t* __restrict n0 = v.n0.data();
   const std::uint32_t* __restrict n1 = v.n1.data();
   const std::uint32_t* __restrict n2 = v.n2.data();
   const std::uint32_t* __restrict n3 = v.n3.data();
-  const std::uint32_t* __restrict zone_grain = v.zone_grain.data();
-  const double* __restrict bulk = v.bulk.data();
-  const double* __restrict shear = v.shear.data();
   double* __restrict sxx = v.sxx.data();
   double* __restrict syy = v.syy.data();
   double* __restrict szz = v.szz.data();
   double* __restrict sxy = v.sxy.data();
   double* __restrict syz = v.syz.data();
   double* __restrict szx = v.szx.data();
+  double* __restrict fx = v.fx.data();
+  double* __restrict fy = v.fy.data();
+  double* __restrict fz = v.fz.data();
+  double* __restrict applied = v.applied.data();
+  alignas(64) double pc[4][6][zone_chunk];
+  alignas(64) double moduli[2][zone_chunk];
   alignas(64) double cf[4][3][zone_chunk];
   alignas(64) double norm[4][zone_chunk];
   alignas(64) double good[zone_chunk];
   bool bad = false;
   for (std::size_t chunk = zone_begin; chunk < zone_end; chunk += zone_chunk) {
     const std::size_t n = std::min(zone_chunk, zone_end - chunk);
+    stage_corners<Staging>(v, chunk, n, pc, moduli);
 #pragma GCC ivdep
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t zone = chunk + i;
-      const std::uint32_t q0 = n0[zone], q1 = n1[zone], q2 = n2[zone], q3 = n3[zone];
-      const double p[4][3] = {{x[q0], y[q0], z[q0]},
-                              {x[q1], y[q1], z[q1]},
-                              {x[q2], y[q2], z[q2]},
-                              {x[q3], y[q3], z[q3]}};
-      const double du[4][3] = {{dux[q0], duy[q0], duz[q0]},
-                               {dux[q1], duy[q1], duz[q1]},
-                               {dux[q2], duy[q2], duz[q2]},
-                               {dux[q3], duy[q3], duz[q3]}};
+      const double p[4][3] = {{pc[0][0][i], pc[0][1][i], pc[0][2][i]},
+                              {pc[1][0][i], pc[1][1][i], pc[1][2][i]},
+                              {pc[2][0][i], pc[2][1][i], pc[2][2][i]},
+                              {pc[3][0][i], pc[3][1][i], pc[3][2][i]}};
+      const double du[4][3] = {{pc[0][3][i], pc[0][4][i], pc[0][5][i]},
+                               {pc[1][3][i], pc[1][4][i], pc[1][5][i]},
+                               {pc[2][3][i], pc[2][4][i], pc[2][5][i]},
+                               {pc[3][3][i], pc[3][4][i], pc[3][5][i]}};
       double s[6] = {sxx[zone], syy[zone], szz[zone], sxy[zone], syz[zone], szx[zone]};
       double f[4][3];
-      const std::uint32_t grain = zone_grain[zone];
-      const bool ok = zone_item(p, du, bulk[grain], shear[grain], s, f);
+      const bool ok = zone_item(p, du, moduli[0][i], moduli[1][i], s, f);
       sxx[zone] = s[0];
       syy[zone] = s[1];
       szz[zone] = s[2];
@@ -285,10 +398,10 @@ inline bool zone_pass(const ZonePassView& v, std::size_t grain_begin,
       bad |= !ok;
       const std::uint32_t q[4] = {n0[zone], n1[zone], n2[zone], n3[zone]};
       for (int l = 0; l < 4; ++l) {
-        v.fx[q[l]] += cf[l][0][i];
-        v.fy[q[l]] += cf[l][1][i];
-        v.fz[q[l]] += cf[l][2][i];
-        if constexpr (Measure) v.applied[q[l]] += norm[l][i];
+        fx[q[l]] += cf[l][0][i];
+        fy[q[l]] += cf[l][1][i];
+        fz[q[l]] += cf[l][2][i];
+        if constexpr (Measure) applied[q[l]] += norm[l][i];
       }
     }
   }

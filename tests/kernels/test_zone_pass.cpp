@@ -34,11 +34,13 @@ struct Grains {
   std::vector<std::uint8_t> status;
   std::vector<double> fx, fy, fz, applied;
 
-  Grains(const std::vector<int>& zones_per_grain, std::uint32_t seed) {
+  /// points_per_grain: the grid points of each grain (12 each when empty).
+  Grains(const std::vector<int>& zones_per_grain, std::uint32_t seed,
+         const std::vector<int>& points_per_grain = {}) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (std::size_t g = 0; g < zones_per_grain.size(); ++g) {
-      const int points = 12;
+      const int points = points_per_grain.empty() ? 12 : points_per_grain[g];
       const std::uint32_t first = point_offsets.back();
       const Eigen::Vector3d centre(0.01 * g, 0.002 * g, -0.003 * g);
       for (int i = 0; i < points; ++i) {
@@ -206,4 +208,48 @@ TEST_CASE("zone_pass: a rigid translation increment leaves stress and forces unc
   const std::array<std::vector<double>, 6> stress0 = g.s;
   zone_pass<false>(g.view(), 0, 1);
   for (int k = 0; k < 6; ++k) CHECK(same_bits(g.s[k], stress0[k]));
+}
+
+TEST_CASE("zone_pass: corners picked by permutes give the bits of corners gathered by index",
+          "[kernels][fast]") {
+  // Grains of 4 to 40 grid points: one register a coordinate (up to 8), two (16), four (32), and
+  // past permute_points, where the permute staging gathers; zone runs that start and end inside a
+  // group of eight lanes and cross the chunk boundaries of the vectorised loop.
+  const std::vector<int> points = {4, 9, 16, 17, 31, 32, 33, 40, 5, 24};
+  const std::vector<int> zones = {5, 70, 20, 9, 64, 13, 40, 3, 1, 130};
+  if (!permute_staging_available) WARN("this build has no AVX-512: both stagings gather");
+  for (const bool measure : {false, true}) {
+    INFO((measure ? "measuring" : "plain"));
+    Grains gathered(zones, 21, points);
+    std::swap(gathered.node[1][75], gathered.node[2][75]);  // an inverted zone
+    Grains permuted = gathered;
+    Grains best = gathered;
+    bool bad[3];
+    if (measure) {
+      bad[0] = zone_pass<true, CornerStaging::gather>(gathered.view(), 0, gathered.grains());
+      bad[1] = zone_pass<true, CornerStaging::permute>(permuted.view(), 0, permuted.grains());
+      bad[2] = zone_pass<true>(best.view(), 0, best.grains());
+    } else {
+      bad[0] = zone_pass<false, CornerStaging::gather>(gathered.view(), 0, gathered.grains());
+      bad[1] = zone_pass<false, CornerStaging::permute>(permuted.view(), 0, permuted.grains());
+      bad[2] = zone_pass<false>(best.view(), 0, best.grains());
+    }
+    CHECK(bad[0]);
+    CHECK(bad[1]);
+    CHECK(bad[2]);
+    for (const Grains* other : {&permuted, &best}) {
+      CHECK(same_bits(gathered.fx, other->fx));
+      CHECK(same_bits(gathered.fy, other->fy));
+      CHECK(same_bits(gathered.fz, other->fz));
+      if (measure) CHECK(same_bits(gathered.applied, other->applied));
+      for (int k = 0; k < 6; ++k) CHECK(same_bits(gathered.s[k], other->s[k]));
+      CHECK(gathered.status == other->status);
+    }
+    // Not vacuous: every grain's zones moved their stress, and the forces are finite.
+    for (std::size_t grain = 0; grain < gathered.grains(); ++grain) {
+      const std::uint32_t first = gathered.zone_offsets[grain];
+      CHECK(gathered.status[first] != 255);
+    }
+    for (std::size_t p = 0; p < gathered.x.size(); ++p) CHECK(std::isfinite(gathered.fx[p]));
+  }
 }
