@@ -261,9 +261,9 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
   return any ? 1 : 0;
 }
 
-/// S of face f: the sum over its triangles of (q1 - q0) x (q2 - q0) on the mid-surface (zero when
-/// the face has no triangles). Its unit normal is S / |S| (face_normal).
-inline void face_area_sum(const FaceContactView& v, std::size_t f, double (&s)[3]) noexcept {
+/// The current unit normal of face f from the mid-surface of its two sides (zero when the face has
+/// no triangles).
+inline void face_normal(const FaceContactView& v, std::size_t f, double (&n)[3]) noexcept {
   double sx = 0.0, sy = 0.0, sz = 0.0;
   for (std::uint32_t k = v.triangle_offsets[f]; k < v.triangle_offsets[f + 1]; ++k) {
     const std::uint32_t a0 = v.ta0[k], a1 = v.ta1[k], a2 = v.ta2[k];
@@ -278,23 +278,16 @@ inline void face_area_sum(const FaceContactView& v, std::size_t f, double (&s)[3
     sy += ez * gx - ex * gz;
     sz += ex * gy - ey * gx;
   }
-  s[0] = sx;
-  s[1] = sy;
-  s[2] = sz;
+  const double norm = std::sqrt((sx * sx + sy * sy) + sz * sz);
+  if (norm > 0) {
+    sx /= norm;
+    sy /= norm;
+    sz /= norm;
+  }
+  n[0] = sx;
+  n[1] = sy;
+  n[2] = sz;
 }
-
-/// The unit normal S / |S| from a face's area sum (S itself when it is zero). Branch-free.
-inline void unit_normal(const double (&s)[3], double (&n)[3]) noexcept {
-  const double norm = std::sqrt((s[0] * s[0] + s[1] * s[1]) + s[2] * s[2]);
-  const bool scale = norm > 0;
-  n[0] = scale ? s[0] / norm : s[0];
-  n[1] = scale ? s[1] / norm : s[1];
-  n[2] = scale ? s[2] / norm : s[2];
-}
-
-/// Faces whose normals and plane rotations face_contact_pass takes together, in one loop that
-/// vectorises their square roots and divisions.
-inline constexpr std::size_t face_batch = 16;
 
 /// Twin-pair sub-contacts of the faces [face_begin, face_end).
 /// @return nonzero when some bond of the range broke in this step
@@ -305,69 +298,41 @@ inline std::uint8_t face_contact_pass(const FaceContactView& v, std::size_t face
   ContactChunk k;
   std::size_t first = v.contact_offsets[face_begin];
   std::size_t count = 0;
-  alignas(64) double sum[3][face_batch];
-  alignas(64) double rotation[7][face_batch];  // n, w, inverse of each face of the batch
-  for (std::size_t batch = face_begin; batch < face_end; batch += face_batch) {
-    const std::size_t faces = std::min(face_batch, face_end - batch);
-    for (std::size_t j = 0; j < faces; ++j) {
-      const std::size_t f = batch + j;
-      // The side-B points of the next face belong to another grain than this face's: ask for
-      // their cache lines now (positions for its normal, increments for its sub-contacts).
-      if (f + 1 < face_end) {
-        for (std::uint32_t i = v.contact_offsets[f + 1]; i < v.contact_offsets[f + 2]; ++i) {
-          const std::uint32_t b = v.b[i];
-          for (const double* column :
-               {v.x.data(), v.y.data(), v.z.data(), v.dux.data(), v.duy.data(), v.duz.data()})
-            __builtin_prefetch(column + b);
-        }
+  for (std::size_t f = face_begin; f < face_end; ++f) {
+    // The side-B points of the next face belong to another grain than this face's: ask for their
+    // cache lines now (positions for its normal, increments for its sub-contacts).
+    if (f + 1 < face_end) {
+      for (std::uint32_t i = v.contact_offsets[f + 1]; i < v.contact_offsets[f + 2]; ++i) {
+        const std::uint32_t b = v.b[i];
+        for (const double* column :
+             {v.x.data(), v.y.data(), v.z.data(), v.dux.data(), v.duy.data(), v.duz.data()})
+          __builtin_prefetch(column + b);
       }
-      double s[3];
-      face_area_sum(v, f, s);
-      sum[0][j] = s[0];
-      sum[1][j] = s[1];
-      sum[2][j] = s[2];
     }
-    double* __restrict nx = v.nx.data() + batch;
-    double* __restrict ny = v.ny.data() + batch;
-    double* __restrict nz = v.nz.data() + batch;
-#pragma GCC ivdep
-    for (std::size_t j = 0; j < faces; ++j) {
-      const double s[3] = {sum[0][j], sum[1][j], sum[2][j]};
-      const double o[3] = {nx[j], ny[j], nz[j]};
-      double n[3], w[3], inverse;
-      unit_normal(s, n);
-      plane_rotation(o, n, w, inverse);
-      nx[j] = n[0];
-      ny[j] = n[1];
-      nz[j] = n[2];
-      rotation[0][j] = n[0];
-      rotation[1][j] = n[1];
-      rotation[2][j] = n[2];
-      rotation[3][j] = w[0];
-      rotation[4][j] = w[1];
-      rotation[5][j] = w[2];
-      rotation[6][j] = inverse;
-    }
-    for (std::size_t j = 0; j < faces; ++j) {
-      const std::size_t f = batch + j;
-      for (std::uint32_t i = v.contact_offsets[f]; i < v.contact_offsets[f + 1]; ++i) {
-        const std::uint32_t a = v.a[i], b = v.b[i];
-        k.nx[count] = rotation[0][j];
-        k.ny[count] = rotation[1][j];
-        k.nz[count] = rotation[2][j];
-        k.wx[count] = rotation[3][j];
-        k.wy[count] = rotation[4][j];
-        k.wz[count] = rotation[5][j];
-        k.inverse[count] = rotation[6][j];
-        k.ux[count] = v.dux[b] - v.dux[a];
-        k.uy[count] = v.duy[b] - v.duy[a];
-        k.uz[count] = v.duz[b] - v.duz[a];
-        k.state[count] = static_cast<double>(v.c.state[i]);
-        if (++count == contact_chunk) {
-          any |= contact_chunk_pass<Measure>(v.c, v.law, first, count, k);
-          first += count;
-          count = 0;
-        }
+    const double o[3] = {v.nx[f], v.ny[f], v.nz[f]};
+    double n[3], w[3], inverse;
+    face_normal(v, f, n);
+    plane_rotation(o, n, w, inverse);
+    v.nx[f] = n[0];
+    v.ny[f] = n[1];
+    v.nz[f] = n[2];
+    for (std::uint32_t i = v.contact_offsets[f]; i < v.contact_offsets[f + 1]; ++i) {
+      const std::uint32_t a = v.a[i], b = v.b[i];
+      k.wx[count] = w[0];
+      k.wy[count] = w[1];
+      k.wz[count] = w[2];
+      k.inverse[count] = inverse;
+      k.nx[count] = n[0];
+      k.ny[count] = n[1];
+      k.nz[count] = n[2];
+      k.ux[count] = v.dux[b] - v.dux[a];
+      k.uy[count] = v.duy[b] - v.duy[a];
+      k.uz[count] = v.duz[b] - v.duz[a];
+      k.state[count] = static_cast<double>(v.c.state[i]);
+      if (++count == contact_chunk) {
+        any |= contact_chunk_pass<Measure>(v.c, v.law, first, count, k);
+        first += count;
+        count = 0;
       }
     }
   }
