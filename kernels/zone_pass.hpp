@@ -33,11 +33,18 @@
 /// corner; applied = the same sum of the corner forces' magnitudes (the zone part of the "applied"
 /// force of the paper's Eq. 9).
 ///
-/// The corner forces of up to zone_chunk zones are computed into a local buffer (a loop without
-/// branches that the compiler vectorises across zones, gathering positions by index), then added to
-/// the grid points in zone order. The arithmetic is the same operation sequence in every lane, and
-/// the build does not contract multiplications and additions (-ffp-contract=off), so vectorised,
-/// scalar and differently-blocked runs agree to the bit.
+/// Zones go in chunks of up to zone_chunk, in three steps:
+/// 1. stage_corners reads the chunk's corner positions and increments, and its moduli, into a local
+///    block. Under AVX-512 it takes the zones grain by grain: a grain of at most permute_points
+///    grid points (contiguous) has each coordinate in two or four vector registers, and every
+///    corner of eight zones is picked from them by permutes. Larger grains, and builds without
+///    AVX-512, gather by index into the same block (CornerStaging).
+/// 2. A loop without branches over the block's contiguous doubles computes the stresses and the
+///    corner forces; the compiler vectorises it across zones (no gathers, no 32-bit lanes).
+/// 3. The corner forces are added to the grid points in zone order.
+/// The arithmetic is the same operation sequence in every lane, and the build does not contract
+/// multiplications and additions (-ffp-contract=off), so vectorised, scalar, differently-blocked
+/// and differently-staged runs agree to the bit.
 /// No allocation, no I/O, no exceptions, no globals.
 
 #include <algorithm>
