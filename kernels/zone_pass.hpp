@@ -225,8 +225,9 @@ inline constexpr bool permute_staging_available =
     false;
 #endif
 
-/// Fills pc[l][k][i] with coordinate k (x, y, z, dux, duy, duz) of corner l of zone chunk + i, for
-/// i < n: the chunk's corners, read once, for the arithmetic loop to read contiguously.
+/// Fills pc[l][k][i] with coordinate k (x, y, z, dux, duy, duz) of corner l of zone chunk + i, and
+/// moduli[0][i], moduli[1][i] with the bulk and shear moduli of its grain, for i < n: the chunk's
+/// corners, read once, for the arithmetic loop to read contiguously.
 template <CornerStaging Staging>
 inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t n,
                           double (&pc)[4][6][zone_chunk],
@@ -248,8 +249,9 @@ inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t 
   };
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   if constexpr (Staging != CornerStaging::gather) {
-    // Grain by grain: the grain's points (contiguous) in four registers a coordinate, each corner
-    // of eight zones picked from them by two two-register permutes and a blend.
+    // Grain by grain: the grain's points (contiguous) in two or four registers a coordinate, each
+    // corner of eight zones picked from them by one two-register permute (up to 16 points) or two
+    // and a blend (up to 32).
     std::size_t i = 0;
     while (i < n) {
       const std::uint32_t grain = v.zone_grain[chunk + i];
@@ -265,12 +267,16 @@ inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t 
       const __m512d shear = _mm512_set1_pd(v.shear[grain]);
       const __m512i base_v = _mm512_set1_epi64(base);
       const __m512i sixteen = _mm512_set1_epi64(16);
-      // Masks of the grain's points in each register (masked loads read nothing past them).
+      // Masks of the grain's points in each register (masked loads read nothing past them), and
+      // each register's offset into the grain (0 for a register it does not fill, so that no
+      // pointer is formed past the columns' end).
       __mmask8 load_mask[4];
+      std::size_t offset[4];
       for (int r = 0; r < 4; ++r) {
         const std::size_t first = 8 * static_cast<std::size_t>(r);
         const std::size_t count = points > first ? std::min<std::size_t>(8, points - first) : 0;
         load_mask[r] = static_cast<__mmask8>((1u << count) - 1u);
+        offset[r] = count > 0 ? first : 0;
       }
       for (std::size_t group = i; group < end; group += 8) {
         const std::size_t lanes = std::min<std::size_t>(8, end - group);
@@ -288,7 +294,7 @@ inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t 
           for (int k = 0; k < 6; ++k) {
             const double* g = col[k] + base;
             const __m512d r0 = _mm512_maskz_loadu_pd(load_mask[0], g);
-            const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + 8);
+            const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + offset[1]);
             for (int l = 0; l < 4; ++l)
               _mm512_mask_storeu_pd(pc[l][k] + group, lane_mask,
                                     _mm512_permutex2var_pd(r0, idx[l], r1));
@@ -298,9 +304,9 @@ inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t 
         for (int k = 0; k < 6; ++k) {
           const double* g = col[k] + base;
           const __m512d r0 = _mm512_maskz_loadu_pd(load_mask[0], g);
-          const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + 8);
-          const __m512d r2 = _mm512_maskz_loadu_pd(load_mask[2], g + 16);
-          const __m512d r3 = _mm512_maskz_loadu_pd(load_mask[3], g + 24);
+          const __m512d r1 = _mm512_maskz_loadu_pd(load_mask[1], g + offset[1]);
+          const __m512d r2 = _mm512_maskz_loadu_pd(load_mask[2], g + offset[2]);
+          const __m512d r3 = _mm512_maskz_loadu_pd(load_mask[3], g + offset[3]);
           for (int l = 0; l < 4; ++l) {
             const __m512d low = _mm512_permutex2var_pd(r0, idx[l], r1);
             const __m512d upper = _mm512_permutex2var_pd(r2, idx[l], r3);
