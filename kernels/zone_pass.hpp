@@ -53,8 +53,12 @@
 #include <cstdint>
 #include <span>
 
+// Whether the build can pick corners by permutes (AVX-512 F and VL): the one place that asks.
 #if defined(__AVX512F__) && defined(__AVX512VL__)
+#define GBM_ZONE_PASS_PERMUTES 1
 #include <immintrin.h>
+#else
+#define GBM_ZONE_PASS_PERMUTES 0
 #endif
 
 #include "kernels/tetrahedron.hpp"
@@ -218,12 +222,7 @@ enum class CornerStaging {
 inline constexpr std::size_t permute_points = 32;
 
 /// Whether this build can pick corners by permutes (AVX-512 F and VL).
-inline constexpr bool permute_staging_available =
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-    true;
-#else
-    false;
-#endif
+inline constexpr bool permute_staging_available = GBM_ZONE_PASS_PERMUTES == 1;
 
 /// Fills pc[l][k][i] with coordinate k (x, y, z, dux, duy, duz) of corner l of zone chunk + i, and
 /// moduli[0][i], moduli[1][i] with the bulk and shear moduli of its grain, for i < n: the chunk's
@@ -247,7 +246,7 @@ inline void stage_corners(const ZonePassView& v, std::size_t chunk, std::size_t 
       moduli[1][i] = v.shear[grain];
     }
   };
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if GBM_ZONE_PASS_PERMUTES
   if constexpr (Staging != CornerStaging::gather) {
     // Grain by grain: the grain's points (contiguous) in two or four registers a coordinate, each
     // corner of eight zones picked from them by one two-register permute (up to 16 points) or two
