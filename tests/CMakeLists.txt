@@ -58,6 +58,8 @@ add_executable(gbm_tests
   kernels/test_corrosion.cpp
   kernels/test_grid_point.cpp
   kernels/test_proximity.cpp
+  kernels/test_pressure.cpp
+  engine/solver/test_pressure.cpp
   verification/test_elastic.cpp
   verification/test_contact.cpp
   verification/test_creep.cpp

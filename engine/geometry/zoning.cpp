@@ -663,6 +663,7 @@ Mesh zone_tessellation(const Tessellation& t, const ZoningSpec& spec) {
   FanMesh fan = build_fan(t);
   if (!refined) {
     build_interface_pairs(t, fan.mesh);
+    fan.mesh.face_boundary = t.face_boundary;
     return std::move(fan.mesh);
   }
 
@@ -682,7 +683,24 @@ Mesh zone_tessellation(const Tessellation& t, const ZoningSpec& spec) {
   refiner.run();
   Mesh m = refiner.assemble();
   build_interface_pairs(t, m);
+  m.face_boundary = t.face_boundary;
   return m;
+}
+
+std::vector<std::array<std::uint32_t, 3>> surface_triangles(const Mesh& m, std::uint8_t tags) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  const std::size_t faces = m.face_triangle_offsets.empty() ? 0 : m.face_triangle_offsets.size() - 1;
+  if (m.face_boundary.size() != faces) {
+    throw GeometryError("surface_triangles: the mesh has " + std::to_string(m.face_boundary.size()) +
+                        " face tags for " + std::to_string(faces) + " faces");
+  }
+  for (std::size_t f = 0; f < faces; ++f) {
+    const Boundary b = m.face_boundary[f];
+    if (b == Boundary::interior || !(tags & boundary_bit(b))) continue;
+    for (std::uint32_t k = m.face_triangle_offsets[f]; k < m.face_triangle_offsets[f + 1]; ++k)
+      out.push_back(m.front_triangles[k]);
+  }
+  return out;
 }
 
 ZoneQuality zone_quality(const Mesh& m) {

@@ -48,6 +48,9 @@ struct Mesh {
   std::vector<std::uint32_t> face_triangle_offsets;  ///< size faces + 1
   std::vector<std::array<std::uint32_t, 3>> front_triangles;
   std::vector<std::array<std::uint32_t, 3>> back_triangles;
+  /// The boundary tag of every tessellation face (Boundary::interior for a shared one), so a
+  /// surface load finds its triangles (surface_triangles).
+  std::vector<Boundary> face_boundary;
 
   // Interface pairs per shared face
   std::vector<std::uint32_t>
@@ -63,6 +66,11 @@ struct Mesh {
     return grain_point_offsets.empty() ? 0 : grain_point_offsets.size() - 1;
   }
 };
+
+/// The triangles of the specimen's surface whose face carries one of the tags in `tags` (a bit
+/// 1 << Boundary per tag), as grid points of their grain, CCW seen from outside: the cross product
+/// (p1 - p0) x (p2 - p0) points out of the specimen. In face order, then triangle order.
+std::vector<std::array<std::uint32_t, 3>> surface_triangles(const Mesh& m, std::uint8_t tags);
 
 /// Zone quality over the whole mesh.
 struct ZoneQuality {

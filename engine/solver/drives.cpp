@@ -88,6 +88,12 @@ void Solver::set_point_load(std::uint32_t point, const Eigen::Vector3d& force) {
   im.load_x[point] = force.x();
   im.load_y[point] = force.y();
   im.load_z[point] = force.z();
+  if (im.pressure_on) {
+    // Beside a pressure: the constant part, which the pressure stage adds its share to.
+    im.base_x[point] = force.x();
+    im.base_y[point] = force.y();
+    im.base_z[point] = force.z();
+  }
   // A load on a grain at rest: whole-model cycles until the next measuring cycle wakes it.
   if (im.local_now && !im.grain_active[im.m.points.grain[point]]) im.set_whole();
 }
@@ -95,6 +101,7 @@ void Solver::set_point_load(std::uint32_t point, const Eigen::Vector3d& force) {
 Eigen::Vector3d Solver::point_load(std::uint32_t point) const {
   const auto& im = *impl_;
   if (im.load_x.empty() || point >= im.load_x.size()) return Eigen::Vector3d::Zero();
+  if (im.pressure_on) return {im.base_x[point], im.base_y[point], im.base_z[point]};
   return {im.load_x[point], im.load_y[point], im.load_z[point]};
 }
 

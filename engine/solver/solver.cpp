@@ -117,6 +117,10 @@ void Solver::Impl::setup() {
   const int threads =
       settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   arena = std::make_unique<tbb::task_arena>(threads);
+  build_graph();
+}
+
+void Solver::Impl::build_graph() {
   // Only the stages the scene needs: no broad phase without contact search; the ratios only on
   // the cycles that measure.
   std::vector<Stage> stages;
@@ -137,10 +141,21 @@ void Solver::Impl::setup() {
                     {"position", "displacement_increment", "contact_topology"},
                     {"contact_stress", "contact_force", "contact_event", "face_normal"},
                     {}});
+  // The follower pressure only once a scene has set one (Solver::set_pressure).
+  std::vector<std::string> point_reads{"zone_force", "contact_force", "contact_topology", "mass",
+                                       "time_step"};
+  if (pressure_staged) {
+    stages.push_back({"pressure",
+                      [this] { pressure_stage(); },
+                      {"position"},
+                      {"pressure_load"},
+                      [this] { return pressure_on; }});
+    point_reads.push_back("pressure_load");
+  }
   stages.push_back(
       {"grid_points",
        [this] { point_stage(); },
-       {"zone_force", "contact_force", "contact_topology", "mass", "time_step"},
+       std::move(point_reads),
        {"position", "velocity", "displacement_increment", "unbalanced_force", "point_summary"},
        {}});
   stages.push_back({"checks",

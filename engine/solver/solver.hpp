@@ -21,6 +21,7 @@
 /// the unit step is stable (mass scaling). Dynamic mode: real lumped masses (rho V / 4 per zone
 /// corner) and dt = safety x the smallest critical step 2 sqrt(m / k).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -189,8 +190,25 @@ class Solver {
   /// its reaction. Zero removes it. @throws InputError for a point out of range or a force that is
   /// not finite.
   void set_point_load(std::uint32_t point, const Eigen::Vector3d& force);
-  /// The external force on a grid point (N); zero when none was set.
+  /// The external force on a grid point set by set_point_load (N); zero when none was set.
   Eigen::Vector3d point_load(std::uint32_t point) const;
+  /// A follower pressure `pressure` (Pa, compression positive) on surface triangles, from the next
+  /// cycle on: a membrane's, which follows the deformed surface (kernels/pressure.hpp). Each
+  /// triangle (CCW seen from outside: geometry::surface_triangles) pushes inwards with -p times
+  /// its current area vector, a third on each corner, recomputed every cycle before the
+  /// grid-point pass and added to the corner's point load. Replaces the triangles and pressure set
+  /// before; no triangles removes it. A driven component's share goes into its reaction, as for
+  /// set_point_load. @throws InputError for a grid point out of range, a degenerate triangle
+  /// (a point twice) or a pressure that is not finite.
+  void set_pressure(std::span<const std::array<std::uint32_t, 3>> triangles, double pressure);
+  /// Changes the pressure on the triangles set (a ramp calls it every cycle). @throws InputError
+  /// for a value that is not finite, or when no triangles were set.
+  void set_pressure_value(double pressure);
+  /// The pressure in force (Pa); 0 when none was set.
+  double pressure() const;
+  /// The force the pressure puts on the triangles now (N), summed over the loaded points: -p
+  /// times the surface's area vector (zero over a closed surface).
+  Eigen::Vector3d pressure_force() const;
   /// Turns the local relaxation on (settings.wake_ratio > 0) or off (0); see LocalRelaxation.
   /// Either way the next cycle runs over the whole model. @throws InputError for settings out of
   /// range.

@@ -26,6 +26,7 @@
 #include "kernels/contact_pass.hpp"
 #include "kernels/grid_point.hpp"
 #include "kernels/point_pass.hpp"
+#include "kernels/pressure.hpp"
 #include "kernels/zone_pass.hpp"
 
 namespace gbm::solver {
@@ -149,6 +150,14 @@ struct Solver::Impl {
   std::vector<double> reaction_x, reaction_y, reaction_z;  // -force on driven components, else 0
   std::vector<kernels::PointSummary> point_blocks;
   std::vector<double> load_x, load_y, load_z;  // external loads (N); empty until set_point_load
+  // Follower pressure (set_pressure): its triangles, the loaded points with their triangle lists,
+  // and the constant loads beside it (set_point_load's while a pressure acts).
+  bool pressure_on = false;      // a pressure acts: the pressure stage runs every cycle
+  bool pressure_staged = false;  // the stage table has the pressure stage
+  double pressure = 0.0;         // (Pa)
+  std::vector<std::uint32_t> pressure_t0, pressure_t1, pressure_t2;
+  std::vector<std::uint32_t> pressure_points, pressure_offsets, pressure_entries;
+  std::vector<double> base_x, base_y, base_z;
   std::array<Eigen::Vector3d, geometry::boundary_count> reaction;
 
   std::vector<Failure> failures;
@@ -196,6 +205,8 @@ struct Solver::Impl {
 
   void validate() const;
   void setup();
+  /// The stage table and its flow graph, for the stages the scene needs so far.
+  void build_graph();
   void size_contact_arrays();
   /// The drive and prescribed-velocity columns of one component (0 = x, 1 = y, 2 = z).
   std::vector<std::uint8_t>& drive_of(int component) {
@@ -238,6 +249,10 @@ struct Solver::Impl {
   void zone_stage();
   void contact_stage();
   void point_stage();
+  void pressure_stage();
+  kernels::PressureView pressure_view();
+  /// Lists `triangles` (flat, three grid points each) as the pressure's and turns it on.
+  void install_pressure(std::vector<std::uint32_t> flat, double p);
   void check_stage();
   void ratio_stage();
 };

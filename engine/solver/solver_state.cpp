@@ -33,6 +33,17 @@ void Solver::save_state(StateBag& b) const {
   b.put("solver.load_x", im.load_x);
   b.put("solver.load_y", im.load_y);
   b.put("solver.load_z", im.load_z);
+  if (im.pressure_on) {
+    // The follower pressure: its triangles, value and the constant loads beside it.
+    std::vector<std::uint32_t> flat;
+    for (std::size_t t = 0; t < im.pressure_t0.size(); ++t)
+      flat.insert(flat.end(), {im.pressure_t0[t], im.pressure_t1[t], im.pressure_t2[t]});
+    b.put("solver.pressure_triangles", flat);
+    b.put_scalar("solver.pressure", im.pressure);
+    b.put("solver.base_x", im.base_x);
+    b.put("solver.base_y", im.base_y);
+    b.put("solver.base_z", im.base_z);
+  }
   b.put("solver.dux", im.dux);
   b.put("solver.duy", im.duy);
   b.put("solver.duz", im.duz);
@@ -108,6 +119,28 @@ void Solver::load_state(const StateBag& b) {
   b.get("solver.load_x", im.load_x);
   b.get("solver.load_y", im.load_y);
   b.get("solver.load_z", im.load_z);
+  // A pressure is in the checkpoint when one acted (and none is left on otherwise).
+  std::vector<std::uint32_t> flat;
+  double pressure = 0.0;
+  if (b.f64.count("solver.pressure")) {
+    b.get("solver.pressure_triangles", flat);
+    pressure = b.scalar("solver.pressure");
+  }
+  const std::vector<double> lx = im.load_x, ly = im.load_y, lz = im.load_z;
+  im.pressure_on = false;
+  im.pressure_points.clear();
+  const bool local_now = im.local_now;  // the active set is read below
+  im.local_now = false;
+  im.install_pressure(flat, pressure);
+  im.local_now = local_now;
+  if (!flat.empty()) {
+    b.get("solver.base_x", im.base_x, np);
+    b.get("solver.base_y", im.base_y, np);
+    b.get("solver.base_z", im.base_z, np);
+  }
+  im.load_x = lx;
+  im.load_y = ly;
+  im.load_z = lz;
   b.get("solver.dux", im.dux, im.dux.size());
   b.get("solver.duy", im.duy, im.duy.size());
   b.get("solver.duz", im.duz, im.duz.size());

@@ -444,3 +444,132 @@ TEST_CASE("A column of bonded cubes has the modulus of cubes and interfaces in s
   CHECK(r.converged);
   CHECK(e_eff == Approx(analytic).epsilon(0.01));
 }
+
+namespace {
+
+/// One refined 10 mm cube with its mesh (for its surface triangles).
+struct Cube {
+  geometry::Mesh mesh;
+  model::Model m;
+};
+
+Cube pressure_cube(double young, double poisson) {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::polyhedra;
+  spec.domain.polyhedra = {box({0, 0, 0}, {0.01, 0.01, 0.01})};
+  spec.grains.regularisation = 0.0;
+  spec.zoning = refined(0.0035);
+  Cube c;
+  c.mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  c.m = model::build_model(c.mesh, elastic(young, poisson));
+  return c;
+}
+
+std::uint8_t tag_bits(std::initializer_list<Boundary> tags) {
+  std::uint8_t b = 0;
+  for (const Boundary t : tags) b |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(t));
+  return b;
+}
+
+/// The volume of the zones now over their initial volume, minus 1.
+double volume_change(const model::Model& m) {
+  double v = 0.0, v0 = 0.0;
+  for (std::size_t z = 0; z < m.zones.size(); ++z) {
+    const auto p = [&](std::uint32_t i) { return position(m, i); };
+    const double vol = (p(m.zones.n1[z]) - p(m.zones.n0[z]))
+                           .dot((p(m.zones.n2[z]) - p(m.zones.n0[z]))
+                                    .cross(p(m.zones.n3[z]) - p(m.zones.n0[z]))) /
+                       6.0;
+    v += vol;
+    v0 += m.zones.volume0[z];
+  }
+  return v / v0 - 1.0;
+}
+
+}  // namespace
+
+// 6. Hydrostatic pressure. A single 10 mm cube (E = 12 GPa, nu = 0.25) carries a follower pressure
+// p = 10 MPa on its whole surface (kernels/pressure.hpp), ramped over 200 cycles; one corner is
+// held (no rigid motion), everything else is free, solved to a ratio of 1e-10. Analytic answer:
+// the stress is -p I (tension positive) in every zone and the volume shrinks by p / K,
+// K = E / (3 (1 - 2 nu)). Tolerances: 1e-3 of p on the stress (measured 2e-7) and 1e-3 on the
+// volume change; the strain, 8e-4 in volume, is small enough that the follower load's change of
+// area and the incremental stress update's logarithmic strain differ from small strain by less.
+TEST_CASE("A follower pressure on the whole surface gives -p I and a volume change of p / K",
+          "[verification][fast]") {
+  const double young = 12.0e9, poisson = 0.25, p = 10e6;
+  Cube c = pressure_cube(young, poisson);
+  model::Model& m = c.m;
+  solver::Solver s(m, solver::Settings{}, {});
+  for (int d = 0; d < 3; ++d) s.set_point_drive(0, d, Drive::fixed);
+  s.set_pressure(geometry::surface_triangles(
+                     c.mesh, tag_bits({Boundary::top, Boundary::bottom, Boundary::lateral})),
+                 0.0);
+  for (int k = 1; k <= 200; ++k) {
+    s.set_pressure_value(p * k / 200.0);
+    s.cycle(1);
+  }
+  const solver::SolveResult r = s.solve(1.0e-10, 50000);
+  const Eigen::Matrix3d exact = -p * Eigen::Matrix3d::Identity();
+  double worst = 0.0;
+  for (std::size_t z = 0; z < m.zones.size(); ++z)
+    worst = std::max(worst, relative_difference(zone_stress(m, z), exact));
+  const double bulk = young / (3.0 * (1.0 - 2.0 * poisson));
+  const double dv = volume_change(m);
+  INFO("hydrostatic: " << r.cycles << " cycles, ratio " << r.max_ratio << "; stress error "
+                       << worst << ", volume change " << dv << " against " << -p / bulk);
+  CHECK(r.converged);
+  CHECK(worst < 1e-3);
+  CHECK(dv == Approx(-p / bulk).epsilon(1e-3));
+}
+
+// 7. Confinement without axial strain. The cube carries the pressure p = 10 MPa on its four sides
+// only (the "lateral" tag of explicit polyhedra), its top and bottom held in z and free in x and
+// y (frictionless platens). Analytic answer: sxx = syy = -p, ezz = 0, so szz = -2 nu p and the
+// lateral strain is -p (1 - nu - 2 nu^2) / E; the bottom pushes with 2 nu p times the area.
+TEST_CASE("A lateral follower pressure between fixed platens gives szz = -2 nu p",
+          "[verification][fast]") {
+  const double young = 12.0e9, poisson = 0.25, p = 10e6, l = 0.01;
+  Cube c = pressure_cube(young, poisson);
+  model::Model& m = c.m;
+  solver::Solver s(m, solver::Settings{},
+                   {{Boundary::top, 2, Drive::fixed, 0.0}, {Boundary::bottom, 2, Drive::fixed, 0.0}});
+  // No rigid motion in x and y: one bottom corner held.
+  s.set_point_drive(0, 0, Drive::fixed);
+  s.set_point_drive(0, 1, Drive::fixed);
+  s.set_pressure(geometry::surface_triangles(c.mesh, tag_bits({Boundary::lateral})), 0.0);
+  for (int k = 1; k <= 200; ++k) {
+    s.set_pressure_value(p * k / 200.0);
+    s.cycle(1);
+  }
+  const solver::SolveResult r = s.solve(1.0e-10, 50000);
+  Eigen::Matrix3d exact = Eigen::Matrix3d::Zero();
+  exact(0, 0) = exact(1, 1) = -p;
+  exact(2, 2) = -2.0 * poisson * p;
+  double worst = 0.0;
+  for (std::size_t z = 0; z < m.zones.size(); ++z)
+    worst = std::max(worst, relative_difference(zone_stress(m, z), exact));
+  // The width along x now, over the initial width: the mean x of the points on the side x = l
+  // minus that of the side x = 0 (a rigid turn about z, which the held corner leaves free, moves
+  // both sides' means alike).
+  double lo = 0.0, hi = 0.0;
+  int nlo = 0, nhi = 0;
+  for (std::uint32_t i = 0; i < m.points.size(); ++i) {
+    if (m.points.x0[i] < 1e-9 * l) lo += m.points.x[i], ++nlo;
+    if (m.points.x0[i] > (1.0 - 1e-9) * l) hi += m.points.x[i], ++nhi;
+  }
+  REQUIRE(nlo > 0);
+  REQUIRE(nhi > 0);
+  lo /= nlo;
+  hi /= nhi;
+  const double lateral = (hi - lo) / l - 1.0;
+  const double expected = -p * (1.0 - poisson - 2.0 * poisson * poisson) / young;
+  INFO("confined: " << r.cycles << " cycles, ratio " << r.max_ratio << "; stress error " << worst
+                    << ", lateral strain " << lateral << " against " << expected);
+  CHECK(r.converged);
+  CHECK(worst < 1e-3);
+  CHECK(lateral == Approx(expected).epsilon(1e-3));
+  // The stress is Cauchy's: the bottom's force is it times the current area.
+  const double area = l * l * (1.0 + lateral) * (1.0 + lateral);
+  CHECK(s.boundary_force(Boundary::bottom).z() == Approx(2.0 * poisson * p * area).epsilon(1e-4));
+}
