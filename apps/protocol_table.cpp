@@ -73,6 +73,35 @@ long run_ucs(const io::Scene& scene, model::Model& m, const geometry::Mesh& mesh
   summary.emplace_back("servo_handbacks", static_cast<std::int64_t>(r.servo_handbacks));
   summary.emplace_back("stop_reason", r.stop_reason);
   summary.emplace_back("properties_valid", p.valid);
+  // The onset of dilatancy and how brittle the post-peak branch is (docs/protocols.md).
+  summary.emplace_back("dilatancy_onset_stress_MPa", or_null(r.dilatancy.valid, r.dilatancy.stress * 1e-6));
+  summary.emplace_back("dilatancy_onset_fraction_of_peak",
+                       or_null(r.dilatancy.valid && p.peak > 0, r.dilatancy.stress / p.peak));
+  summary.emplace_back("dilatancy_onset_volumetric_strain",
+                       or_null(r.dilatancy.valid, r.dilatancy.volumetric_strain));
+  summary.emplace_back("residual_fraction", r.residual_fraction);
+  if (scene.ucs.confining.on()) {
+    // A triaxial test: the strength, the deviatoric loading's moduli (E_GPa, poisson above) and
+    // the hydrostatic state's closed-form check (docs/protocols.md, "Triaxial compression").
+    const protocols::HydrostaticState& h = r.hydrostatic;
+    const double pc = r.confining_pressure;
+    summary.emplace_back("confining_pressure_MPa", pc * 1e-6);
+    summary.emplace_back("peak_axial_stress_MPa", r.peak_axial_stress * 1e-6);
+    summary.emplace_back("peak_deviatoric_stress_MPa", p.peak * 1e-6);
+    summary.emplace_back("hydrostatic_cycles", static_cast<std::int64_t>(h.cycles));
+    summary.emplace_back("hydrostatic_converged", h.converged);
+    summary.emplace_back("hydrostatic_ratio", h.ratio);
+    summary.emplace_back("hydrostatic_axial_strain", h.axial_strain);
+    summary.emplace_back("hydrostatic_lateral_strain", h.lateral_strain);
+    summary.emplace_back("hydrostatic_volumetric_strain", h.volumetric_strain);
+    summary.emplace_back("hydrostatic_axial_stress_MPa", h.axial_stress * 1e-6);
+    summary.emplace_back("hydrostatic_lateral_stress_MPa", h.lateral_stress * 1e-6);
+    summary.emplace_back("hydrostatic_platen_stress_MPa", h.platen_stress * 1e-6);
+    summary.emplace_back("hydrostatic_bulk_modulus_GPa",
+                         or_null(h.volumetric_strain > 0, pc / h.volumetric_strain * 1e-9));
+  } else {
+    summary.emplace_back("peak_axial_stress_MPa", r.peak_axial_stress * 1e-6);
+  }
   return r.cycles;
 }
 
@@ -190,9 +219,13 @@ long run_brazilian(const io::Scene& scene, model::Model& m, const geometry::Mesh
 
 using io::Scene;
 const std::array<ProtocolRow, 3> rows{{
-    {Scene::Protocol::ucs, "ucs", true, protocols::ucs_columns, ucs_limits, run_ucs},
-    {Scene::Protocol::creep, "creep", false, protocols::creep_columns, creep_limits, run_creep},
-    {Scene::Protocol::brazilian, "brazilian", false, protocols::brazilian_columns, brazilian_limits,
+    {Scene::Protocol::ucs, "ucs", true,
+     [](const Scene& s) { return protocols::ucs_columns(s.ucs.confining.on()); }, ucs_limits,
+     run_ucs},
+    {Scene::Protocol::creep, "creep", false,
+     [](const Scene&) { return protocols::creep_columns(); }, creep_limits, run_creep},
+    {Scene::Protocol::brazilian, "brazilian", false,
+     [](const Scene&) { return protocols::brazilian_columns(); }, brazilian_limits,
      run_brazilian},
 }};
 

@@ -38,7 +38,8 @@ struct ProtocolRow {
   const char* name;  ///< as in summary.json's "protocol"
   /// A compression test: a run stopped by the solver reports the UCS and moduli of its records.
   bool compression;
-  std::vector<std::pair<std::string, std::string>> (*columns)();
+  /// The record columns of the scene's test.
+  std::vector<std::pair<std::string, std::string>> (*columns)(const io::Scene& scene);
   ProgressLimits (*limits)(const io::Scene& scene);
   /// Runs the test (from `resume` when not null), appends its summary entries and returns its
   /// cycles. @throws InputError, solver::SolverError as the protocol does

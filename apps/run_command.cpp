@@ -304,7 +304,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   const auto built = clock::now();
 
   const ProtocolRow& row = protocol_row(scene.protocol);
-  const auto columns = row.columns();
+  const auto columns = row.columns(scene);
   const std::string protocol = row.name;
   io::ResultsWriter writer(out_dir, columns_of(columns), scene.text, build, protocol);
   const ProgressLimits limits = row.limits(scene);

@@ -51,7 +51,11 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                        "lateral_rate",
                        "lateral_response",
                        "lateral_limit",
-                       "lateral_from"});
+                       "lateral_from",
+                       "confining_pressure",
+                       "confining_rate",
+                       "confining_ratio",
+                       "confining_cycles"});
   } else {
     reader.check_keys(t, path,
                       {"kind", "rate_control", "max_strain_rate", "min_strain_rate", "strain_rate",
@@ -169,6 +173,7 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                          scene.ucs.lateral_from);
     reader.read_quantity(t, path, "relax_ratio", rule_of(b::relax_ratio, dimensions::dimensionless),
                          scene.ucs.relax_ratio);
+    read_confinement(reader, t, path, scene.ucs.confining);
     std::int64_t relax_cycles = 0;
     if (reader.read_integer(t, path, "relax_cycles", integer_rule_of(b::relax_cycles),
                             relax_cycles)) {
@@ -186,6 +191,21 @@ void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
                          rule_of(b::contact_half_angle, dimensions::angle),
                          scene.brazilian.contact_half_angle);
   }
+}
+
+void read_confinement(SceneReader& reader, const toml::table& t, std::string_view path,
+                      protocols::ConfiningSpec& c) {
+  namespace b = protocols::bounds;
+  reader.read_quantity(t, path, "confining_pressure",
+                       rule_of(b::confining_pressure, dimensions::pressure), c.pressure);
+  reader.read_quantity(t, path, "confining_rate",
+                       rule_of(b::confining_rate, dimensions::pressure_rate), c.rate);
+  reader.read_quantity(t, path, "confining_ratio",
+                       rule_of(b::confining_ratio, dimensions::dimensionless), c.ratio);
+  std::int64_t cycles = 0;
+  if (reader.read_integer(t, path, "confining_cycles", integer_rule_of(b::confining_cycles),
+                          cycles))
+    c.cycles = static_cast<long>(cycles);
 }
 
 void read_gauges(SceneReader& reader, const toml::table& t, std::string_view path,

@@ -49,6 +49,9 @@ void read_solver(SceneReader& reader, const toml::table& t, Scene& scene);
 void read_protocol(SceneReader& reader, const toml::table& t, Scene& scene);
 /// The gauge keys of [protocol] (UCS and creep): gauge_end_offset, gauge_axial_pairs,
 /// gauge_lateral_pairs.
+/// The confinement keys of a triaxial test (confining_pressure, _rate, _ratio, _cycles).
+void read_confinement(SceneReader& reader, const toml::table& t, std::string_view path,
+                      protocols::ConfiningSpec& c);
 void read_gauges(SceneReader& reader, const toml::table& t, std::string_view path,
                  monitor::GaugeSpec& gauges);
 

@@ -393,7 +393,7 @@ struct NamedDimension {
   std::string_view name;
 };
 
-constexpr std::array<NamedDimension, 16> named_dimensions{{
+constexpr std::array<NamedDimension, 17> named_dimensions{{
     {dimensions::dimensionless, "", "dimensionless"},
     {dimensions::length, "m", "length (m)"},
     {dimensions::mass, "kg", "mass (kg)"},
@@ -410,6 +410,7 @@ constexpr std::array<NamedDimension, 16> named_dimensions{{
     {dimensions::rate, "1/s", "rate (1/s)"},
     {dimensions::velocity, "m/s", "velocity (m/s)"},
     {dimensions::acceleration, "m/s2", "acceleration (m/s2)"},
+    {dimensions::pressure_rate, "Pa/s", "pressure rate (Pa/s)"},
 }};
 
 }  // namespace

@@ -59,6 +59,7 @@ inline constexpr Dimension density{-3, 1, 0, 0};              ///< kg/m3
 inline constexpr Dimension rate{0, 0, -1, 0};                 ///< 1/s
 inline constexpr Dimension velocity{1, 0, -1, 0};             ///< m/s
 inline constexpr Dimension acceleration{1, 0, -2, 0};         ///< m/s2
+inline constexpr Dimension pressure_rate{-1, 1, -3, 0};       ///< Pa/s
 }  // namespace dimensions
 
 /// Result of parsing a quantity or a unit expression: a value in SI and its dimension, or an error.

@@ -205,4 +205,67 @@ CreepCurve creep_curve(std::span<const double> time, std::span<const double> str
   return c;
 }
 
+DilatancyOnset dilatancy_onset(std::span<const double> stress, std::span<const double> volumetric,
+                               std::size_t peak_index) {
+  DilatancyOnset d;
+  const std::size_t n = std::min({stress.size(), volumetric.size(), peak_index + 1});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!d.valid || volumetric[i] > d.volumetric_strain) {
+      d.valid = true;
+      d.index = i;
+      d.volumetric_strain = volumetric[i];
+      d.stress = stress[i];
+    }
+  }
+  return d;
+}
+
+namespace {
+
+/// Least squares y = a + b x: a, b and r^2; false for fewer than two distinct x.
+bool line_fit(std::span<const double> x, std::span<const double> y, double& a, double& b,
+              double& r2) {
+  const std::size_t n = std::min(x.size(), y.size());
+  if (n < 2) return false;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  if (!(sxx > 0)) return false;
+  b = sxy / sxx;
+  a = my - b * mx;
+  r2 = syy > 0 ? sxy * sxy / (sxx * syy) : 1.0;
+  return true;
+}
+
+}  // namespace
+
+MohrCoulombFit mohr_coulomb_fit(std::span<const double> sigma3, std::span<const double> sigma1) {
+  MohrCoulombFit f;
+  if (!line_fit(sigma3, sigma1, f.ucs, f.slope, f.r2) || !(f.slope > 1.0)) return f;
+  f.friction_angle = std::asin((f.slope - 1.0) / (f.slope + 1.0));
+  f.cohesion = f.ucs / (2.0 * std::sqrt(f.slope));
+  f.valid = true;
+  return f;
+}
+
+HoekBrownFit hoek_brown_fit(std::span<const double> sigma3, std::span<const double> sigma1) {
+  HoekBrownFit f;
+  const std::size_t n = std::min(sigma3.size(), sigma1.size());
+  std::vector<double> y(n);
+  for (std::size_t i = 0; i < n; ++i) y[i] = (sigma1[i] - sigma3[i]) * (sigma1[i] - sigma3[i]);
+  double a = 0, b = 0;
+  if (!line_fit(sigma3.first(n), y, a, b, f.r2) || !(a > 0) || !(b > 0)) return f;
+  f.ucs = std::sqrt(a);
+  f.m_i = b / f.ucs;
+  f.valid = true;
+  return f;
+}
+
 }  // namespace gbm::monitor

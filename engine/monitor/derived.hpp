@@ -100,4 +100,40 @@ CrackFront crack_front(std::span<const double> break_times, std::size_t intact,
 /// Whether the test is past its peak: the last stress is below `fraction` of the peak so far.
 bool past_peak(std::span<const double> stress, double fraction);
 
+/// The onset of dilatancy of a compression test: the record of the largest volumetric strain
+/// (compaction positive) up to the peak, where the specimen stops compacting and its cracks start
+/// to open it (the crack-damage threshold of Martin and Chandler 1994).
+struct DilatancyOnset {
+  std::size_t index = 0;
+  double stress = 0;             ///< the stress there (Pa)
+  double volumetric_strain = 0;  ///< the largest compaction
+  bool valid = false;            ///< false for no record up to the peak
+};
+
+/// @param stress per record (Pa), @param volumetric strain per record (compaction positive),
+/// @param peak_index the record of the peak (CompressionProperties::peak_index)
+DilatancyOnset dilatancy_onset(std::span<const double> stress, std::span<const double> volumetric,
+                               std::size_t peak_index);
+
+/// A Mohr-Coulomb envelope fitted to triaxial peaks: sigma1 = ucs + k sigma3 by least squares, so
+/// that k = (1 + sin phi) / (1 - sin phi) and the cohesion c = ucs / (2 sqrt k) (compression
+/// positive, Pa; phi in rad).
+struct MohrCoulombFit {
+  double ucs = 0, slope = 0, friction_angle = 0, cohesion = 0;
+  double r2 = 0;       ///< the coefficient of determination of the fit
+  bool valid = false;  ///< at least two distinct confining pressures and a slope above 1
+};
+MohrCoulombFit mohr_coulomb_fit(std::span<const double> sigma3, std::span<const double> sigma1);
+
+/// The Hoek-Brown criterion of intact rock (s = 1, a = 1/2; Hoek and Brown 1980, Hoek, Carranza-
+/// Torres and Corkum 2002), sigma1 = sigma3 + ucs sqrt(m_i sigma3 / ucs + 1), fitted as Hoek and
+/// Brown do: (sigma1 - sigma3)^2 = m_i ucs sigma3 + ucs^2 is a straight line in sigma3, fitted by
+/// least squares (its intercept ucs^2, its slope m_i ucs).
+struct HoekBrownFit {
+  double ucs = 0, m_i = 0;
+  double r2 = 0;       ///< of the straight-line fit
+  bool valid = false;  ///< two distinct pressures, a positive intercept and slope
+};
+HoekBrownFit hoek_brown_fit(std::span<const double> sigma3, std::span<const double> sigma1);
+
 }  // namespace gbm::monitor

@@ -218,9 +218,13 @@ GaugeReading read_gauges(const model::Model& m, const Gauges& g) {
   r.axial_strain /= static_cast<double>(std::max<std::size_t>(g.axial.size(), 1));
   r.lateral_strain = lateral_strain(m, g);
   r.volumetric_strain = r.axial_strain + 2.0 * r.lateral_strain;
-  double sum = 0.0;
-  for (const std::uint32_t k : g.region_zones) sum += m.zones.volume0[k] * m.zones.szz[k];
+  double sum = 0.0, sides = 0.0;
+  for (const std::uint32_t k : g.region_zones) {
+    sum += m.zones.volume0[k] * m.zones.szz[k];
+    sides += m.zones.volume0[k] * (m.zones.sxx[k] + m.zones.syy[k]);
+  }
   r.axial_stress = g.region_volume > 0 ? -sum / g.region_volume : 0.0;
+  r.lateral_stress = g.region_volume > 0 ? -0.5 * sides / g.region_volume : 0.0;
   return r;
 }
 

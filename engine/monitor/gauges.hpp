@@ -10,7 +10,7 @@
 ///   (lateral expansion is negative); the specimen value is the mean over the lateral pairs.
 /// - Volumetric strain: axial + 2 lateral (compaction positive).
 /// - Axial stress of the region: -(sum V szz) / (sum V) over the zones of its grains (initial
-///   volumes V; szz tension-positive in the model).
+///   volumes V; szz tension-positive in the model); its lateral stress the same of (sxx + syy) / 2.
 /// Units: SI (m, Pa). Reads the model only; never writes it.
 
 #include <cstdint>
@@ -58,6 +58,9 @@ struct GaugeReading {
   double lateral_strain = 0;
   double volumetric_strain = 0;
   double axial_stress = 0;  ///< Pa
+  /// The region's mean horizontal stress, -(sum V (sxx + syy) / 2) / (sum V) (Pa): a triaxial
+  /// test's confining stress as the specimen carries it.
+  double lateral_stress = 0;
 };
 
 GaugeReading read_gauges(const model::Model& m, const Gauges& g);

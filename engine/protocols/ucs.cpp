@@ -35,8 +35,15 @@ enum Column : std::size_t {
   c_ratio,
   c_sampled_ratio,
   c_rate,
+  c_lateral_stress,  // triaxial only, as the next
+  c_deviatoric,
   c_count
 };
+
+/// The columns a test records: the uniaxial test's, or all.
+std::size_t column_count(const UcsSpec& s) {
+  return s.confining.on() ? c_count : c_lateral_stress;
+}
 
 void validate(const UcsSpec& s) {
   std::vector<Diagnostic> d;
@@ -48,6 +55,7 @@ void validate(const UcsSpec& s) {
   check(d, bounds::lateral_limit, s.lateral_limit);
   check(d, bounds::lateral_from, s.lateral_from);
   check(d, bounds::relax_cycles, static_cast<double>(s.relax_cycles));
+  check_confinement(d, s.confining);
   if (!d.empty()) throw InputError(std::move(d));
 }
 
@@ -89,8 +97,8 @@ bool LateralSwitch::update(std::span<const double> axial_strain,
   return on_;
 }
 
-std::vector<std::pair<std::string, std::string>> ucs_columns() {
-  return {{"cycle", ""},
+std::vector<std::pair<std::string, std::string>> ucs_columns(bool confined) {
+  std::vector<std::pair<std::string, std::string>> c{{"cycle", ""},
           {"time", "s"},
           {"platen_displacement", "m"},
           {"platen_strain", ""},
@@ -104,6 +112,8 @@ std::vector<std::pair<std::string, std::string>> ucs_columns() {
           {"max_ratio", ""},
           {"mean_sampled_ratio", ""},
           {"strain_rate", "1/s"}};
+  if (confined) c.insert(c.end(), {{"lateral_stress", "Pa"}, {"deviatoric_stress", "Pa"}});
+  return c;
 }
 
 namespace {
@@ -119,6 +129,7 @@ struct UcsState {
   double servo_target = 0.0;  ///< the lateral expansion the servo aims at (positive)
   bool peak_passed = false;
   bool servo = false;  ///< the lateral servo drives (PostPeak::lateral)
+  HydrostaticState hydrostatic;  ///< a triaxial test's hydrostatic state
 
   template <class Self, class V>
   static void fields(Self& s, V&& v) {
@@ -134,6 +145,7 @@ struct UcsState {
     v("servo_cycle", s.r.servo_cycle);
     v("servo_handbacks", s.r.servo_handbacks);
     v("relaxation_cycles", s.r.relaxation_cycles);
+    HydrostaticState::fields(s.hydrostatic, v);
   }
 };
 
@@ -167,7 +179,8 @@ class UcsTest {
                               ? spec.displacement_per_cycle  // dt = 1 in quasi-static mode
                               : rate_.rate() * gauges_.height),
         solver_(m, settings, platen_conditions(spec, closure_per_time_), mesh),
-        run_(m, solver_, observer, c_count),
+        run_(m, solver_, observer, column_count(spec)),
+        mesh_(mesh),
         ladder_(spec.snapshot_fractions),
         switch_(spec.lateral_from),
         sites_(monitor::crack_sites(m)),
@@ -184,7 +197,15 @@ class UcsTest {
   }
 
   UcsResult run(const StateBag* resume) {
-    if (resume) run_.resume(*resume, s_);
+    if (resume) {
+      run_.resume(*resume, s_);
+    } else if (spec_.confining.on()) {
+      // The hydrostatic load-up with the platens at rest, then the axial loading from there.
+      const double before = solver_.time();
+      s_.hydrostatic = load_hydrostatic(m_, *mesh_, solver_, gauges_, spec_.confining);
+      s_.relaxed_time += solver_.time() - before;
+      drive(s_.platen_speed);
+    }
     const std::string stop = run_.run([this] { return step(); }, s_);
     return finish(stop);
   }
@@ -236,6 +257,8 @@ class UcsTest {
                      ? s_.closure + added
                      : s_.platen_speed * (solver_.time() - s_.relaxed_time);
     const monitor::GaugeReading g = monitor::read_gauges(m_, gauges_);
+    // The stress the rules read: the deviatoric one (the axial stress itself without a pressure).
+    const double q = g.axial_stress - spec_.confining.pressure;
     const std::size_t fresh = run_.catalogue_cracks(g.axial_strain);
     const auto& catalogue = run_.catalogue();
     const double top = solver_.boundary_force(geometry::Boundary::top).z();
@@ -256,40 +279,42 @@ class UcsTest {
     rate_.update(fresh, n);
     row[c_sampled_ratio] = rate_.mean_ratio();
     row[c_rate] = (s_.closure - closure_before) / (solver_.time() - time_before) / gauges_.height;
-    run_.record(row);
-    if (g.axial_stress > s_.peak) {
-      s_.peak = g.axial_stress;
+    row[c_lateral_stress] = g.lateral_stress;
+    row[c_deviatoric] = q;
+    run_.record(std::span<const double>(row.data(), column_count(spec_)));
+    if (q > s_.peak) {
+      s_.peak = q;
       s_.r.cracks_tensile_pre_peak = catalogue.tensile();
       s_.r.cracks_shear_pre_peak = catalogue.shear();
     }
     if (!s_.peak_passed)
-      ladder_.offer(m_, solver_.cycles(), solver_.time(), g.axial_stress, catalogue.size());
-    if (s_.peak > 0 && g.axial_stress < spec_.stop_fraction * s_.peak) {
+      ladder_.offer(m_, solver_.cycles(), solver_.time(), q, catalogue.size());
+    if (s_.peak > 0 && q < spec_.stop_fraction * s_.peak) {
       s_.peak_passed = true;
       return "post-peak";
     }
     if (row[c_platen_strain] >= spec_.strain_limit) return "strain limit";
     if (s_.servo && -row[c_lateral] >= spec_.lateral_limit) return "lateral limit";
     if (solver_.cycles() >= spec_.max_cycles) return "cycle limit";
-    after_record(g);
+    after_record(q);
     return "";
   }
 
   /// Past a record that did not stop the test: the lateral servo's switch, or a relaxation.
-  void after_record(const monitor::GaugeReading& g) {
+  void after_record(double q) {
     if (spec_.post_peak == PostPeak::lateral) {
       const bool was = s_.servo;
-      s_.servo = switch_.update(run_.column(c_axial), run_.column(c_lateral), g.axial_stress,
-                                s_.peak, run_.catalogue().size() > 0);
+      s_.servo = switch_.update(run_.column(c_axial), run_.column(c_lateral), q, s_.peak,
+                                run_.catalogue().size() > 0);
       if (s_.servo && !was) {
-        s_.servo_target = -g.lateral_strain;
+        s_.servo_target = -run_.column(c_lateral).back();
         s_.r.servo_cycle = solver_.cycles();
       } else if (!s_.servo && was) {
         s_.r.servo_cycle = -1;  // handed back: the dip was not the peak
       }
       s_.r.servo_handbacks = switch_.handbacks();
     }
-    if (spec_.post_peak == PostPeak::relax && g.axial_stress < 0.99 * s_.peak &&
+    if (spec_.post_peak == PostPeak::relax && q < 0.99 * s_.peak &&
         solver_.max_ratio() > spec_.relax_ratio) {
       // Past the peak and out of balance: hold the platens while the model settles.
       const double before_relax = solver_.time();
@@ -310,9 +335,33 @@ class UcsTest {
     r.time = solver_.time();
     r.cracks_tensile = catalogue.tensile();
     r.cracks_shear = catalogue.shear();
-    r.properties =
-        monitor::compression_properties(r.series[c_stress], r.series[c_axial], r.series[c_lateral]);
-    r.platen = monitor::compression_properties(r.series[c_platen_stress], r.series[c_platen_strain],
+    if (spec_.confining.on()) {
+      // The deviatoric loading's: the stress above p, the strains since the hydrostatic state.
+      const HydrostaticState& h = s_.hydrostatic;
+      std::vector<double> axial = r.series[c_axial], lateral = r.series[c_lateral],
+                          volumetric = r.series[c_volumetric];
+      for (double& e : axial) e -= h.axial_strain;
+      for (double& e : lateral) e -= h.lateral_strain;
+      for (double& e : volumetric) e -= h.volumetric_strain;
+      r.properties = monitor::compression_properties(r.series[c_deviatoric], axial, lateral);
+      r.dilatancy = monitor::dilatancy_onset(r.series[c_deviatoric], volumetric,
+                                             r.properties.peak_index);
+      r.confining_pressure = spec_.confining.pressure;
+      r.hydrostatic = h;
+    } else {
+      r.properties = monitor::compression_properties(r.series[c_stress], r.series[c_axial],
+                                                     r.series[c_lateral]);
+      r.dilatancy = monitor::dilatancy_onset(r.series[c_stress], r.series[c_volumetric],
+                                             r.properties.peak_index);
+    }
+    const double last = r.series[c_stress].back() - spec_.confining.pressure;
+    r.residual_fraction = r.properties.peak > 0 ? last / r.properties.peak : 0.0;
+    r.peak_axial_stress = *std::max_element(r.series[c_stress].begin(), r.series[c_stress].end());
+    // The platens' (in a triaxial test their stress above p; their strain is the axial loading's).
+    std::vector<double> platen = r.series[c_platen_stress];
+    if (spec_.confining.on())
+      for (double& v : platen) v -= spec_.confining.pressure;
+    r.platen = monitor::compression_properties(platen, r.series[c_platen_strain],
                                                r.series[c_lateral]);
     // The catalogue is in order of failure: the first cracks_*_pre_peak entries came before the
     // peak record.
@@ -344,6 +393,7 @@ class UcsTest {
   const double closure_per_time_;
   solver::Solver solver_;
   Runner run_;
+  const geometry::Mesh* mesh_;  ///< the zoned mesh (the membrane's triangles)
   SnapshotLadder ladder_;
   LateralSwitch switch_;
   // Where cracks can form, and the band width of the localisation measure, on the intact model.
@@ -358,6 +408,12 @@ class UcsTest {
 UcsResult run_ucs(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
                   const UcsSpec& spec, Observer& observer, const StateBag* resume) {
   validate(spec);
+  if (spec.confining.on() && mesh == nullptr) {
+    throw InputError(Diagnostic{"", 0, 0, "protocol.confining_pressure",
+                                std::to_string(spec.confining.pressure), "pressure (Pa)",
+                                "0 without the zoned mesh",
+                                "a confining pressure needs the specimen's zoned mesh"});
+  }
   check_quasi_static_rate(spec.adaptive, spec.strain_rate, spec.displacement_per_cycle,
                           settings.mode == solver::Mode::quasi_static);
   return UcsTest(m, mesh, settings, spec, observer).run(resume);

@@ -28,6 +28,7 @@
 #include "engine/monitor/derived.hpp"
 #include "engine/monitor/gauges.hpp"
 #include "engine/monitor/localisation.hpp"
+#include "engine/protocols/confinement.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/protocols/ucs_spec.hpp"
 #include "engine/solver/settings.hpp"
@@ -74,7 +75,18 @@ class LateralSwitch {
 };
 
 struct UcsResult {
-  monitor::CompressionProperties properties;  ///< from the region stress and gauge strains
+  /// From the region stress and gauge strains; in a triaxial test from the deviatoric stress
+  /// (axial - p) and the strains since the hydrostatic state, its peak the deviatoric strength.
+  monitor::CompressionProperties properties;
+  double confining_pressure = 0;  ///< (Pa); 0 for the uniaxial test
+  double peak_axial_stress = 0;   ///< the strength: the largest region axial stress (Pa)
+  HydrostaticState hydrostatic;   ///< the hydrostatic load-up's end (triaxial only)
+  /// The onset of dilatancy (of the deviatoric loading in a triaxial test: its volumetric strain
+  /// counted from the hydrostatic state).
+  monitor::DilatancyOnset dilatancy;
+  /// The (deviatoric) stress of the last record over the peak: near 0 for a brittle collapse,
+  /// near 1 for a ductile flow.
+  double residual_fraction = 0;
   monitor::CompressionProperties platen;      ///< from the platen stress and platen strain
   long cycles = 0;
   double time = 0;
@@ -92,12 +104,14 @@ struct UcsResult {
   std::string stop_reason;     ///< "post-peak", "strain limit", "lateral limit" or "cycle limit"
   /// Columns recorded, in order: cycle, time, platen_displacement, platen_strain, axial_strain,
   /// lateral_strain, volumetric_strain, axial_stress, platen_stress, cracks_tensile,
-  /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate.
+  /// cracks_shear, max_ratio, mean_sampled_ratio, strain_rate; a triaxial test adds
+  /// lateral_stress (the region's mean horizontal stress) and deviatoric_stress (axial - p). The
+  /// strains are the gauges' since the specimen was built (the hydrostatic part included).
   std::vector<std::vector<double>> series;
 };
 
-/// Column names and units of the UCS records.
-std::vector<std::pair<std::string, std::string>> ucs_columns();
+/// Column names and units of the UCS records (`confined`: a triaxial test's).
+std::vector<std::pair<std::string, std::string>> ucs_columns(bool confined = false);
 
 /// Runs the test on `m` (its zoned mesh is needed when settings.contact_search is on).
 /// @throws InputError for impossible spec values (non-positive rate, stop fraction outside (0, 1),

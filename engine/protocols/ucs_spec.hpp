@@ -9,6 +9,7 @@
 
 #include "engine/monitor/gauge_spec.hpp"
 #include "engine/protocols/adaptive_rate.hpp"
+#include "engine/protocols/confining_spec.hpp"
 
 namespace gbm::protocols {
 
@@ -83,6 +84,11 @@ struct UcsSpec {
   /// onset of dilatancy or the peak (PostPeak). The default, 40 MPa, is 78 % of the default
   /// material's UCS: set it to about 0.8 of the expected UCS of another rock.
   double lateral_from = 40e6;
+  /// A triaxial test: the confining pressure on the lateral surface and its hydrostatic load-up
+  /// (confinement.hpp). With a pressure p the stop rules, the snapshot ladder and lateral_from
+  /// read the deviatoric stress (axial - p), and the moduli are the deviatoric loading's. Off
+  /// (p = 0): the uniaxial test, bit for bit.
+  ConfiningSpec confining;
 };
 
 /// The name of the snapshot at `fraction` of the peak: "peak" for 1, "pre_peak_50" for 0.5, to the
