@@ -26,6 +26,7 @@ add_executable(gbm_tests
   engine/protocols/test_protocol.cpp
   engine/protocols/test_runner.cpp
   engine/protocols/test_ucs.cpp
+  engine/protocols/test_confinement.cpp
   engine/protocols/test_extremes.cpp
   engine/protocols/test_brazilian.cpp
   engine/protocols/test_creep.cpp

@@ -314,6 +314,12 @@ TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for b
                   {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
 }
 
+TEST_CASE("gbm run --resume continues a triaxial test killed at a random moment, bit for bit",
+          "[apps][ucs]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "triaxial-small.toml",
+                  {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 6000);
+}
+
 TEST_CASE("gbm run --resume continues a Brazilian test killed at a random moment, bit for bit",
           "[apps][brazilian]") {
   kill_and_resume(fs::path(GBM_SCENES) / "brazilian-small.toml",

@@ -347,6 +347,42 @@ TEST_CASE("the adaptive loading rate's keys map into the protocols and are range
   }
 }
 
+TEST_CASE("the confinement keys map into the UCS and are range-checked", "[io][fast]") {
+  CHECK(parse_scene("", "d.toml").ucs.confining.pressure == 0.0);
+  const Scene t = parse_scene(
+      "[protocol]\nconfining_pressure = \"20 MPa\"\nconfining_rate = \"5 kPa/s\"\n"
+      "confining_ratio = 2e-3\nconfining_cycles = 5000\n",
+      "t.toml");
+  CHECK(t.ucs.confining.pressure == Approx(20e6));
+  CHECK(t.ucs.confining.rate == Approx(5e3));
+  CHECK(t.ucs.confining.ratio == Approx(2e-3));
+  CHECK(t.ucs.confining.cycles == 5000);
+  SECTION("a negative pressure") {
+    check_problem(problem_of("[protocol]\nconfining_pressure = \"-5 MPa\"\n"),
+                  "protocol.confining_pressure", 2);
+  }
+  SECTION("a pressure that is not a pressure") {
+    check_problem(problem_of("[protocol]\nconfining_pressure = \"5 mm\"\n"),
+                  "protocol.confining_pressure", 2);
+  }
+  SECTION("a rate of zero") {
+    check_problem(problem_of("[protocol]\nconfining_rate = \"0 Pa/s\"\n"),
+                  "protocol.confining_rate", 2);
+  }
+  SECTION("a rate that is not a pressure rate") {
+    check_problem(problem_of("[protocol]\nconfining_rate = \"1 MPa\"\n"), "protocol.confining_rate",
+                  2);
+  }
+  SECTION("a ratio of one") {
+    check_problem(problem_of("[protocol]\nconfining_ratio = 1\n"), "protocol.confining_ratio", 2,
+                  false);
+  }
+  SECTION("no cycles") {
+    check_problem(problem_of("[protocol]\nconfining_cycles = 0\n"), "protocol.confining_cycles", 2,
+                  false);
+  }
+}
+
 TEST_CASE("the post-peak control keys map into the UCS and are range-checked", "[io][fast]") {
   using gbm::protocols::PostPeak;
   CHECK(parse_scene("", "d.toml").ucs.post_peak == PostPeak::lateral);
