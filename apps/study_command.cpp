@@ -22,6 +22,7 @@
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/geometry/estimate.hpp"
+#include "engine/monitor/derived.hpp"
 #include "io/json.hpp"
 #include "io/scene.hpp"
 #include "io/scene_edit.hpp"
@@ -48,6 +49,22 @@ const std::vector<Figure> ucs_figures{{"ucs_MPa", "UCS (MPa)"},
                                       {"cracks_tensile_pre_peak", "tensile cracks to peak"},
                                       {"cracks_shear_pre_peak", "shear cracks to peak"},
                                       {"localisation_index", "localisation"}};
+/// A sweep of the confining pressure: the envelope's figures (docs/protocols.md, "Triaxial").
+const std::vector<Figure> triaxial_figures{
+    {"peak_axial_stress_MPa", "sigma1 at peak (MPa)"},
+    {"peak_deviatoric_stress_MPa", "q at peak (MPa)"},
+    {"E_GPa", "E (GPa)"},
+    {"poisson", "Poisson"},
+    {"strain_at_peak", "strain at peak"},
+    {"residual_fraction", "residual / peak"},
+    {"dilatancy_onset_fraction_of_peak", "dilatancy onset / peak"},
+    {"dilatancy_onset_volumetric_strain", "volumetric strain at onset"},
+    {"localisation_band_angle_to_axis_deg", "band to axis (deg)"},
+    {"localisation_index", "localisation"},
+    {"hydrostatic_bulk_modulus_GPa", "K (GPa)"},
+    {"hydrostatic_lateral_stress_MPa", "lateral stress at p (MPa)"}};
+/// The knob whose sweep is a strength envelope.
+constexpr const char* confining_knob = "protocol.confining_pressure";
 const std::vector<Figure> creep_figures{{"time_to_failure_s", "time to failure (s)"},
                                         {"min_axial_strain_rate_per_s", "min axial rate (1/s)"},
                                         {"min_lateral_strain_rate_per_s", "min lateral rate (1/s)"},
@@ -92,6 +109,7 @@ struct Row {
   std::string value;
   std::string status;  ///< "ok", or why there are no results
   std::map<std::string, double> figures;
+  double confining = NAN;  ///< confining_pressure_MPa, 0 where the summary has none (a UCS)
 };
 
 std::string number_text(double v) {
@@ -106,14 +124,84 @@ std::string short_text(double v) {
   return fmt::format("{:.4g}", v);
 }
 
+/// The strength envelope of a sweep of the confining pressure: the Mohr-Coulomb and Hoek-Brown
+/// fits of the peaks (engine/monitor/derived.hpp), written to DIR/envelope.json and returned as
+/// the study.md section. The UCS run (0 MPa) carries no confining_pressure_MPa: 0.
+std::string envelope_text(const fs::path& dir, const std::vector<Row>& rows) {
+  std::vector<double> sigma3, sigma1;
+  std::vector<std::string> no_peak;  // runs whose largest stress is their last record
+  for (const Row& r : rows) {
+    if (r.status != "ok") continue;
+    const double s1 = r.figures.at("peak_axial_stress_MPa");
+    const double s3 = r.confining;
+    // A specimen still hardening when the test stopped has no peak: its largest stress is a
+    // lower bound on the strength, not a point of the envelope.
+    if (r.figures.at("residual_fraction") >= 0.999) {
+      no_peak.push_back(r.value);
+      continue;
+    }
+    if (std::isfinite(s1) && std::isfinite(s3)) {
+      sigma3.push_back(s3 * 1e6);
+      sigma1.push_back(s1 * 1e6);
+    }
+  }
+  const monitor::MohrCoulombFit mc = monitor::mohr_coulomb_fit(sigma3, sigma1);
+  const monitor::HoekBrownFit hb = monitor::hoek_brown_fit(sigma3, sigma1);
+  constexpr double degrees = 180.0 / 3.14159265358979323846;
+  nlohmann::ordered_json j;
+  j["sigma3_MPa"] = std::vector<double>(sigma3.size());
+  j["sigma1_MPa"] = std::vector<double>(sigma1.size());
+  for (std::size_t i = 0; i < sigma3.size(); ++i) {
+    j["sigma3_MPa"][i] = sigma3[i] * 1e-6;
+    j["sigma1_MPa"][i] = sigma1[i] * 1e-6;
+  }
+  auto or_null = [](bool valid, double v) {
+    return valid ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  j["mohr_coulomb"] = {{"valid", mc.valid},
+                       {"ucs_MPa", or_null(mc.valid, mc.ucs * 1e-6)},
+                       {"slope", or_null(mc.valid, mc.slope)},
+                       {"friction_angle_deg", or_null(mc.valid, mc.friction_angle * degrees)},
+                       {"cohesion_MPa", or_null(mc.valid, mc.cohesion * 1e-6)},
+                       {"r2", or_null(mc.valid, mc.r2)}};
+  j["hoek_brown"] = {{"valid", hb.valid},
+                     {"ucs_MPa", or_null(hb.valid, hb.ucs * 1e-6)},
+                     {"m_i", or_null(hb.valid, hb.m_i)},
+                     {"r2", or_null(hb.valid, hb.r2)}};
+  j["no_peak"] = no_peak;
+  write_file(dir / "envelope.json", j.dump(2) + "\n");
+  std::ostringstream md;
+  md << fmt::format("\nStrength envelope of {} peaks (envelope.json):\n\n", sigma3.size());
+  for (const std::string& v : no_peak)
+    md << fmt::format("- {}: no peak before the test stopped (still hardening), left out.\n", v);
+  if (mc.valid) {
+    md << fmt::format(
+        "- Mohr-Coulomb, sigma1 = {:.2f} MPa + {:.3f} sigma3 (r2 {:.4f}): friction angle {:.1f} "
+        "deg, cohesion {:.2f} MPa.\n",
+        mc.ucs * 1e-6, mc.slope, mc.r2, mc.friction_angle * degrees, mc.cohesion * 1e-6);
+  } else {
+    md << "- Mohr-Coulomb: no fit (it needs two pressures and sigma1 rising faster than sigma3).\n";
+  }
+  if (hb.valid) {
+    md << fmt::format("- Hoek-Brown (intact, s = 1, a = 0.5): sigma_ci {:.2f} MPa, m_i {:.2f} "
+                      "(r2 {:.4f}).\n",
+                      hb.ucs * 1e-6, hb.m_i, hb.r2);
+  } else {
+    md << "- Hoek-Brown: no fit (it needs two pressures and a rising envelope).\n";
+  }
+  return md.str();
+}
+
 /// The table of a study folder, from study.json and every run's summary.json.
 std::string gather(const fs::path& dir, const std::string& exe_note) {
   const nlohmann::json study = nlohmann::json::parse(read_file(dir / "study.json"));
   const std::string knob = study.at("knob");
   const std::string reference = study.at("reference");
   const std::string protocol = study.at("protocol");
+  const bool envelope = knob == confining_knob && protocol == "ucs";
   const auto& results = protocol == "brazilian" ? brazilian_figures
                         : protocol == "creep"   ? creep_figures
+                        : envelope              ? triaxial_figures
                                                 : ucs_figures;
   std::vector<Row> rows;
   std::size_t ref = 0;
@@ -130,6 +218,8 @@ std::string gather(const fs::path& dir, const std::string& exe_note) {
       try {
         const nlohmann::json s = nlohmann::json::parse(read_file(summary));
         r.status = "ok";
+        const auto pc = s.find("confining_pressure_MPa");
+        r.confining = pc != s.end() && pc->is_number() ? pc->get<double>() : 0.0;
         for (const auto* list : {&cost_figures, &results}) {
           for (const Figure& f : *list) {
             const auto it = s.find(f.key);
@@ -201,6 +291,7 @@ std::string gather(const fs::path& dir, const std::string& exe_note) {
     }
     md << " |\n";
   }
+  if (envelope) md << envelope_text(dir, rows);
   if (!exe_note.empty()) md << "\n" << exe_note << "\n";
   write_file(dir / "study.md", md.str());
   return md.str();

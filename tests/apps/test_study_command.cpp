@@ -243,3 +243,37 @@ TEST_CASE("gbm study sweeps B2 on the two blocks, and plot_sweeps.py draws Fig. 
   CHECK(read_file(dir.path / "face.txt").find("face.png") != std::string::npos);
   CHECK(fs::file_size(out / "runs" / "02" / "face.png") > 10000);
 }
+
+TEST_CASE("gbm study sweeps the confining pressure and fits the strength envelope",
+          "[apps][slow]") {
+  TempDir dir;
+  const fs::path scene = dir.path / "tiny.toml";
+  const fs::path out = dir.path / "envelope";
+  // The tiny UCS under the lateral servo from the onset of dilatancy, so that each pressure
+  // reaches a peak.
+  write_file(scene, std::string(tiny_ucs) +
+                        "post_peak = \"lateral\"\nlateral_from = \"0 MPa\"\n"
+                        "lateral_rate = \"2e-7 1/s\"\nlateral_limit = 0.004\nstrain_limit = 0.04\n");
+  const Run r = run_cli("study " + quoted(scene) +
+                            " --knob protocol.confining_pressure --values '0 MPa,5 MPa,10 MPa' "
+                            "--reference '0 MPa' --out " +
+                            quoted(out) + " --threads 2 --jobs 2",
+                        dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string md = read_file(out / "study.md");
+  CHECK(md.find("sigma1 at peak (MPa)") != std::string::npos);
+  CHECK(md.find("Mohr-Coulomb, sigma1 = ") != std::string::npos);
+  CHECK(md.find("Hoek-Brown (intact") != std::string::npos);
+  const std::string envelope = read_file(out / "envelope.json");
+  INFO(envelope);
+  // The strength rises with the pressure: a friction angle of a rock, and sigma1 of each run.
+  const double phi = json_number(envelope, "friction_angle_deg");
+  CHECK(phi > 15.0);
+  CHECK(phi < 65.0);
+  CHECK(json_number(envelope, "m_i") > 1.0);
+  const double s0 = json_number(read_file(out / "runs/00/summary.json"), "peak_axial_stress_MPa");
+  const double s10 = json_number(read_file(out / "runs/02/summary.json"), "peak_axial_stress_MPa");
+  CHECK(s10 > s0 + 20.0);
+  CHECK(json_number(read_file(out / "runs/02/summary.json"), "confining_pressure_MPa") == 10.0);
+}

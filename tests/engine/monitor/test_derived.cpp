@@ -196,3 +196,44 @@ TEST_CASE("A crack front's 10 % and 90 % points are the breakages that reach tho
   CHECK(std::isnan(monitor::crack_front(times, 10, 0.0).spread));
   CHECK(std::isnan(monitor::crack_front({}, 0, 1.0).t10));
 }
+
+TEST_CASE("The envelope fits return the Mohr-Coulomb and Hoek-Brown constants they were made of",
+          "[monitor][fast]") {
+  using namespace gbm;
+  const std::vector<double> s3{0.0, 5e6, 10e6, 20e6, 40e6};
+  // Mohr-Coulomb: sigma1 = 50 MPa + 4 sigma3, so sin phi = 3 / 5 and c = 50 / (2 x 2) MPa.
+  std::vector<double> s1;
+  for (const double p : s3) s1.push_back(50e6 + 4.0 * p);
+  const monitor::MohrCoulombFit mc = monitor::mohr_coulomb_fit(s3, s1);
+  REQUIRE(mc.valid);
+  CHECK(mc.ucs == Approx(50e6));
+  CHECK(mc.slope == Approx(4.0));
+  CHECK(mc.friction_angle == Approx(std::asin(0.6)));
+  CHECK(mc.cohesion == Approx(12.5e6));
+  CHECK(mc.r2 == Approx(1.0));
+  // Hoek-Brown of intact rock with sigma_ci = 60 MPa and m_i = 15.
+  std::vector<double> hb1;
+  for (const double p : s3) hb1.push_back(p + 60e6 * std::sqrt(15.0 * p / 60e6 + 1.0));
+  const monitor::HoekBrownFit hb = monitor::hoek_brown_fit(s3, hb1);
+  REQUIRE(hb.valid);
+  CHECK(hb.ucs == Approx(60e6));
+  CHECK(hb.m_i == Approx(15.0));
+  // One pressure, or an envelope that does not rise: no fit.
+  CHECK_FALSE(monitor::mohr_coulomb_fit(std::vector<double>{1e6, 1e6}, s1).valid);
+  const std::vector<double> flat{50e6, 50e6, 50e6, 50e6, 50e6};
+  CHECK_FALSE(monitor::mohr_coulomb_fit(s3, flat).valid);
+}
+
+TEST_CASE("The onset of dilatancy is the largest compaction up to the peak", "[monitor][fast]") {
+  using namespace gbm;
+  const std::vector<double> stress{0, 10, 20, 30, 40, 35};
+  const std::vector<double> volumetric{0, 1e-4, 2e-4, 2.5e-4, 2e-4, -1e-3};
+  const monitor::DilatancyOnset d = monitor::dilatancy_onset(stress, volumetric, 4);
+  REQUIRE(d.valid);
+  CHECK(d.index == 3);
+  CHECK(d.stress == 30);
+  CHECK(d.volumetric_strain == 2.5e-4);
+  // Only the records up to the peak count.
+  CHECK(monitor::dilatancy_onset(stress, volumetric, 1).index == 1);
+  CHECK_FALSE(monitor::dilatancy_onset({}, {}, 0).valid);
+}
