@@ -11,6 +11,11 @@ reference drawn hollow; and one panel with the cost of every run (cycles, wall t
 each relative to the reference's). Prints the path written. Exits with code 2 and a message when
 the folder has no study.
 
+A sweep of protocol.confining_pressure also gets STUDY_DIR/envelope.png: the peaks (sigma1 against
+sigma3) with the Mohr-Coulomb and Hoek-Brown fits of envelope.json, and every run's deviatoric
+stress and volumetric strain against its axial strain since the hydrostatic state (from
+runs/NN/series.csv), which show the post-peak branch turning from brittle to ductile.
+
 Needs numpy and matplotlib (Debian: python3-numpy, python3-matplotlib).
 """
 
@@ -44,6 +49,75 @@ def number(text):
     except (TypeError, ValueError):
         return math.nan
     return v if math.isfinite(v) else math.nan
+
+
+def read_series(path):
+    """The columns of a run's series.csv as lists of floats ({} when unreadable)."""
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError:
+        return {}
+    if not rows:
+        return {}
+    return {k: [number(r[k]) for r in rows] for k in rows[0].keys()}
+
+
+def plot_envelope(folder, study, rows):
+    """envelope.png of a sweep of the confining pressure; returns its path or None."""
+    try:
+        with open(os.path.join(folder, "envelope.json"), encoding="utf-8") as f:
+            env = json.load(f)
+    except (OSError, ValueError):
+        return None
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    ax = axes[0]
+    s3, s1 = env.get("sigma3_MPa", []), env.get("sigma1_MPa", [])
+    ax.scatter(s3, s1, color="k", zorder=3, label="peaks")
+    top = max(s3) * 1.1 if s3 else 1.0
+    xs = [top * k / 100 for k in range(101)]
+    mc, hb = env.get("mohr_coulomb", {}), env.get("hoek_brown", {})
+    if mc.get("valid"):
+        ax.plot(xs, [mc["ucs_MPa"] + mc["slope"] * x for x in xs], color="tab:blue",
+                label=f"Mohr-Coulomb: phi {mc['friction_angle_deg']:.1f} deg, "
+                      f"c {mc['cohesion_MPa']:.1f} MPa")
+    if hb.get("valid"):
+        ax.plot(xs, [x + hb["ucs_MPa"] * math.sqrt(max(0.0, hb["m_i"] * x / hb["ucs_MPa"] + 1))
+                     for x in xs], color="tab:red", ls="--",
+                label=f"Hoek-Brown: m_i {hb['m_i']:.1f}, sigma_ci {hb['ucs_MPa']:.1f} MPa")
+    ax.set_xlabel("confining pressure sigma3 (MPa)")
+    ax.set_ylabel("axial stress at peak sigma1 (MPa)")
+    ax.set_title("strength envelope")
+    ax.grid(alpha=0.35)
+    ax.legend(fontsize=8)
+    for r in rows:
+        if r.get("status") != "ok":
+            continue
+        index = rows.index(r)
+        series = read_series(os.path.join(folder, "runs", f"{index:02d}", "series.csv"))
+        if not series:
+            continue
+        axial, vol = series["axial_strain"], series["volumetric_strain"]
+        q = series.get("deviatoric_stress", series["axial_stress"])
+        a0, v0 = axial[0], vol[0]
+        # The strains since the hydrostatic state (the first record, one record after it).
+        ea = [(a - a0) * 100 for a in axial]
+        axes[1].plot(ea, [v / 1e6 for v in q], label=r["value"])
+        axes[2].plot(ea, [(v - v0) * 100 for v in vol], label=r["value"])
+    axes[1].set_xlabel("axial strain since the hydrostatic state (%)")
+    axes[1].set_ylabel("deviatoric stress sigma1 - sigma3 (MPa)")
+    axes[1].set_title("stress-strain")
+    axes[2].set_xlabel("axial strain since the hydrostatic state (%)")
+    axes[2].set_ylabel("volumetric strain since then (%, compaction +)")
+    axes[2].set_title("volumetric strain")
+    for ax in axes[1:]:
+        ax.grid(alpha=0.35)
+        ax.legend(fontsize=8, title=study.get("knob", ""), title_fontsize=7)
+    fig.suptitle("gbm triaxial envelope: " + str(study.get("scene", "")))
+    fig.tight_layout()
+    out = os.path.join(folder, "envelope.png")
+    fig.savefig(out, dpi=130)
+    return out
 
 
 def main(argv):
@@ -115,6 +189,10 @@ def main(argv):
     out = os.path.join(folder, "study.png")
     fig.savefig(out, dpi=130)
     print(out)
+    if knob == "protocol.confining_pressure":
+        envelope = plot_envelope(folder, study, rows)
+        if envelope:
+            print(envelope)
     return 0
 
 

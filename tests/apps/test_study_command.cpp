@@ -276,4 +276,9 @@ TEST_CASE("gbm study sweeps the confining pressure and fits the strength envelop
   const double s10 = json_number(read_file(out / "runs/02/summary.json"), "peak_axial_stress_MPa");
   CHECK(s10 > s0 + 20.0);
   CHECK(json_number(read_file(out / "runs/02/summary.json"), "confining_pressure_MPa") == 10.0);
+  // The envelope's figure, where Debian's matplotlib is there to draw it.
+  if (fs::exists("/usr/bin/python3")) {
+    CHECK(fs::exists(out / "envelope.png"));
+    CHECK(fs::exists(out / "study.png"));
+  }
 }
