@@ -122,8 +122,11 @@ long run_creep(const io::Scene& scene, model::Model& m, const geometry::Mesh& me
   summary.emplace_back("failed", r.failed);
   summary.emplace_back("time_to_failure_s", or_null(r.failed, r.time_to_failure));
   summary.emplace_back("target_stress_MPa", r.target * 1e-6);
+  // Under a confining pressure p the fraction is of the deviatoric strength, (target - p) /
+  // (ucs - p), with ucs the triaxial strength at p.
+  const double pc = scene.creep.confining.pressure;
   summary.emplace_back("target_fraction_of_ucs",
-                       or_null(scene.creep.ucs > 0, r.target / scene.creep.ucs));
+                       or_null(scene.creep.ucs > pc, (r.target - pc) / (scene.creep.ucs - pc)));
   for (const auto& [name, curve] :
        {std::pair{"axial", &r.axial}, std::pair{"lateral", &r.lateral}}) {
     const std::string key = std::string(name) + "_strain_rate";
@@ -188,6 +191,14 @@ long run_creep(const io::Scene& scene, model::Model& m, const geometry::Mesh& me
   summary.emplace_back("window", i.window);
   summary.emplace_back("max_loss", i.max_loss);
   summary.emplace_back("relax_ratio", i.relax_ratio);
+  if (scene.creep.confining.on()) {
+    const protocols::HydrostaticState& h = r.hydrostatic;
+    summary.emplace_back("confining_pressure_MPa", pc * 1e-6);
+    summary.emplace_back("hydrostatic_cycles", static_cast<std::int64_t>(h.cycles));
+    summary.emplace_back("hydrostatic_volumetric_strain", h.volumetric_strain);
+    summary.emplace_back("hydrostatic_lateral_stress_MPa", h.lateral_stress * 1e-6);
+    summary.emplace_back("hydrostatic_axial_stress_MPa", h.axial_stress * 1e-6);
+  }
   summary.emplace_back("stop_reason", r.stop_reason);
   return r.cycles;
 }

@@ -36,7 +36,8 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                 "load_rate",      "load_response",    "hold_tolerance",    "hold_deadband",
                 "load_cycles",    "record_interval",  "fail_drop",         "creep_strain_limit",
                 "lateral_limit",  "max_time",         "max_steps",         "max_cycles",
-                "snapshot_times", "gauge_end_offset", "gauge_axial_pairs", "gauge_lateral_pairs"});
+                "snapshot_times", "gauge_end_offset", "gauge_axial_pairs", "gauge_lateral_pairs",
+                "confining_pressure", "confining_rate", "confining_ratio", "confining_cycles"});
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];
@@ -51,6 +52,14 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
     reader.report({&node->source(), "protocol.shear_normal", reader.written(*node), "",
                    "\"fixed\" unless loading = \"shear\" on platens",
                    "only a shear platen can be left free along the normal"});
+  }
+  read_confinement(reader, t, path, c.confining);
+  if (const toml::node* node = t.get("confining_pressure"); node && c.confining.on()) {
+    if (c.loading != protocols::CreepLoading::compression) {
+      reader.report({&node->source(), "protocol.confining_pressure", reader.written(*node),
+                     dimension_name(dimensions::pressure), "0 unless loading = \"compression\"",
+                     "a confining pressure acts on the lateral surface in compression"});
+    }
   }
   namespace b = protocols::creep_bounds;
   reader.read_quantity(t, path, "precrack_width", rule_of(b::precrack_width, dimensions::length),

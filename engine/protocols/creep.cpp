@@ -68,6 +68,16 @@ void validate(const CreepSpec& s) {
     check(d, b::ucs, s.ucs);
   }
   check(d, b::precrack_width, s.precrack_width);
+  check_confinement(d, s.confining);
+  if (s.confining.on()) {
+    check_value(d, s.loading == CreepLoading::compression, "protocol.confining_pressure",
+                s.confining.pressure, "pressure (Pa)", "0 unless loading = \"compression\"",
+                "a confining pressure acts on the cylinder's lateral surface in compression");
+    check_value(d, s.stress > s.confining.pressure || (s.stress == 0 && s.ucs > s.confining.pressure),
+                "protocol.confining_pressure", s.confining.pressure, "pressure (Pa)",
+                "< the held stress (or protocol.ucs)",
+                "the axial stress held must be above the confining pressure");
+  }
   check(d, b::load_rate, s.load_rate);
   check(d, b::load_response, s.load_response);
   check(d, b::hold_tolerance, s.hold_tolerance);
@@ -330,7 +340,9 @@ std::pair<std::vector<std::uint32_t>, std::vector<double>> top_face(const model:
 }  // namespace
 
 double creep_target(const CreepSpec& spec) {
-  return spec.stress > 0 ? spec.stress : spec.stress_fraction * spec.ucs;
+  if (spec.stress > 0) return spec.stress;
+  const double p = spec.confining.pressure;  // 0 without confinement: fraction x ucs
+  return p > 0 ? p + spec.stress_fraction * (spec.ucs - p) : spec.stress_fraction * spec.ucs;
 }
 
 std::vector<std::pair<std::string, std::string>> creep_columns() {
@@ -372,6 +384,7 @@ struct CreepState {
   /// stress first fell short, across steps (-1: it is not short).
   long short_since = -1;
   bool lost = false;  ///< the servo could not hold the load (coupled)
+  HydrostaticState hydrostatic;  ///< a triaxial creep test's hydrostatic state
 
   template <class Self, class V>
   static void fields(Self& s, V&& v) {
@@ -396,6 +409,7 @@ struct CreepState {
     v("hold_cycles", s.r.hold_cycles);
     v("short_since", s.short_since);
     v("lost", s.lost);
+    HydrostaticState::fields(s.hydrostatic, v);
   }
 };
 
@@ -441,7 +455,8 @@ class CreepTest {
         target_(creep_target(spec)),
         servo_(solver_, frame_, target_, m.material.grain.young, spec),
         coupled_(spec.integrator.integrator == solver::CreepIntegrator::coupled),
-        run_(m, solver_, observer, c_count) {
+        run_(m, solver_, observer, c_count),
+        mesh_(mesh) {
     if (spec.traction) {
       auto [points, weights] = top_face(m);
       servo_.use_traction(m, std::move(points), std::move(weights));
@@ -461,6 +476,10 @@ class CreepTest {
       run_.resume(*resume, s_);
     } else {
       precrack();
+      if (spec_.confining.on()) {
+        // Triaxial: the hydrostatic load-up first; the servo then raises the axial stress.
+        s_.hydrostatic = load_hydrostatic(m_, *mesh_, solver_, *gauges_, spec_.confining);
+      }
       loaded = load_up();
     }
     if (loaded) s_.r.stop_reason = hold();
@@ -652,6 +671,7 @@ class CreepTest {
 
   /// The result: counts, the failure pattern, the creep curves and the last snapshots.
   void finish() {
+    s_.r.hydrostatic = s_.hydrostatic;
     CreepResult& r = s_.r;
     const auto& catalogue = run_.catalogue();
     r.target = target_;
@@ -740,6 +760,7 @@ class CreepTest {
   Servo servo_;
   const bool coupled_;
   Runner run_;
+  const geometry::Mesh* mesh_;  ///< the zoned mesh (a triaxial test's membrane)
   std::vector<monitor::Point> sites_;
   std::vector<double> times_;         ///< snapshot_times, sorted
   std::optional<Snapshot> previous_;  ///< the state after the last step: "before failure"
@@ -751,6 +772,12 @@ class CreepTest {
 CreepResult run_creep(model::Model& m, const geometry::Mesh* mesh, const solver::Settings& settings,
                       const CreepSpec& spec, Observer& observer, const StateBag* resume) {
   validate(spec);
+  if (spec.confining.on() && mesh == nullptr) {
+    throw InputError(Diagnostic{"", 0, 0, "protocol.confining_pressure",
+                                std::to_string(spec.confining.pressure), "pressure (Pa)",
+                                "0 without the zoned mesh",
+                                "a confining pressure needs the specimen's zoned mesh"});
+  }
   // Corrosion and the integrator check their own settings before any cycling.
   const solver::Corrosion corrosion(m, corrosion_spec(spec));
   return CreepTest(m, mesh, settings, spec, corrosion, observer).run(resume);

@@ -44,6 +44,7 @@
 #include "engine/monitor/derived.hpp"
 #include "engine/monitor/gauges.hpp"
 #include "engine/monitor/localisation.hpp"
+#include "engine/protocols/confinement.hpp"
 #include "engine/protocols/creep_spec.hpp"
 #include "engine/protocols/protocol.hpp"
 #include "engine/solver/corrosion.hpp"
@@ -80,6 +81,7 @@ struct CreepResult {
   double hold_work = 0;
   double largest_active_fraction = 0;  ///< the largest active set of any step / all zones
   double real_time = 0;                ///< the clock at the end (s)
+  HydrostaticState hydrostatic;        ///< triaxial creep: the hydrostatic state
   /// How localised the cracks of the hold and the failure are (compression only; bands two
   /// grain diameters wide, as the UCS's after its peak): the paper's "macroscopic shear fracture"
   /// against a spread of cracks (monitor/localisation.hpp).

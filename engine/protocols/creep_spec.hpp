@@ -9,6 +9,7 @@
 #include "engine/core/bound.hpp"
 #include "engine/monitor/gauge_spec.hpp"
 #include "engine/protocols/adaptive_rate.hpp"
+#include "engine/protocols/confining_spec.hpp"
 #include "engine/solver/corrosion_spec.hpp"
 #include "engine/solver/creep_settings.hpp"
 
@@ -94,8 +95,14 @@ struct CreepSpec {
   /// servo on the normal reaction, as a direct-shear box with no normal load). The platens move
   /// as one along x and are held along y in every case.
   ShearNormal shear_normal = ShearNormal::fixed;
+  /// Triaxial creep (compression only): the confining pressure on the lateral surface and its
+  /// hydrostatic load-up before the axial one (confinement.hpp). Off (p = 0): as without.
+  ConfiningSpec confining;
   /// The target: stress_fraction x ucs, unless `stress` > 0 (Pa) is given. `ucs` is the
-  /// specimen's short-term strength (Pa), measured by a UCS test of the same scene.
+  /// specimen's short-term strength (Pa), measured by a UCS test of the same scene. Under a
+  /// confining pressure p, `ucs` is the triaxial strength (the peak axial stress of the triaxial
+  /// test at p), `stress` the axial stress held, and the fraction is of the deviatoric strength:
+  /// the target is p + stress_fraction x (ucs - p).
   double stress = 0.0;
   double stress_fraction = 0.8;
   double ucs = 0.0;

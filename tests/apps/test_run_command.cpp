@@ -314,6 +314,12 @@ TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for b
                   {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
 }
 
+TEST_CASE("gbm run --resume continues a triaxial creep run killed at a random moment, bit for bit",
+          "[apps][creep]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "creep-triaxial-small.toml",
+                  {"snapshot_load_up.xdmf", "snapshot_end.xdmf"}, 2500);
+}
+
 TEST_CASE("gbm run --resume continues a triaxial test killed at a random moment, bit for bit",
           "[apps][ucs]") {
   kill_and_resume(fs::path(GBM_SCENES) / "triaxial-small.toml",

@@ -11,6 +11,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
 #include "io/scene.hpp"
 
@@ -156,5 +157,54 @@ TEST_CASE("Impossible confinements are refused before cycling", "[protocols][fas
   refused([](protocols::ConfiningSpec& c) { c.cycles = 0; });
   // A confining pressure needs the mesh (the membrane's triangles).
   CHECK_THROWS_AS(protocols::run_ucs(m, nullptr, s.scene.solver, s.scene.ucs, none), InputError);
+  CHECK(m.points.x == m.points.x0);
+}
+
+TEST_CASE("Triaxial creep holds the axial stress above the confining pressure and fails sooner "
+          "nearer the strength",
+          "[protocols][slow]") {
+  io::Scene scene = io::load_scene(GBM_SCENES "/creep-triaxial-small.toml");
+  const geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  const double p = scene.creep.confining.pressure;
+  auto run = [&](double fraction) {
+    protocols::CreepSpec spec = scene.creep;
+    spec.stress_fraction = fraction;
+    model::Model m = model::build_model(mesh, scene.material);
+    protocols::Observer none;
+    return protocols::run_creep(m, &mesh, scene.solver, spec, none);
+  };
+  const protocols::CreepResult high = run(0.95), higher = run(0.98);
+  INFO("t_f " << high.time_to_failure << " s at 95 %, " << higher.time_to_failure << " s at 98 %");
+  // The target is p + fraction (ucs - p), reached after the hydrostatic state.
+  CHECK(high.target == Approx(p + 0.95 * (scene.creep.ucs - p)));
+  CHECK(high.hydrostatic.lateral_stress == Approx(p).epsilon(0.01));
+  CHECK(high.hydrostatic.cycles > 0);
+  REQUIRE(high.failed);
+  REQUIRE(higher.failed);
+  CHECK_FALSE(high.failed_in_load_up);
+  CHECK(higher.time_to_failure < high.time_to_failure);
+}
+
+TEST_CASE("Impossible triaxial creep settings are refused before cycling", "[protocols][fast]") {
+  io::Scene scene = io::load_scene(GBM_SCENES "/creep-triaxial-small.toml");
+  const geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  model::Model m = model::build_model(mesh, scene.material);
+  protocols::Observer none;
+  auto refused = [&](auto change) {
+    protocols::CreepSpec spec = scene.creep;
+    change(spec);
+    CHECK_THROWS_AS(protocols::run_creep(m, &mesh, scene.solver, spec, none), InputError);
+  };
+  // A pressure at the strength, one on the two-block tension test, a held stress below it.
+  refused([](protocols::CreepSpec& c) { c.confining.pressure = c.ucs; });
+  refused([](protocols::CreepSpec& c) { c.loading = protocols::CreepLoading::tension; });
+  refused([](protocols::CreepSpec& c) {
+    c.stress = 5e6;
+    c.stress_fraction = 0;
+  });
+  refused([](protocols::CreepSpec& c) { c.confining.rate = -1.0; });
+  CHECK_THROWS_AS(protocols::run_creep(m, nullptr, scene.solver, scene.creep, none), InputError);
   CHECK(m.points.x == m.points.x0);
 }
