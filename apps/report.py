@@ -47,6 +47,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_ladder  # noqa: E402
 import plot_results  # noqa: E402
+import plot_study  # noqa: E402
 
 # The paper's numbers (../shared/seed/paper.txt): Table 1 (the lab; the model's figures are
 # stated in section 4.1) and Table 3. The lab specimen whose curve the paper fits is SZ-08;
@@ -357,6 +358,13 @@ class Report:
         if "sweeps" in tests:
             self.add("fig8", "Time to failure against B1 and B2 (Fig. 8)",
                      "The tension blocks (zoned at 0.6 mm) at three loads.", [self.fig8()])
+        if "triaxial" in tests:
+            self.add("triaxial", "Triaxial compression: the envelope",
+                     "The peaks against the confining pressure with the Mohr-Coulomb and "
+                     "Hoek-Brown fits, and every pressure's deviatoric stress and volumetric "
+                     "strain against the axial strain since the hydrostatic state: the strength "
+                     "rises, the post-peak branch turns from brittle to ductile.",
+                     [self.envelope_figure()])
         if "ladder" in tests:
             p = self.plot_run("ladder", "ladder", "runs", "01")
             self.add("fig10", "Creep at 80 % (Figs. 10-11)",
@@ -367,6 +375,108 @@ class Report:
                      "Every level's strains and damage against time, and the minimum (solid) and "
                      "mean (dashed) strain rates and the times to failure against the stress.",
                      [self.ladder_figure()])
+
+    def envelope_figure(self):
+        """envelope.png of the triaxial test's envelope study (plot_study.plot_envelope)."""
+        folder = self.folder("triaxial", "envelope")
+        study = read_json(os.path.join(folder, "study.json"))
+        try:
+            with open(os.path.join(folder, "study.csv"), encoding="utf-8", newline="") as f:
+                rows = list(csv.DictReader(f))
+        except OSError:
+            self.problems.append("triaxial: no envelope study.csv")
+            return None
+        try:
+            path = plot_study.plot_envelope(folder, study or {}, rows)
+        except Exception as e:  # a figure that cannot be drawn must not lose the report
+            self.problems.append(f"triaxial: plot_envelope failed: {e}")
+            return None
+        finally:
+            plt.close("all")
+        if not path:
+            self.problems.append("triaxial: no envelope.json")
+        return path
+
+    def table_triaxial(self):
+        """The envelope's peaks with its fits, and the triaxial creep ladder against the
+        uniaxial one (the ladder test's, where it ran)."""
+        env = read_json(self.folder("triaxial", "envelope", "envelope.json"))
+        if not env:
+            return ""
+        runs = self.folder("triaxial", "envelope", "runs")
+        rows = []
+        for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+            s = self.summary("triaxial", "envelope", "runs", name)
+            if not s:
+                continue
+            p3 = num(s, "confining_pressure_MPa")
+            p3 = 0.0 if not math.isfinite(p3) else p3
+            residual = num(s, "residual_fraction")
+            # A specimen still hardening at its stop has no peak: marked, and out of the fits.
+            cls = "near" if residual >= 0.999 else ""
+            rows.append(
+                f"<tr><td>{fmt(p3)}</td><td class='{cls}'>{fmt(num(s, 'peak_axial_stress_MPa'))}"
+                f"</td><td>{fmt(num(s, 'E_GPa'))}</td><td>{fmt(num(s, 'poisson'))}</td>"
+                f"<td>{fmt(num(s, 'strain_at_peak'))}</td><td>{fmt(residual)}</td>"
+                f"<td>{fmt(num(s, 'dilatancy_onset_fraction_of_peak'))}</td>"
+                f"<td>{fmt(num(s, 'dilatancy_onset_volumetric_strain'))}</td>"
+                f"<td>{fmt(num(s, 'localisation_band_angle_to_axis_deg'))}</td>"
+                f"<td>{fmt(num(s, 'hydrostatic_lateral_stress_MPa'))}</td>"
+                f"<td>{fmt(num(s, 'hydrostatic_bulk_modulus_GPa'))}</td>"
+                f"<td>{html.escape(str(s.get('stop_reason', '')))}</td></tr>")
+        mc, hb = env.get("mohr_coulomb", {}), env.get("hoek_brown", {})
+        fits = []
+        if mc.get("valid"):
+            fits.append(f"Mohr-Coulomb: sigma1 = {mc['ucs_MPa']:.2f} MPa + {mc['slope']:.3f} "
+                        f"sigma3 (r&sup2; {mc['r2']:.3f}), friction angle "
+                        f"{mc['friction_angle_deg']:.1f}&deg;, cohesion {mc['cohesion_MPa']:.2f} MPa")
+        if hb.get("valid"):
+            fits.append(f"Hoek-Brown (intact): sigma_ci {hb['ucs_MPa']:.2f} MPa, m_i "
+                        f"{hb['m_i']:.2f} (r&sup2; {hb['r2']:.3f})")
+        for v in env.get("no_peak", []):
+            fits.append(f"{html.escape(str(v))}: no peak before the stop (amber), out of the fits")
+        out = ("<h2>Triaxial compression: the strength envelope</h2><table><tr><th>sigma3 (MPa)"
+               "</th><th>sigma1 at peak (MPa)</th><th>E (GPa)</th><th>Poisson</th><th>strain at "
+               "peak</th><th>residual / peak</th><th>dilatancy onset / peak</th><th>volumetric "
+               "strain at onset</th><th>band to axis (&deg;)</th><th>lateral stress at p (MPa)"
+               "</th><th>K (GPa)</th><th>stop</th></tr>" + "".join(rows) + "</table><p>" +
+               "<br>".join(fits) + "</p><p class='note'>The moduli and strains are the deviatoric "
+               "loading's (from the hydrostatic state); the lateral stress at p and K = p / "
+               "volumetric strain are the hydrostatic state's closed-form check (docs/protocols.md,"
+               " \"Triaxial compression\"). Sandstones' friction angles are usually 25-45&deg;.</p>")
+        creep = self.folder("triaxial", "creep", "runs")
+        uniaxial = {}
+        ladder = self.folder("ladder", "runs")
+        for name in sorted(os.listdir(ladder)) if os.path.isdir(ladder) else []:
+            s = self.summary("ladder", "runs", name)
+            if s:
+                uniaxial[round(num(s, "target_fraction_of_ucs"), 3)] = s
+        crows = []
+        for name in sorted(os.listdir(creep)) if os.path.isdir(creep) else []:
+            s = self.summary("triaxial", "creep", "runs", name)
+            if not s:
+                continue
+            level = round(num(s, "target_fraction_of_ucs"), 3)
+            u = uniaxial.get(level)
+
+            def tf(x):
+                if not x:
+                    return "&ndash;"
+                return (fmt(num(x, "time_to_failure_s")) if x.get("failed")
+                        else "no failure in " + fmt(num(x, "real_time_s")))
+            both = s.get("failed") and u and u.get("failed")
+            ratio = fmt(num(s, "time_to_failure_s") / num(u, "time_to_failure_s")) if both else "&ndash;"
+            shear = num(s, "cracks_shear") / max(1.0, num(s, "cracks_tensile") + num(s, "cracks_shear"))
+            crows.append(f"<tr><td>{level * 100:.0f} %</td><td>{fmt(num(s, 'target_stress_MPa'))}"
+                         f"</td><td>{tf(s)}</td><td>{tf(u)}</td><td>{ratio}</td>"
+                         f"<td>{fmt(num(s, 'min_axial_strain_rate_per_s'))}</td>"
+                         f"<td>{shear * 100:.0f} %</td></tr>")
+        if crows:
+            out += ("<h2>Triaxial creep at 10 MPa</h2><table><tr><th>fraction of the deviatoric "
+                    "strength</th><th>sigma1 held (MPa)</th><th>t_f (s)</th><th>uniaxial t_f at the "
+                    "same fraction (s)</th><th>triaxial / uniaxial</th><th>min. axial rate (1/s)"
+                    "</th><th>shear share of the cracks</th></tr>" + "".join(crows) + "</table>")
+        return out
 
     def runs_wall(self):
         """The sum of every run's wall time (also the runs kept from an earlier suite)."""
@@ -704,7 +814,7 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
 paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
-paper's (its only stated level).</p>{self.table_two_block()}</section>
+paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}</section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

@@ -44,6 +44,10 @@ const std::vector<std::string> sweep_loads{"1.8 MPa", "2.2 MPa", "2.6 MPa"};
 const std::vector<std::string> sweep_b1{"1e-4 MPa/s", "4.3e-4 MPa/s", "1e-3 MPa/s", "4.3e-3 MPa/s"};
 const std::vector<std::string> sweep_b2{"3.5e-9 1/Pa", "3.5e-8 1/Pa", "3.5e-7 1/Pa", "1e-6 1/Pa"};
 const std::vector<std::string> ladder_levels{"0.7", "0.8", "0.85", "0.9", "0.95"};
+/// The optional triaxial test: the envelope's pressures and the triaxial creep ladder's levels
+/// (fractions of the deviatoric strength at 10 MPa).
+const std::vector<std::string> triaxial_pressures{"0 MPa", "5 MPa", "10 MPa", "20 MPa", "40 MPa"};
+const std::vector<std::string> triaxial_levels{"0.85", "0.9", "0.95"};
 
 /// A run of the suite.
 struct Planned {
@@ -87,6 +91,18 @@ std::string test_line(const std::string& test, const std::vector<fs::path>& fold
     return fmt::format("tensile strength {:.2f} MPa", number(summary_of(folders[0]), "bts_MPa"));
   if (test == "tension" || test == "shear")
     return "time to failure " + time_text(summary_of(folders[0]));
+  if (test == "triaxial") {
+    std::string peaks, times;
+    for (const auto& f : folders) {
+      const auto s = summary_of(f);
+      if (s.contains("peak_axial_stress_MPa"))
+        peaks +=
+            fmt::format("{}{:.1f}", peaks.empty() ? "" : ", ", number(s, "peak_axial_stress_MPa"));
+      else if (s.contains("failed"))
+        times += (times.empty() ? "" : ", ") + time_text(s);
+    }
+    return fmt::format("sigma1 at peak {} MPa; creep at 10 MPa: {}", peaks, times);
+  }
   if (test == "ladder") {
     std::string out = "time to failure";
     for (std::size_t i = 0; i < folders.size(); ++i) {
@@ -137,9 +153,13 @@ std::string draw_report(const fs::path& dir) {
 }  // namespace
 
 const std::vector<std::string>& suite_tests() {
-  static const std::vector<std::string> names{"ucs",   "brazilian", "tension",
-                                              "shear", "sweeps",    "ladder"};
+  static const std::vector<std::string> names{"ucs",    "brazilian", "tension", "shear",
+                                              "sweeps", "ladder",    "triaxial"};
   return names;
+}
+
+bool optional_suite_test(const std::string& name) {
+  return name == "triaxial";
 }
 
 std::string builtin_scene(const std::string& name) {
@@ -164,8 +184,8 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
       refuse("--only", t, "a comma-separated list of " + names, "no such test");
   }
   for (const auto& t : all) {
-    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), t) != o.only.end())
-      tests.push_back(t);
+    const bool named = std::find(o.only.begin(), o.only.end(), t) != o.only.end();
+    if (named || (o.only.empty() && !optional_suite_test(t))) tests.push_back(t);
   }
   if (o.threads < 0) refuse("--threads", std::to_string(o.threads), ">= 0", "negative threads");
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -183,7 +203,8 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
                                              {"brazilian", o.full ? 114.0 : 2.7},
                                              {"tension", 3.9},
                                              {"shear", 22.8},
-                                             {"sweeps", 0.7}};
+                                             {"sweeps", 0.7},
+                                             {"triaxial", o.full ? 500.0 : 6.0}};
   // The ladder by level, 70 to 95 %.
   const std::vector<double> ladder_weight = o.full ? std::vector<double>{680, 1044, 735, 497, 355}
                                                    : std::vector<double>{2.3, 3.3, 2.8, 3.1, 2.6};
@@ -265,6 +286,14 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
       // The lab stopped its 70 % test after 100 h; every level stops there.
       study(test, "ladder", creep_scene, "protocol.stress_fraction", ladder_levels,
             {"protocol.max_time=\"100 h\""});
+    }
+    if (test == "triaxial") {
+      // The strength envelope, and the creep ladder at 10 MPa (docs/protocols.md, "Triaxial").
+      study(test, fs::path("triaxial") / "envelope", o.full ? "triaxial" : "triaxial-small",
+            "protocol.confining_pressure", triaxial_pressures, {});
+      study(test, fs::path("triaxial") / "creep",
+            o.full ? "creep-triaxial" : "creep-triaxial-small", "protocol.stress_fraction",
+            triaxial_levels, {"protocol.max_time=\"100 h\""});
     }
   }
 

@@ -50,6 +50,8 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   const std::string suite = read_file(out / "suite.json");
   CHECK(count_of(suite, "\"folder\": ") == 33);
   CHECK(count_of(suite, "\"status\": \"ok\"") == 33);
+  // The optional triaxial test runs only when named.
+  CHECK_FALSE(fs::exists(out / "triaxial"));
 
   // The numbers are finite and physical on the small specimens.
   const std::string ucs = read_file(out / "ucs" / "summary.json");
@@ -179,6 +181,30 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
     CHECK(warned.find("Runs from another build") != std::string::npos);
     CHECK(warned.find("0.0.0-older") != std::string::npos);
   }
+}
+
+TEST_CASE(
+    "gbm suite --only triaxial runs the envelope and the triaxial creep ladder, and the "
+    "report tabulates them",
+    "[apps][suite]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r = run_cli("suite --only triaxial --threads 2 --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.find("gbm suite: triaxial: done in") != std::string::npos);
+  const std::string suite = read_file(out / "suite.json");
+  CHECK(count_of(suite, "\"status\": \"ok\"") == 8);  // five pressures, three creep levels
+  const std::string envelope = read_file(out / "triaxial" / "envelope" / "envelope.json");
+  CHECK(json_number(envelope, "friction_angle_deg") > 20.0);
+  CHECK(json_number(envelope, "friction_angle_deg") < 60.0);
+  const std::string creep = read_file(out / "triaxial" / "creep" / "runs" / "02" / "summary.json");
+  CHECK(json_number(creep, "confining_pressure_MPa") == 10.0);
+  CHECK(creep.find(json_key("failed") + "true") != std::string::npos);
+  const std::string report = read_file(out / "report.html");
+  CHECK(report.find("Triaxial compression: the strength envelope") != std::string::npos);
+  CHECK(report.find("Triaxial creep at 10 MPa") != std::string::npos);
+  CHECK(report.find("Not drawn") == std::string::npos);
 }
 
 TEST_CASE("gbm suite --only runs the tests named, and refuses bad options before running",
