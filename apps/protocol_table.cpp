@@ -74,7 +74,8 @@ long run_ucs(const io::Scene& scene, model::Model& m, const geometry::Mesh& mesh
   summary.emplace_back("stop_reason", r.stop_reason);
   summary.emplace_back("properties_valid", p.valid);
   // The onset of dilatancy and how brittle the post-peak branch is (docs/protocols.md).
-  summary.emplace_back("dilatancy_onset_stress_MPa", or_null(r.dilatancy.valid, r.dilatancy.stress * 1e-6));
+  summary.emplace_back("dilatancy_onset_stress_MPa",
+                       or_null(r.dilatancy.valid, r.dilatancy.stress * 1e-6));
   summary.emplace_back("dilatancy_onset_fraction_of_peak",
                        or_null(r.dilatancy.valid && p.peak > 0, r.dilatancy.stress / p.peak));
   summary.emplace_back("dilatancy_onset_volumetric_strain",
@@ -236,8 +237,7 @@ const std::array<ProtocolRow, 3> rows{{
     {Scene::Protocol::creep, "creep", false,
      [](const Scene&) { return protocols::creep_columns(); }, creep_limits, run_creep},
     {Scene::Protocol::brazilian, "brazilian", false,
-     [](const Scene&) { return protocols::brazilian_columns(); }, brazilian_limits,
-     run_brazilian},
+     [](const Scene&) { return protocols::brazilian_columns(); }, brazilian_limits, run_brazilian},
 }};
 
 }  // namespace

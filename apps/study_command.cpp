@@ -183,9 +183,10 @@ std::string envelope_text(const fs::path& dir, const std::vector<Row>& rows) {
     md << "- Mohr-Coulomb: no fit (it needs two pressures and sigma1 rising faster than sigma3).\n";
   }
   if (hb.valid) {
-    md << fmt::format("- Hoek-Brown (intact, s = 1, a = 0.5): sigma_ci {:.2f} MPa, m_i {:.2f} "
-                      "(r2 {:.4f}).\n",
-                      hb.ucs * 1e-6, hb.m_i, hb.r2);
+    md << fmt::format(
+        "- Hoek-Brown (intact, s = 1, a = 0.5): sigma_ci {:.2f} MPa, m_i {:.2f} "
+        "(r2 {:.4f}).\n",
+        hb.ucs * 1e-6, hb.m_i, hb.r2);
   } else {
     md << "- Hoek-Brown: no fit (it needs two pressures and a rising envelope).\n";
   }

@@ -30,14 +30,35 @@ void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
 void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "protocol";
   protocols::CreepSpec& c = scene.creep;
-  reader.check_keys(
-      t, path, {"kind",           "loading",          "boundary",          "shear_normal",
-                "precrack_width", "stress",           "stress_fraction",   "ucs",
-                "load_rate",      "load_response",    "hold_tolerance",    "hold_deadband",
-                "load_cycles",    "record_interval",  "fail_drop",         "creep_strain_limit",
-                "lateral_limit",  "max_time",         "max_steps",         "max_cycles",
-                "snapshot_times", "gauge_end_offset", "gauge_axial_pairs", "gauge_lateral_pairs",
-                "confining_pressure", "confining_rate", "confining_ratio", "confining_cycles"});
+  reader.check_keys(t, path,
+                    {"kind",
+                     "loading",
+                     "boundary",
+                     "shear_normal",
+                     "precrack_width",
+                     "stress",
+                     "stress_fraction",
+                     "ucs",
+                     "load_rate",
+                     "load_response",
+                     "hold_tolerance",
+                     "hold_deadband",
+                     "load_cycles",
+                     "record_interval",
+                     "fail_drop",
+                     "creep_strain_limit",
+                     "lateral_limit",
+                     "max_time",
+                     "max_steps",
+                     "max_cycles",
+                     "snapshot_times",
+                     "gauge_end_offset",
+                     "gauge_axial_pairs",
+                     "gauge_lateral_pairs",
+                     "confining_pressure",
+                     "confining_rate",
+                     "confining_ratio",
+                     "confining_cycles"});
   if (const auto l = reader.read_choice(t, path, "loading", {"compression", "tension", "shear"}))
     c.loading = std::array{protocols::CreepLoading::compression, protocols::CreepLoading::tension,
                            protocols::CreepLoading::shear}[*l];

@@ -689,10 +689,12 @@ Mesh zone_tessellation(const Tessellation& t, const ZoningSpec& spec) {
 
 std::vector<std::array<std::uint32_t, 3>> surface_triangles(const Mesh& m, std::uint8_t tags) {
   std::vector<std::array<std::uint32_t, 3>> out;
-  const std::size_t faces = m.face_triangle_offsets.empty() ? 0 : m.face_triangle_offsets.size() - 1;
+  const std::size_t faces =
+      m.face_triangle_offsets.empty() ? 0 : m.face_triangle_offsets.size() - 1;
   if (m.face_boundary.size() != faces) {
-    throw GeometryError("surface_triangles: the mesh has " + std::to_string(m.face_boundary.size()) +
-                        " face tags for " + std::to_string(faces) + " faces");
+    throw GeometryError("surface_triangles: the mesh has " +
+                        std::to_string(m.face_boundary.size()) + " face tags for " +
+                        std::to_string(faces) + " faces");
   }
   for (std::size_t f = 0; f < faces; ++f) {
     const Boundary b = m.face_boundary[f];

@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "engine/core/bound.hpp"
-#include "engine/protocols/confining_spec.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/monitor/gauges.hpp"
+#include "engine/protocols/confining_spec.hpp"
 
 namespace gbm::solver {
 class Solver;

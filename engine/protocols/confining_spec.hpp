@@ -30,7 +30,7 @@ struct ConfiningSpec {
   /// cycle takes 10 MPa in 1,000 cycles, as fast as the default UCS's fastest platen rate loads
   /// its specimen axially.
   double rate = 1e4;
-  double ratio = 1e-3;  ///< the unbalanced-force ratio the hydrostatic state is relaxed to
+  double ratio = 1e-3;    ///< the unbalanced-force ratio the hydrostatic state is relaxed to
   long cycles = 200'000;  ///< the most cycles that relaxation may take
   bool on() const { return pressure > 0.0; }
 };

@@ -73,7 +73,8 @@ void validate(const CreepSpec& s) {
     check_value(d, s.loading == CreepLoading::compression, "protocol.confining_pressure",
                 s.confining.pressure, "pressure (Pa)", "0 unless loading = \"compression\"",
                 "a confining pressure acts on the cylinder's lateral surface in compression");
-    check_value(d, s.stress > s.confining.pressure || (s.stress == 0 && s.ucs > s.confining.pressure),
+    check_value(d,
+                s.stress > s.confining.pressure || (s.stress == 0 && s.ucs > s.confining.pressure),
                 "protocol.confining_pressure", s.confining.pressure, "pressure (Pa)",
                 "< the held stress (or protocol.ucs)",
                 "the axial stress held must be above the confining pressure");
@@ -383,7 +384,7 @@ struct CreepState {
   /// The coupled integrator's steps are short: its shortfall is counted over the cycles since the
   /// stress first fell short, across steps (-1: it is not short).
   long short_since = -1;
-  bool lost = false;  ///< the servo could not hold the load (coupled)
+  bool lost = false;             ///< the servo could not hold the load (coupled)
   HydrostaticState hydrostatic;  ///< a triaxial creep test's hydrostatic state
 
   template <class Self, class V>

@@ -99,19 +99,19 @@ bool LateralSwitch::update(std::span<const double> axial_strain,
 
 std::vector<std::pair<std::string, std::string>> ucs_columns(bool confined) {
   std::vector<std::pair<std::string, std::string>> c{{"cycle", ""},
-          {"time", "s"},
-          {"platen_displacement", "m"},
-          {"platen_strain", ""},
-          {"axial_strain", ""},
-          {"lateral_strain", ""},
-          {"volumetric_strain", ""},
-          {"axial_stress", "Pa"},
-          {"platen_stress", "Pa"},
-          {"cracks_tensile", ""},
-          {"cracks_shear", ""},
-          {"max_ratio", ""},
-          {"mean_sampled_ratio", ""},
-          {"strain_rate", "1/s"}};
+                                                     {"time", "s"},
+                                                     {"platen_displacement", "m"},
+                                                     {"platen_strain", ""},
+                                                     {"axial_strain", ""},
+                                                     {"lateral_strain", ""},
+                                                     {"volumetric_strain", ""},
+                                                     {"axial_stress", "Pa"},
+                                                     {"platen_stress", "Pa"},
+                                                     {"cracks_tensile", ""},
+                                                     {"cracks_shear", ""},
+                                                     {"max_ratio", ""},
+                                                     {"mean_sampled_ratio", ""},
+                                                     {"strain_rate", "1/s"}};
   if (confined) c.insert(c.end(), {{"lateral_stress", "Pa"}, {"deviatoric_stress", "Pa"}});
   return c;
 }
@@ -128,7 +128,7 @@ struct UcsState {
   double relaxed_time = 0.0;  ///< time spent with the platens stopped (PostPeak::relax)
   double servo_target = 0.0;  ///< the lateral expansion the servo aims at (positive)
   bool peak_passed = false;
-  bool servo = false;  ///< the lateral servo drives (PostPeak::lateral)
+  bool servo = false;            ///< the lateral servo drives (PostPeak::lateral)
   HydrostaticState hydrostatic;  ///< a triaxial test's hydrostatic state
 
   template <class Self, class V>
@@ -287,8 +287,7 @@ class UcsTest {
       s_.r.cracks_tensile_pre_peak = catalogue.tensile();
       s_.r.cracks_shear_pre_peak = catalogue.shear();
     }
-    if (!s_.peak_passed)
-      ladder_.offer(m_, solver_.cycles(), solver_.time(), q, catalogue.size());
+    if (!s_.peak_passed) ladder_.offer(m_, solver_.cycles(), solver_.time(), q, catalogue.size());
     if (s_.peak > 0 && q < spec_.stop_fraction * s_.peak) {
       s_.peak_passed = true;
       return "post-peak";
@@ -344,8 +343,8 @@ class UcsTest {
       for (double& e : lateral) e -= h.lateral_strain;
       for (double& e : volumetric) e -= h.volumetric_strain;
       r.properties = monitor::compression_properties(r.series[c_deviatoric], axial, lateral);
-      r.dilatancy = monitor::dilatancy_onset(r.series[c_deviatoric], volumetric,
-                                             r.properties.peak_index);
+      r.dilatancy =
+          monitor::dilatancy_onset(r.series[c_deviatoric], volumetric, r.properties.peak_index);
       r.confining_pressure = spec_.confining.pressure;
       r.hydrostatic = h;
     } else {
@@ -361,8 +360,8 @@ class UcsTest {
     std::vector<double> platen = r.series[c_platen_stress];
     if (spec_.confining.on())
       for (double& v : platen) v -= spec_.confining.pressure;
-    r.platen = monitor::compression_properties(platen, r.series[c_platen_strain],
-                                               r.series[c_lateral]);
+    r.platen =
+        monitor::compression_properties(platen, r.series[c_platen_strain], r.series[c_lateral]);
     // The catalogue is in order of failure: the first cracks_*_pre_peak entries came before the
     // peak record.
     const std::size_t pre = r.cracks_tensile_pre_peak + r.cracks_shear_pre_peak;

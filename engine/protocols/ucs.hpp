@@ -87,7 +87,7 @@ struct UcsResult {
   /// The (deviatoric) stress of the last record over the peak: near 0 for a brittle collapse,
   /// near 1 for a ductile flow.
   double residual_fraction = 0;
-  monitor::CompressionProperties platen;      ///< from the platen stress and platen strain
+  monitor::CompressionProperties platen;  ///< from the platen stress and platen strain
   long cycles = 0;
   double time = 0;
   std::size_t cracks_tensile = 0;

@@ -93,7 +93,8 @@ void Solver::Impl::install_pressure(std::vector<std::uint32_t> flat, double p) {
   }
   pressure_entries.assign(flat.size(), 0);
   for (std::size_t t = 0; t < nt; ++t) {
-    for (int c = 0; c < 3; ++c) pressure_entries[slot[flat[3 * t + c]]++] = static_cast<std::uint32_t>(t);
+    for (int c = 0; c < 3; ++c)
+      pressure_entries[slot[flat[3 * t + c]]++] = static_cast<std::uint32_t>(t);
   }
   pressure = p;
   pressure_on = true;

@@ -251,9 +251,10 @@ TEST_CASE("gbm study sweeps the confining pressure and fits the strength envelop
   const fs::path out = dir.path / "envelope";
   // The tiny UCS under the lateral servo from the onset of dilatancy, so that each pressure
   // reaches a peak.
-  write_file(scene, std::string(tiny_ucs) +
-                        "post_peak = \"lateral\"\nlateral_from = \"0 MPa\"\n"
-                        "lateral_rate = \"2e-7 1/s\"\nlateral_limit = 0.004\nstrain_limit = 0.04\n");
+  write_file(scene,
+             std::string(tiny_ucs) +
+                 "post_peak = \"lateral\"\nlateral_from = \"0 MPa\"\n"
+                 "lateral_rate = \"2e-7 1/s\"\nlateral_limit = 0.004\nstrain_limit = 0.04\n");
   const Run r = run_cli("study " + quoted(scene) +
                             " --knob protocol.confining_pressure --values '0 MPa,5 MPa,10 MPa' "
                             "--reference '0 MPa' --out " +

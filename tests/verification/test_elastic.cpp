@@ -476,10 +476,10 @@ double volume_change(const model::Model& m) {
   double v = 0.0, v0 = 0.0;
   for (std::size_t z = 0; z < m.zones.size(); ++z) {
     const auto p = [&](std::uint32_t i) { return position(m, i); };
-    const double vol = (p(m.zones.n1[z]) - p(m.zones.n0[z]))
-                           .dot((p(m.zones.n2[z]) - p(m.zones.n0[z]))
-                                    .cross(p(m.zones.n3[z]) - p(m.zones.n0[z]))) /
-                       6.0;
+    const double vol =
+        (p(m.zones.n1[z]) - p(m.zones.n0[z]))
+            .dot((p(m.zones.n2[z]) - p(m.zones.n0[z])).cross(p(m.zones.n3[z]) - p(m.zones.n0[z]))) /
+        6.0;
     v += vol;
     v0 += m.zones.volume0[z];
   }
@@ -516,8 +516,8 @@ TEST_CASE("A follower pressure on the whole surface gives -p I and a volume chan
     worst = std::max(worst, relative_difference(zone_stress(m, z), exact));
   const double bulk = young / (3.0 * (1.0 - 2.0 * poisson));
   const double dv = volume_change(m);
-  INFO("hydrostatic: " << r.cycles << " cycles, ratio " << r.max_ratio << "; stress error "
-                       << worst << ", volume change " << dv << " against " << -p / bulk);
+  INFO("hydrostatic: " << r.cycles << " cycles, ratio " << r.max_ratio << "; stress error " << worst
+                       << ", volume change " << dv << " against " << -p / bulk);
   CHECK(r.converged);
   CHECK(worst < 1e-3);
   CHECK(dv == Approx(-p / bulk).epsilon(1e-3));
@@ -532,8 +532,9 @@ TEST_CASE("A lateral follower pressure between fixed platens gives szz = -2 nu p
   const double young = 12.0e9, poisson = 0.25, p = 10e6, l = 0.01;
   Cube c = pressure_cube(young, poisson);
   model::Model& m = c.m;
-  solver::Solver s(m, solver::Settings{},
-                   {{Boundary::top, 2, Drive::fixed, 0.0}, {Boundary::bottom, 2, Drive::fixed, 0.0}});
+  solver::Solver s(
+      m, solver::Settings{},
+      {{Boundary::top, 2, Drive::fixed, 0.0}, {Boundary::bottom, 2, Drive::fixed, 0.0}});
   // No rigid motion in x and y: one bottom corner held.
   s.set_point_drive(0, 0, Drive::fixed);
   s.set_point_drive(0, 1, Drive::fixed);

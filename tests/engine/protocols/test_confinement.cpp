@@ -160,9 +160,10 @@ TEST_CASE("Impossible confinements are refused before cycling", "[protocols][fas
   CHECK(m.points.x == m.points.x0);
 }
 
-TEST_CASE("Triaxial creep holds the axial stress above the confining pressure and fails sooner "
-          "nearer the strength",
-          "[protocols][slow]") {
+TEST_CASE(
+    "Triaxial creep holds the axial stress above the confining pressure and fails sooner "
+    "nearer the strength",
+    "[protocols][slow]") {
   io::Scene scene = io::load_scene(GBM_SCENES "/creep-triaxial-small.toml");
   const geometry::Mesh mesh =
       geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);

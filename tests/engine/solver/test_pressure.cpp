@@ -88,9 +88,10 @@ TEST_CASE("The surface's triangles face outwards and close the specimen", "[solv
   CHECK(std::abs(top.x()) < 1e-9 * p * 0.005 * 0.005);
 }
 
-TEST_CASE("Cycling under a follower pressure is bit-identical for the serial executor, 1 and 2 "
-          "threads",
-          "[solver][fast]") {
+TEST_CASE(
+    "Cycling under a follower pressure is bit-identical for the serial executor, 1 and 2 "
+    "threads",
+    "[solver][fast]") {
   struct Run {
     model::Model m;
     Eigen::Vector3d bottom;
