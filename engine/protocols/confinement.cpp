@@ -20,6 +20,11 @@ std::uint8_t bit(geometry::Boundary b) {
 /// them measures (as solve() measures every tenth).
 constexpr long ramp_step = 10;
 
+/// The hydrostatic state's global check: the bottom platen's stress within this share of p,
+/// looked at every settle_chunk cycles of the relaxation.
+constexpr double platen_tolerance = 2e-3;
+constexpr long settle_chunk = 200;
+
 }  // namespace
 
 void check_confinement(std::vector<Diagnostic>& d, const ConfiningSpec& s) {
@@ -66,9 +71,20 @@ HydrostaticState load_hydrostatic(const model::Model& m, const geometry::Mesh& m
     solver.set_pressure_value(std::min(spec.pressure, static_cast<double>(k) * step));
     solver.cycle(ramp_step);
   }
-  const solver::SolveResult r = solver.solve(spec.ratio, spec.cycles);
+  // Relaxed until the ratio is below its target and the specimen carries the pressure as a
+  // whole: the bottom platen's stress within platen_tolerance of p. On the default specimen
+  // (50 grains across) the ratio reaches 1e-3 while the column still rings in its lowest mode,
+  // the platen 4 % off p.
+  const long cap = solver.cycles() + spec.cycles;
+  bool converged = false;
+  while (!converged && solver.cycles() < cap) {
+    const solver::SolveResult r =
+        solver.solve(spec.ratio, std::min(settle_chunk, cap - solver.cycles()));
+    const double platen = solver.boundary_force(Boundary::bottom).z() / gauges.cross_section;
+    converged = r.converged && std::abs(platen - spec.pressure) <= platen_tolerance * spec.pressure;
+  }
   h.cycles = solver.cycles() - start;
-  h.converged = r.converged;
+  h.converged = converged;
   h.ratio = solver.max_ratio();
   const monitor::GaugeReading g = monitor::read_gauges(m, gauges);
   h.axial_strain = g.axial_strain;

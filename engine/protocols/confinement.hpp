@@ -8,7 +8,8 @@
 /// - Hydrostatic load-up (load_hydrostatic): the bottom platen stands still in z, the top
 ///   platen's z is released and the top face carries the pressure too, so the specimen is loaded
 ///   on every face; the pressure rises at `rate` to p in steps of ramp_step cycles and the model
-///   is then relaxed to `ratio` (at most `cycles` cycles). The state then (strains, the region's
+///   is then relaxed to `ratio` and until the bottom platen carries p to 0.2 % (at most `cycles`
+///   cycles). The state then (strains, the region's
 ///   axial and lateral stresses, the bottom platen's stress) is the closed-form check: the
 ///   lateral and axial stresses are p and the volumetric strain is p / K.
 /// - Then the top face's pressure is taken off, its z drive restored (at rest), and the membrane
