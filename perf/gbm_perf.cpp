@@ -207,7 +207,7 @@ struct CycleCase {
   std::vector<gbm::solver::StageTime> warm;  // stage times at the end of the warm-up
 
   CycleCase(const gbm::geometry::Mesh& mesh, const gbm::model::Material& material, int threads,
-            bool contact_search)
+            bool contact_search, double confining)
       : model(gbm::model::build_model(mesh, material)) {
     using gbm::geometry::Boundary;
     using gbm::solver::Drive;
@@ -219,6 +219,14 @@ struct CycleCase {
         std::vector<gbm::solver::BoundaryCondition>{{Boundary::bottom, 2, Drive::fixed, 0.0},
                                                     {Boundary::top, 2, Drive::velocity, -1e-9}},
         &mesh);
+    if (confining > 0) {
+      // A triaxial test's membrane on the lateral surface (the pressure stage).
+      const auto bit = [](Boundary b) {
+        return static_cast<std::uint8_t>(1u << static_cast<unsigned>(b));
+      };
+      solver->set_pressure(gbm::geometry::surface_triangles(mesh, bit(Boundary::lateral)),
+                           confining);
+    }
     solver->cycle(20);  // warm-up
     warm = solver->stage_times();
   }
@@ -281,8 +289,8 @@ nlohmann::json place_pass(double items, double ms_1, double ms_n, double bytes_p
   return j;
 }
 
-int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search, int chunk,
-                    const std::string& counts_path) {
+int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search,
+                    double confining, int chunk, const std::string& counts_path) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
@@ -300,13 +308,13 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
   double model_rss = 0;
   std::size_t model_contacts = 0;  // sub-contacts in the model at the end (with search-made ones)
   for (int r = 0; r < std::max(repeat, 1); ++r) {
-    CycleCase one(mesh, scene.material, 1, contact_search);
+    CycleCase one(mesh, scene.material, 1, contact_search, confining);
     bytes_plain = one.solver->bytes_per_cycle(false);
     bytes_measured = one.solver->bytes_per_cycle(true);
     pass_plain = one.solver->bytes_per_pass(false);
     pass_measured = one.solver->bytes_per_pass(true);
     model_rss = std::max(model_rss, peak_rss_mib());  // mesh + one model, before the second
-    CycleCase many(mesh, scene.material, std::max(threads, 1), contact_search);
+    CycleCase many(mesh, scene.material, std::max(threads, 1), contact_search, confining);
     for (int done = 0; done < cycles; done += chunk) {
       const int n = std::min(chunk, cycles - done);
       one.run(n);
@@ -390,8 +398,10 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
              "  \"grains\": {},\n  \"zones\": {},\n  \"sub_contacts\": {},\n  \"grid_points\": "
              "{},\n",
              t.grain_count(), mesh.zones.size(), mesh.pair_front.size(), mesh.points.size())
-      << fmt::format("  \"contact_search\": {},\n  \"sub_contacts_in_model\": {},\n",
-                     contact_search, model_contacts)
+      << fmt::format(
+             "  \"contact_search\": {},\n  \"confining_pressure_MPa\": {},\n"
+             "  \"sub_contacts_in_model\": {},\n",
+             contact_search, confining * 1e-6, model_contacts)
       << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"chunk\": {},\n  \"repeat\": {},\n",
                      n_threads, cycles, chunk, repeat)
       << fmt::format(
@@ -622,7 +632,11 @@ int main(int argc, char** argv) {
   cyc->add_option("--cycles", cycles, "timed cycles per run")->capture_default_str();
   cyc->add_option("--repeat", repeat, "runs; the median is reported")->capture_default_str();
   bool contact_search = false;
+  double confining_mpa = 0.0;
   std::string counts_path = GBM_PASS_COUNTS;
+  cyc->add_option("--confining", confining_mpa,
+                  "a confining pressure on the lateral surface (MPa): the pressure stage")
+      ->capture_default_str();
   cyc->add_flag("--contact-search", contact_search,
                 "with contact search between grains that were not neighbours");
   int chunk = 10;
@@ -699,5 +713,6 @@ int main(int argc, char** argv) {
   }
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
   if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
-  return cycle_benchmark(grains, threads, cycles, repeat, contact_search, chunk, counts_path);
+  return cycle_benchmark(grains, threads, cycles, repeat, contact_search, confining_mpa * 1e6,
+                         chunk, counts_path);
 }
