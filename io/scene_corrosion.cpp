@@ -146,6 +146,74 @@ void read_creep_protocol(SceneReader& reader, const toml::table& t, Scene& scene
                                protocols::snapshot_time_name, "time, to the whole second,");
 }
 
+namespace {
+
+/// The temperature and humidity keys of [corrosion] (kernels::CorrosionEnvironment): the
+/// reference form (b1, b2 at reference_temperature and reference_humidity, with
+/// activation_energy) or the activation form (rate_prefactor and activation_volume).
+void read_environment(SceneReader& reader, const toml::table& t,
+                      kernels::CorrosionEnvironment& e) {
+  constexpr std::string_view path = "corrosion";
+  namespace kb = solver::corrosion_bounds;
+  const auto temperature = rule_of(kb::temperature, dimensions::temperature);
+  reader.read_quantity(t, path, "temperature", temperature, e.temperature);
+  reader.read_quantity(t, path, "reference_temperature",
+                       rule_of(kb::reference_temperature, dimensions::temperature),
+                       e.reference_temperature);
+  const auto molar = rule_of(kb::activation_energy, dimensions::molar_energy);
+  reader.read_quantity(t, path, "activation_energy", molar, e.activation_energy);
+  reader.read_quantity(t, path, "surface_term",
+                       rule_of(kb::surface_term, dimensions::molar_energy), e.surface_term);
+  const Dimension none = dimensions::dimensionless;
+  reader.read_quantity(t, path, "humidity", rule_of(kb::humidity, none), e.humidity);
+  reader.read_quantity(t, path, "reference_humidity", rule_of(kb::reference_humidity, none),
+                       e.reference_humidity);
+  reader.read_quantity(t, path, "humidity_order", rule_of(kb::humidity_order, none),
+                       e.humidity_order);
+  const QuantityRule prefactor = rule_of(kb::prefactor, stress_rate);
+  const QuantityRule volume = rule_of(kb::activation_volume, dimensions::molar_volume);
+  double v = 0;
+  if (reader.read_quantity(t, path, "rate_prefactor", prefactor, v))
+    e.prefactor_tension = e.prefactor_shear = v;
+  if (reader.read_quantity(t, path, "activation_volume", volume, v))
+    e.activation_volume_tension = e.activation_volume_shear = v;
+  reader.read_quantity(t, path, "rate_prefactor_tension", prefactor, e.prefactor_tension);
+  reader.read_quantity(t, path, "rate_prefactor_shear", prefactor, e.prefactor_shear);
+  reader.read_quantity(t, path, "activation_volume_tension", volume, e.activation_volume_tension);
+  reader.read_quantity(t, path, "activation_volume_shear", volume, e.activation_volume_shear);
+  static constexpr const char* activation_keys[] = {
+      "rate_prefactor",    "rate_prefactor_tension",    "rate_prefactor_shear",
+      "activation_volume", "activation_volume_tension", "activation_volume_shear"};
+  for (const char* key : activation_keys) e.activation = e.activation || t.contains(key);
+  // One form or the other, each with what it needs.
+  if (e.activation) {
+    for (const char* key : {"b1", "b2", "b1_tension", "b2_tension", "b1_shear", "b2_shear",
+                            "reference_temperature", "reference_humidity"}) {
+      if (const toml::node* node = t.get(key)) {
+        reader.report({&node->source(), std::string("corrosion.") + key, reader.written(*node), "",
+                       "absent with rate_prefactor or activation_volume",
+                       "give B1 and B2 at a reference (b1, b2, reference_temperature) or the "
+                       "activation quantities (rate_prefactor, activation_volume), not both"});
+      }
+    }
+  } else {
+    if (const toml::node* node = t.get("surface_term")) {
+      reader.report({&node->source(), "corrosion.surface_term", reader.written(*node), "",
+                     "absent without rate_prefactor",
+                     "the reference form's activation_energy is the whole E+ + v_M gamma / rho"});
+    }
+    if (const toml::node* node = t.get("temperature");
+        node && e.temperature != e.reference_temperature && !t.contains("activation_energy")) {
+      reader.report({&node->source(), "corrosion.temperature", reader.written(*node),
+                     dimension_name(dimensions::temperature),
+                     "the reference_temperature, or another with activation_energy",
+                     "B1 at another temperature than its reference needs the activation energy"});
+    }
+  }
+}
+
+}  // namespace
+
 void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "corrosion";
   solver::CorrosionSpec& k = scene.creep.corrosion;
@@ -177,7 +245,21 @@ void read_corrosion(SceneReader& reader, const toml::table& t, Scene& scene) {
                      "wake_fraction",
                      "ring",
                      "sweep_cycles",
-                     "relax_damping"});
+                     "relax_damping",
+                     "temperature",
+                     "reference_temperature",
+                     "activation_energy",
+                     "surface_term",
+                     "humidity",
+                     "reference_humidity",
+                     "humidity_order",
+                     "rate_prefactor",
+                     "rate_prefactor_tension",
+                     "rate_prefactor_shear",
+                     "activation_volume",
+                     "activation_volume_tension",
+                     "activation_volume_shear"});
+  read_environment(reader, t, k.environment);
   namespace kb = solver::corrosion_bounds;
   const QuantityRule b1 = rule_of(kb::b1_tension, stress_rate);
   const QuantityRule b2 = rule_of(kb::b2_tension, inverse_stress);

@@ -22,7 +22,7 @@ struct UnitEntry {
 
 constexpr double degree = std::numbers::pi / 180.0;
 
-constexpr std::array<UnitEntry, 12> unit_table{{
+constexpr std::array<UnitEntry, 14> unit_table{{
     {"m", 1.0, dimensions::length, true},
     {"g", 1.0e-3, dimensions::mass, true},
     {"s", 1.0, dimensions::time, true},
@@ -35,7 +35,13 @@ constexpr std::array<UnitEntry, 12> unit_table{{
     {"min", 60.0, dimensions::time, false},
     {"h", 3600.0, dimensions::time, false},
     {"d", 86400.0, dimensions::time, false},
+    {"K", 1.0, dimensions::temperature, false},
+    {"mol", 1.0, Dimension{0, 0, 0, 0, 0, 1}, true},
 }};
+
+/// A temperature in degrees Celsius ("20 degC", "20 \xC2\xB0C"): an offset from kelvin, so it is
+/// a unit of its own, not a factor in a product.
+constexpr double celsius_zero = 273.15;
 
 struct Prefix {
   std::string_view symbol;
@@ -57,9 +63,8 @@ constexpr std::array<Prefix, 11> prefix_table{{
 }};
 
 constexpr std::string_view known_units_hint =
-    "known units: m, g, s, Pa, N, J, rad with prefixes p n u \xC2\xB5 m c k M G T, and deg, min, "
-    "h, "
-    "d";
+    "known units: m, g, s, Pa, N, J, rad, mol with prefixes p n u \xC2\xB5 m c k M G T, and deg, "
+    "min, h, d, K and (alone) degC";
 
 constexpr std::string_view middle_dot = "\xC2\xB7";
 constexpr std::string_view superscript_two = "\xC2\xB2";
@@ -361,6 +366,12 @@ ParsedQuantity parse_quantity(std::string_view text) {
     result.value = number;
     return result;
   }
+  if (const std::string_view u = s.substr(unit_start); u == "degC" || u == "\xC2\xB0C") {
+    result.value = number + celsius_zero;
+    result.dimension = dimensions::temperature;
+    result.has_unit = true;
+    return result;
+  }
   ParsedQuantity unit = parse_unit_from(s, unit_start);
   if (!unit.ok()) {
     result.error = unit.error;
@@ -393,7 +404,7 @@ struct NamedDimension {
   std::string_view name;
 };
 
-constexpr std::array<NamedDimension, 17> named_dimensions{{
+constexpr std::array<NamedDimension, 20> named_dimensions{{
     {dimensions::dimensionless, "", "dimensionless"},
     {dimensions::length, "m", "length (m)"},
     {dimensions::mass, "kg", "mass (kg)"},
@@ -411,6 +422,9 @@ constexpr std::array<NamedDimension, 17> named_dimensions{{
     {dimensions::velocity, "m/s", "velocity (m/s)"},
     {dimensions::acceleration, "m/s2", "acceleration (m/s2)"},
     {dimensions::pressure_rate, "Pa/s", "pressure rate (Pa/s)"},
+    {dimensions::temperature, "K", "temperature (K, degC)"},
+    {dimensions::molar_energy, "J/mol", "molar energy (J/mol)"},
+    {dimensions::molar_volume, "m3/mol", "molar volume (m3/mol)"},
 }};
 
 }  // namespace
@@ -430,6 +444,8 @@ std::string si_unit(Dimension dimension) {
   append("m", dimension.length);
   append("s", dimension.time);
   append("rad", dimension.angle);
+  append("K", dimension.temperature);
+  append("mol", dimension.amount);
   return unit;
 }
 

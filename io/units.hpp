@@ -18,26 +18,34 @@
 
 namespace gbm::io {
 
-/// Physical dimension as integer exponents of length, mass, time and angle.
+/// Physical dimension as integer exponents of length, mass, time, angle, temperature and amount
+/// of substance.
 struct Dimension {
-  int length = 0;  ///< exponent of length (m)
-  int mass = 0;    ///< exponent of mass (kg)
-  int time = 0;    ///< exponent of time (s)
-  int angle = 0;   ///< exponent of plane angle (rad)
+  int length = 0;       ///< exponent of length (m)
+  int mass = 0;         ///< exponent of mass (kg)
+  int time = 0;         ///< exponent of time (s)
+  int angle = 0;        ///< exponent of plane angle (rad)
+  int temperature = 0;  ///< exponent of temperature (K)
+  int amount = 0;       ///< exponent of amount of substance (mol)
 
   friend constexpr bool operator==(const Dimension&, const Dimension&) = default;
 
   /// Dimension of a product.
   friend constexpr Dimension operator*(const Dimension& a, const Dimension& b) {
-    return {a.length + b.length, a.mass + b.mass, a.time + b.time, a.angle + b.angle};
+    return {a.length + b.length,   a.mass + b.mass,
+            a.time + b.time,       a.angle + b.angle,
+            a.temperature + b.temperature, a.amount + b.amount};
   }
   /// Dimension of a quotient.
   friend constexpr Dimension operator/(const Dimension& a, const Dimension& b) {
-    return {a.length - b.length, a.mass - b.mass, a.time - b.time, a.angle - b.angle};
+    return {a.length - b.length,   a.mass - b.mass,
+            a.time - b.time,       a.angle - b.angle,
+            a.temperature - b.temperature, a.amount - b.amount};
   }
   /// Dimension raised to an integer power.
   constexpr Dimension pow(int exponent) const {
-    return {length * exponent, mass * exponent, time * exponent, angle * exponent};
+    return {length * exponent,      mass * exponent,        time * exponent,
+            angle * exponent,       temperature * exponent, amount * exponent};
   }
 };
 
@@ -60,6 +68,9 @@ inline constexpr Dimension rate{0, 0, -1, 0};                 ///< 1/s
 inline constexpr Dimension velocity{1, 0, -1, 0};             ///< m/s
 inline constexpr Dimension acceleration{1, 0, -2, 0};         ///< m/s2
 inline constexpr Dimension pressure_rate{-1, 1, -3, 0};       ///< Pa/s
+inline constexpr Dimension temperature{0, 0, 0, 0, 1, 0};     ///< K (also degC, an offset)
+inline constexpr Dimension molar_energy{2, 1, -2, 0, 0, -1};  ///< J/mol
+inline constexpr Dimension molar_volume{3, 0, 0, 0, 0, -1};   ///< m3/mol
 }  // namespace dimensions
 
 /// Result of parsing a quantity or a unit expression: a value in SI and its dimension, or an error.

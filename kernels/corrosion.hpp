@@ -97,4 +97,55 @@ inline void corrode(std::span<double> tensile_strength, std::span<double> cohesi
   }
 }
 
+/// The gas constant R (J/(mol K)), CODATA 2018's exact value.
+inline constexpr double gas_constant = 8.314462618;
+
+/// The temperature and humidity the corrosion acts at (docs/corrosion.md, "Temperature and
+/// humidity"). The paper writes Eq. 4's constants as B1 = A v0 exp(-(E+ + v_M gamma / rho) /
+/// (R T)) and B2 = v+ / (R T); the water enters through the rate constant as its activity to the
+/// power n (the reaction's order in water), a_w = the relative humidity for water vapour.
+/// - Reference form (activation = false): the scene's B1 and B2 hold at (reference_temperature,
+///   reference_humidity), and activation_energy is the whole E+ + v_M gamma / rho:
+///     B1(T, h) = B1_ref exp(-(E_a / R) (1 / T - 1 / T_ref)) (h / h_ref)^n,
+///     B2(T) = B2_ref T_ref / T   (v+ = B2_ref R T_ref fixed).
+/// - Activation form (activation = true): the quantities themselves, per mode,
+///     B1 = prefactor h^n exp(-(activation_energy + surface_term) / (R T)),
+///     B2 = activation_volume / (R T).
+struct CorrosionEnvironment {
+  double temperature = 293.15;            ///< T (K)
+  double reference_temperature = 293.15;  ///< T_ref (K), the reference form's
+  double activation_energy = 0.0;         ///< E_a (reference form) or E+ (activation form), J/mol
+  double surface_term = 0.0;              ///< v_M gamma / rho (J/mol), activation form only
+  double humidity = 1.0;                  ///< h, the relative humidity (the water activity)
+  double reference_humidity = 1.0;        ///< h_ref, the reference form's
+  double humidity_order = 1.0;            ///< n
+  bool activation = false;
+  double prefactor_tension = 0.0, prefactor_shear = 0.0;  ///< A v0 at h = 1 (Pa/s)
+  double activation_volume_tension = 0.0, activation_volume_shear = 0.0;  ///< v+ (m3/mol)
+};
+
+/// The law at the environment `e`, from the law `ref` at its reference (the reference form) or
+/// from e's activation quantities. At the reference temperature and humidity the reference form
+/// returns `ref` itself, bit for bit.
+inline CorrosionLaw law_at(const CorrosionLaw& ref, const CorrosionEnvironment& e) {
+  if (e.activation) {
+    const double rt = gas_constant * e.temperature;
+    const double b1 = std::pow(e.humidity, e.humidity_order) *
+                      std::exp(-(e.activation_energy + e.surface_term) / rt);
+    return {e.prefactor_tension * b1, e.activation_volume_tension / rt, e.prefactor_shear * b1,
+            e.activation_volume_shear / rt};
+  }
+  const bool same_t = e.temperature == e.reference_temperature;
+  const bool same_h = e.humidity == e.reference_humidity;
+  if (same_t && same_h) return ref;
+  const double thermal =
+      same_t ? 1.0
+             : std::exp(-e.activation_energy / gas_constant *
+                        (1.0 / e.temperature - 1.0 / e.reference_temperature));
+  const double water = same_h ? 1.0 : std::pow(e.humidity / e.reference_humidity, e.humidity_order);
+  const double b2 = e.reference_temperature / e.temperature;
+  return {ref.b1_tension * thermal * water, ref.b2_tension * b2, ref.b1_shear * thermal * water,
+          ref.b2_shear * b2};
+}
+
 }  // namespace gbm::kernels

@@ -31,8 +31,23 @@ bool intact(const model::Model& m, std::uint32_t i) {
 
 Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(spec) {
   std::vector<Diagnostic> d;
-  const kernels::CorrosionLaw& l = spec.law;
   namespace b = corrosion_bounds;
+  const kernels::CorrosionEnvironment& e = spec.environment;
+  check(d, b::temperature, e.temperature);
+  check(d, b::reference_temperature, e.reference_temperature);
+  check(d, b::activation_energy, e.activation_energy);
+  check(d, b::surface_term, e.surface_term);
+  check(d, b::humidity, e.humidity);
+  check(d, b::reference_humidity, e.reference_humidity);
+  check(d, b::humidity_order, e.humidity_order);
+  check(d, b::prefactor, e.prefactor_tension);
+  check(d, b::prefactor, e.prefactor_shear);
+  check(d, b::activation_volume, e.activation_volume_tension);
+  check(d, b::activation_volume, e.activation_volume_shear);
+  if (!d.empty()) throw InputError(std::move(d));
+  // The law the sub-contacts corrode by: at the scene's temperature and humidity.
+  spec_.law = kernels::law_at(spec.law, e);
+  const kernels::CorrosionLaw& l = spec_.law;
   check(d, b::b1_tension, l.b1_tension);
   check(d, b::b1_shear, l.b1_shear);
   check(d, b::b2_tension, l.b2_tension);

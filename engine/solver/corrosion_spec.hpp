@@ -40,10 +40,43 @@ inline constexpr Bound threshold_tension{
 inline constexpr Bound threshold_shear{"corrosion.threshold_shear", Interval::closed(0.0, 1e10),
                                        ">= 0 and <= 10 GPa (0: threshold_fraction of the strength)",
                                        "pressure (Pa)", "the absolute threshold in shear"};
+/// The environment's keys (kernels::CorrosionEnvironment).
+inline constexpr Bound temperature{"corrosion.temperature", Interval::open_closed(0.0, 2000.0),
+                                   "> 0 K and <= 2000 K (e.g. \"60 degC\")", "temperature (K)",
+                                   "the temperature of the corrosion"};
+inline constexpr Bound reference_temperature{
+    "corrosion.reference_temperature", Interval::open_closed(0.0, 2000.0), "> 0 K and <= 2000 K",
+    "temperature (K)", "the temperature B1 and B2 are given at"};
+inline constexpr Bound activation_energy{"corrosion.activation_energy", Interval::closed(0.0, 1e7),
+                                         ">= 0 and <= 10 MJ/mol (e.g. \"60 kJ/mol\")",
+                                         "molar energy (J/mol)",
+                                         "the activation energy of the corrosion"};
+inline constexpr Bound surface_term{"corrosion.surface_term", Interval::closed(0.0, 1e7),
+                                    ">= 0 and <= 10 MJ/mol", "molar energy (J/mol)",
+                                    "v_M gamma / rho, the crack tip's surface energy term"};
+inline constexpr Bound humidity{"corrosion.humidity", Interval::open_closed(0.0, 1.0),
+                                "> 0 and <= 1", "dimensionless",
+                                "the relative humidity (the water activity)"};
+inline constexpr Bound reference_humidity{"corrosion.reference_humidity",
+                                          Interval::open_closed(0.0, 1.0), "> 0 and <= 1",
+                                          "dimensionless", "the humidity B1 is given at"};
+inline constexpr Bound humidity_order{"corrosion.humidity_order", Interval::closed(0.0, 10.0),
+                                      ">= 0 and <= 10", "dimensionless",
+                                      "the reaction's order in water"};
+inline constexpr Bound prefactor{"corrosion.rate_prefactor", Interval::closed(0.0, 1e40),
+                                 ">= 0 and <= 1e40 Pa/s", "stress rate (Pa/s)",
+                                 "A v0, the rate constant's prefactor"};
+inline constexpr Bound activation_volume{"corrosion.activation_volume", Interval::closed(0.0, 10.0),
+                                         ">= 0 and <= 10 m3/mol (e.g. \"85 cm3/mol\")",
+                                         "molar volume (m3/mol)", "v+, the activation volume"};
 }  // namespace corrosion_bounds
 
 struct CorrosionSpec {
+  /// B1 and B2 of each mode: at the environment's reference temperature and humidity (the
+  /// reference form), unused in the activation form. solver::Corrosion acts with
+  /// kernels::law_at(law, environment).
   kernels::CorrosionLaw law;
+  kernels::CorrosionEnvironment environment;
   /// Threshold s0 of each mode as a fraction of `threshold_of` (the paper's 0.4), used where the
   /// absolute threshold below is 0.
   double threshold_fraction = 0.4;

@@ -1094,6 +1094,65 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
         Approx(40e6));
 }
 
+TEST_CASE("The corrosion's temperature and humidity keys map into its environment",
+          "[io][fast]") {
+  const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n";
+  const Scene r = parse_scene(creep + "[corrosion]\nb1 = \"1 MPa/s\"\nb2 = \"3e-8 1/Pa\"\n"
+                                      "temperature = \"60 degC\"\nactivation_energy = "
+                                      "\"60 kJ/mol\"\nhumidity = 0.5\nhumidity_order = 1.5\n",
+                              "t.toml");
+  const auto& e = r.creep.corrosion.environment;
+  CHECK_FALSE(e.activation);
+  CHECK(e.temperature == Approx(333.15));
+  CHECK(e.reference_temperature == Approx(293.15));
+  CHECK(e.activation_energy == Approx(60e3));
+  CHECK(e.humidity == 0.5);
+  CHECK(e.humidity_order == 1.5);
+  CHECK(parse_scene(creep + "[corrosion]\ntemperature = \"300 K\"\nactivation_energy = "
+                            "\"1 kJ/mol\"\n",
+                    "k.toml")
+            .creep.corrosion.environment.temperature == Approx(300.0));
+  const Scene a = parse_scene(creep + "[corrosion]\nrate_prefactor = \"1e12 Pa/s\"\n"
+                                      "activation_volume = \"85 cm3/mol\"\nactivation_energy = "
+                                      "\"80 kJ/mol\"\nsurface_term = \"5 kJ/mol\"\n",
+                              "a.toml");
+  const auto& ea = a.creep.corrosion.environment;
+  CHECK(ea.activation);
+  CHECK(ea.prefactor_tension == Approx(1e12));
+  CHECK(ea.prefactor_shear == Approx(1e12));
+  CHECK(ea.activation_volume_tension == Approx(85e-6));
+  CHECK(ea.surface_term == Approx(5e3));
+  SECTION("a temperature without its activation energy") {
+    check_problem(problem_of(creep + "[corrosion]\ntemperature = \"60 degC\"\n"),
+                  "corrosion.temperature", 5);
+  }
+  SECTION("a temperature that is not one") {
+    check_problem(problem_of(creep + "[corrosion]\ntemperature = \"60 MPa\"\n"),
+                  "corrosion.temperature", 5);
+  }
+  SECTION("zero kelvin") {
+    check_problem(problem_of(creep + "[corrosion]\ntemperature = \"-273.15 degC\"\n"),
+                  "corrosion.temperature", 5);
+  }
+  SECTION("an activation energy that is not a molar energy") {
+    check_problem(problem_of(creep + "[corrosion]\nactivation_energy = \"60 kJ\"\n"),
+                  "corrosion.activation_energy", 5);
+  }
+  SECTION("a humidity of zero") {
+    check_problem(problem_of(creep + "[corrosion]\nhumidity = 0\n"), "corrosion.humidity", 5,
+                  false);
+  }
+  SECTION("both forms") {
+    check_problem(problem_of(creep + "[corrosion]\nb1 = \"1 MPa/s\"\nrate_prefactor = "
+                                     "\"1e12 Pa/s\"\n"),
+                  "corrosion.b1", 5, false, false);
+  }
+  SECTION("a surface term in the reference form") {
+    check_problem(problem_of(creep + "[corrosion]\nsurface_term = \"5 kJ/mol\"\n"),
+                  "corrosion.surface_term", 5, false, false);
+  }
+}
+
 TEST_CASE("Creep and corrosion keys out of place or out of range are refused", "[io][fast]") {
   const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n";
   SECTION("[corrosion] without a creep protocol") {

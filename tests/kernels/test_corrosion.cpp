@@ -150,3 +150,53 @@ TEST_CASE("corrode never takes a strength below zero and leaves items at rate 0 
   CHECK(T[2] == 2e6);
   CHECK(c[2] == 3e6);
 }
+
+TEST_CASE("The corrosion law at a temperature and humidity: Arrhenius B1, B2 = v+ / (R T), water "
+          "activity to its order",
+          "[kernels][fast]") {
+  using namespace gbm::kernels;
+  const CorrosionLaw ref{1.8e3, 3.5e-8, 900.0, 2.0e-8};
+  CorrosionEnvironment e;  // 20 degC, humidity 1: the reference itself, bit for bit
+  const CorrosionLaw same = law_at(ref, e);
+  CHECK(same.b1_tension == ref.b1_tension);
+  CHECK(same.b2_tension == ref.b2_tension);
+  CHECK(same.b1_shear == ref.b1_shear);
+  CHECK(same.b2_shear == ref.b2_shear);
+  // 60 degC with 60 kJ/mol: B1 x exp(-(Ea / R)(1 / T - 1 / T_ref)), B2 x T_ref / T.
+  e.temperature = 333.15;
+  e.activation_energy = 60e3;
+  const CorrosionLaw hot = law_at(ref, e);
+  const double factor = std::exp(-60e3 / gas_constant * (1.0 / 333.15 - 1.0 / 293.15));
+  CHECK(factor == Approx(19.2).epsilon(0.01));  // about 19 times faster
+  CHECK(hot.b1_tension == Approx(1.8e3 * factor).epsilon(1e-12));
+  CHECK(hot.b1_shear == Approx(900.0 * factor).epsilon(1e-12));
+  CHECK(hot.b2_tension == Approx(3.5e-8 * 293.15 / 333.15).epsilon(1e-12));
+  // Half the humidity at order 1 halves B1, and leaves B2.
+  e.temperature = 293.15;
+  e.humidity = 0.5;
+  const CorrosionLaw dry = law_at(ref, e);
+  CHECK(dry.b1_tension == Approx(0.9e3).epsilon(1e-12));
+  CHECK(dry.b2_tension == ref.b2_tension);
+  e.humidity_order = 2.0;
+  CHECK(law_at(ref, e).b1_tension == Approx(0.45e3).epsilon(1e-12));
+  // The activation form: the quantities themselves; at T_ref it gives back the reference law
+  // whose quantities they are.
+  CorrosionEnvironment a;
+  a.activation = true;
+  a.activation_energy = 50e3;
+  a.surface_term = 10e3;
+  const double rt = gas_constant * 293.15;
+  a.prefactor_tension = 1.8e3 * std::exp(60e3 / rt);
+  a.prefactor_shear = 900.0 * std::exp(60e3 / rt);
+  a.activation_volume_tension = 3.5e-8 * rt;
+  a.activation_volume_shear = 2.0e-8 * rt;
+  const CorrosionLaw back = law_at(CorrosionLaw{}, a);
+  CHECK(back.b1_tension == Approx(1.8e3).epsilon(1e-9));
+  CHECK(back.b1_shear == Approx(900.0).epsilon(1e-9));
+  CHECK(back.b2_tension == Approx(3.5e-8).epsilon(1e-12));
+  // ... and at 60 degC the reference form's law.
+  a.temperature = 333.15;
+  const CorrosionLaw ahot = law_at(CorrosionLaw{}, a);
+  CHECK(ahot.b1_tension == Approx(hot.b1_tension).epsilon(1e-9));
+  CHECK(ahot.b2_tension == Approx(hot.b2_tension).epsilon(1e-12));
+}

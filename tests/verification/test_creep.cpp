@@ -145,6 +145,43 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "Two bonded cubes held at 0.6 T at 20, 60 and 100 degC fail at (T - s) / v_D of the law at "
+    "each temperature",
+    "[verification][creep][fast]") {
+  // The paper's law given at 20 degC with an activation energy of 60 kJ/mol: at T,
+  // B1 = B1_ref exp(-(Ea / R)(1 / T - 1 / T_ref)) and B2 = B2_ref T_ref / T.
+  std::vector<double> times;
+  double stress = 0;
+  for (const double celsius : {20.0, 60.0, 100.0}) {
+    Pulled p(1);
+    solver::Solver s(p.m, p.settings, p.conditions);
+    stress = p.pull(s, 0.6);
+    solver::CorrosionSpec spec{law};
+    spec.environment.temperature = 273.15 + celsius;
+    spec.environment.activation_energy = 60e3;
+    const kernels::CorrosionLaw at = kernels::law_at(law, spec.environment);
+    const double exact = (p.strength - stress) / (at.b1_tension * std::exp(at.b2_tension * stress));
+    const solver::Corrosion corrosion(p.m, spec);
+    solver::CreepSettings cs;
+    cs.integrator = solver::CreepIntegrator::event;
+    const double t = solver::Creep(s, p.m, corrosion, cs).step().dt;
+    INFO(celsius << " degC: event " << t << " s, closed form " << exact << " s");
+    CHECK(t == Approx(exact).epsilon(0.01));
+    times.push_back(t);
+  }
+  // The same cubes and stresses: the ratios of the times are those of the rates, to rounding,
+  // and the apparent activation energy, R ln(t1 / t2) / (1 / T1 - 1 / T2), is Ea - v+ s with
+  // v+ = B2_ref R T_ref: the stress lowers the barrier.
+  const double r = kernels::gas_constant;
+  const double apparent = r * std::log(times[0] / times[2]) / (1.0 / 293.15 - 1.0 / 373.15);
+  const double expected = 60e3 - law.b2_tension * r * 293.15 * stress;
+  INFO("apparent activation energy " << apparent << " J/mol, Ea - v+ s = " << expected);
+  CHECK(apparent == Approx(expected).epsilon(1e-3));
+  CHECK(times[1] < times[0] / 10.0);
+  CHECK(times[2] < times[1] / 5.0);
+}
+
+TEST_CASE(
     "The event integrator is bit-identical at 1 and 2 threads, and twice B1 halves its "
     "time exactly",
     "[verification][creep][fast]") {
