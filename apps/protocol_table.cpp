@@ -192,18 +192,17 @@ long run_creep(const io::Scene& scene, model::Model& m, const geometry::Mesh& me
   summary.emplace_back("window", i.window);
   summary.emplace_back("max_loss", i.max_loss);
   summary.emplace_back("relax_ratio", i.relax_ratio);
-  // The corrosion's environment, where the scene gives one: the law the sub-contacts corroded by.
+  // The corrosion's environment and the law the sub-contacts corroded by (the scene's B1 and B2
+  // at its reference).
   const kernels::CorrosionEnvironment& env = scene.creep.corrosion.environment;
-  if (env.activation || env.temperature != env.reference_temperature ||
-      env.humidity != env.reference_humidity) {
-    const kernels::CorrosionLaw law = kernels::law_at(scene.creep.corrosion.law, env);
-    summary.emplace_back("temperature_K", env.temperature);
-    summary.emplace_back("humidity", env.humidity);
-    summary.emplace_back("b1_tension_Pa_per_s", law.b1_tension);
-    summary.emplace_back("b2_tension_per_Pa", law.b2_tension);
-    summary.emplace_back("b1_shear_Pa_per_s", law.b1_shear);
-    summary.emplace_back("b2_shear_per_Pa", law.b2_shear);
-  }
+  const kernels::CorrosionLaw law = kernels::law_at(scene.creep.corrosion.law, env);
+  summary.emplace_back("temperature_K", env.temperature);
+  summary.emplace_back("humidity", env.humidity);
+  summary.emplace_back("activation_energy_J_per_mol", env.activation_energy + env.surface_term);
+  summary.emplace_back("b1_tension_Pa_per_s", law.b1_tension);
+  summary.emplace_back("b2_tension_per_Pa", law.b2_tension);
+  summary.emplace_back("b1_shear_Pa_per_s", law.b1_shear);
+  summary.emplace_back("b2_shear_per_Pa", law.b2_shear);
   if (scene.creep.confining.on()) {
     const protocols::HydrostaticState& h = r.hydrostatic;
     summary.emplace_back("confining_pressure_MPa", pc * 1e-6);

@@ -365,6 +365,11 @@ class Report:
                      "strain against the axial strain since the hydrostatic state: the strength "
                      "rises, the post-peak branch turns from brittle to ductile.",
                      [self.envelope_figure()])
+        if "temperature" in tests:
+            self.add("temperature", "Creep against temperature and humidity",
+                     "The 80 % creep test's times to failure and minimum axial strain rates "
+                     "against 1000 / T, at each humidity: straight lines whose slope is the "
+                     "apparent activation energy over R.", [self.temperature_figure()])
         if "ladder" in tests:
             p = self.plot_run("ladder", "ladder", "runs", "01")
             self.add("fig10", "Creep at 80 % (Figs. 10-11)",
@@ -477,6 +482,77 @@ class Report:
                     "same fraction (s)</th><th>triaxial / uniaxial</th><th>min. axial rate (1/s)"
                     "</th><th>shear share of the cracks</th></tr>" + "".join(crows) + "</table>")
         return out
+
+    def temperature_figure(self):
+        """The times to failure and minimum axial rates against 1000 / T (an Arrhenius plot)."""
+        base = self.folder("temperature")
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+        drawn = False
+        for sub in sorted(os.listdir(base)) if os.path.isdir(base) else []:
+            runs = os.path.join(base, sub, "runs")
+            xs, tf, rate = [], [], []
+            for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+                s = self.summary("temperature", sub, "runs", name)
+                if not s:
+                    continue
+                xs.append(1000.0 / num(s, "temperature_K"))
+                tf.append(num(s, "time_to_failure_s") if s.get("failed") else math.nan)
+                rate.append(num(s, "min_axial_strain_rate_per_s"))
+            if xs:
+                drawn = True
+                axes[0].semilogy(xs, tf, "o-", label=sub)
+                axes[1].semilogy(xs, rate, "s-", label=sub)
+        if not drawn:
+            plt.close(fig)
+            return None
+        axes[0].set_ylabel("time to failure (s)")
+        axes[1].set_ylabel("minimum axial strain rate (1/s)")
+        for ax in axes:
+            ax.set_xlabel("1000 / T (1/K)")
+            ax.grid(alpha=0.35, which="both")
+            ax.legend(fontsize=8)
+        fig.suptitle("Creep at 80 %: Arrhenius plot")
+        path = os.path.join(self.fig_dir, "temperature.png")
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        return path
+
+    def table_temperature(self):
+        """The 80 % creep test at each temperature and humidity, with the apparent activation
+        energy the times give against the one the scene gave."""
+        base = self.folder("temperature")
+        if not os.path.isdir(base):
+            return ""
+        rows, notes = [], []
+        for sub in sorted(os.listdir(base)):
+            runs = os.path.join(base, sub, "runs")
+            points = []
+            for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+                s = self.summary("temperature", sub, "runs", name)
+                if not s:
+                    continue
+                t_k, failed = num(s, "temperature_K"), bool(s.get("failed"))
+                tf = num(s, "time_to_failure_s")
+                rows.append(f"<tr><td>{t_k - 273.15:.0f} &deg;C</td><td>{fmt(num(s, 'humidity'))}"
+                            f"</td><td>{fmt(tf) if failed else 'no failure in ' + fmt(num(s, 'real_time_s'))}"
+                            f"</td><td>{fmt(num(s, 'min_axial_strain_rate_per_s'))}</td>"
+                            f"<td>{fmt(num(s, 'b1_tension_Pa_per_s') * 1e-6)}</td>"
+                            f"<td>{fmt(num(s, 'b2_tension_per_Pa'))}</td></tr>")
+                if failed:
+                    points.append((t_k, tf, num(s, "activation_energy_J_per_mol")))
+            if len(points) >= 2:
+                (t1, f1, ea), (t2, f2, _) = points[0], points[-1]
+                apparent = 8.314462618 * math.log(f1 / f2) / (1 / t1 - 1 / t2)
+                notes.append(f"{html.escape(sub)}: apparent activation energy {apparent / 1e3:.1f} "
+                             f"kJ/mol from the times at {t1 - 273.15:.0f} and {t2 - 273.15:.0f} "
+                             f"&deg;C, for {ea / 1e3:.1f} kJ/mol given (the stress lowers it by "
+                             "v+ s)")
+        if not rows:
+            return ""
+        return ("<h2>Creep at 80 % against temperature and humidity</h2><table><tr><th>"
+                "temperature</th><th>humidity</th><th>t_f (s)</th><th>min. axial rate (1/s)</th>"
+                "<th>B1 (MPa/s)</th><th>B2 (1/Pa)</th></tr>" + "".join(rows) + "</table><p>" +
+                "<br>".join(notes) + "</p>")
 
     def runs_wall(self):
         """The sum of every run's wall time (also the runs kept from an earlier suite)."""
@@ -814,7 +890,7 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
 paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
-paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}</section>
+paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}{self.table_temperature()}</section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

@@ -48,6 +48,8 @@ const std::vector<std::string> ladder_levels{"0.7", "0.8", "0.85", "0.9", "0.95"
 /// (fractions of the deviatoric strength at 10 MPa).
 const std::vector<std::string> triaxial_pressures{"0 MPa", "5 MPa", "10 MPa", "20 MPa", "40 MPa"};
 const std::vector<std::string> triaxial_levels{"0.85", "0.9", "0.95"};
+/// The optional temperature test's temperatures.
+const std::vector<std::string> temperatures{"20 degC", "60 degC", "100 degC"};
 
 /// A run of the suite.
 struct Planned {
@@ -91,6 +93,15 @@ std::string test_line(const std::string& test, const std::vector<fs::path>& fold
     return fmt::format("tensile strength {:.2f} MPa", number(summary_of(folders[0]), "bts_MPa"));
   if (test == "tension" || test == "shear")
     return "time to failure " + time_text(summary_of(folders[0]));
+  if (test == "temperature") {
+    std::string out = "time to failure";
+    for (std::size_t i = 0; i < folders.size(); ++i) {
+      const auto s = summary_of(folders[i]);
+      out += fmt::format("{} {:.0f} degC, humidity {:.2g}: {}", i ? "," : "",
+                         number(s, "temperature_K") - 273.15, number(s, "humidity"), time_text(s));
+    }
+    return out;
+  }
   if (test == "triaxial") {
     std::string peaks, times;
     for (const auto& f : folders) {
@@ -153,13 +164,13 @@ std::string draw_report(const fs::path& dir) {
 }  // namespace
 
 const std::vector<std::string>& suite_tests() {
-  static const std::vector<std::string> names{"ucs",    "brazilian", "tension", "shear",
-                                              "sweeps", "ladder",    "triaxial"};
+  static const std::vector<std::string> names{"ucs",    "brazilian", "tension",  "shear",
+                                              "sweeps", "ladder",    "triaxial", "temperature"};
   return names;
 }
 
 bool optional_suite_test(const std::string& name) {
-  return name == "triaxial";
+  return name == "triaxial" || name == "temperature";
 }
 
 std::string builtin_scene(const std::string& name) {
@@ -204,7 +215,8 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
                                              {"tension", 3.9},
                                              {"shear", 22.8},
                                              {"sweeps", 0.7},
-                                             {"triaxial", o.full ? 500.0 : 6.0}};
+                                             {"triaxial", o.full ? 500.0 : 6.0},
+                                             {"temperature", o.full ? 500.0 : 2.0}};
   // The ladder by level, 70 to 95 %.
   const std::vector<double> ladder_weight = o.full ? std::vector<double>{680, 1044, 735, 497, 355}
                                                    : std::vector<double>{2.3, 3.3, 2.8, 3.1, 2.6};
@@ -294,6 +306,16 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
       study(test, fs::path("triaxial") / "creep",
             o.full ? "creep-triaxial" : "creep-triaxial-small", "protocol.stress_fraction",
             triaxial_levels, {"protocol.max_time=\"100 h\""});
+    }
+    if (test == "temperature") {
+      // The 80 % creep test at three temperatures, and (quick) at half the humidity too
+      // (docs/corrosion.md, "Temperature and humidity").
+      const std::string scene = o.full ? "creep-temperature" : "creep-temperature-small";
+      study(test, fs::path("temperature") / "humidity-1", scene, "corrosion.temperature",
+            temperatures, {"protocol.max_time=\"100 h\""});
+      if (!o.full)
+        study(test, fs::path("temperature") / "humidity-0.5", scene, "corrosion.temperature",
+              temperatures, {"protocol.max_time=\"100 h\"", "corrosion.humidity=0.5"});
     }
   }
 

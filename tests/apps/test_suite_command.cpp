@@ -50,8 +50,9 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   const std::string suite = read_file(out / "suite.json");
   CHECK(count_of(suite, "\"folder\": ") == 33);
   CHECK(count_of(suite, "\"status\": \"ok\"") == 33);
-  // The optional triaxial test runs only when named.
+  // The optional triaxial and temperature tests run only when named.
   CHECK_FALSE(fs::exists(out / "triaxial"));
+  CHECK_FALSE(fs::exists(out / "temperature"));
 
   // The numbers are finite and physical on the small specimens.
   const std::string ucs = read_file(out / "ucs" / "summary.json");
@@ -204,6 +205,30 @@ TEST_CASE(
   const std::string report = read_file(out / "report.html");
   CHECK(report.find("Triaxial compression: the strength envelope") != std::string::npos);
   CHECK(report.find("Triaxial creep at 10 MPa") != std::string::npos);
+  CHECK(report.find("Not drawn") == std::string::npos);
+}
+
+TEST_CASE(
+    "gbm suite --only temperature runs the 80 % creep test at three temperatures and two "
+    "humidities",
+    "[apps][suite]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r = run_cli("suite --only temperature --threads 2 --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto tf = [&](const char* sub, const char* run) {
+    return json_number(read_file(out / "temperature" / sub / "runs" / run / "summary.json"),
+                       "time_to_failure_s");
+  };
+  // Hotter is faster; half the humidity at order 1 doubles the time exactly (the event
+  // integrator's 1 / B1).
+  CHECK(tf("humidity-1", "01") < tf("humidity-1", "00") / 5.0);
+  CHECK(tf("humidity-1", "02") < tf("humidity-1", "01") / 3.0);
+  CHECK(tf("humidity-0.5", "02") == Approx(2.0 * tf("humidity-1", "02")).epsilon(1e-9));
+  const std::string report = read_file(out / "report.html");
+  CHECK(report.find("Creep at 80 % against temperature and humidity") != std::string::npos);
+  CHECK(report.find("apparent activation energy") != std::string::npos);
   CHECK(report.find("Not drawn") == std::string::npos);
 }
 
