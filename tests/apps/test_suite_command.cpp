@@ -222,10 +222,10 @@ TEST_CASE(
                        "time_to_failure_s");
   };
   // Hotter is faster; half the humidity at order 1 doubles the time exactly (the event
-  // integrator's 1 / B1).
+  // integrator's 1 / B1; the summary keeps six digits).
   CHECK(tf("humidity-1", "01") < tf("humidity-1", "00") / 5.0);
   CHECK(tf("humidity-1", "02") < tf("humidity-1", "01") / 3.0);
-  CHECK(tf("humidity-0.5", "02") == Approx(2.0 * tf("humidity-1", "02")).epsilon(1e-9));
+  CHECK(tf("humidity-0.5", "02") == Approx(2.0 * tf("humidity-1", "02")).epsilon(1e-5));
   const std::string report = read_file(out / "report.html");
   CHECK(report.find("Creep at 80 % against temperature and humidity") != std::string::npos);
   CHECK(report.find("apparent activation energy") != std::string::npos);
