@@ -93,6 +93,7 @@ HydrostaticState load_hydrostatic(const model::Model& m, const geometry::Mesh& m
   h.axial_stress = g.axial_stress;
   h.lateral_stress = g.lateral_stress;
   h.platen_stress = solver.boundary_force(Boundary::bottom).z() / gauges.cross_section;
+  h.cracks = static_cast<long>(solver.failures().size());
 
   // The top platen back on its drive (at rest), the pressure on the membrane alone.
   for (const std::uint32_t i : top_points)

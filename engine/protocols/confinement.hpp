@@ -44,6 +44,7 @@ struct HydrostaticState {
   double axial_stress = 0.0;    ///< the region's (Pa)
   double lateral_stress = 0.0;  ///< the region's mean horizontal stress (Pa)
   double platen_stress = 0.0;   ///< the bottom platen's force over the cross-section (Pa)
+  long cracks = 0;              ///< sub-contacts broken by then
 
   template <class Self, class V>
   static void fields(Self& s, V&& v) {
@@ -56,6 +57,7 @@ struct HydrostaticState {
     v("hydrostatic_axial_stress", s.axial_stress);
     v("hydrostatic_lateral_stress", s.lateral_stress);
     v("hydrostatic_platen_stress", s.platen_stress);
+    v("hydrostatic_cracks", s.cracks);
   }
 };
 

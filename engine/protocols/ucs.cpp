@@ -288,7 +288,12 @@ class UcsTest {
       s_.r.cracks_shear_pre_peak = catalogue.shear();
     }
     if (!s_.peak_passed) ladder_.offer(m_, solver_.cycles(), solver_.time(), q, catalogue.size());
-    if (s_.peak > 0 && q < spec_.stop_fraction * s_.peak) {
+    // Under a confining pressure the deviatoric stress starts at the hydrostatic state's noise
+    // (a few tenths of a MPa at 40 MPa): a peak counts once the axial loading has cracked
+    // something. Without a pressure the rule is the UCS's, as it was.
+    const bool loaded =
+        !spec_.confining.on() || static_cast<long>(catalogue.size()) > s_.hydrostatic.cracks;
+    if (loaded && s_.peak > 0 && q < spec_.stop_fraction * s_.peak) {
       s_.peak_passed = true;
       return "post-peak";
     }
@@ -303,8 +308,9 @@ class UcsTest {
   void after_record(double q) {
     if (spec_.post_peak == PostPeak::lateral) {
       const bool was = s_.servo;
-      s_.servo = switch_.update(run_.column(c_axial), run_.column(c_lateral), q, s_.peak,
-                                run_.catalogue().size() > 0);
+      // Cracked: by the axial loading (the hydrostatic load-up's cracks do not count).
+      const bool cracked = static_cast<long>(run_.catalogue().size()) > s_.hydrostatic.cracks;
+      s_.servo = switch_.update(run_.column(c_axial), run_.column(c_lateral), q, s_.peak, cracked);
       if (s_.servo && !was) {
         s_.servo_target = -run_.column(c_lateral).back();
         s_.r.servo_cycle = solver_.cycles();

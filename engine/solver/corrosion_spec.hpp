@@ -76,7 +76,6 @@ struct CorrosionSpec {
   /// reference form), unused in the activation form. solver::Corrosion acts with
   /// kernels::law_at(law, environment).
   kernels::CorrosionLaw law;
-  kernels::CorrosionEnvironment environment;
   /// Threshold s0 of each mode as a fraction of `threshold_of` (the paper's 0.4), used where the
   /// absolute threshold below is 0.
   double threshold_fraction = 0.4;
@@ -86,6 +85,9 @@ struct CorrosionSpec {
   /// The specimen's peak strength (Pa) that `peak` takes the fraction of (the creep protocol sets
   /// it from protocol.ucs).
   double peak_strength = 0.0;
+  /// The temperature and humidity the law acts at (last, so that aggregates listing the fields
+  /// above keep their meaning).
+  kernels::CorrosionEnvironment environment;
 };
 
 }  // namespace gbm::solver
