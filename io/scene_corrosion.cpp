@@ -151,8 +151,7 @@ namespace {
 /// The temperature and humidity keys of [corrosion] (kernels::CorrosionEnvironment): the
 /// reference form (b1, b2 at reference_temperature and reference_humidity, with
 /// activation_energy) or the activation form (rate_prefactor and activation_volume).
-void read_environment(SceneReader& reader, const toml::table& t,
-                      kernels::CorrosionEnvironment& e) {
+void read_environment(SceneReader& reader, const toml::table& t, kernels::CorrosionEnvironment& e) {
   constexpr std::string_view path = "corrosion";
   namespace kb = solver::corrosion_bounds;
   const auto temperature = rule_of(kb::temperature, dimensions::temperature);
@@ -162,8 +161,8 @@ void read_environment(SceneReader& reader, const toml::table& t,
                        e.reference_temperature);
   const auto molar = rule_of(kb::activation_energy, dimensions::molar_energy);
   reader.read_quantity(t, path, "activation_energy", molar, e.activation_energy);
-  reader.read_quantity(t, path, "surface_term",
-                       rule_of(kb::surface_term, dimensions::molar_energy), e.surface_term);
+  reader.read_quantity(t, path, "surface_term", rule_of(kb::surface_term, dimensions::molar_energy),
+                       e.surface_term);
   const Dimension none = dimensions::dimensionless;
   reader.read_quantity(t, path, "humidity", rule_of(kb::humidity, none), e.humidity);
   reader.read_quantity(t, path, "reference_humidity", rule_of(kb::reference_humidity, none),

@@ -32,20 +32,18 @@ struct Dimension {
 
   /// Dimension of a product.
   friend constexpr Dimension operator*(const Dimension& a, const Dimension& b) {
-    return {a.length + b.length,   a.mass + b.mass,
-            a.time + b.time,       a.angle + b.angle,
+    return {a.length + b.length,           a.mass + b.mass,    a.time + b.time, a.angle + b.angle,
             a.temperature + b.temperature, a.amount + b.amount};
   }
   /// Dimension of a quotient.
   friend constexpr Dimension operator/(const Dimension& a, const Dimension& b) {
-    return {a.length - b.length,   a.mass - b.mass,
-            a.time - b.time,       a.angle - b.angle,
+    return {a.length - b.length,           a.mass - b.mass,    a.time - b.time, a.angle - b.angle,
             a.temperature - b.temperature, a.amount - b.amount};
   }
   /// Dimension raised to an integer power.
   constexpr Dimension pow(int exponent) const {
-    return {length * exponent,      mass * exponent,        time * exponent,
-            angle * exponent,       temperature * exponent, amount * exponent};
+    return {length * exponent, mass * exponent,        time * exponent,
+            angle * exponent,  temperature * exponent, amount * exponent};
   }
 };
 

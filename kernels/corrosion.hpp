@@ -120,7 +120,7 @@ struct CorrosionEnvironment {
   double reference_humidity = 1.0;        ///< h_ref, the reference form's
   double humidity_order = 1.0;            ///< n
   bool activation = false;
-  double prefactor_tension = 0.0, prefactor_shear = 0.0;  ///< A v0 at h = 1 (Pa/s)
+  double prefactor_tension = 0.0, prefactor_shear = 0.0;                  ///< A v0 at h = 1 (Pa/s)
   double activation_volume_tension = 0.0, activation_volume_shear = 0.0;  ///< v+ (m3/mol)
 };
 
@@ -138,10 +138,9 @@ inline CorrosionLaw law_at(const CorrosionLaw& ref, const CorrosionEnvironment& 
   const bool same_t = e.temperature == e.reference_temperature;
   const bool same_h = e.humidity == e.reference_humidity;
   if (same_t && same_h) return ref;
-  const double thermal =
-      same_t ? 1.0
-             : std::exp(-e.activation_energy / gas_constant *
-                        (1.0 / e.temperature - 1.0 / e.reference_temperature));
+  const double thermal = same_t ? 1.0
+                                : std::exp(-e.activation_energy / gas_constant *
+                                           (1.0 / e.temperature - 1.0 / e.reference_temperature));
   const double water = same_h ? 1.0 : std::pow(e.humidity / e.reference_humidity, e.humidity_order);
   const double b2 = e.reference_temperature / e.temperature;
   return {ref.b1_tension * thermal * water, ref.b2_tension * b2, ref.b1_shear * thermal * water,

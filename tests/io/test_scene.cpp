@@ -1094,12 +1094,12 @@ TEST_CASE("A creep scene maps its load, its corrosion and its integrator into th
         Approx(40e6));
 }
 
-TEST_CASE("The corrosion's temperature and humidity keys map into its environment",
-          "[io][fast]") {
+TEST_CASE("The corrosion's temperature and humidity keys map into its environment", "[io][fast]") {
   const std::string creep = "[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n";
-  const Scene r = parse_scene(creep + "[corrosion]\nb1 = \"1 MPa/s\"\nb2 = \"3e-8 1/Pa\"\n"
-                                      "temperature = \"60 degC\"\nactivation_energy = "
-                                      "\"60 kJ/mol\"\nhumidity = 0.5\nhumidity_order = 1.5\n",
+  const Scene r = parse_scene(creep +
+                                  "[corrosion]\nb1 = \"1 MPa/s\"\nb2 = \"3e-8 1/Pa\"\n"
+                                  "temperature = \"60 degC\"\nactivation_energy = "
+                                  "\"60 kJ/mol\"\nhumidity = 0.5\nhumidity_order = 1.5\n",
                               "t.toml");
   const auto& e = r.creep.corrosion.environment;
   CHECK_FALSE(e.activation);
@@ -1112,9 +1112,10 @@ TEST_CASE("The corrosion's temperature and humidity keys map into its environmen
                             "\"1 kJ/mol\"\n",
                     "k.toml")
             .creep.corrosion.environment.temperature == Approx(300.0));
-  const Scene a = parse_scene(creep + "[corrosion]\nrate_prefactor = \"1e12 Pa/s\"\n"
-                                      "activation_volume = \"85 cm3/mol\"\nactivation_energy = "
-                                      "\"80 kJ/mol\"\nsurface_term = \"5 kJ/mol\"\n",
+  const Scene a = parse_scene(creep +
+                                  "[corrosion]\nrate_prefactor = \"1e12 Pa/s\"\n"
+                                  "activation_volume = \"85 cm3/mol\"\nactivation_energy = "
+                                  "\"80 kJ/mol\"\nsurface_term = \"5 kJ/mol\"\n",
                               "a.toml");
   const auto& ea = a.creep.corrosion.environment;
   CHECK(ea.activation);

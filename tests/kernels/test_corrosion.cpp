@@ -151,9 +151,10 @@ TEST_CASE("corrode never takes a strength below zero and leaves items at rate 0 
   CHECK(c[2] == 3e6);
 }
 
-TEST_CASE("The corrosion law at a temperature and humidity: Arrhenius B1, B2 = v+ / (R T), water "
-          "activity to its order",
-          "[kernels][fast]") {
+TEST_CASE(
+    "The corrosion law at a temperature and humidity: Arrhenius B1, B2 = v+ / (R T), water "
+    "activity to its order",
+    "[kernels][fast]") {
   using namespace gbm::kernels;
   const CorrosionLaw ref{1.8e3, 3.5e-8, 900.0, 2.0e-8};
   CorrosionEnvironment e;  // 20 degC, humidity 1: the reference itself, bit for bit
