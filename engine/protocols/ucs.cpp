@@ -300,12 +300,12 @@ class UcsTest {
     if (row[c_platen_strain] >= spec_.strain_limit) return "strain limit";
     if (s_.servo && -row[c_lateral] >= spec_.lateral_limit) return "lateral limit";
     if (solver_.cycles() >= spec_.max_cycles) return "cycle limit";
-    after_record(q);
+    after_record(q, loaded);
     return "";
   }
 
   /// Past a record that did not stop the test: the lateral servo's switch, or a relaxation.
-  void after_record(double q) {
+  void after_record(double q, bool loaded) {
     if (spec_.post_peak == PostPeak::lateral) {
       const bool was = s_.servo;
       // Cracked: by the axial loading (the hydrostatic load-up's cracks do not count).
@@ -319,7 +319,7 @@ class UcsTest {
       }
       s_.r.servo_handbacks = switch_.handbacks();
     }
-    if (spec_.post_peak == PostPeak::relax && q < 0.99 * s_.peak &&
+    if (spec_.post_peak == PostPeak::relax && loaded && q < 0.99 * s_.peak &&
         solver_.max_ratio() > spec_.relax_ratio) {
       // Past the peak and out of balance: hold the platens while the model settles.
       const double before_relax = solver_.time();
