@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -30,6 +31,36 @@ std::string material_fragment(const model::Material& m, const std::string& comme
   s += fmt::format("cohesion = \"{:.6g} MPa\"\n", m.contact.cohesion * 1e-6);
   s += fmt::format("friction = \"{:.6g} deg\"\n", m.contact.friction * deg);
   s += fmt::format("residual_friction = \"{:.6g} deg\"\n", m.contact.residual_friction * deg);
+  // A mineral specimen's minerals and every interface, so that the fragment replaces the scene's
+  // [minerals] as it replaces [material].
+  const model::Minerals& x = m.minerals;
+  if (x.empty()) return s;
+  s += fmt::format("\n[minerals]\nseed = {}\n", x.seed);
+  for (const model::Mineral& k : x.list) {
+    s += fmt::format("\n[[minerals.mineral]]\nname = \"{}\"\nfraction = {:.6g}\n", k.name,
+                     k.fraction);
+    s += fmt::format("young = \"{:.6g} GPa\"\npoisson = {:.6g}\ndensity = \"{:.6g} kg/m3\"\n",
+                     k.grain.young * 1e-9, k.grain.poisson, k.grain.density);
+  }
+  for (std::size_t j = 0; j < x.list.size(); ++j) {
+    for (std::size_t i = 0; i <= j; ++i) {
+      const model::Interface& f = x.interfaces[model::interface_index(i, j)];
+      s += fmt::format("\n[[minerals.interface]]\nbetween = [\"{}\", \"{}\"]\n", x.list[i].name,
+                       x.list[j].name);
+      s += fmt::format("normal_stiffness = \"{:.6g} GPa/mm\"\n", f.normal_stiffness * 1e-12);
+      s += fmt::format("shear_stiffness = \"{:.6g} GPa/mm\"\n", f.shear_stiffness * 1e-12);
+      s += fmt::format("tensile_strength = \"{:.6g} MPa\"\n", f.tensile_strength * 1e-6);
+      s += fmt::format("cohesion = \"{:.6g} MPa\"\n", f.cohesion * 1e-6);
+      s += fmt::format("friction = \"{:.6g} deg\"\n", f.friction * deg);
+      s += fmt::format("residual_friction = \"{:.6g} deg\"\n", f.residual_friction * deg);
+      for (const auto& [key, value, unit] : {std::tuple{"b1_tension", f.b1_tension, "Pa/s"},
+                                             {"b2_tension", f.b2_tension, "1/Pa"},
+                                             {"b1_shear", f.b1_shear, "Pa/s"},
+                                             {"b2_shear", f.b2_shear, "1/Pa"}}) {
+        if (value) s += fmt::format("{} = \"{:.6g} {}\"\n", key, *value, unit);
+      }
+    }
+  }
   return s;
 }
 

@@ -32,7 +32,8 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
                           const protocols::CalibrationTargets& targets, int rounds,
                           const std::string& out_dir, int threads);
 
-/// The [material.grain] and [material.contact] sections of a scene for `m`, in units.
+/// The [material.grain] and [material.contact] sections of a scene for `m`, in units, and its
+/// [minerals] with every mineral and interface in a mineral specimen.
 std::string material_fragment(const model::Material& m, const std::string& comment);
 
 }  // namespace gbm::apps

@@ -111,7 +111,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   calibrate->add_option("--E", target_e_gpa, "target Young's modulus (GPa)")->capture_default_str();
   calibrate->add_option("--ucs", target_ucs_mpa, "target UCS (MPa)")->capture_default_str();
-  calibrate->add_option("--bts", target_bts_mpa, "target Brazilian strength (MPa)")
+  calibrate
+      ->add_option("--bts", target_bts_mpa,
+                   "target Brazilian strength (MPa); 0: none, E and UCS only")
       ->capture_default_str();
   calibrate->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
   std::string creep_scene = "apps/scenes/creep-small.toml";
@@ -180,7 +182,7 @@ int main(int argc, char** argv) {
   suite
       ->add_option("--only", suite_options.only,
                    "tests to run, comma-separated (of ucs, brazilian, tension, shear, sweeps, "
-                   "ladder; and triaxial and temperature, which run only when named)")
+                   "ladder; and triaxial, temperature and minerals, which run only when named)")
       ->delimiter(',');
   suite->add_flag("--quiet", suite_options.quiet, "no progress lines on stderr");
   suite->add_flag("--no-report", suite_no_report, "run the tests, write suite.json, no report");

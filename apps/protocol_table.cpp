@@ -3,11 +3,13 @@
 
 #include "apps/protocol_table.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 
+#include "engine/monitor/cracks.hpp"
 #include "engine/protocols/brazilian.hpp"
 #include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
@@ -19,6 +21,62 @@ namespace {
 /// `v` where `valid`, else NaN (written as null).
 double or_null(bool valid, double v) {
   return valid ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// A mineral specimen's summary keys: each mineral's share of the specimen's volume as assigned
+/// (mineral_<name>_volume_fraction), and each interface's bonded sub-contacts and cracks
+/// (sub_contacts_<a>_<b>, cracks_<a>_<b>_tensile, cracks_<a>_<b>_shear). Nothing otherwise.
+void mineral_summary(const model::Model& m, Summary& summary) {
+  if (!m.has_minerals()) return;
+  const auto& list = m.material.minerals.list;
+  std::vector<double> volume(list.size(), 0.0);
+  double total = 0.0;
+  for (std::size_t z = 0; z < m.zones.size(); ++z) {
+    volume[m.grains.mineral[m.zones.grain[z]]] += m.zones.volume0[z];
+    total += m.zones.volume0[z];
+  }
+  for (std::size_t k = 0; k < list.size(); ++k)
+    summary.emplace_back("mineral_" + list[k].name + "_volume_fraction", volume[k] / total);
+  const std::vector<monitor::InterfaceCracks> cracks = monitor::cracks_by_interface(m);
+  for (std::size_t j = 0; j < list.size(); ++j) {
+    for (std::size_t i = 0; i <= j; ++i) {
+      const monitor::InterfaceCracks& k = cracks[model::interface_index(i, j)];
+      const std::string pair = list[i].name + "_" + list[j].name;
+      summary.emplace_back("sub_contacts_" + pair, static_cast<std::int64_t>(k.sub_contacts));
+      summary.emplace_back("cracks_" + pair + "_tensile", static_cast<std::int64_t>(k.tensile));
+      summary.emplace_back("cracks_" + pair + "_shear", static_cast<std::int64_t>(k.shear));
+    }
+  }
+}
+
+/// A specimen of sub-grains' summary keys: the grains and sub-grains, the cracks by kind
+/// (cracks_intergranular_*, cracks_intragranular_*, which include cracks_transgranular) and the
+/// grains the cracks cut through (monitor::crack_kinds). Nothing otherwise.
+void subgrain_summary(const model::Model& m, Summary& summary) {
+  if (!m.has_subgrains()) return;
+  const monitor::CrackKinds k = monitor::crack_kinds(m);
+  const std::uint32_t grains =
+      *std::max_element(m.grains.parent.begin(), m.grains.parent.end()) + 1;
+  summary.emplace_back("parent_grains", static_cast<std::int64_t>(grains));
+  summary.emplace_back("subgrains", static_cast<std::int64_t>(m.grains.size()));
+  summary.emplace_back("intragranular_sub_contacts",
+                       static_cast<std::int64_t>(k.intragranular_sub_contacts));
+  summary.emplace_back("cracks_intergranular_tensile",
+                       static_cast<std::int64_t>(k.intergranular_tensile));
+  summary.emplace_back("cracks_intergranular_shear",
+                       static_cast<std::int64_t>(k.intergranular_shear));
+  summary.emplace_back("cracks_intragranular_tensile",
+                       static_cast<std::int64_t>(k.intragranular_tensile));
+  summary.emplace_back("cracks_intragranular_shear",
+                       static_cast<std::int64_t>(k.intragranular_shear));
+  summary.emplace_back("cracks_transgranular", static_cast<std::int64_t>(k.transgranular));
+  summary.emplace_back("grains_cut", static_cast<std::int64_t>(k.grains_cut));
+}
+
+/// The summary keys of the optional material features a model has (minerals, sub-grains).
+void material_summary(const model::Model& m, Summary& summary) {
+  mineral_summary(m, summary);
+  subgrain_summary(m, summary);
 }
 
 ProgressLimits ucs_limits(const io::Scene& scene) {
@@ -103,6 +161,7 @@ long run_ucs(const io::Scene& scene, model::Model& m, const geometry::Mesh& mesh
   } else {
     summary.emplace_back("peak_axial_stress_MPa", r.peak_axial_stress * 1e-6);
   }
+  material_summary(m, summary);
   return r.cycles;
 }
 
@@ -212,6 +271,7 @@ long run_creep(const io::Scene& scene, model::Model& m, const geometry::Mesh& me
     summary.emplace_back("hydrostatic_axial_stress_MPa", h.axial_stress * 1e-6);
   }
   summary.emplace_back("stop_reason", r.stop_reason);
+  material_summary(m, summary);
   return r.cycles;
 }
 
@@ -237,6 +297,7 @@ long run_brazilian(const io::Scene& scene, model::Model& m, const geometry::Mesh
   summary.emplace_back("cracks_shear", static_cast<std::int64_t>(r.cracks_shear));
   summary.emplace_back("cycles", static_cast<std::int64_t>(r.cycles));
   summary.emplace_back("stop_reason", r.stop_reason);
+  material_summary(m, summary);
   return r.cycles;
 }
 

@@ -182,6 +182,13 @@ class FolderObserver : public protocols::Observer {
       modes.push_back(static_cast<std::uint8_t>(catalogue[i].mode));
       times.push_back(catalogue[i].time);
     }
+    // With sub-grains, each crack's kind as the snapshot's cracks leave the grains.
+    std::vector<std::uint8_t> kinds;
+    if (m_.has_subgrains()) {
+      const std::size_t n = std::min<std::size_t>(s.cracks, catalogue.size());
+      const monitor::CrackKinds k = monitor::crack_kinds(m_, catalogue.first(n));
+      for (std::size_t i = 0; i < n; ++i) kinds.push_back(k.kind[catalogue[i].sub_contact]);
+    }
     io::SnapshotView view;
     view.name = s.name;
     view.label = s.label;
@@ -198,6 +205,12 @@ class FolderObserver : public protocols::Observer {
     view.n2 = m_.zones.n2;
     view.n3 = m_.zones.n3;
     view.zone_grain = m_.zones.grain;
+    if (m_.has_minerals() && zone_mineral_.empty()) {
+      zone_mineral_.resize(m_.zones.size());
+      for (std::size_t z = 0; z < zone_mineral_.size(); ++z)
+        zone_mineral_[z] = m_.grains.mineral[m_.zones.grain[z]];
+    }
+    view.zone_mineral = zone_mineral_;
     view.sxx = s.sxx;
     view.syy = s.syy;
     view.szz = s.szz;
@@ -207,6 +220,7 @@ class FolderObserver : public protocols::Observer {
     view.crack_vertices = vertices;
     view.crack_mode = modes;
     view.crack_time = times;
+    view.crack_kind = kinds;
     w_.write_snapshot(view);
   }
 
@@ -274,6 +288,7 @@ class FolderObserver : public protocols::Observer {
   long checkpoints_ = 0;
   std::vector<double> last_;                       ///< the last record
   std::vector<double> stress_, strain_, lateral_;  ///< their columns over every record
+  std::vector<std::uint8_t> zone_mineral_;  ///< a mineral specimen's zone minerals, once made
 };
 
 std::vector<io::SeriesColumn> columns_of(

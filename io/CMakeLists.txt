@@ -6,6 +6,7 @@ add_library(gbm_io
   scene_reader.cpp
   scene_specimen.cpp
   scene_material.cpp
+  scene_minerals.cpp
   scene_solver.cpp
   scene_protocol.cpp
   scene_corrosion.cpp

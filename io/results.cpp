@@ -204,6 +204,11 @@ std::string snapshot_xdmf(const SnapshotView& s, std::size_t np, std::size_t nz,
       << "      <Attribute Name=\"grain\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
       << "        " << data_item(fmt::format("{}", nz), "UInt", 4, g + "/zone_grain") << "\n"
       << "      </Attribute>\n";
+    if (!s.zone_mineral.empty()) {
+      x << "      <Attribute Name=\"mineral\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "        " << data_item(fmt::format("{}", nz), "UChar", 1, g + "/zone_mineral") << "\n"
+        << "      </Attribute>\n";
+    }
     static constexpr std::array<const char*, 6> kStress{"stress_xx", "stress_yy", "stress_zz",
                                                         "stress_xy", "stress_yz", "stress_zx"};
     for (int k = 0; k < 6; ++k) x << stress_attribute(g, nz, k, kStress[k]);
@@ -224,8 +229,13 @@ std::string snapshot_xdmf(const SnapshotView& s, std::size_t np, std::size_t nz,
       << "      </Attribute>\n"
       << "      <Attribute Name=\"crack_time\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
       << "        " << data_item(fmt::format("{}", nc), "Float", 8, g + "/crack_time") << "\n"
-      << "      </Attribute>\n"
-      << "    </Grid>\n";
+      << "      </Attribute>\n";
+    if (!s.crack_kind.empty()) {
+      x << "      <Attribute Name=\"crack_kind\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "        " << data_item(fmt::format("{}", nc), "UChar", 1, g + "/crack_kind") << "\n"
+        << "      </Attribute>\n";
+    }
+    x << "    </Grid>\n";
   }
   x << "  </Domain>\n"
     << "</Xdmf>\n";
@@ -407,6 +417,10 @@ void ResultsWriter::write_snapshot(const SnapshotView& s) {
   for (const auto& v : {s.n1, s.n2, s.n3, s.zone_grain}) {
     if (v.size() != nz) invalid("n0, n1, n2, n3 and zone_grain differ in length");
   }
+  if (!s.zone_mineral.empty() && s.zone_mineral.size() != nz)
+    invalid("zone_mineral is neither empty nor one per zone");
+  if (!s.crack_kind.empty() && s.crack_kind.size() != s.crack_mode.size())
+    invalid("crack_kind is neither empty nor one per crack");
   for (const auto& v : {s.sxx, s.syy, s.szz, s.sxy, s.syz, s.szx}) {
     if (v.size() != nz) invalid("the zone stresses and n0 differ in length");
   }
@@ -454,10 +468,15 @@ void ResultsWriter::write_snapshot(const SnapshotView& s) {
                 "m");
       w.dataset(id, "zones", zones.data(), nz, 4, H5T_NATIVE_UINT32, H5T_STD_U32LE, "");
       w.dataset(id, "zone_grain", s.zone_grain.data(), nz, 0, H5T_NATIVE_UINT32, H5T_STD_U32LE, "");
+      if (!s.zone_mineral.empty())
+        w.dataset(id, "zone_mineral", s.zone_mineral.data(), nz, 0, H5T_NATIVE_UINT8, H5T_STD_U8LE,
+                  "");
       w.dataset(id, "zone_stress", stress.data(), nz, 6, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, "Pa");
       w.dataset(id, "crack_vertices", s.crack_vertices.data(), 3 * nc, 3, H5T_NATIVE_DOUBLE,
                 H5T_IEEE_F64LE, "m");
       w.dataset(id, "crack_mode", s.crack_mode.data(), nc, 0, H5T_NATIVE_UINT8, H5T_STD_U8LE, "");
+      if (!s.crack_kind.empty())
+        w.dataset(id, "crack_kind", s.crack_kind.data(), nc, 0, H5T_NATIVE_UINT8, H5T_STD_U8LE, "");
       w.dataset(id, "crack_time", s.crack_time.data(), nc, 0, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                 "s");
       w.dataset(id, "crack_triangles", triangles.data(), nc, 3, H5T_NATIVE_UINT32, H5T_STD_U32LE,

@@ -18,9 +18,11 @@
 ///   broke).
 /// - /snapshots/<name>/ with attributes `cycle` (int64), `time` (s), `label` (free text, e.g.
 ///   "50 % of peak, pre-peak"): `points` (n x 3 float64, m, current positions), `displacement`
-///   (n x 3, m), `zones` (z x 4 uint32 point ids), `zone_grain` (z, uint32), `zone_stress` (z x 6,
+///   (n x 3, m), `zones` (z x 4 uint32 point ids), `zone_grain` (z, uint32), in a mineral
+///   specimen `zone_mineral` (z, uint8: the index of the zone's mineral), `zone_stress` (z x 6,
 ///   Pa, tension-positive, columns xx, yy, zz, xy, yz, zx), `crack_vertices` (3c x 3, m: three
-///   vertices per crack triangle), `crack_mode` (c, uint8), `crack_time` (c, float64, s),
+///   vertices per crack triangle), `crack_mode` (c, uint8), `crack_time` (c, float64, s), with
+///   sub-grains `crack_kind` (c, uint8: 0 intergranular, 1 intragranular, 2 transgranular),
 ///   `crack_triangles` (c x 3 uint32 = 0, 1, 2, 3, ...: the implicit triangles of crack_vertices,
 ///   for the XDMF topology). The XDMF file picks the stress columns by HDF5 hyperslabs.
 ///
@@ -68,10 +70,16 @@ struct SnapshotView {
   std::span<const double> ux, uy, uz;  ///< displacements (m)
   std::span<const std::uint32_t> n0, n1, n2, n3;
   std::span<const std::uint32_t> zone_grain;
+  /// Each zone's mineral (an index into the scene's [[minerals.mineral]]), a mineral specimen's;
+  /// empty otherwise (then no zone_mineral dataset and no "mineral" attribute is written).
+  std::span<const std::uint8_t> zone_mineral;
   std::span<const double> sxx, syy, szz, sxy, syz, szx;  ///< zone stress (Pa)
   std::span<const double> crack_vertices;                ///< 9 per crack: 3 vertices x (x, y, z)
   std::span<const std::uint8_t> crack_mode;              ///< 1 tension, 2 shear
   std::span<const double> crack_time;                    ///< (s)
+  /// In a specimen of sub-grains, each crack's monitor::CrackKind (0 intergranular, 1
+  /// intragranular, 2 transgranular); empty otherwise (no crack_kind dataset or attribute).
+  std::span<const std::uint8_t> crack_kind;
 };
 
 /// Writes a run folder. Not thread-safe; one writer per folder.

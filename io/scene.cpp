@@ -236,9 +236,9 @@ Scene read_scene_text(std::string_view text, const std::string& source, fs::path
   scene.text = std::string(text);
   const toml::table root = reader.parse();
 
-  reader.check_keys(
-      root, "",
-      {"scene", "specimen", "grains", "zoning", "material", "solver", "protocol", "corrosion"});
+  reader.check_keys(root, "",
+                    {"scene", "specimen", "grains", "zoning", "material", "minerals", "solver",
+                     "protocol", "corrosion"});
   ReadFacts facts;
   if (const toml::table* t = reader.section(root, "", "scene")) read_scene(reader, *t, scene);
   if (const toml::table* t = reader.section(root, "", "specimen")) read_specimen(reader, *t, scene);
@@ -249,6 +249,11 @@ Scene read_scene_text(std::string_view text, const std::string& source, fs::path
     read_material(reader, *t, scene, facts);
   if (const toml::table* t = reader.section(root, "", "solver")) read_solver(reader, *t, scene);
   if (const toml::table* t = reader.section(root, "", "protocol")) read_protocol(reader, *t, scene);
+  if (const toml::table* t = reader.section(root, "", "minerals")) read_minerals(reader, *t, scene);
+  if (const toml::table* material = root["material"].as_table()) {
+    if (const toml::table* t = reader.section(*material, "material", "intragranular"))
+      read_intragranular(reader, *t, scene);
+  }
   if (const toml::node* corrosion = root.get("corrosion")) {
     if (scene.protocol != Scene::Protocol::creep) {
       reader.report({&corrosion->source(), "corrosion", "", "", "a [protocol] of kind \"creep\"",

@@ -15,9 +15,6 @@
 namespace gbm::io::detail {
 namespace {
 
-constexpr Dimension stress_rate = dimensions::pressure / dimensions::time;              // Pa/s
-constexpr Dimension inverse_stress = dimensions::dimensionless / dimensions::pressure;  // 1/Pa
-
 /// Reads an integer key into a long.
 void read_long(SceneReader& reader, const toml::table& t, std::string_view path,
                std::string_view key, const IntegerRule& rule, long& out) {

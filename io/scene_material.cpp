@@ -10,7 +10,8 @@
 namespace gbm::io::detail {
 
 void read_material(SceneReader& reader, const toml::table& t, Scene& scene, ReadFacts& facts) {
-  reader.check_keys(t, "material", {"grain", "contact"});
+  // [material.intragranular] is read after [protocol] (read_intragranular).
+  reader.check_keys(t, "material", {"grain", "contact", "intragranular"});
   if (const toml::table* g = reader.section(t, "material", "grain")) {
     constexpr std::string_view path = "material.grain";
     reader.check_keys(*g, path, {"young", "poisson", "density"});

@@ -16,6 +16,10 @@
 
 namespace gbm::io::detail {
 
+/// The dimensions of the corrosion constants B1 (Pa/s) and B2 (1/Pa).
+inline constexpr Dimension stress_rate = dimensions::pressure / dimensions::time;
+inline constexpr Dimension inverse_stress = dimensions::dimensionless / dimensions::pressure;
+
 /// What section readers tell the checks across sections: which values they read validly.
 struct ReadFacts {
   bool max_edge_ok = false;    ///< zoning.max_edge was given and valid
@@ -37,6 +41,16 @@ void read_zoning(SceneReader& reader, const toml::table& t, Scene& scene, ReadFa
 
 /// [material], with [material.grain] and [material.contact].
 void read_material(SceneReader& reader, const toml::table& t, Scene& scene, ReadFacts& facts);
+
+// scene_minerals.cpp
+
+/// [minerals]: the minerals ([[minerals.mineral]]) and their interfaces
+/// ([[minerals.interface]]); read after [material], whose grain and contact values are the
+/// defaults of every key a mineral or interface leaves out, and after [protocol].
+void read_minerals(SceneReader& reader, const toml::table& t, Scene& scene);
+/// [material.intragranular]: the sub-contacts between sub-grains of one grain (grains.subgrains >
+/// 1), [material.contact]'s where left out; read after [protocol], as [minerals].
+void read_intragranular(SceneReader& reader, const toml::table& t, Scene& scene);
 
 // scene_solver.cpp
 

@@ -234,9 +234,9 @@ void read_specimen(SceneReader& reader, const toml::table& t, Scene& scene) {
 
 void read_grains(SceneReader& reader, const toml::table& t, Scene& scene) {
   constexpr std::string_view path = "grains";
-  reader.check_keys(
-      t, path,
-      {"count", "seed", "method", "regularisation", "tess_file", "tess_unit", "morphology"});
+  reader.check_keys(t, path,
+                    {"count", "seed", "method", "regularisation", "tess_file", "tess_unit",
+                     "morphology", "subgrains"});
   geometry::GrainSpec& grains = scene.specimen.grains;
   std::int64_t value = 0;
   if (reader.read_integer(t, path, "count", integer_rule_of(gb::count), value)) {
@@ -252,6 +252,20 @@ void read_grains(SceneReader& reader, const toml::table& t, Scene& scene) {
   reader.read_quantity(t, path, "regularisation",
                        rule_of(gb::regularisation, dimensions::dimensionless),
                        grains.regularisation);
+  if (reader.read_integer(t, path, "subgrains", integer_rule_of(gb::subgrains), value)) {
+    grains.subgrains = static_cast<int>(value);
+    // Sub-grains are cut from generated grains; count x subgrains cells must fit the count's
+    // bound.
+    const toml::node* node = t.get("subgrains");
+    if (grains.subgrains > 1 &&
+        (t.contains("tess_file") || scene.specimen.domain.kind == geometry::DomainKind::polyhedra))
+      reader.report({&node->source(), "grains.subgrains", reader.written(*node), "",
+                     "1 for explicit polyhedra and imported cells",
+                     "sub-grains are made for generated grains only"});
+    if (static_cast<double>(grains.count) * grains.subgrains > gb::count.interval.upper)
+      reader.report({&node->source(), "grains.subgrains", reader.written(*node), "",
+                     "count x subgrains <= 2000000", "too many sub-grains in all"});
+  }
   read_tess_file(reader, t, grains);
   reader.read_length_scale(t, path, "tess_unit", grains.tess_length_scale);
   if (!grains.tess_file.empty()) read_tess_cells(reader, grains);

@@ -19,7 +19,8 @@
 /// - The contact law (contact_law.hpp) from the previous normal to the current one, then the force
 ///   on B, F = (sn n + ts) area (A receives -F), and on Measure cycles |F|.
 ///
-/// UNITS: m, m2, Pa, N; kn, ks in Pa/m.
+/// UNITS: m, m2, Pa, N; kn, ks in Pa/m: the view's ContactLawParams, or each sub-contact's own
+/// (ContactColumns::kn, ks) in a mineral specimen.
 ///
 /// DATA LAYOUT ASSUMPTIONS
 /// - Faces: contact_offsets (size faces + 1) gives each face's contiguous range of sub-contacts;
@@ -67,6 +68,9 @@ struct ContactColumns {
   std::span<double> fx, fy, fz;   ///< force on side B (N); side A receives minus it
   std::span<double> magnitude;    ///< |force| (N); written when Measure
   std::span<std::uint8_t> event;  ///< ContactEvent of this step
+  /// Spring stiffnesses of each sub-contact (Pa/m), a mineral specimen's; empty: every
+  /// sub-contact has the view's ContactLawParams.
+  std::span<const double> kn = {}, ks = {};
 };
 
 /// View for face_contact_pass (see DATA LAYOUT ASSUMPTIONS above).
@@ -203,14 +207,11 @@ inline double contact_law_item(const ContactLawParams& law, const double (&n)[3]
   return tension ? 1.0 : (slip ? 2.0 : 0.0);
 }
 
-/// The law over the `count` sub-contacts from `first` whose normals, increments and states are in
-/// `k`: stresses and forces into the columns (magnitudes when Measure), events into k.event; the
-/// strengths and state of a sub-contact that broke are written after the vectorised loop.
-/// @return nonzero when some bond broke
-template <bool Measure>
-inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLawParams& law,
-                                       std::size_t first, std::size_t count,
-                                       ContactChunk& k) noexcept {
+/// The vectorised loop of contact_chunk_pass: with Own, each sub-contact's stiffnesses c.kn and
+/// c.ks; without, `law`'s for all (the same instructions as before per-contact stiffness was).
+template <bool Measure, bool Own>
+inline void contact_chunk_loop(const ContactColumns& c, const ContactLawParams& law,
+                               std::size_t first, std::size_t count, ContactChunk& k) noexcept {
   double* __restrict sn = c.sn.data() + first;
   double* __restrict tx = c.tx.data() + first;
   double* __restrict ty = c.ty.data() + first;
@@ -221,11 +222,12 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
   const double* __restrict tan_friction = c.tan_friction.data() + first;
   const double* __restrict tan_residual = c.tan_residual.data() + first;
   const double* __restrict area = c.area.data() + first;
+  const double* __restrict kn = Own ? c.kn.data() + first : nullptr;
+  const double* __restrict ks = Own ? c.ks.data() + first : nullptr;
   double* __restrict fx = c.fx.data() + first;
   double* __restrict fy = c.fy.data() + first;
   double* __restrict fz = c.fz.data() + first;
   double* __restrict magnitude = Measure ? c.magnitude.data() + first : nullptr;
-  bool any = false;
 #pragma GCC ivdep
   for (std::size_t i = 0; i < count; ++i) {
     const double n[3] = {k.nx[i], k.ny[i], k.nz[i]};
@@ -235,7 +237,9 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
     double t[3] = {tx[i], ty[i], tz[i]};
     double g = gap[i];
     double f[3];
-    const double e = contact_law_item(law, n, w, k.inverse[i], u, s, t, g, tensile[i], cohesion[i],
+    ContactLawParams own = law;
+    if constexpr (Own) own = {kn[i], ks[i]};
+    const double e = contact_law_item(own, n, w, k.inverse[i], u, s, t, g, tensile[i], cohesion[i],
                                       tan_friction[i], tan_residual[i], k.state[i], area[i], f);
     gap[i] = g;
     sn[i] = s;
@@ -248,6 +252,22 @@ inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLaw
     if constexpr (Measure) magnitude[i] = std::sqrt((f[0] * f[0] + f[1] * f[1]) + f[2] * f[2]);
     k.event[i] = e;
   }
+}
+
+/// The law over the `count` sub-contacts from `first` whose normals, increments and states are in
+/// `k`: stresses and forces into the columns (magnitudes when Measure), events into k.event; the
+/// strengths and state of a sub-contact that broke are written after the vectorised loop. The
+/// stiffnesses are c.kn and c.ks where those are given, `law`'s otherwise.
+/// @return nonzero when some bond broke
+template <bool Measure>
+inline std::uint8_t contact_chunk_pass(const ContactColumns& c, const ContactLawParams& law,
+                                       std::size_t first, std::size_t count,
+                                       ContactChunk& k) noexcept {
+  if (c.kn.empty())
+    contact_chunk_loop<Measure, false>(c, law, first, count, k);
+  else
+    contact_chunk_loop<Measure, true>(c, law, first, count, k);
+  bool any = false;
   for (std::size_t i = 0; i < count; ++i) {
     const auto e = static_cast<std::uint8_t>(k.event[i]);
     c.event[first + i] = e;
@@ -386,6 +406,10 @@ inline void count_traffic(const ContactColumns& c, bool measure, Traffic& t) {
   for (const auto& col : {c.sn, c.tx, c.ty, c.tz, c.gap}) t.update(col);
   for (const auto& col : {c.tensile_strength, c.cohesion, c.tan_friction}) t.read(col);
   t.read(c.tan_residual);
+  if (!c.kn.empty()) {
+    t.read(c.kn);
+    t.read(c.ks);
+  }
   t.read(c.state);
   for (const auto& col : {c.fx, c.fy, c.fz}) t.write(col);
   if (measure) t.write(c.magnitude);

@@ -66,12 +66,18 @@ struct Bound {
 };
 
 /// Adds a Diagnostic naming the key, the value, the unit and the range unless `b` holds `value`.
-inline void check(std::vector<Diagnostic>& d, const Bound& b, double value) {
+/// The same under another key: one of several items a bound applies to
+/// ("minerals.quartz.young" of material.grain.young's range).
+inline void check(std::vector<Diagnostic>& d, const Bound& b, double value,
+                  const std::string& key) {
   if (b.holds(value)) return;
   char shown[32];
   std::snprintf(shown, sizeof shown, "%g", value * b.display);
-  d.push_back(Diagnostic{"", 0, 0, b.key, shown, b.unit, b.range,
+  d.push_back(Diagnostic{"", 0, 0, key, shown, b.unit, b.range,
                          std::string(b.meaning) + " is out of range"});
+}
+inline void check(std::vector<Diagnostic>& d, const Bound& b, double value) {
+  check(d, b, value, b.key);
 }
 
 }  // namespace gbm

@@ -38,6 +38,12 @@ void validate(const SpecimenSpec& spec) {
     check(d, bounds::roundness_mean, g.morphology.roundness_mean);
     check(d, bounds::roundness_sd, g.morphology.roundness_sd);
     check(d, bounds::iterations, g.morphology.iterations);
+    check(d, bounds::subgrains, g.subgrains);
+    check(d, bounds::count, static_cast<double>(g.count) * g.subgrains);
+  } else if (g.subgrains != 1) {
+    d.push_back(Diagnostic{"", 0, 0, "grains.subgrains", std::to_string(g.subgrains), "",
+                           "1 for explicit polyhedra and imported cells",
+                           "sub-grains are made for generated grains only"});
   }
   check(d, bounds::regularisation, g.regularisation);
   if (!d.empty()) throw InputError(std::move(d));

@@ -77,6 +77,9 @@ struct GrainSpec {
   /// The cells of `tess_file`, coordinates in m (io::read_neper_tess, called by the scene loader).
   /// When set, tessellate() builds the grains from them.
   std::shared_ptr<const ImportedCells> imported_cells;
+  /// Sub-grains per grain (1: none). Above 1, each grain is cut into about this many sub-grains
+  /// (tessellate: a two-scale tessellation), bonded by intragranular sub-contacts.
+  int subgrains = 1;
 };
 
 enum class ZoningMode {
@@ -131,6 +134,8 @@ inline constexpr Bound roundness_sd{"grains.morphology.roundness_sd", Interval::
                                     "the spread of 1 - sphericity"};
 inline constexpr Bound iterations{"grains.morphology.iterations", Interval::closed(0.0, 1e4),
                                   ">= 0 and <= 10000", "", "the seed optimisation's iterations"};
+inline constexpr Bound subgrains{"grains.subgrains", Interval::closed(1.0, 64.0), ">= 1 and <= 64",
+                                 "", "the sub-grains per grain"};
 inline constexpr Bound max_edge{"zoning.max_edge", intervals::positive,
                                 "> 0 and <= the mean equivalent grain diameter", "length (m)",
                                 "the refined zoning's longest zone edge"};

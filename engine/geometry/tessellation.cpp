@@ -571,6 +571,7 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
   validate(spec);
   Tessellation t;
   std::vector<Plane> planes;
+  SeedSet coarse;  // the grains' seeds when the cells are sub-grains
   const bool imported = spec.grains.imported_cells != nullptr;
   if (imported) {
     t = build_tessellation(*spec.grains.imported_cells);
@@ -584,17 +585,34 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     const ConvexDomain domain = make_convex_domain(spec.domain);
     SeedSet seeds = generate_seeds(spec.grains, domain, &r);
     order_along_curve(seeds, domain);
+    if (spec.grains.subgrains > 1) {
+      // Two scales: the grains' seeds (above) define the grains as their Laguerre cells; the
+      // cells of the model are a Voronoi tessellation of the grains' seeds and (subgrains - 1)
+      // x count random ones, each cell given to the grain whose power distance to its seed is
+      // least (below), so that every grain keeps at least the cell of its own seed.
+      coarse = seeds;
+      GrainSpec fine = spec.grains;
+      fine.count = spec.grains.count * (spec.grains.subgrains - 1);
+      fine.method = SeedMethod::poisson;
+      fine.seed = spec.grains.seed ^ 0x5ab6a1d5u;  // another stream than the grains'
+      SeedSet extra = generate_seeds(fine, domain, nullptr);
+      seeds.position.insert(seeds.position.end(), extra.position.begin(), extra.position.end());
+      seeds.radius.assign(seeds.position.size(), 0.0);
+      order_along_curve(seeds, domain);
+    }
     stage("cells");
     t = assemble(laguerre_cells(seeds, domain), seeds, domain);
-    r.hidden_seeds = spec.grains.count - t.grain_count();  // seeds with no cell in the domain
+    r.hidden_seeds = seeds.position.size() - t.grain_count();  // seeds with no cell in the domain
     t.domain = spec.domain;
     t.domain_planes = domain.planes;
     t.domain_volume = domain.volume;
     planes = domain.planes;
   }
+  // With sub-grains, the cells' seeds: the grains' and the extra ones.
   r.seeds = spec.domain.kind == DomainKind::polyhedra && !imported
                 ? spec.domain.polyhedra.size()
-                : static_cast<std::size_t>(spec.grains.count);
+                : static_cast<std::size_t>(spec.grains.count) *
+                      static_cast<std::size_t>(spec.grains.subgrains);
   if (imported) r.seeds = t.grain_count();
   r.before_regularisation = edge_face_stats(t);
   r.regularisation_length = spec.grains.regularisation * mean_equivalent_diameter(t);
@@ -611,8 +629,80 @@ Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report) {
     for (const auto& p : problems) text += "\n  " + p;
     throw GeometryError(text);
   }
-  r.morphology = morphology_stats(measure_grains(t), spec.grains.morphology);
+  const GrainGeometry cells = measure_grains(t);
+  if (!coarse.position.empty()) t.parent = parent_grains(t.seeds, coarse);
+  r.morphology = morphology_stats(cells, spec.grains.morphology);
   return t;
+}
+
+std::vector<std::uint32_t> parent_grains(const std::vector<Eigen::Vector3d>& points,
+                                         const SeedSet& grains) {
+  // A grid of the grains' seeds, cell edge about two mean spacings; a point's grain is searched
+  // in growing shells of grid cells until no farther cell can hold a nearer power distance.
+  const std::size_t n = grains.position.size();
+  Eigen::Vector3d lo = grains.position.front(), hi = lo;
+  double max_w2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(grains.position[i]);
+    hi = hi.cwiseMax(grains.position[i]);
+    max_w2 = std::max(max_w2, grains.radius[i] * grains.radius[i]);
+  }
+  const Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-12);
+  const double edge = 2.0 * std::cbrt(extent.prod() / static_cast<double>(n));
+  const Eigen::Array3i cells =
+      ((extent / edge).array().floor().cast<int>() + 1).cwiseMax(1).cwiseMin(256);
+  auto cell_of = [&](const Eigen::Vector3d& x) {
+    Eigen::Array3i c = ((x - lo) / edge).array().floor().cast<int>();
+    return c.cwiseMax(0).cwiseMin(cells - 1);
+  };
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(cells.prod()));
+  auto slot = [&](const Eigen::Array3i& c) {
+    return static_cast<std::size_t>((c.z() * cells.y() + c.y()) * cells.x() + c.x());
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    grid[slot(cell_of(grains.position[i]))].push_back(static_cast<std::uint32_t>(i));
+  std::vector<std::uint32_t> parent(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector3d& x = points[k];
+    const Eigen::Array3i c = cell_of(x);
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t which = 0;
+    for (int ring = 0;; ++ring) {
+      // Every seed outside the rings searched lies at least (ring - 1) edges away (less the
+      // point's offset in its cell): stop once that bound, less the largest weight, passes best.
+      const double reach = std::max(0.0, (ring - 1) * edge);
+      if (ring > 0 && reach * reach - max_w2 > best) break;
+      bool any_cell = false;
+      for (int dz = -ring; dz <= ring; ++dz) {
+        for (int dy = -ring; dy <= ring; ++dy) {
+          for (int dx = -ring; dx <= ring; ++dx) {
+            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != ring) continue;
+            const Eigen::Array3i q = c + Eigen::Array3i(dx, dy, dz);
+            if ((q < 0).any() || (q >= cells).any()) continue;
+            any_cell = true;
+            for (const std::uint32_t i : grid[slot(q)]) {
+              const double w = grains.radius[i];
+              const double power = (x - grains.position[i]).squaredNorm() - w * w;
+              if (power < best || (power == best && i < which)) {
+                best = power;
+                which = i;
+              }
+            }
+          }
+        }
+      }
+      if (!any_cell && ring > cells.maxCoeff()) break;
+    }
+    parent[k] = which;
+  }
+  // Number the grains that received a cell 0 .. grains - 1, in order of their seeds.
+  std::vector<std::uint32_t> number(n, std::numeric_limits<std::uint32_t>::max());
+  for (const std::uint32_t p : parent) number[p] = 0;
+  std::uint32_t next = 0;
+  for (auto& v : number)
+    if (v == 0) v = next++;
+  for (auto& p : parent) p = number[p];
+  return parent;
 }
 
 BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points) {

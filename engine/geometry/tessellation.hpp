@@ -65,6 +65,11 @@ struct Tessellation {
 
   std::vector<Eigen::Vector3d> seeds;  ///< generating point of each grain (m); centroid for imports
   std::vector<double> weights;  ///< Laguerre weight of each grain: a radius (m), 0 for Voronoi
+  /// With sub-grains (GrainSpec::subgrains > 1): the grain each cell is a sub-grain of, numbered
+  /// 0 .. grains - 1. The cells are then the sub-grains, the deformable blocks of the model; a
+  /// face between cells of one grain is intragranular, one between grains a grain boundary.
+  /// Empty when every cell is a grain.
+  std::vector<std::uint32_t> parent;
 
   std::size_t grain_count() const {
     return grain_face_offsets.empty() ? 0 : grain_face_offsets.size() - 1;
@@ -158,6 +163,15 @@ int geometry_threads();
 /// @throws InputError for impossible specs (also for a tess_file whose cells were not read),
 /// GeometryError for degenerate configurations.
 Tessellation tessellate(const SpecimenSpec& spec, TessellationReport* report = nullptr);
+
+struct SeedSet;
+
+/// The grain of each cell of a two-scale tessellation: the grain seed (position, Laguerre radius
+/// w) whose power distance |x - s|^2 - w^2 to the cell's own seed x is least, ties to the lower
+/// seed, so each grain is the union of the cells whose seeds lie in its Laguerre cell. The
+/// grains that receive a cell are numbered 0 .. grains - 1 in seed order.
+std::vector<std::uint32_t> parent_grains(const std::vector<Eigen::Vector3d>& points,
+                                         const SeedSet& grains);
 
 /// Builds a Tessellation from imported cells (imported_cells.hpp), not regularised: matches the two
 /// listings of each face (front: the polyhedron that lists it with a + sign), orients every loop

@@ -664,6 +664,7 @@ Mesh zone_tessellation(const Tessellation& t, const ZoningSpec& spec) {
   if (!refined) {
     build_interface_pairs(t, fan.mesh);
     fan.mesh.face_boundary = t.face_boundary;
+    fan.mesh.grain_parent = t.parent;
     return std::move(fan.mesh);
   }
 
@@ -684,6 +685,7 @@ Mesh zone_tessellation(const Tessellation& t, const ZoningSpec& spec) {
   Mesh m = refiner.assemble();
   build_interface_pairs(t, m);
   m.face_boundary = t.face_boundary;
+  m.grain_parent = t.parent;
   return m;
 }
 

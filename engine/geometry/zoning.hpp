@@ -62,6 +62,10 @@ struct Mesh {
   std::vector<std::uint32_t> pair_back;             ///< its twin on the back grain
   std::vector<double> pair_area;                    ///< tributary area (m2)
 
+  /// The grain each cell is a sub-grain of (Tessellation::parent); empty when every cell is a
+  /// grain of its own.
+  std::vector<std::uint32_t> grain_parent;
+
   std::size_t grain_count() const {
     return grain_point_offsets.empty() ? 0 : grain_point_offsets.size() - 1;
   }

@@ -5,9 +5,14 @@
 /// specimens (docs/protocols.md, "Calibration"); table2_material() gives the paper's own
 /// micro-parameters (its Table 2), where the calibration started.
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/core/bound.hpp"
 
@@ -41,11 +46,106 @@ struct ContactMaterial {
   bool operator==(const ContactMaterial&) const = default;
 };
 
+/// One mineral of a mineral specimen: its name, its share of the specimen's volume and the
+/// elastic constants and density of its grains (docs/minerals.md).
+struct Mineral {
+  std::string name;
+  double fraction = 0.0;  ///< volume fraction (-), in (0, 1]; the minerals' sum to 1
+  GrainMaterial grain;
+  bool operator==(const Mineral&) const = default;
+};
+
+/// The interface between grains of two minerals (or of one): the springs, strengths and friction
+/// of its sub-contacts, and optionally its own corrosion constants (at the [corrosion] section's
+/// reference temperature and humidity; absent: the section's own).
+struct Interface {
+  double normal_stiffness = 0.0;   ///< Kn (Pa/m)
+  double shear_stiffness = 0.0;    ///< Ks (Pa/m)
+  double tensile_strength = 0.0;   ///< T (Pa), before the face's scatter factor
+  double cohesion = 0.0;           ///< c (Pa), before the face's scatter factor
+  double friction = 0.0;           ///< phi (rad)
+  double residual_friction = 0.0;  ///< phi_r (rad)
+  std::optional<double> b1_tension, b2_tension, b1_shear, b2_shear;  ///< Pa/s and 1/Pa
+  bool operator==(const Interface&) const = default;
+};
+
+/// The interface of a material without minerals: [material.contact]'s.
+inline Interface interface_of(const ContactMaterial& c) {
+  Interface i;
+  i.normal_stiffness = c.normal_stiffness;
+  i.shear_stiffness = c.shear_stiffness;
+  i.tensile_strength = c.tensile_strength;
+  i.cohesion = c.cohesion;
+  i.friction = c.friction;
+  i.residual_friction = c.residual_friction;
+  return i;
+}
+
+/// The index of the interface between minerals i and j (either order) in Minerals::interfaces:
+/// the upper triangle of the symmetric table, row by row.
+inline std::size_t interface_index(std::size_t i, std::size_t j) {
+  if (i > j) std::swap(i, j);
+  return j * (j + 1) / 2 + i;
+}
+
+/// A specimen of several minerals ([minerals] of a scene). Empty: one mineral, the
+/// [material.grain] and [material.contact] of the Material, as before minerals existed.
+struct Minerals {
+  std::vector<Mineral> list;
+  /// Every pair's interface (interface_index), n (n + 1) / 2 of them for n minerals.
+  std::vector<Interface> interfaces;
+  std::uint64_t seed = 1;  ///< seed of the assignment of minerals to grains
+  bool empty() const { return list.empty(); }
+  bool operator==(const Minerals&) const = default;
+};
+
+/// At most this many minerals (a grain's mineral is one byte).
+inline constexpr std::size_t max_minerals = 16;
+
 struct Material {
   GrainMaterial grain;
   ContactMaterial contact;
+  Minerals minerals;
+  /// The sub-contacts between sub-grains of one grain (GrainSpec::subgrains > 1): their springs,
+  /// strengths, friction and corrosion constants ([material.intragranular]); absent:
+  /// [material.contact]'s. The face's strength scatter factor applies on top, as on a boundary.
+  std::optional<Interface> intragranular;
   bool operator==(const Material&) const = default;
 };
+
+/// `m` with every stiffness (the grains' Young's moduli, the springs' Kn and Ks, the minerals' and
+/// their interfaces' too) times `a`: the calibration's one knob of the specimen's E.
+inline Material scaled_stiffness(Material m, double a) {
+  m.grain.young *= a;
+  m.contact.normal_stiffness *= a;
+  m.contact.shear_stiffness *= a;
+  for (Mineral& x : m.minerals.list) x.grain.young *= a;
+  for (Interface& i : m.minerals.interfaces) {
+    i.normal_stiffness *= a;
+    i.shear_stiffness *= a;
+  }
+  if (m.intragranular) {
+    m.intragranular->normal_stiffness *= a;
+    m.intragranular->shear_stiffness *= a;
+  }
+  return m;
+}
+
+/// `m` with every tensile strength (and, when `cohesion`, every cohesion) times `s`, the
+/// minerals' interfaces' with them: the calibration's knobs of UCS and BTS.
+inline Material scaled_strength(Material m, double s, bool cohesion) {
+  m.contact.tensile_strength *= s;
+  if (cohesion) m.contact.cohesion *= s;
+  for (Interface& i : m.minerals.interfaces) {
+    i.tensile_strength *= s;
+    if (cohesion) i.cohesion *= s;
+  }
+  if (m.intragranular) {
+    m.intragranular->tensile_strength *= s;
+    if (cohesion) m.intragranular->cohesion *= s;
+  }
+  return m;
+}
 
 /// The material keys' accepted ranges (engine/core/bound.hpp): the scene reader and the
 /// solver's check of a model use these, and no other.
@@ -82,6 +182,9 @@ inline constexpr Bound residual_friction{"material.contact.residual_friction",
                                          "deg",
                                          "the residual friction angle",
                                          1.0 / degree};
+inline constexpr Bound mineral_fraction{"minerals.<name>.fraction", Interval::open_closed(0.0, 1.0),
+                                        "> 0 and <= 1", "dimensionless",
+                                        "the mineral's volume fraction"};
 inline constexpr Bound strength_scatter{"material.contact.strength_scatter",
                                         Interval::closed(0.0, 1.0), ">= 0 and <= 1",
                                         "dimensionless", "the strengths' scatter"};

@@ -22,6 +22,18 @@ std::size_t bytes_of(const std::vector<T>& v) {
   return v.size() * sizeof(T);
 }
 
+/// splitmix64: uniform numbers in (0, 1), the same on every platform and library.
+struct SplitMix {
+  std::uint64_t state;
+  double next() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+  }
+};
+
 }  // namespace
 
 bool Model::consistent() const {
@@ -43,6 +55,14 @@ bool Model::consistent() const {
                    c.failure_time, c.failure_real_time, c.face)) {
     return false;
   }
+  // The mineral and sub-grain columns: filled with either, empty without both.
+  const bool minerals = !grains.mineral.empty(), subgrains = !grains.parent.empty();
+  if (minerals && grains.mineral.size() != grains.size()) return false;
+  if (subgrains && grains.parent.size() != grains.size()) return false;
+  if ((minerals || subgrains) && !same_length(c.size(), c.kn, c.ks)) return false;
+  if (!minerals && !subgrains && !(c.kn.empty() && c.ks.empty())) return false;
+  for (const std::uint8_t k : grains.mineral)
+    if (k >= material.minerals.list.size()) return false;
   const auto& cf = contact_faces;
   if (!same_length(cf.size(), cf.nx, cf.ny, cf.nz)) return false;
   if (grains.zone_offsets.size() != grains.point_offsets.size()) return false;
@@ -125,11 +145,14 @@ std::size_t Model::bytes() const {
                         &c.tensile_strength0,
                         &c.cohesion0,
                         &c.failure_time,
-                        &c.failure_real_time}) {
+                        &c.failure_real_time,
+                        &c.kn,
+                        &c.ks}) {
     b += bytes_of(*v);
   }
   for (const auto* v : {&c.a, &c.b0, &c.b1, &c.b2, &c.face}) b += bytes_of(*v);
-  b += bytes_of(c.state) + bytes_of(c.failure_cycle);
+  b += bytes_of(c.state) + bytes_of(c.failure_cycle) + bytes_of(grains.mineral) +
+       bytes_of(grains.parent);
   b += bytes_of(point_contact_offsets) + bytes_of(point_contacts);
   const auto& cf = contact_faces;
   for (const auto* v :
@@ -139,17 +162,74 @@ std::size_t Model::bytes() const {
   return b;
 }
 
+std::size_t Model::contact_interface(std::size_t i) const {
+  if (!has_minerals()) return 0;
+  const auto& k = grains.mineral;
+  return interface_index(k[points.grain[contacts.a[i]]], k[points.grain[contacts.b0[i]]]);
+}
+
+Interface Model::pair_material(std::size_t a, std::size_t b) const {
+  if (has_subgrains() && grains.parent[a] == grains.parent[b])
+    return material.intragranular.value_or(interface_of(material.contact));
+  if (has_minerals())
+    return material.minerals.interfaces[interface_index(grains.mineral[a], grains.mineral[b])];
+  return interface_of(material.contact);
+}
+
+Interface Model::contact_kind_material(std::size_t i) const {
+  return pair_material(points.grain[contacts.a[i]], points.grain[contacts.b0[i]]);
+}
+
+std::vector<std::uint8_t> assign_minerals(const geometry::Mesh& mesh, const Minerals& minerals) {
+  if (minerals.empty()) return {};
+  // The grains to assign: the cells, or with sub-grains their parents.
+  const bool sub = !mesh.grain_parent.empty();
+  std::size_t ng = mesh.grain_count();
+  if (sub) ng = *std::max_element(mesh.grain_parent.begin(), mesh.grain_parent.end()) + 1;
+  auto grain_of = [&](std::uint32_t cell) { return sub ? mesh.grain_parent[cell] : cell; };
+  std::vector<double> volume(ng, 0.0);
+  for (std::size_t z = 0; z < mesh.zones.size(); ++z) {
+    const auto& t = mesh.zones[z];
+    volume[grain_of(mesh.zone_grain[z])] += geometry::tetrahedron_volume(
+        mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+  }
+  // Fisher-Yates with splitmix64 (the same order everywhere).
+  std::vector<std::uint32_t> order(ng);
+  for (std::size_t g = 0; g < ng; ++g) order[g] = static_cast<std::uint32_t>(g);
+  SplitMix random{minerals.seed};
+  for (std::size_t i = ng; i > 1; --i) {
+    const auto j =
+        std::min(static_cast<std::size_t>(random.next() * static_cast<double>(i)), i - 1);
+    std::swap(order[i - 1], order[j]);
+  }
+  double total = 0.0;
+  for (const double v : volume) total += v;
+  double fractions = 0.0;
+  for (const Mineral& x : minerals.list) fractions += x.fraction;
+  std::vector<std::uint8_t> out(ng, 0);
+  double below = 0.0;  // the volume of the grains before this one, in shuffled order
+  std::size_t k = 0;
+  double upper = minerals.list[0].fraction / fractions;  // the cumulative share mineral k ends at
+  for (const std::uint32_t g : order) {
+    const double middle = (below + 0.5 * volume[g]) / total;
+    while (middle >= upper && k + 1 < minerals.list.size()) {
+      ++k;
+      upper += minerals.list[k].fraction / fractions;
+    }
+    out[g] = static_cast<std::uint8_t>(k);
+    below += volume[g];
+  }
+  if (!sub) return out;
+  std::vector<std::uint8_t> cells(mesh.grain_count());
+  for (std::size_t c = 0; c < cells.size(); ++c) cells[c] = out[mesh.grain_parent[c]];
+  return cells;
+}
+
 std::vector<double> strength_factors(std::size_t faces, double scatter, std::uint64_t seed) {
-  // splitmix64 for uniform numbers (the same on every platform and library), Box-Muller for
-  // the normal ones; factors outside [max(0, 1 - 3 sd), 1 + 3 sd] are cut to it.
-  std::uint64_t state = seed;
-  auto next = [&state] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
-  };
+  // splitmix64 for uniform numbers, Box-Muller for the normal ones; factors outside
+  // [max(0, 1 - 3 sd), 1 + 3 sd] are cut to it.
+  SplitMix random{seed};
+  auto next = [&random] { return random.next(); };
   const double lo = std::max(0.0, 1.0 - 3.0 * scatter), hi = 1.0 + 3.0 * scatter;
   std::vector<double> out(faces);
   for (std::size_t i = 0; i < faces; ++i) {
@@ -224,8 +304,28 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
     }
   }
   for (auto* v : {&c.sn, &c.tx, &c.ty, &c.tz, &c.gap}) v->assign(nc, 0.0);
+  // The springs, strengths and friction of each sub-contact: [material.intragranular]'s between
+  // sub-grains of one grain, its minerals' interface's in a mineral specimen, [material.contact]'s
+  // otherwise (contact_kind_material); the strengths times its face's scatter factor.
+  m.grains.mineral = assign_minerals(mesh, material.minerals);
+  m.grains.parent = mesh.grain_parent;
   c.tensile_strength.assign(nc, cm.tensile_strength);
   c.cohesion.assign(nc, cm.cohesion);
+  c.tan_friction.assign(nc, std::tan(cm.friction));
+  c.tan_residual.assign(nc, std::tan(cm.residual_friction));
+  if (m.has_minerals() || m.has_subgrains()) {
+    c.kn.resize(nc);
+    c.ks.resize(nc);
+    for (std::size_t i = 0; i < nc; ++i) {
+      const Interface f = m.contact_kind_material(i);
+      c.kn[i] = f.normal_stiffness;
+      c.ks[i] = f.shear_stiffness;
+      c.tensile_strength[i] = f.tensile_strength;
+      c.cohesion[i] = f.cohesion;
+      c.tan_friction[i] = std::tan(f.friction);
+      c.tan_residual[i] = std::tan(f.residual_friction);
+    }
+  }
   if (cm.strength_scatter > 0.0) {
     // One factor per shared face, in face order (strength_factors), for all its sub-contacts.
     const std::vector<double> factors =
@@ -237,8 +337,6 @@ Model build_model(const geometry::Mesh& mesh, const Material& material) {
       }
     }
   }
-  c.tan_friction.assign(nc, std::tan(cm.friction));
-  c.tan_residual.assign(nc, std::tan(cm.residual_friction));
   c.tensile_strength0 = c.tensile_strength;
   c.cohesion0 = c.cohesion;
   c.state.assign(nc, ContactState::intact);

@@ -80,6 +80,10 @@ struct SubContactStore {
   /// time of the relaxations (Solver::set_real_time); 0 in a test without one; NaN while intact.
   std::vector<double> failure_real_time;
   std::vector<std::uint32_t> face;  ///< tessellation face, invalid_id for search-made ones
+  /// Spring stiffnesses of each sub-contact (Pa/m), its interface's, in a specimen of minerals or
+  /// sub-grains only; empty otherwise, when every sub-contact has [material.contact]'s (the
+  /// solver's kernels::ContactLawParams).
+  std::vector<double> kn, ks;
   std::size_t size() const { return a.size(); }
 };
 
@@ -101,6 +105,12 @@ struct ContactFaceStore {
 struct GrainStore {
   std::vector<std::uint32_t> point_offsets;  ///< size grains + 1
   std::vector<std::uint32_t> zone_offsets;   ///< size grains + 1
+  /// Each grain's mineral, an index into Material::minerals.list; empty without minerals. With
+  /// sub-grains, every sub-grain has its grain's.
+  std::vector<std::uint8_t> mineral;
+  /// With sub-grains (the blocks here are sub-grains): the grain each is part of
+  /// (Mesh::grain_parent); empty when every block is a grain.
+  std::vector<std::uint32_t> parent;
   std::size_t size() const { return point_offsets.empty() ? 0 : point_offsets.size() - 1; }
 };
 
@@ -123,14 +133,48 @@ struct Model {
   std::size_t bytes() const;
   /// Current unit normal of sub-contact i: its face's for a face's sub-contact, its own otherwise.
   std::array<double, 3> contact_normal(std::size_t i) const;
+  /// True for a mineral specimen (grains.mineral and the sub-contacts' kn, ks are filled).
+  bool has_minerals() const { return !grains.mineral.empty(); }
+  /// True for a specimen of sub-grains (grains.parent and the sub-contacts' kn, ks are filled).
+  bool has_subgrains() const { return !grains.parent.empty(); }
+  /// True when sub-contact i joins two sub-grains of one grain; false in a specimen without
+  /// sub-grains.
+  bool intragranular(std::size_t i) const {
+    return has_subgrains() && grains.parent[points.grain[contacts.a[i]]] ==
+                                  grains.parent[points.grain[contacts.b0[i]]];
+  }
+  /// The springs, strengths and friction that sub-contact i was built with (before the face's
+  /// scatter factor): [material.intragranular]'s for an intragranular one, its minerals'
+  /// interface's in a mineral specimen, [material.contact]'s otherwise.
+  Interface contact_kind_material(std::size_t i) const;
+  /// The same for a sub-contact between blocks (grains or sub-grains) a and b.
+  Interface pair_material(std::size_t a, std::size_t b) const;
+  /// The interface (model::interface_index of its two grains' minerals) of sub-contact i; 0 in a
+  /// specimen without minerals.
+  std::size_t contact_interface(std::size_t i) const;
+  /// The grain material of grain g: its mineral's, or [material.grain]'s.
+  const GrainMaterial& grain_material(std::size_t g) const {
+    return has_minerals() ? material.minerals.list[grains.mineral[g]].grain : material.grain;
+  }
 };
 
 /// Builds the model of a zoned specimen: grid points and zones from the mesh, one bonded
 /// sub-contact per interface pair (side A = front grain, area = tributary area, normal = the face
 /// normal), strengths and friction from `material` (T and c of each shared face scaled by its
-/// strength_factors entry when material.contact.strength_scatter > 0). Velocities, forces and
+/// strength_factors entry when material.contact.strength_scatter > 0); in a mineral specimen
+/// (material.minerals) each grain's mineral from assign_minerals and each sub-contact's springs,
+/// strengths and friction from its interface. Velocities, forces and
 /// stresses start at zero; masses at zero (the solver sets them).
 Model build_model(const geometry::Mesh& mesh, const Material& material);
+
+/// The mineral of each grain of `mesh` (indices into minerals.list), by volume fraction: the
+/// grains in an order shuffled from minerals.seed, each given the mineral whose share of the
+/// cumulative volume holds the middle of the grain's volume. So every mineral's volume is its
+/// fraction of the specimen's to within one grain, and the same seed gives the same minerals on
+/// every platform. Empty for no minerals.
+/// With sub-grains (mesh.grain_parent) the grains are the parents: every sub-grain takes its
+/// grain's mineral.
+std::vector<std::uint8_t> assign_minerals(const geometry::Mesh& mesh, const Minerals& minerals);
 
 /// The strength factor of each of `faces` grain boundaries: normal with mean 1 and standard
 /// deviation `scatter`, cut to [max(0, 1 - 3 scatter), 1 + 3 scatter], from `seed` (splitmix64

@@ -135,4 +135,86 @@ void CrackCatalogue::load_state(const StateBag& b, const std::string& prefix) {
   shear_ = static_cast<std::size_t>(counts[1]);
 }
 
+std::vector<InterfaceCracks> cracks_by_interface(const model::Model& m) {
+  const std::size_t n = m.material.minerals.list.size();
+  std::vector<InterfaceCracks> out(m.has_minerals() ? n * (n + 1) / 2 : 1);
+  const auto& c = m.contacts;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.face[i] == model::invalid_id) continue;  // made by contact search, never bonded
+    InterfaceCracks& k = out[m.contact_interface(i)];
+    ++k.sub_contacts;
+    if (c.state[i] == model::ContactState::broken_tension) ++k.tensile;
+    if (c.state[i] == model::ContactState::broken_shear) ++k.shear;
+  }
+  return out;
+}
+
+namespace {
+
+/// crack_kinds over `mode`: each sub-contact's ContactState, as the model holds them or as a
+/// catalogue's cracks give them.
+CrackKinds kinds_of(const model::Model& m, const std::vector<model::ContactState>& mode) {
+  CrackKinds k;
+  const auto& c = m.contacts;
+  k.kind.assign(c.size(), 255);
+  const std::size_t blocks = m.grains.size();
+  // Union-find over the blocks, joined through intact intragranular sub-contacts.
+  std::vector<std::uint32_t> root(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) root[b] = static_cast<std::uint32_t>(b);
+  auto find = [&](std::uint32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  auto block = [&](std::size_t i, bool a) { return m.points.grain[a ? c.a[i] : c.b0[i]]; };
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.face[i] == model::invalid_id || !m.intragranular(i)) continue;
+    ++k.intragranular_sub_contacts;
+    if (mode[i] != model::ContactState::intact) continue;
+    const std::uint32_t x = find(block(i, true)), y = find(block(i, false));
+    if (x != y) root[std::max(x, y)] = std::min(x, y);
+  }
+  // Pieces per grain: a grain is cut when its blocks have more than one root.
+  std::vector<std::uint32_t> pieces;
+  if (m.has_subgrains()) {
+    const std::size_t grains =
+        *std::max_element(m.grains.parent.begin(), m.grains.parent.end()) + 1;
+    pieces.assign(grains, 0);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::uint32_t g = m.grains.parent[b], r = find(static_cast<std::uint32_t>(b));
+      if (r == b) ++pieces[g];  // each piece has one root, itself a block of the grain
+    }
+    for (const std::uint32_t p : pieces) k.grains_cut += p > 1;
+  }
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.face[i] == model::invalid_id) continue;
+    const bool tensile = mode[i] == model::ContactState::broken_tension;
+    const bool shear = mode[i] == model::ContactState::broken_shear;
+    if (!tensile && !shear) continue;
+    if (!m.intragranular(i)) {
+      k.kind[i] = static_cast<std::uint8_t>(CrackKind::intergranular);
+      (tensile ? k.intergranular_tensile : k.intergranular_shear) += 1;
+      continue;
+    }
+    (tensile ? k.intragranular_tensile : k.intragranular_shear) += 1;
+    const bool across = find(block(i, true)) != find(block(i, false));
+    k.kind[i] =
+        static_cast<std::uint8_t>(across ? CrackKind::transgranular : CrackKind::intragranular);
+    k.transgranular += across;
+  }
+  return k;
+}
+
+}  // namespace
+
+CrackKinds crack_kinds(const model::Model& m) {
+  return kinds_of(m, m.contacts.state);
+}
+
+CrackKinds crack_kinds(const model::Model& m, std::span<const Crack> cracks) {
+  std::vector<model::ContactState> mode(m.contacts.size(), model::ContactState::intact);
+  for (const Crack& x : cracks)
+    if (x.sub_contact < mode.size()) mode[x.sub_contact] = x.mode;
+  return kinds_of(m, mode);
+}
+
 }  // namespace gbm::monitor

@@ -54,6 +54,48 @@ class CrackCatalogue {
   std::size_t shear_ = 0;
 };
 
+/// The cracks of one kind of interface: how many of its sub-contacts there are and how many
+/// broke in tension and in shear.
+struct InterfaceCracks {
+  std::size_t sub_contacts = 0;
+  std::size_t tensile = 0;
+  std::size_t shear = 0;
+};
+
+/// The model's cracks by interface (model::interface_index of the two grains' minerals), over its
+/// bonded sub-contacts (search-made ones, which start unbonded, are left out). One entry in a
+/// specimen without minerals.
+std::vector<InterfaceCracks> cracks_by_interface(const model::Model& m);
+
+/// Where a crack lies in a specimen of sub-grains.
+enum class CrackKind : std::uint8_t {
+  intergranular = 0,  ///< on a grain boundary (every crack of a specimen without sub-grains)
+  intragranular = 1,  ///< between two sub-grains of one grain, in a grain still whole
+  transgranular = 2,  ///< between sub-grains of a grain that the cracks have cut through
+};
+
+/// The cracks by kind, and how many grains the cracks cut through. The intragranular counts
+/// include the transgranular cracks (a subset of them).
+struct CrackKinds {
+  std::size_t intergranular_tensile = 0, intergranular_shear = 0;
+  std::size_t intragranular_tensile = 0, intragranular_shear = 0;
+  std::size_t transgranular = 0;  ///< intragranular cracks of the grains cut through
+  std::size_t grains_cut = 0;     ///< grains whose sub-grains the cracks part into pieces
+  std::size_t intragranular_sub_contacts = 0;  ///< bonded intragranular sub-contacts in all
+  /// Each sub-contact's kind (CrackKind as a number) where it is broken, 255 where intact or
+  /// made by contact search.
+  std::vector<std::uint8_t> kind;
+};
+
+/// The kinds of the model's cracks. A grain is cut through when its sub-grains, joined by their
+/// intact intragranular sub-contacts, fall into more than one piece; its broken intragranular
+/// sub-contacts between two pieces are then transgranular (a crack path that crosses the grain
+/// from boundary to boundary), the rest intragranular. Search-made sub-contacts (never bonded)
+/// are left out.
+CrackKinds crack_kinds(const model::Model& m);
+/// The same with only `cracks` broken (a catalogue's first cracks: the state of a snapshot).
+CrackKinds crack_kinds(const model::Model& m, std::span<const Crack> cracks);
+
 /// Mid-point (m) of sub-contact i's two sides: A's grid point and B's weighted point.
 std::array<double, 3> contact_midpoint(const model::Model& m, std::size_t i);
 

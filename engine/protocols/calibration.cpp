@@ -81,8 +81,9 @@ void validate(const CalibrationTargets& t, const CalibrationSpec& s) {
         "the target E must be positive");
   check(t.ucs > 0, "calibrate.ucs", t.ucs, "pressure (Pa)", "> 0",
         "the target UCS must be positive");
-  check(t.bts > 0 && t.bts < t.ucs, "calibrate.bts", t.bts, "pressure (Pa)", "> 0 and < ucs",
-        "the target Brazilian strength must be positive and below the UCS");
+  check(t.bts == 0 || (t.bts > 0 && t.bts < t.ucs), "calibrate.bts", t.bts, "pressure (Pa)",
+        "0 (none), or > 0 and < ucs",
+        "the target Brazilian strength must be positive and below the UCS, or 0 for none");
   for (const double tol : {t.young_tolerance, t.ucs_tolerance, t.bts_tolerance}) {
     check(tol > 0 && tol < 1, "calibrate.tolerance", tol, "dimensionless", "> 0 and < 1",
           "tolerances are relative and below 1");
@@ -134,21 +135,12 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
     last_bts = step;
     return step;
   };
-  auto scaled_stiffness = [](model::Material m, double a) {
-    m.grain.young *= a;
-    m.contact.normal_stiffness *= a;
-    m.contact.shear_stiffness *= a;
-    return m;
-  };
-  auto scaled_strength = [](model::Material m, double s, bool cohesion) {
-    m.contact.tensile_strength *= s;
-    if (cohesion) m.contact.cohesion *= s;
-    return m;
-  };
+  using model::scaled_stiffness;
+  using model::scaled_strength;
   auto within = [&](const CalibrationStep& s) {
     return std::abs(s.young / targets.young - 1) <= targets.young_tolerance &&
            std::abs(s.ucs / targets.ucs - 1) <= targets.ucs_tolerance &&
-           std::abs(s.bts / targets.bts - 1) <= targets.bts_tolerance;
+           (targets.bts == 0 || std::abs(s.bts / targets.bts - 1) <= targets.bts_tolerance);
   };
   // The start: every property of the starting material. A material that already meets the targets
   // (a stage on the full specimen after one on small specimens, say) costs these two runs only.
@@ -171,11 +163,11 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
         [&](double s) { return run_ucs_with(scaled_strength(base, s, true), "ucs").ucs; },
         targets.ucs, guess, guess * 0.97, 0.5 * targets.ucs_tolerance, spec.max_evaluations);
     result.material = scaled_strength(base, su.x, true);
-    // 3. Brazilian strength: T alone.
+    // 3. Brazilian strength: T alone (none without a Brazilian target).
     const model::Material base_t = result.material;
-    const CalibrationStep bts0 = run_bts_with(base_t, "bts");
+    const CalibrationStep bts0 = targets.bts > 0 ? run_bts_with(base_t, "bts") : CalibrationStep{};
     const double guess_t = bts0.bts > 0 ? targets.bts / bts0.bts : 1.0;
-    if (std::abs(bts0.bts / targets.bts - 1) > 0.5 * targets.bts_tolerance) {
+    if (targets.bts > 0 && std::abs(bts0.bts / targets.bts - 1) > 0.5 * targets.bts_tolerance) {
       const SearchResult st = secant_search(
           [&](double t) { return run_bts_with(scaled_strength(base_t, t, false), "bts").bts; },
           targets.bts, guess_t, guess_t * 0.95, 0.5 * targets.bts_tolerance, spec.max_evaluations);

@@ -48,11 +48,13 @@ SearchResult secant_search(const std::function<double(double)>& f, double target
                            const std::function<void(double, double)>& log = {});
 
 struct CalibrationTargets {
-  double young = 12.0e9;            ///< Pa (paper Table 1)
-  double young_tolerance = 0.05;    ///< relative
-  double ucs = 52.1e6;              ///< Pa
-  double ucs_tolerance = 0.03;      ///< relative
-  double bts = 3.5e6;               ///< Pa
+  double young = 12.0e9;          ///< Pa (paper Table 1)
+  double young_tolerance = 0.05;  ///< relative
+  double ucs = 52.1e6;            ///< Pa
+  double ucs_tolerance = 0.03;    ///< relative
+  /// Pa; 0: no Brazilian target, E and UCS only (T and c keep their ratio; the Brazilian
+  /// strength is still measured and reported).
+  double bts = 3.5e6;
   double bts_tolerance = 0.15;      ///< relative
   double poisson = 0.25;            ///< reported only
   double poisson_tolerance = 0.03;  ///< absolute

@@ -73,6 +73,10 @@ void for_each_column(model::SubContactStore& c, Visit&& visit) {
   visit(c.failure_time);
   visit(c.failure_real_time);
   visit(c.face);
+  if (!c.kn.empty()) {  // the springs of a specimen of minerals or sub-grains
+    visit(c.kn);
+    visit(c.ks);
+  }
 }
 
 }  // namespace
@@ -297,8 +301,18 @@ SearchResult ContactSearch::search(model::Model& m) {
       c.gap.push_back(n.gap);
       c.tensile_strength.push_back(0.0);
       c.cohesion.push_back(0.0);
-      c.tan_friction.push_back(tan_residual);
-      c.tan_residual.push_back(tan_residual);
+      if (!c.kn.empty()) {
+        // A specimen of minerals or sub-grains: the springs and residual friction of the kind of
+        // interface the two blocks make.
+        const model::Interface f = m.pair_material(m.points.grain[n.a], m.points.grain[n.b[0]]);
+        c.kn.push_back(f.normal_stiffness);
+        c.ks.push_back(f.shear_stiffness);
+        c.tan_friction.push_back(std::tan(f.residual_friction));
+        c.tan_residual.push_back(std::tan(f.residual_friction));
+      } else {
+        c.tan_friction.push_back(tan_residual);
+        c.tan_residual.push_back(tan_residual);
+      }
       c.tensile_strength0.push_back(0.0);
       c.cohesion0.push_back(0.0);
       c.state.push_back(model::ContactState::unbonded);

@@ -61,6 +61,55 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
                 "a peak strength > 0 (protocol.ucs)",
                 "a threshold of the peak strength needs the specimen's UCS");
   if (!d.empty()) throw InputError(std::move(d));
+  // Kinds of interface with corrosion constants of their own (a mineral specimen's interfaces,
+  // the intragranular sub-contacts of a specimen of sub-grains): each corrodes by its own law, at
+  // the same temperature and humidity (the reference form only: the activation form gives the
+  // quantities themselves, not constants at a reference). Kind k < interfaces is a mineral pair
+  // (one kind, [material.contact], without minerals); the last, with sub-grains, intragranular.
+  const model::Minerals& minerals = m.material.minerals;
+  std::vector<model::Interface> kinds =
+      m.has_minerals() ? minerals.interfaces
+                       : std::vector<model::Interface>{model::interface_of(m.material.contact)};
+  const std::size_t intra_kind = kinds.size();
+  if (m.has_subgrains())
+    kinds.push_back(m.material.intragranular.value_or(model::interface_of(m.material.contact)));
+  bool own = false;
+  for (const model::Interface& f : kinds)
+    own = own || f.b1_tension || f.b2_tension || f.b1_shear || f.b2_shear;
+  const std::string kind_key =
+      m.material.intragranular &&
+              (m.material.intragranular->b1_tension || m.material.intragranular->b2_tension ||
+               m.material.intragranular->b1_shear || m.material.intragranular->b2_shear)
+          ? "material.intragranular"
+          : "minerals.interface";
+  check_setting(d, !(own && e.activation), kind_key, 1.0, "",
+                "corrosion constants per interface in the reference form only",
+                "an interface's own B1 and B2 are constants at the reference temperature and "
+                "humidity; the activation form gives none");
+  if (!d.empty()) throw InputError(std::move(d));
+  if (own) {
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      const model::Interface& f = kinds[k];
+      kernels::CorrosionLaw ref = spec.law;
+      ref.b1_tension = f.b1_tension.value_or(ref.b1_tension);
+      ref.b2_tension = f.b2_tension.value_or(ref.b2_tension);
+      ref.b1_shear = f.b1_shear.value_or(ref.b1_shear);
+      ref.b2_shear = f.b2_shear.value_or(ref.b2_shear);
+      const kernels::CorrosionLaw at = kernels::law_at(ref, e);
+      const std::string key = k == intra_kind ? std::string("material.intragranular.")
+                                              : "minerals.interface[" + std::to_string(k) + "].";
+      check(d, b::b1_tension, at.b1_tension, key + "b1_tension");
+      check(d, b::b1_shear, at.b1_shear, key + "b1_shear");
+      check(d, b::b2_tension, at.b2_tension, key + "b2_tension");
+      check(d, b::b2_shear, at.b2_shear, key + "b2_shear");
+      laws_.push_back(at);
+    }
+    if (!d.empty()) throw InputError(std::move(d));
+    law_index_.resize(m.contacts.size());
+    for (std::size_t i = 0; i < m.contacts.size(); ++i)
+      law_index_[i] =
+          static_cast<std::uint8_t>(m.intragranular(i) ? intra_kind : m.contact_interface(i));
+  }
   const double peak = spec.threshold_fraction * spec.peak_strength;
   const std::size_t n = m.contacts.size();
   s0_tension_.resize(n);
@@ -83,10 +132,13 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
     if (c.state[i] != model::ContactState::intact) continue;
     t_max = std::max(t_max, c.tensile_strength0[i]);
     c_max = std::max(c_max, c.cohesion0[i]);
-    can_corrode = can_corrode || (l.b1_tension > 0 && s0_tension_[i] < c.tensile_strength0[i]) ||
-                  (l.b1_shear > 0 && s0_shear_[i] < c.cohesion0[i]);
+    const kernels::CorrosionLaw& li = law_of(i);
+    can_corrode = can_corrode || (li.b1_tension > 0 && s0_tension_[i] < c.tensile_strength0[i]) ||
+                  (li.b1_shear > 0 && s0_shear_[i] < c.cohesion0[i]);
   }
-  const bool rates = l.b1_tension > 0 || l.b1_shear > 0;
+  bool rates = l.b1_tension > 0 || l.b1_shear > 0;
+  for (const kernels::CorrosionLaw& li : laws_)
+    rates = rates || li.b1_tension > 0 || li.b1_shear > 0;
   check_setting(d, !rates || n == 0 || can_corrode,
                 spec.threshold_tension > 0 ? "corrosion.threshold_tension"
                 : spec.threshold_shear > 0 ? "corrosion.threshold_shear"
@@ -113,7 +165,7 @@ kernels::ReactionStress Corrosion::reaction(const model::Model& m, std::size_t i
 void Corrosion::rates(const model::Model& m, std::span<double> rate) const {
   const auto n = static_cast<std::uint32_t>(m.contacts.size());
   for (std::uint32_t i = 0; i < n; ++i) {
-    rate[i] = intact(m, i) ? kernels::degradation_rate(spec_.law, reaction(m, i), s0_tension_[i],
+    rate[i] = intact(m, i) ? kernels::degradation_rate(law_of(i), reaction(m, i), s0_tension_[i],
                                                        s0_shear_[i])
                            : 0.0;
   }

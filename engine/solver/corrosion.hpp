@@ -61,10 +61,20 @@ class Corrosion {
   double threshold_tension(std::uint32_t i) const { return s0_tension_[i]; }
   double threshold_shear(std::uint32_t i) const { return s0_shear_[i]; }
   const CorrosionSpec& spec() const { return spec_; }
+  /// The law sub-contact i corrodes by: its kind's (a mineral pair's interface, or the
+  /// intragranular sub-contacts of a specimen of sub-grains) where some kind gives constants of
+  /// its own, the spec's (at its environment) otherwise.
+  const kernels::CorrosionLaw& law_of(std::size_t i) const {
+    return i < law_index_.size() ? laws_[law_index_[i]] : spec_.law;
+  }
 
  private:
   CorrosionSpec spec_;
   std::vector<double> s0_tension_, s0_shear_;
+  /// A mineral specimen's laws, one per interface, and each sub-contact's (empty when every
+  /// sub-contact corrodes by spec_.law).
+  std::vector<kernels::CorrosionLaw> laws_;
+  std::vector<std::uint8_t> law_index_;
 };
 
 }  // namespace gbm::solver

@@ -232,7 +232,7 @@ CreepStep Creep::step() {
       // (capping on min(T, c) held such a model to steps of hundredths of a second).
       const kernels::ReactionStress r = Corrosion::reaction(m_, i);
       const auto id = static_cast<std::uint32_t>(i);
-      const kernels::CorrosionLaw& law = corrosion_.spec().law;
+      const kernels::CorrosionLaw& law = corrosion_.law_of(i);
       const bool tension =
           law.b1_tension > 0 && r.tension > 0 && r.tension >= corrosion_.threshold_tension(id);
       const bool shear =

@@ -20,8 +20,6 @@ double Solver::kinetic_energy() const {
 
 double Solver::strain_energy() const {
   const auto& m = impl_->m;
-  const double young = m.material.grain.young;
-  const double nu = m.material.grain.poisson;
   double e = 0.0;
   const auto& z = m.zones;
   const auto& p = m.points;
@@ -29,6 +27,8 @@ double Solver::strain_energy() const {
     std::array<Eigen::Vector3d, 4> q;
     const std::uint32_t n[4] = {z.n0[i], z.n1[i], z.n2[i], z.n3[i]};
     for (int k = 0; k < 4; ++k) q[k] = Eigen::Vector3d(p.x[n[k]], p.y[n[k]], p.z[n[k]]);
+    const model::GrainMaterial& g = m.grain_material(z.grain[i]);
+    const double young = g.young, nu = g.poisson;
     const double volume = kernels::tet_volume(q);
     const double trace = z.sxx[i] + z.syy[i] + z.szz[i];
     const double contraction =
@@ -40,9 +40,11 @@ double Solver::strain_energy() const {
   const auto& c = m.contacts;
   const double kn = impl_->contact_params.kn;
   const double ks = impl_->contact_params.ks;
+  const bool own = !c.kn.empty();  // a mineral specimen's springs
   for (std::size_t i = 0; i < c.size(); ++i) {
-    e += c.area[i] * (c.sn[i] * c.sn[i] / (2.0 * kn) +
-                      (c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]) / (2.0 * ks));
+    const double kn_i = own ? c.kn[i] : kn, ks_i = own ? c.ks[i] : ks;
+    e += c.area[i] * (c.sn[i] * c.sn[i] / (2.0 * kn_i) +
+                      (c.tx[i] * c.tx[i] + c.ty[i] * c.ty[i] + c.tz[i] * c.tz[i]) / (2.0 * ks_i));
   }
   return e;
 }

@@ -19,8 +19,10 @@ void Solver::Impl::set_masses() {
   nodal_stiffness.assign(np, 0.0);
   std::vector<double>& stiffness = nodal_stiffness;
   real_mass.assign(np, 0.0);
-  const double modulus = bulk + 4.0 * shear / 3.0;
   for (std::size_t z = 0; z < m.zones.size(); ++z) {
+    const std::uint32_t g = m.zones.grain[z];
+    const double modulus = grain_bulk[g] + 4.0 * grain_shear[g] / 3.0;
+    const double density = m.grain_material(g).density;
     const std::uint32_t n[4] = {m.zones.n0[z], m.zones.n1[z], m.zones.n2[z], m.zones.n3[z]};
     std::array<Eigen::Vector3d, 4> p;
     for (int k = 0; k < 4; ++k)
@@ -34,13 +36,14 @@ void Solver::Impl::set_masses() {
     for (int k = 0; k < 4; ++k) {
       // FLAC-style nodal stiffness (K + 4G/3) V |grad N|^2 = (K + 4G/3) S^2 / (9 V).
       stiffness[n[k]] += modulus * t.volume * t.g.row(k).squaredNorm();
-      real_mass[n[k]] += 0.25 * m.material.grain.density * t.volume;
+      real_mass[n[k]] += 0.25 * density * t.volume;
     }
   }
   const double kc = std::max(contact_params.kn, contact_params.ks);
   const auto& c = m.contacts;
+  const bool own = !c.kn.empty();  // a mineral specimen's springs
   for (std::size_t i = 0; i < c.size(); ++i) {
-    const double k = kc * c.area[i];
+    const double k = (own ? std::max(c.kn[i], c.ks[i]) : kc) * c.area[i];
     stiffness[c.a[i]] += k;
     stiffness[c.b0[i]] += k * c.w0[i];
     if (c.b1[i] != model::invalid_id) stiffness[c.b1[i]] += k * c.w1[i];

@@ -78,22 +78,29 @@ kernels::ContactColumns Solver::Impl::contact_columns(const PassColumns& s, std:
                                                       std::size_t end) {
   const std::size_t n = end - begin;
   auto part = [&](auto column) { return column.subspan(begin, n); };
-  return {part(std::span<const double>(m.contacts.area)),
-          part(s.sn),
-          part(s.tx),
-          part(s.ty),
-          part(s.tz),
-          part(s.gap),
-          part(s.tensile_strength),
-          part(s.cohesion),
-          part(s.tan_friction),
-          part(s.tan_residual),
-          part(s.state),
-          part(s.fx),
-          part(s.fy),
-          part(s.fz),
-          part(s.magnitude),
-          part(s.event)};
+  // A mineral specimen's own stiffnesses (empty spans otherwise: the law's).
+  auto own = [&](const std::vector<double>& column) {
+    return column.empty() ? std::span<const double>{} : part(std::span<const double>(column));
+  };
+  kernels::ContactColumns columns{part(std::span<const double>(m.contacts.area)),
+                                  part(s.sn),
+                                  part(s.tx),
+                                  part(s.ty),
+                                  part(s.tz),
+                                  part(s.gap),
+                                  part(s.tensile_strength),
+                                  part(s.cohesion),
+                                  part(s.tan_friction),
+                                  part(s.tan_residual),
+                                  part(s.state),
+                                  part(s.fx),
+                                  part(s.fy),
+                                  part(s.fz),
+                                  part(s.magnitude),
+                                  part(s.event)};
+  columns.kn = own(m.contacts.kn);
+  columns.ks = own(m.contacts.ks);
+  return columns;
 }
 
 kernels::FaceContactView Solver::Impl::face_view(const PassColumns& s) {

@@ -32,6 +32,11 @@ void Solver::Impl::setup() {
   contact_params = {m.material.contact.normal_stiffness, m.material.contact.shear_stiffness};
   grain_bulk.assign(ng, bulk);
   grain_shear.assign(ng, shear);
+  for (std::size_t g = 0; m.has_minerals() && g < ng; ++g) {
+    const model::GrainMaterial& x = m.grain_material(g);
+    grain_bulk[g] = kernels::bulk_modulus(x.young, x.poisson);
+    grain_shear[g] = kernels::shear_modulus(x.young, x.poisson);
+  }
   zone_fx.assign(np, 0.0);
   zone_fy.assign(np, 0.0);
   zone_fz.assign(np, 0.0);

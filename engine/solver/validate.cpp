@@ -39,6 +39,30 @@ void Solver::Impl::validate() const {
   gbm::check(d, mb::friction, c.friction);
   gbm::check(d, mb::residual_friction, c.residual_friction);
   gbm::check(d, mb::strength_scatter, c.strength_scatter);
+  // A mineral specimen's minerals and interfaces, under the [minerals] keys of the scene.
+  const model::Minerals& minerals = m.material.minerals;
+  for (std::size_t k = 0; k < minerals.list.size(); ++k) {
+    const model::Mineral& x = minerals.list[k];
+    const std::string key = "minerals.mineral[" + std::to_string(k) + "].";
+    gbm::check(d, mb::mineral_fraction, x.fraction, key + "fraction");
+    gbm::check(d, mb::grain_young, x.grain.young, key + "young");
+    gbm::check(d, mb::grain_poisson, x.grain.poisson, key + "poisson");
+    gbm::check(d, mb::grain_density, x.grain.density, key + "density");
+  }
+  const std::size_t n = minerals.list.size();
+  check(n <= model::max_minerals && (n == 0 || minerals.interfaces.size() == n * (n + 1) / 2),
+        "minerals", static_cast<double>(n), "", "at most 16 minerals, with every pair's interface",
+        "the minerals' table of interfaces is incomplete");
+  for (std::size_t k = 0; k < minerals.interfaces.size(); ++k) {
+    const model::Interface& f = minerals.interfaces[k];
+    const std::string key = "minerals.interface[" + std::to_string(k) + "].";
+    gbm::check(d, mb::normal_stiffness, f.normal_stiffness, key + "normal_stiffness");
+    gbm::check(d, mb::shear_stiffness, f.shear_stiffness, key + "shear_stiffness");
+    gbm::check(d, mb::tensile_strength, f.tensile_strength, key + "tensile_strength");
+    gbm::check(d, mb::cohesion, f.cohesion, key + "cohesion");
+    gbm::check(d, mb::friction, f.friction, key + "friction");
+    gbm::check(d, mb::residual_friction, f.residual_friction, key + "residual_friction");
+  }
   namespace sb = bounds;
   check_damping(d, settings);
   gbm::check(d, sb::safety, settings.safety);

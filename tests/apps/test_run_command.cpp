@@ -339,3 +339,9 @@ TEST_CASE("gbm run --resume refuses a folder without a checkpoint", "[apps][fast
   CHECK(r.err.find("--resume") != std::string::npos);
   CHECK(r.err.find("no such file") != std::string::npos);
 }
+
+TEST_CASE("gbm run --resume continues a mineral UCS killed at a random moment, bit for bit",
+          "[apps][ucs]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "ucs-minerals-small.toml",
+                  {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
+}

@@ -50,9 +50,10 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   const std::string suite = read_file(out / "suite.json");
   CHECK(count_of(suite, "\"folder\": ") == 33);
   CHECK(count_of(suite, "\"status\": \"ok\"") == 33);
-  // The optional triaxial and temperature tests run only when named.
+  // The optional triaxial, temperature and mineral tests run only when named.
   CHECK_FALSE(fs::exists(out / "triaxial"));
   CHECK_FALSE(fs::exists(out / "temperature"));
+  CHECK_FALSE(fs::exists(out / "minerals"));
 
   // The numbers are finite and physical on the small specimens.
   const std::string ucs = read_file(out / "ucs" / "summary.json");
@@ -307,4 +308,39 @@ TEST_CASE("gbm suite continues an interrupted creep run from its checkpoint", "[
     INFO(key);
     CHECK(json_number(resumed, key) == json_number(summary, key));
   }
+}
+
+TEST_CASE(
+    "gbm suite --only minerals runs three seeds of the mineral and the one-mineral specimen and "
+    "their 80 % creep, and the report tabulates them",
+    "[apps][suite]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r = run_cli("suite --only minerals --threads 2 --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string suite = read_file(out / "suite.json");
+  CHECK(count_of(suite, "\"status\": \"ok\"") == 8);
+  const auto ucs = [&](const char* sub, const char* run) {
+    return json_number(read_file(out / "minerals" / sub / "runs" / run / "summary.json"),
+                       "ucs_MPa");
+  };
+  // Every seed a specimen of its own, each with a peak in the sandstone's range (150 grains
+  // scatter by 10-15 %: docs/minerals.md).
+  for (const char* sub : {"ucs-minerals", "ucs"}) {
+    for (const char* run : {"00", "01", "02"}) {
+      CHECK(ucs(sub, run) > 30.0);
+      CHECK(ucs(sub, run) < 100.0);
+    }
+    CHECK(ucs(sub, "00") != ucs(sub, "01"));
+  }
+  const std::string creep =
+      read_file(out / "minerals" / "creep-minerals" / "runs" / "00" / "summary.json");
+  CHECK(creep.find(json_key("failed") + "true") != std::string::npos);
+  CHECK(json_number(creep, "sub_contacts_quartz_quartz") > 0);
+  const std::string report = read_file(out / "report.html");
+  CHECK(report.find("Mineral grains against one mineral") != std::string::npos);
+  CHECK(report.find("Mineral grains: cracks by interface") != std::string::npos);
+  CHECK(report.find("quartz-cement") != std::string::npos);
+  CHECK(report.find("Not drawn") == std::string::npos);
 }

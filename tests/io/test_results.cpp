@@ -685,3 +685,38 @@ TEST_CASE("results: a closed writer refuses further calls", "[io][results][fast]
 }
 
 }  // namespace
+
+TEST_CASE("results: a snapshot of minerals and sub-grains carries zone_mineral and crack_kind",
+          "[io][results][fast]") {
+  TempDir tmp;
+  const TinyMesh mesh;
+  const std::vector<std::uint8_t> minerals{3, 1}, kinds{2}, wrong{1, 1};
+  {
+    ResultsWriter w(tmp.path.string(), kColumns, "", "", "ucs");
+    SnapshotView s = mesh.view("minerals");
+    s.zone_mineral = minerals;
+    s.crack_kind = kinds;
+    w.write_snapshot(s);
+    s = mesh.view("bad");
+    s.zone_mineral = kinds;  // one for two zones
+    CHECK_THROWS_AS(w.write_snapshot(s), std::invalid_argument);
+    s = mesh.view("bad");
+    s.crack_kind = wrong;  // two for one crack
+    CHECK_THROWS_AS(w.write_snapshot(s), std::invalid_argument);
+    w.write_snapshot(mesh.view("plain"));
+  }
+  const hid_t file = open_read_only(tmp.path / "results.h5");
+  const Read m = read_dataset(file, "/snapshots/minerals/zone_mineral");
+  CHECK(m.dims == std::vector<hsize_t>{2});
+  CHECK(m.values == std::vector<double>{3, 1});
+  const Read k = read_dataset(file, "/snapshots/minerals/crack_kind");
+  CHECK(k.values == std::vector<double>{2});
+  CHECK(H5Lexists(file, "/snapshots/plain/zone_mineral", H5P_DEFAULT) == 0);
+  const XdmfSummary x = check_xdmf(tmp.path / "snapshot_minerals.xdmf", file);
+  CHECK(x.references == 4 + 6 + 4 + 2);  // the mineral and crack_kind attributes
+  const std::string text = read_text(tmp.path / "snapshot_minerals.xdmf");
+  CHECK(text.find("Attribute Name=\"mineral\"") != std::string::npos);
+  CHECK(text.find("Attribute Name=\"crack_kind\"") != std::string::npos);
+  CHECK(read_text(tmp.path / "snapshot_plain.xdmf").find("mineral") == std::string::npos);
+  H5Fclose(file);
+}

@@ -1480,3 +1480,128 @@ TEST_CASE("The scene reader and the engine take a key's range from the one bound
     }
   }
 }
+
+namespace {
+
+/// A [minerals] section of two minerals, "a" (40 %) and "b" (60 %), and the a-b interface.
+std::string two_minerals(const std::string& a_extra = "", const std::string& ab_extra = "") {
+  return "[minerals]\nseed = 3\n"                                                      // 1-2
+         "[[minerals.mineral]]\nname = \"a\"\nfraction = 0.4\nyoung = \"30 GPa\"\n" +  // 3-6
+         a_extra +
+         "[[minerals.mineral]]\nname = \"b\"\nfraction = 0.6\n"
+         "[[minerals.interface]]\nbetween = [\"a\", \"b\"]\nnormal_stiffness = \"10 GPa/mm\"\n" +
+         ab_extra;
+}
+
+}  // namespace
+
+TEST_CASE("A [minerals] section maps its minerals and interfaces, with [material]'s defaults",
+          "[io][fast]") {
+  const Scene s =
+      parse_scene("[material.grain]\npoisson = 0.2\n[material.contact]\ncohesion = \"20 MPa\"\n" +
+                      two_minerals("density = \"2650 kg/m3\"\n", "friction = \"35 deg\"\n"),
+                  "test.toml");
+  const gbm::model::Minerals& m = s.material.minerals;
+  REQUIRE(m.list.size() == 2);
+  CHECK(m.seed == 3);
+  CHECK(m.list[0].name == "a");
+  CHECK(m.list[0].fraction == 0.4);
+  CHECK(m.list[0].grain.young == Approx(30e9));
+  CHECK(m.list[0].grain.poisson == 0.2);  // [material.grain]'s
+  CHECK(m.list[0].grain.density == Approx(2650));
+  CHECK(m.list[1].grain.young == s.material.grain.young);
+  REQUIRE(m.interfaces.size() == 3);
+  const auto& ab = m.interfaces[gbm::model::interface_index(0, 1)];
+  CHECK(ab.normal_stiffness == Approx(10e12));
+  CHECK(ab.friction == Approx(35 * degree));
+  CHECK(ab.cohesion == Approx(20e6));  // [material.contact]'s
+  CHECK_FALSE(ab.b1_tension.has_value());
+  // A pair the scene leaves out is [material.contact]'s.
+  CHECK(m.interfaces[gbm::model::interface_index(1, 1)] ==
+        gbm::model::interface_of(s.material.contact));
+  // No [minerals]: none.
+  CHECK(parse_scene("", "test.toml").material.minerals.empty());
+}
+
+TEST_CASE("[minerals] keys out of place or out of range are refused with their keys",
+          "[io][fast]") {
+  SECTION("fractions that do not add up to 1") {
+    const Diagnostic d = problem_of(
+        "[minerals]\n[[minerals.mineral]]\nname = \"a\"\nfraction = 0.4\n"
+        "[[minerals.mineral]]\nname = \"b\"\nfraction = 0.5\n");
+    CHECK(d.key == "minerals.mineral.fraction");
+    CHECK(d.value == "0.9");
+  }
+  SECTION("a fraction above 1, a negative Young's modulus") {
+    const auto d = problems_of(
+        "[minerals]\n[[minerals.mineral]]\nname = \"a\"\nfraction = 1.5\nyoung = \"-3 GPa\"\n");
+    bool fraction = false, young = false;
+    for (const Diagnostic& x : d) {
+      fraction = fraction || x.key == "minerals.mineral[0].fraction";
+      young = young || (x.key == "minerals.mineral[0].young" && x.line == 5);
+    }
+    CHECK(fraction);
+    CHECK(young);
+  }
+  SECTION("a mineral without a name, or a name twice") {
+    check_problem(problem_of("[minerals]\n[[minerals.mineral]]\nfraction = 1\n"),
+                  "minerals.mineral[0].name", 2, false, true, false);
+    check_problem(problem_of("[minerals]\n[[minerals.mineral]]\nname = \"a\"\nfraction = 0.5\n"
+                             "[[minerals.mineral]]\nname = \"a\"\nfraction = 0.5\n"),
+                  "minerals.mineral[1].name", 6, false);
+  }
+  SECTION("no minerals") {
+    check_problem(problem_of("[minerals]\nseed = 1\n"), "minerals.mineral", 1, false, true, false);
+  }
+  SECTION("an interface of an unknown mineral, of one mineral, or given twice") {
+    check_problem(
+        problem_of(two_minerals() + "[[minerals.interface]]\nbetween = [\"a\", \"quartz\"]\n"),
+        "minerals.interface[1].between", 14, false);
+    check_problem(problem_of(two_minerals() + "[[minerals.interface]]\nbetween = [\"a\"]\n"),
+                  "minerals.interface[1].between", 14, false);
+    check_problem(problem_of(two_minerals() + "[[minerals.interface]]\nbetween = [\"b\", \"a\"]\n"),
+                  "minerals.interface[1].between", 14, false);
+  }
+  SECTION("an interface's stiffness, friction and an unknown key") {
+    check_problem(problem_of(two_minerals("", "shear_stiffness = \"0 GPa/mm\"\n")),
+                  "minerals.interface[0].shear_stiffness", 13);
+    check_problem(problem_of(two_minerals("", "residual_friction = \"40 deg\"\n")),
+                  "minerals.interface[0].residual_friction", 13);
+    check_problem(problem_of(two_minerals("", "kn = 3\n")), "minerals.interface[0].kn", 13, false,
+                  false);
+  }
+  SECTION("an interface's corrosion constants outside a creep test, or not a stress rate") {
+    check_problem(problem_of(two_minerals("", "b1_tension = \"1 MPa/s\"\n")),
+                  "minerals.interface[0]", 10, false, true, false);
+    check_problem(problem_of("[protocol]\nkind = \"creep\"\nucs = \"52 MPa\"\n" +
+                             two_minerals("", "b1_tension = \"1 MPa\"\n")),
+                  "minerals.interface[0].b1_tension", 16);
+  }
+}
+
+TEST_CASE("Sub-grains and [material.intragranular] map into the spec, and are refused out of range",
+          "[io][fast]") {
+  const Scene s = parse_scene(
+      "[grains]\ncount = 100\nsubgrains = 4\n[material.contact]\ncohesion = \"20 MPa\"\n"
+      "[material.intragranular]\ntensile_strength = \"9 MPa\"\nnormal_stiffness = \"170 GPa/mm\"\n",
+      "test.toml");
+  CHECK(s.specimen.grains.subgrains == 4);
+  REQUIRE(s.material.intragranular.has_value());
+  CHECK(s.material.intragranular->tensile_strength == Approx(9e6));
+  CHECK(s.material.intragranular->normal_stiffness == Approx(170e12));
+  CHECK(s.material.intragranular->cohesion == Approx(20e6));  // [material.contact]'s
+  CHECK_FALSE(parse_scene("", "test.toml").material.intragranular.has_value());
+  CHECK(parse_scene("", "test.toml").specimen.grains.subgrains == 1);
+  check_problem(problem_of("[grains]\nsubgrains = 0\n"), "grains.subgrains", 2, false);
+  check_problem(problem_of("[grains]\nsubgrains = 65\n"), "grains.subgrains", 2, false);
+  check_problem(problem_of("[grains]\ncount = 1000000\nsubgrains = 4\n"), "grains.subgrains", 3,
+                false);
+  check_problem(problem_of("[material.intragranular]\ncohesion = \"-1 MPa\"\n"),
+                "material.intragranular.cohesion", 2);
+  check_problem(problem_of("[material.intragranular]\nfriction = \"3 deg\"\n"),
+                "material.intragranular.friction", 2);
+  check_problem(problem_of("[material.intragranular]\nb1_shear = \"1 MPa/s\"\n"),
+                "material.intragranular", 1, false, true, false);
+  check_problem(problem_of("[material.intragranular]\nkn = 1\n"), "material.intragranular.kn", 2,
+                false, false);
+}

@@ -372,3 +372,66 @@ TEST_CASE("contact_pass: the same bits for any split of the faces into ranges", 
   CHECK(same(nx, nx2));
   CHECK(same(nz, nz2));
 }
+
+TEST_CASE("contact_pass: each sub-contact's own stiffnesses, and the same bits as the law's",
+          "[kernels][fast]") {
+  // One chunk of intact sub-contacts with random increments, passed three ways: with the law's
+  // stiffnesses, with columns that hold the law's (same bits), and with stiffnesses of their own
+  // (each as contact_update with its own ContactLawParams).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = contact_chunk;
+  ContactChunk k;
+  std::vector<Eigen::Vector3d> increments(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    k.nx[j] = 0.0;
+    k.ny[j] = 0.0;
+    k.nz[j] = 1.0;
+    k.wx[j] = k.wy[j] = k.wz[j] = k.inverse[j] = 0.0;
+    increments[j] = 2e-7 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    k.ux[j] = increments[j].x();
+    k.uy[j] = increments[j].y();
+    k.uz[j] = increments[j].z();
+    k.state[j] = 0.0;
+  }
+  Columns plain(n), same(n), own(n);
+  std::vector<double> kn_same(n, law.kn), ks_same(n, law.ks), kn_own(n), ks_own(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    kn_own[j] = law.kn * (0.5 + static_cast<double>(j) / n);
+    ks_own[j] = law.ks * (1.5 - static_cast<double>(j) / n);
+  }
+  ContactChunk k2 = k, k3 = k;
+  contact_chunk_pass<true>(plain.view(), law, 0, n, k);
+  ContactColumns vs = same.view();
+  vs.kn = kn_same;
+  vs.ks = ks_same;
+  contact_chunk_pass<true>(vs, law, 0, n, k2);
+  ContactColumns vo = own.view();
+  vo.kn = kn_own;
+  vo.ks = ks_own;
+  contact_chunk_pass<true>(vo, law, 0, n, k3);
+  int broke = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    INFO("sub-contact " << j);
+    CHECK(std::memcmp(&same.sn[j], &plain.sn[j], sizeof(double)) == 0);
+    CHECK(std::memcmp(&same.tx[j], &plain.tx[j], sizeof(double)) == 0);
+    CHECK(std::memcmp(&same.fz[j], &plain.fz[j], sizeof(double)) == 0);
+    CHECK(same.event[j] == plain.event[j]);
+    ContactStress s;
+    s.tensile_strength = 5e6;
+    s.cohesion = 20e6;
+    s.tan_friction = std::tan(0.47);
+    s.tan_residual_friction = std::tan(0.1);
+    const Eigen::Vector3d n3(0, 0, 1);
+    const ContactEvent e =
+        contact_update(ContactLawParams{kn_own[j], ks_own[j]}, n3, n3, increments[j], s);
+    broke += e != ContactEvent::none;
+    CHECK(own.event[j] == static_cast<std::uint8_t>(e));
+    CHECK(own.sn[j] == Approx(s.sn).margin(1e-6));
+    CHECK(own.tx[j] == Approx(s.ts.x()).margin(1e-6));
+    CHECK(own.ty[j] == Approx(s.ts.y()).margin(1e-6));
+  }
+  // Some broke and some held: the stiffness decides which.
+  CHECK(broke > 0);
+  CHECK(broke < static_cast<int>(n));
+}

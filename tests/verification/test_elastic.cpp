@@ -445,6 +445,71 @@ TEST_CASE("A column of bonded cubes has the modulus of cubes and interfaces in s
   CHECK(e_eff == Approx(analytic).epsilon(0.01));
 }
 
+// 5b. The same column of four 2.5 mm cubes (nu = 0), each cube one of two minerals (E 6 and
+// 24 GPa, half the volume each), the interfaces' Kn 20, 40 and 80 GPa/mm for soft-soft,
+// soft-stiff and stiff-stiff. Analytic answer: springs in series, E_eff = n l / (sum over the cubes
+// of l / E_k + sum over the three interfaces of 1 / Kn_j), from the model's own assignment of
+// minerals. Tolerance 1 %, as for one mineral.
+TEST_CASE("A column of two minerals has the modulus of its cubes and interfaces in series",
+          "[verification][fast]") {
+  const double l = 0.0025;
+  const int n = 4;
+  std::vector<geometry::ConvexPolyhedronSpec> cubes;
+  for (int k = 0; k < n; ++k)
+    cubes.push_back(box({-l / 2, -l / 2, k * l}, {l / 2, l / 2, (k + 1) * l}));
+  model::Material material = elastic(12e9, 0.0);
+  model::Mineral soft{"soft", 0.5, material.grain}, stiff{"stiff", 0.5, material.grain};
+  soft.grain.young = 6e9;
+  stiff.grain.young = 24e9;
+  material.minerals.list = {soft, stiff};
+  material.minerals.seed = 2;
+  material.minerals.interfaces.assign(3, model::interface_of(material.contact));
+  for (std::size_t k = 0; k < 3; ++k) {
+    material.minerals.interfaces[k].normal_stiffness = 20e12 * static_cast<double>(1 << k);
+    material.minerals.interfaces[k].shear_stiffness = 10e12 * static_cast<double>(1 << k);
+  }
+  model::Model m = polyhedra_model(cubes, geometry::ZoningSpec{}, material);
+  REQUIRE(m.has_minerals());
+  // Each cube's grain, bottom to top, from the height of its grid points.
+  std::vector<double> height(m.grains.size(), 0.0);
+  for (std::size_t g = 0; g < m.grains.size(); ++g) {
+    for (std::uint32_t p = m.grains.point_offsets[g]; p < m.grains.point_offsets[g + 1]; ++p)
+      height[g] += m.points.z[p] / (m.grains.point_offsets[g + 1] - m.grains.point_offsets[g]);
+  }
+  std::vector<std::size_t> order(m.grains.size());
+  for (std::size_t g = 0; g < order.size(); ++g) order[g] = g;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return height[a] < height[b]; });
+  double compliance = 0.0;  // (m/Pa)
+  int soft_cubes = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::size_t g = order[static_cast<std::size_t>(k)];
+    compliance += l / m.grain_material(g).young;
+    soft_cubes += m.grains.mineral[g] == 0;
+    if (k + 1 < n) {
+      const std::size_t h = order[static_cast<std::size_t>(k + 1)];
+      compliance +=
+          1.0 / material.minerals
+                    .interfaces[model::interface_index(m.grains.mineral[g], m.grains.mineral[h])]
+                    .normal_stiffness;
+    }
+  }
+  CHECK(soft_cubes == 2);  // half the volume each
+  const std::vector<solver::BoundaryCondition> conditions = {
+      {Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
+      {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
+      {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, -1.0e-9}};
+  solver::Solver s(m, solver::Settings{}, conditions);
+  s.cycle(1000);
+  s.set_velocity(Boundary::top, 2, 0.0);
+  const solver::SolveResult r = s.solve(1.0e-9, 50000);
+  const double sigma = -s.boundary_force(Boundary::top).z() / (l * l);
+  const double e_eff = sigma / (1.0e-9 * 1000 / (n * l));
+  const double analytic = n * l / compliance;
+  INFO("two minerals: " << r.cycles << " cycles; E_eff " << e_eff << " analytic " << analytic);
+  CHECK(r.converged);
+  CHECK(e_eff == Approx(analytic).epsilon(0.01));
+}
+
 namespace {
 
 /// One refined 10 mm cube with its mesh (for its surface triangles).

@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/geometry/laguerre.hpp"
 #include "engine/geometry/tessellation.hpp"
 
 using gbm::geometry::Boundary;
@@ -498,4 +499,48 @@ TEST_CASE("The bounding box of a tessellation's vertices spans them, and is zero
   const gbm::geometry::BoundingBox none = gbm::geometry::bounding_box({});
   CHECK(none.lo == Eigen::Vector3d::Zero());
   CHECK(none.hi == Eigen::Vector3d::Zero());
+}
+
+TEST_CASE("Sub-grains: a two-scale tessellation cuts every grain into cells of its own",
+          "[geometry][fast]") {
+  SpecimenSpec spec = cylinder_spec(60, SeedMethod::laguerre, 4);
+  const Tessellation whole = gbm::geometry::tessellate(spec);
+  CHECK(whole.parent.empty());
+  spec.grains.subgrains = 4;
+  TessellationReport report;
+  const Tessellation t = gbm::geometry::tessellate(spec, &report);
+  REQUIRE(t.parent.size() == t.grain_count());
+  // About count x subgrains cells, each in one of the grains, numbered 0 .. grains - 1.
+  CHECK(t.grain_count() > 3 * 60);
+  CHECK(t.grain_count() <= 4 * 60);
+  const std::uint32_t grains = *std::max_element(t.parent.begin(), t.parent.end()) + 1;
+  std::vector<int> cells(grains, 0);
+  for (const std::uint32_t p : t.parent) ++cells[p];
+  for (const int n : cells) CHECK(n >= 1);
+  // Every grain seed keeps at least its own cell: the grains are the 60 seeds' (none hidden).
+  CHECK(grains == whole.grain_count());
+  // Cells that fill the domain, one per seed not hidden.
+  CHECK(report.seeds == 240);
+  CHECK(t.grain_count() == report.seeds - report.hidden_seeds);
+  const auto g = gbm::geometry::measure_grains(t);
+  double volume = 0.0;
+  for (const double v : g.volume) volume += v;
+  CHECK(volume == Approx(t.domain_volume).epsilon(1e-9));
+  // Deterministic.
+  CHECK(gbm::geometry::tessellate(spec).parent == t.parent);
+}
+
+TEST_CASE("parent_grains gives each point the grain of least power distance", "[geometry][fast]") {
+  gbm::geometry::SeedSet grains;
+  grains.position = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}};
+  grains.radius = {0.0, 0.6, 0.0, 0.0};
+  const std::vector<Eigen::Vector3d> points = {{0.1, 0, 0}, {0.45, 0, 0}, {0.7, 0, 0},
+                                               {0, 0.9, 0}, {4, 4, 4},    {0.5, 0, 0}};
+  // |x - s|^2 - w^2: at x = 0.45 grain 0 has 0.2025, grain 1 0.3025 - 0.36 < 0.
+  const std::vector<std::uint32_t> p = gbm::geometry::parent_grains(points, grains);
+  CHECK(p == std::vector<std::uint32_t>{0, 1, 1, 2, 3, 1});
+  // A grain that gets no point is left out of the numbering.
+  const std::vector<std::uint32_t> q =
+      gbm::geometry::parent_grains({{0.1, 0, 0}, {4, 4, 4}}, grains);
+  CHECK(q == std::vector<std::uint32_t>{0, 1});
 }

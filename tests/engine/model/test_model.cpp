@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -131,6 +132,169 @@ TEST_CASE("Strength scatter: one normal factor per grain boundary, cut at 3 stan
       CHECK(c.tensile_strength[k] == material.contact.tensile_strength * factors[s]);
       CHECK(c.cohesion[k] == material.contact.cohesion * factors[s]);
       CHECK(c.tensile_strength0[k] == c.tensile_strength[k]);
+    }
+  }
+}
+
+namespace {
+
+/// Two minerals, "soft" (1/3 of the volume) and "stiff", with interfaces of their own.
+model::Material two_minerals() {
+  model::Material m;
+  model::Minerals& x = m.minerals;
+  x.seed = 5;
+  model::Mineral soft{"soft", 1.0 / 3.0, m.grain};
+  soft.grain.young = 5e9;
+  model::Mineral stiff{"stiff", 2.0 / 3.0, m.grain};
+  stiff.grain.young = 30e9;
+  x.list = {soft, stiff};
+  x.interfaces.assign(3, model::interface_of(m.contact));
+  for (std::size_t k = 0; k < 3; ++k) {
+    x.interfaces[k].normal_stiffness = (k + 1) * 10e12;
+    x.interfaces[k].shear_stiffness = (k + 1) * 5e12;
+    x.interfaces[k].tensile_strength = (k + 1) * 1e6;
+    x.interfaces[k].cohesion = (k + 1) * 7e6;
+    x.interfaces[k].friction = 0.1 * static_cast<double>(k + 3);
+    x.interfaces[k].residual_friction = 0.05 * static_cast<double>(k + 1);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("Minerals are assigned by volume fraction, reproducibly from their seed",
+          "[model][fast]") {
+  const geometry::Mesh mesh = small_mesh();
+  const model::Material material = two_minerals();
+  const std::vector<std::uint8_t> k = model::assign_minerals(mesh, material.minerals);
+  REQUIRE(k.size() == mesh.grain_count());
+  std::vector<double> volume(mesh.grain_count(), 0.0);
+  for (std::size_t z = 0; z < mesh.zones.size(); ++z) {
+    const auto& t = mesh.zones[z];
+    volume[mesh.zone_grain[z]] += geometry::tetrahedron_volume(
+        mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+  }
+  const double total = std::accumulate(volume.begin(), volume.end(), 0.0);
+  const double largest = *std::max_element(volume.begin(), volume.end());
+  double soft = 0.0;
+  for (std::size_t g = 0; g < k.size(); ++g) {
+    CHECK(k[g] < 2);
+    if (k[g] == 0) soft += volume[g];
+  }
+  // Within one grain of its fraction (the boundary grain goes to the mineral holding its middle).
+  CHECK(std::abs(soft / total - 1.0 / 3.0) <= 0.5 * largest / total + 1e-12);
+  CHECK(model::assign_minerals(mesh, material.minerals) == k);
+  model::Minerals other = material.minerals;
+  other.seed = 6;
+  CHECK(model::assign_minerals(mesh, other) != k);
+  CHECK(model::assign_minerals(mesh, model::Minerals{}).empty());
+}
+
+TEST_CASE("A mineral specimen's sub-contacts take their interface's springs and strengths",
+          "[model][fast]") {
+  const geometry::Mesh mesh = small_mesh();
+  model::Material material = two_minerals();
+  material.contact.strength_scatter = 0.3;
+  const model::Model m = model::build_model(mesh, material);
+  REQUIRE(m.has_minerals());
+  REQUIRE(m.consistent());
+  const std::vector<double> factors =
+      model::strength_factors(mesh.shared_faces.size(), 0.3, material.contact.strength_seed);
+  const auto& c = m.contacts;
+  std::vector<int> seen(3, 0);
+  for (std::size_t s = 0; s < mesh.shared_faces.size(); ++s) {
+    for (std::uint32_t i = mesh.pair_offsets[s]; i < mesh.pair_offsets[s + 1]; ++i) {
+      const std::size_t a = m.grains.mineral[m.points.grain[c.a[i]]];
+      const std::size_t b = m.grains.mineral[m.points.grain[c.b0[i]]];
+      const std::size_t k = model::interface_index(a, b);
+      CHECK(m.contact_interface(i) == k);
+      const model::Interface& f = material.minerals.interfaces[k];
+      ++seen[k];
+      CHECK(c.kn[i] == f.normal_stiffness);
+      CHECK(c.ks[i] == f.shear_stiffness);
+      CHECK(c.tensile_strength[i] == f.tensile_strength * factors[s]);
+      CHECK(c.cohesion[i] == f.cohesion * factors[s]);
+      CHECK(c.tan_friction[i] == std::tan(f.friction));
+      CHECK(c.tan_residual[i] == std::tan(f.residual_friction));
+    }
+  }
+  for (const int n : seen) CHECK(n > 0);  // every kind of interface occurs
+  for (std::size_t g = 0; g < m.grains.size(); ++g)
+    CHECK(m.grain_material(g).young == material.minerals.list[m.grains.mineral[g]].grain.young);
+  // The interface table is symmetric and packed.
+  CHECK(model::interface_index(0, 1) == model::interface_index(1, 0));
+  CHECK(model::interface_index(0, 0) == 0);
+  CHECK(model::interface_index(1, 1) == 2);
+  // Without minerals there are no per-contact columns.
+  const model::Model plain = model::build_model(mesh, model::Material{});
+  CHECK_FALSE(plain.has_minerals());
+  CHECK(plain.contacts.kn.empty());
+  CHECK(plain.consistent());
+  // Calibration scales the minerals with the rest.
+  const model::Material stiffer = model::scaled_stiffness(material, 2.0);
+  CHECK(stiffer.minerals.list[1].grain.young == 60e9);
+  CHECK(stiffer.minerals.interfaces[2].normal_stiffness == 60e12);
+  const model::Material stronger = model::scaled_strength(material, 2.0, false);
+  CHECK(stronger.minerals.interfaces[1].tensile_strength == 4e6);
+  CHECK(stronger.minerals.interfaces[1].cohesion == 14e6);
+}
+
+namespace {
+
+geometry::Mesh subgrain_mesh() {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.004, 0.004, 0.004);
+  spec.grains.count = 12;
+  spec.grains.subgrains = 4;
+  spec.grains.morphology.iterations = 4;
+  return geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Sub-grains: intragranular sub-contacts take [material.intragranular], boundaries "
+    "[material.contact]",
+    "[model][fast]") {
+  const geometry::Mesh mesh = subgrain_mesh();
+  REQUIRE(mesh.grain_parent.size() == mesh.grain_count());
+  model::Material material;
+  material.contact.strength_scatter = 0.0;
+  model::Interface intra = model::interface_of(material.contact);
+  intra.normal_stiffness = 4 * material.contact.normal_stiffness;
+  intra.tensile_strength = 2 * material.contact.tensile_strength;
+  intra.cohesion = 3 * material.contact.cohesion;
+  material.intragranular = intra;
+  const model::Model m = model::build_model(mesh, material);
+  REQUIRE(m.has_subgrains());
+  REQUIRE(m.consistent());
+  std::size_t inside = 0, across = 0;
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const bool same = mesh.grain_parent[m.points.grain[m.contacts.a[i]]] ==
+                      mesh.grain_parent[m.points.grain[m.contacts.b0[i]]];
+    CHECK(m.intragranular(i) == same);
+    const model::Interface& f = same ? intra : model::interface_of(material.contact);
+    CHECK(m.contacts.kn[i] == f.normal_stiffness);
+    CHECK(m.contacts.tensile_strength[i] == f.tensile_strength);
+    CHECK(m.contacts.cohesion[i] == f.cohesion);
+    (same ? inside : across) += 1;
+  }
+  CHECK(inside > 0);
+  CHECK(across > 0);
+  // Without [material.intragranular], every sub-contact is [material.contact]'s.
+  const model::Model plain = model::build_model(mesh, model::Material{});
+  for (std::size_t i = 0; i < plain.contacts.size(); ++i)
+    CHECK(plain.contacts.kn[i] == model::Material{}.contact.normal_stiffness);
+  // Minerals go by grain: every sub-grain of a grain has its grain's.
+  model::Material mixed = material;
+  mixed.minerals.list = {{"a", 0.5, mixed.grain}, {"b", 0.5, mixed.grain}};
+  mixed.minerals.interfaces.assign(3, model::interface_of(mixed.contact));
+  const model::Model mm = model::build_model(mesh, mixed);
+  for (std::size_t b = 0; b < mm.grains.size(); ++b) {
+    for (std::size_t c = 0; c < mm.grains.size(); ++c) {
+      if (mesh.grain_parent[b] == mesh.grain_parent[c])
+        CHECK(mm.grains.mineral[b] == mm.grains.mineral[c]);
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -77,4 +78,76 @@ TEST_CASE("A crack triangle has the crack's area, centre and plane", "[monitor][
   CHECK(std::abs(cross.normalized().dot(n)) == Approx(1.0).epsilon(1e-12));
   const Eigen::Vector3d centre = (a + b + d) / 3.0;
   CHECK((centre - Eigen::Vector3d(1, 2, 3)).norm() < 1e-12);
+}
+
+TEST_CASE(
+    "Cracks by kind: a grain whose sub-grains part is cut through, its cracks "
+    "transgranular",
+    "[monitor][fast]") {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.004, 0.004, 0.004);
+  spec.grains.count = 12;
+  spec.grains.subgrains = 4;
+  spec.grains.morphology.iterations = 4;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  model::Model m = model::build_model(mesh, model::Material{});
+  auto& c = m.contacts;
+  // The grain with the most sub-grains: break every intragranular sub-contact of it (it falls
+  // apart: transgranular), and one intragranular sub-contact of another grain whose other
+  // sub-contacts hold it together (intragranular). One boundary crack.
+  const auto parent = [&](std::size_t i, bool a) {
+    return m.grains.parent[m.points.grain[a ? c.a[i] : c.b0[i]]];
+  };
+  std::vector<int> cells(*std::max_element(m.grains.parent.begin(), m.grains.parent.end()) + 1);
+  for (const std::uint32_t p : m.grains.parent) ++cells[p];
+  const auto cut =
+      static_cast<std::uint32_t>(std::max_element(cells.begin(), cells.end()) - cells.begin());
+  REQUIRE(cells[cut] >= 2);
+  std::size_t broken_cut = 0, other = model::invalid_id, boundary = model::invalid_id;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (m.intragranular(i) && parent(i, true) == cut) {
+      c.state[i] = model::ContactState::broken_tension;
+      ++broken_cut;
+    }
+  }
+  // Another grain's intragranular face with more than one sub-contact: break one of them only.
+  for (std::size_t f = 0;
+       f + 1 < m.contact_faces.contact_offsets.size() && other == model::invalid_id; ++f) {
+    const std::uint32_t first = m.contact_faces.contact_offsets[f];
+    const std::uint32_t last = m.contact_faces.contact_offsets[f + 1];
+    if (last - first >= 2 && m.intragranular(first) && parent(first, true) != cut) other = first;
+  }
+  for (std::size_t i = 0; i < c.size() && boundary == model::invalid_id; ++i)
+    if (!m.intragranular(i)) boundary = i;
+  REQUIRE(other != model::invalid_id);
+  c.state[other] = model::ContactState::broken_shear;
+  c.state[boundary] = model::ContactState::broken_shear;
+  const monitor::CrackKinds k = monitor::crack_kinds(m);
+  CHECK(k.grains_cut == 1);
+  CHECK(k.transgranular == broken_cut);
+  CHECK(k.intragranular_tensile == broken_cut);
+  CHECK(k.intragranular_shear == 1);
+  CHECK(k.intergranular_shear == 1);
+  CHECK(k.intergranular_tensile == 0);
+  CHECK(k.kind[other] == static_cast<std::uint8_t>(monitor::CrackKind::intragranular));
+  CHECK(k.kind[boundary] == static_cast<std::uint8_t>(monitor::CrackKind::intergranular));
+  // The same from a catalogue that lists those cracks.
+  std::vector<monitor::Crack> listed;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.state[i] != model::ContactState::intact)
+      listed.push_back({static_cast<std::uint32_t>(i), 0, 0, 0, c.state[i]});
+  }
+  const monitor::CrackKinds l = monitor::crack_kinds(m, listed);
+  CHECK(l.kind == k.kind);
+  CHECK(l.grains_cut == 1);
+  // Without sub-grains every crack is intergranular.
+  model::Model plain = model::build_model(mesh, model::Material{});
+  plain.grains.parent.clear();
+  plain.contacts.kn.clear();
+  plain.contacts.ks.clear();
+  plain.contacts.state[0] = model::ContactState::broken_tension;
+  const monitor::CrackKinds p = monitor::crack_kinds(plain);
+  CHECK(p.intergranular_tensile == 1);
+  CHECK(p.grains_cut == 0);
 }

@@ -101,4 +101,51 @@ TEST_CASE("Impossible calibration targets are rejected", "[protocols][fast]") {
   t = {};
   t.ucs_tolerance = 0;
   CHECK_THROWS_AS(protocols::calibrate(model::Material{}, spec, t), InputError);
+  t = {};
+  t.bts = -1e6;  // 0 is "none"; below it is refused
+  CHECK_THROWS_AS(protocols::calibrate(model::Material{}, spec, t), InputError);
+}
+
+TEST_CASE(
+    "Calibration of a mineral specimen to E and UCS alone scales every mineral and interface, "
+    "keeping their ratios",
+    "[protocols][slow]") {
+  const io::Scene ucs = io::load_scene(GBM_SCENES "/ucs-minerals-small.toml");
+  const io::Scene disc = io::load_scene(GBM_SCENES "/brazilian-small.toml");
+  protocols::CalibrationSpec spec;
+  spec.ucs_specimen = ucs.specimen;
+  spec.brazilian_specimen = disc.specimen;
+  spec.ucs = ucs.ucs;
+  spec.brazilian = disc.brazilian;
+  spec.settings = ucs.solver;
+  spec.rounds = 2;
+  protocols::CalibrationTargets targets;
+  targets.bts = 0;  // no Brazilian target
+  std::vector<protocols::CalibrationStep> steps;
+  const auto r = protocols::calibrate(ucs.material, spec, targets,
+                                      [&steps](const auto& s) { steps.push_back(s); });
+  INFO("E " << r.last.young * 1e-9 << " GPa, UCS " << r.last.ucs * 1e-6 << " MPa, BTS "
+            << r.last.bts * 1e-6 << " MPa after " << r.evaluations << " runs");
+  CHECK(r.met);
+  CHECK(r.last.young == Approx(targets.young).epsilon(targets.young_tolerance));
+  CHECK(r.last.ucs == Approx(targets.ucs).epsilon(targets.ucs_tolerance));
+  CHECK(r.last.bts > 0);  // measured, not searched
+  for (const auto& s : steps) CHECK(s.stage != "bts");
+  // One factor on every stiffness and one on every strength: the minerals' contrasts are kept.
+  const model::Minerals& a = ucs.material.minerals;
+  const model::Minerals& b = r.material.minerals;
+  REQUIRE(b.list.size() == a.list.size());
+  const double stiffness = b.list[0].grain.young / a.list[0].grain.young;
+  const double strength = b.interfaces[0].cohesion / a.interfaces[0].cohesion;
+  CHECK(stiffness != 1.0);
+  CHECK(strength != 1.0);
+  for (std::size_t k = 0; k < a.list.size(); ++k)
+    CHECK(b.list[k].grain.young / a.list[k].grain.young == Approx(stiffness).epsilon(1e-12));
+  for (std::size_t k = 0; k < a.interfaces.size(); ++k) {
+    CHECK(b.interfaces[k].normal_stiffness / a.interfaces[k].normal_stiffness ==
+          Approx(stiffness).epsilon(1e-12));
+    CHECK(b.interfaces[k].tensile_strength / a.interfaces[k].tensile_strength ==
+          Approx(strength).epsilon(1e-12));
+    CHECK(b.interfaces[k].cohesion / a.interfaces[k].cohesion == Approx(strength).epsilon(1e-12));
+  }
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -390,4 +391,119 @@ TEST_CASE("A post-peak relaxation that runs to the cycle cap ends the test with 
   REQUIRE_FALSE(rec.rows.empty());
   for (const auto& row : rec.rows)
     for (const double v : row) REQUIRE(std::isfinite(v));
+}
+
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](double x, double y) {
+           return std::memcmp(&x, &y, sizeof(double)) == 0;
+         });
+}
+
+/// The small mineral specimen of apps/scenes/ucs-minerals-small.toml.
+SmallUcs small_minerals() {
+  io::Scene scene = io::load_scene(GBM_SCENES "/ucs-minerals-small.toml");
+  geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  return {std::move(scene), std::move(mesh)};
+}
+
+}  // namespace
+
+TEST_CASE("A mineral UCS test is bit-identical at 1 and 2 threads", "[protocols][fast]") {
+  SmallUcs s = small_minerals();
+  s.scene.ucs.max_cycles = 3000;
+  auto run = [&](int threads) {
+    solver::Settings settings = s.scene.solver;
+    settings.threads = threads;
+    model::Model m = model::build_model(s.mesh, s.scene.material);
+    protocols::Observer none;
+    protocols::UcsResult r = protocols::run_ucs(m, &s.mesh, settings, s.scene.ucs, none);
+    return std::pair{std::move(m), std::move(r)};
+  };
+  const auto [m1, r1] = run(1);
+  const auto [m2, r2] = run(2);
+  REQUIRE(m1.has_minerals());
+  REQUIRE(r1.series[0].size() > 10);
+  for (std::size_t c = 0; c < r1.series.size(); ++c) {
+    INFO("column " << c);
+    CHECK(same_bits(r1.series[c], r2.series[c]));
+  }
+  CHECK(same_bits(m1.points.x, m2.points.x));
+  CHECK(same_bits(m1.contacts.sn, m2.contacts.sn));
+}
+
+TEST_CASE("One mineral with [material]'s constants runs as no minerals, to the bit",
+          "[protocols][fast]") {
+  // The per-sub-contact springs and per-grain moduli of a mineral specimen, all equal to the
+  // one-mineral values, give the same bits as the shared ones.
+  SmallUcs s = small_ucs();
+  s.scene.ucs.max_cycles = 3000;
+  model::Material one = s.scene.material;
+  one.minerals.list = {{"rock", 1.0, one.grain}};
+  one.minerals.interfaces = {model::interface_of(one.contact)};
+  auto run = [&](const model::Material& material) {
+    model::Model m = model::build_model(s.mesh, material);
+    protocols::Observer none;
+    protocols::UcsResult r = protocols::run_ucs(m, &s.mesh, s.scene.solver, s.scene.ucs, none);
+    return std::pair{std::move(m), std::move(r)};
+  };
+  const auto [plain, rp] = run(s.scene.material);
+  const auto [mineral, rm] = run(one);
+  REQUIRE(mineral.has_minerals());
+  REQUIRE_FALSE(plain.has_minerals());
+  for (std::size_t c = 0; c < rp.series.size(); ++c) {
+    INFO("column " << c);
+    CHECK(same_bits(rp.series[c], rm.series[c]));
+  }
+  CHECK(same_bits(plain.points.x, mineral.points.x));
+  CHECK(same_bits(plain.contacts.tx, mineral.contacts.tx));
+}
+
+TEST_CASE("Elastic contrast between minerals weakens the specimen at the same mean stiffness",
+          "[protocols][slow]") {
+  // Yunnan sandstone's four minerals (ucs-minerals-small.toml), with grain moduli and interface
+  // stiffnesses whose means are the one-mineral default's: the stiff quartz grains and the soft
+  // cement concentrate the stress at their boundaries, so the specimen cracks earlier and is
+  // weaker, at about the same Young's modulus.
+  SmallUcs minerals = small_minerals();
+  SmallUcs plain = small_ucs();
+  auto run = [](SmallUcs& s) {
+    model::Model m = model::build_model(s.mesh, s.scene.material);
+    protocols::Observer none;
+    return protocols::run_ucs(m, &s.mesh, s.scene.solver, s.scene.ucs, none);
+  };
+  const protocols::UcsResult rm = run(minerals), rp = run(plain);
+  INFO("minerals: UCS " << rm.properties.peak * 1e-6 << " MPa, E "
+                        << rm.properties.young_secant * 1e-9 << " GPa; one mineral: UCS "
+                        << rp.properties.peak * 1e-6 << " MPa, E "
+                        << rp.properties.young_secant * 1e-9 << " GPa");
+  REQUIRE(rm.properties.valid);
+  CHECK(rm.properties.young_secant == Approx(rp.properties.young_secant).epsilon(0.15));
+  CHECK(rm.properties.peak < 0.85 * rp.properties.peak);
+}
+
+TEST_CASE("A UCS test of sub-grains is bit-identical at 1 and 2 threads", "[protocols][fast]") {
+  io::Scene scene = io::load_scene(GBM_SCENES "/ucs-intragranular-small.toml");
+  const geometry::Mesh mesh =
+      geometry::zone_tessellation(geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  scene.ucs.max_cycles = 2000;
+  auto run = [&](int threads) {
+    solver::Settings settings = scene.solver;
+    settings.threads = threads;
+    model::Model m = model::build_model(mesh, scene.material);
+    protocols::Observer none;
+    protocols::UcsResult r = protocols::run_ucs(m, &mesh, settings, scene.ucs, none);
+    return std::pair{std::move(m), std::move(r)};
+  };
+  const auto [m1, r1] = run(1);
+  const auto [m2, r2] = run(2);
+  REQUIRE(m1.has_subgrains());
+  for (std::size_t c = 0; c < r1.series.size(); ++c) {
+    INFO("column " << c);
+    CHECK(same_bits(r1.series[c], r2.series[c]));
+  }
+  CHECK(same_bits(m1.points.x, m2.points.x));
+  CHECK(same_bits(m1.contacts.sn, m2.contacts.sn));
 }

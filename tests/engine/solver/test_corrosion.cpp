@@ -20,14 +20,14 @@ namespace {
 
 /// 30 grains in a 4 mm box with the default (scattered) material, and a random stress state on
 /// every sub-contact: tension and compression, shear up to near the strengths; a few broken.
-model::Model stressed_model() {
+model::Model stressed_model(const model::Material& material = {}) {
   geometry::SpecimenSpec spec;
   spec.domain.kind = geometry::DomainKind::box;
   spec.domain.box_size = Eigen::Vector3d(0.004, 0.004, 0.004);
   spec.grains.count = 30;
   spec.grains.morphology.iterations = 4;
   const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
-  model::Model m = model::build_model(mesh, model::Material{});
+  model::Model m = model::build_model(mesh, material);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   auto& c = m.contacts;
@@ -144,4 +144,51 @@ TEST_CASE("Corrosion over a model: B1 = 0 corrodes nothing; bad constants are re
   refused({law, 1.5}, "corrosion.threshold_fraction");
   refused({law, 0.4, -1.0}, "corrosion.threshold_tension");
   refused({law, 0.4, 0.0, -1.0}, "corrosion.threshold_shear");
+}
+
+TEST_CASE("A mineral specimen's interfaces corrode by their own constants at one environment",
+          "[solver][corrosion][fast]") {
+  model::Material material;
+  model::Minerals& x = material.minerals;
+  x.list = {{"a", 0.5, material.grain}, {"b", 0.5, material.grain}};
+  x.interfaces.assign(3, model::interface_of(material.contact));
+  const std::size_t ab = model::interface_index(0, 1), bb = model::interface_index(1, 1);
+  x.interfaces[ab].b1_tension = 10 * law.b1_tension;  // a-b: ten times faster in tension
+  x.interfaces[bb].b2_shear = 2 * law.b2_shear;       // b-b: steeper in shear
+  const model::Model m = stressed_model(material);
+  REQUIRE(m.has_minerals());
+  solver::CorrosionSpec spec{law};
+  spec.environment.temperature = 333.15;  // 60 degC: every law moves to it
+  spec.environment.activation_energy = 60e3;
+  const solver::Corrosion corrosion(m, spec);
+  std::vector<double> rate(m.contacts.size());
+  corrosion.rates(m, rate);
+  std::vector<int> seen(3, 0);
+  for (std::uint32_t i = 0; i < m.contacts.size(); ++i) {
+    const std::size_t k = m.contact_interface(i);
+    kernels::CorrosionLaw ref = law;
+    if (k == ab) ref.b1_tension *= 10;
+    if (k == bb) ref.b2_shear *= 2;
+    const kernels::CorrosionLaw at = kernels::law_at(ref, spec.environment);
+    const kernels::CorrosionLaw& used = corrosion.law_of(i);
+    CHECK(used.b1_tension == at.b1_tension);
+    CHECK(used.b2_shear == at.b2_shear);
+    const double expected = m.contacts.state[i] == model::ContactState::intact
+                                ? kernels::degradation_rate(at, solver::Corrosion::reaction(m, i),
+                                                            corrosion.threshold_tension(i),
+                                                            corrosion.threshold_shear(i))
+                                : 0.0;
+    CHECK(rate[i] == expected);
+    seen[k] += rate[i] > 0;
+  }
+  for (const int n : seen) CHECK(n > 0);
+  // The activation form gives no constants at a reference: an interface's own are refused.
+  spec.environment.activation = true;
+  spec.environment.prefactor_tension = 1e6;
+  try {
+    const solver::Corrosion refused(m, spec);
+    FAIL("an interface's constants in the activation form were accepted");
+  } catch (const InputError& e) {
+    CHECK(e.diagnostics().front().key == "minerals.interface");
+  }
 }
