@@ -370,6 +370,12 @@ class Report:
                      "The 80 % creep test's times to failure and minimum axial strain rates "
                      "against 1000 / T, at each humidity: straight lines whose slope is the "
                      "apparent activation energy over R.", [self.temperature_figure()])
+        if "minerals" in tests:
+            self.add("minerals", "Mineral grains: cracks by interface",
+                     "The share of each interface type's sub-contacts that cracked (tensile and "
+                     "shear) in the mineral specimen's UCS tests, three seeds: where the "
+                     "stiffness contrast and the weaker cement concentrate the damage.",
+                     [self.minerals_figure()])
         if "ladder" in tests:
             p = self.plot_run("ladder", "ladder", "runs", "01")
             self.add("fig10", "Creep at 80 % (Figs. 10-11)",
@@ -553,6 +559,108 @@ class Report:
                 "temperature</th><th>humidity</th><th>t_f (s)</th><th>min. axial rate (1/s)</th>"
                 "<th>B1 (MPa/s)</th><th>B2 (1/Pa)</th></tr>" + "".join(rows) + "</table><p>" +
                 "<br>".join(notes) + "</p>")
+
+    def mineral_runs(self, sub):
+        """The summaries of the minerals test's study `sub`, in run order."""
+        runs = self.folder("minerals", sub, "runs")
+        out = []
+        for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+            s = self.summary("minerals", sub, "runs", name)
+            if s:
+                out.append(s)
+        return out
+
+    @staticmethod
+    def interface_cracks(s):
+        """{"quartz-cement": (sub-contacts, tensile, shear)} from a mineral run's summary."""
+        out = {}
+        for key, value in s.items():
+            if key.startswith("sub_contacts_"):
+                pair = key[len("sub_contacts_"):]
+                out[pair.replace("_", "-", 1)] = (value, s.get(f"cracks_{pair}_tensile", 0),
+                                                  s.get(f"cracks_{pair}_shear", 0))
+        return out
+
+    def minerals_figure(self):
+        """Cracked share of every interface type, tensile and shear, summed over the seeds."""
+        runs = self.mineral_runs("ucs-minerals")
+        total = {}
+        for s in runs:
+            for pair, (n, t, sh) in self.interface_cracks(s).items():
+                a = total.setdefault(pair, [0, 0, 0])
+                a[0] += n
+                a[1] += t
+                a[2] += sh
+        if not total:
+            return None
+        pairs = list(total)
+        fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
+        x = range(len(pairs))
+        tens = [total[p][1] / max(total[p][0], 1) for p in pairs]
+        shear = [total[p][2] / max(total[p][0], 1) for p in pairs]
+        ax.bar(x, tens, label="tensile", color="#3b6fb6")
+        ax.bar(x, shear, bottom=tens, label="shear", color="#d9822b")
+        ax.set_xticks(list(x), pairs, rotation=35, ha="right", fontsize=8)
+        ax.set_ylabel("cracked share of the interface's sub-contacts")
+        ax.grid(alpha=0.35, axis="y")
+        ax.legend(fontsize=8)
+        fig.suptitle(f"Cracks by interface type, UCS of the mineral specimen ({len(runs)} seeds)")
+        path = os.path.join(self.fig_dir, "minerals.png")
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        return path
+
+    def table_minerals(self):
+        """The mineral specimen against the one-mineral default: UCS and its scatter over the
+        seeds, the failure pattern, the cracks by interface type and the 80 % creep time."""
+        mineral, plain = self.mineral_runs("ucs-minerals"), self.mineral_runs("ucs")
+        if not mineral and not plain:
+            return ""
+        def row(label, s):
+            return (f"<tr><td>{label}</td><td>{fmt(num(s, 'ucs_MPa'))}</td><td>{fmt(num(s, 'E_GPa'))}"
+                    f"</td><td>{fmt(num(s, 'poisson'))}</td><td>{fmt_int(num(s, 'cracks_tensile'))} / "
+                    f"{fmt_int(num(s, 'cracks_shear'))}</td><td>"
+                    f"{fmt(num(s, 'localisation_band_angle_to_axis_deg'))}</td><td>"
+                    f"{fmt(num(s, 'localisation_index'))}</td></tr>")
+        def stats(runs):
+            v = [num(s, "ucs_MPa") for s in runs if not math.isnan(num(s, "ucs_MPa"))]
+            if len(v) < 2:
+                return "&ndash;"
+            mean = sum(v) / len(v)
+            sd = math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1))
+            return f"{mean:.2f} &plusmn; {sd:.2f} MPa (coefficient of variation {100 * sd / mean:.1f} %)"
+        rows = [row(f"minerals, seed {i + 1}", s) for i, s in enumerate(mineral)]
+        rows += [row(f"one mineral, seed {i + 1}", s) for i, s in enumerate(plain)]
+        cracks = []
+        total = {}
+        for s in mineral:
+            for pair, (n, t, sh) in self.interface_cracks(s).items():
+                a = total.setdefault(pair, [0, 0, 0])
+                for k, v in enumerate((n, t, sh)):
+                    a[k] += v
+        for pair, (n, t, sh) in total.items():
+            cracks.append(f"<tr><td>{html.escape(pair)}</td><td>{fmt_int(n)}</td><td>{fmt_int(t)}"
+                          f"</td><td>{fmt_int(sh)}</td><td>{fmt(100 * (t + sh) / max(n, 1))} %</td></tr>")
+        creep = []
+        for label, sub in (("minerals", "creep-minerals"), ("one mineral", "creep")):
+            for s in self.mineral_runs(sub):
+                failed = bool(s.get("failed"))
+                creep.append(f"<tr><td>{label}</td><td>{fmt(num(s, 'target_stress_MPa'))}</td><td>"
+                             f"{fmt(num(s, 'time_to_failure_s')) if failed else 'no failure in ' + fmt(num(s, 'real_time_s'))}"
+                             f"</td><td>{fmt(num(s, 'min_axial_strain_rate_per_s'))}</td></tr>")
+        out = ("<h2>Mineral grains against one mineral</h2><table><tr><th>specimen</th><th>UCS (MPa)"
+               "</th><th>E (GPa)</th><th>Poisson</th><th>cracks T / S</th><th>fracture angle to "
+               "the axis (deg)</th><th>localisation index</th></tr>" + "".join(rows) +
+               f"</table><p>UCS over the seeds: minerals {stats(mineral)}; one mineral "
+               f"{stats(plain)}.</p>")
+        if cracks:
+            out += ("<table><tr><th>interface</th><th>sub-contacts</th><th>tensile cracks</th>"
+                    "<th>shear cracks</th><th>cracked</th></tr>" + "".join(cracks) +
+                    "</table><p>Summed over the mineral specimen's seeds.</p>")
+        if creep:
+            out += ("<table><tr><th>creep at 80 %</th><th>stress (MPa)</th><th>t_f (s)</th>"
+                    "<th>min. axial rate (1/s)</th></tr>" + "".join(creep) + "</table>")
+        return out
 
     def runs_wall(self):
         """The sum of every run's wall time (also the runs kept from an earlier suite)."""
@@ -890,7 +998,7 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
 paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
-paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}{self.table_temperature()}</section>
+paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}{self.table_temperature()}{self.table_minerals()}</section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

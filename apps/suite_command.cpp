@@ -50,6 +50,9 @@ const std::vector<std::string> triaxial_pressures{"0 MPa", "5 MPa", "10 MPa", "2
 const std::vector<std::string> triaxial_levels{"0.85", "0.9", "0.95"};
 /// The optional temperature test's temperatures.
 const std::vector<std::string> temperatures{"20 degC", "60 degC", "100 degC"};
+/// The optional mineral test's specimens: three grain seeds of the mineral and the one-mineral
+/// specimen.
+const std::vector<std::string> mineral_seeds{"1", "2", "3"};
 
 /// A run of the suite.
 struct Planned {
@@ -101,6 +104,18 @@ std::string test_line(const std::string& test, const std::vector<fs::path>& fold
                          number(s, "temperature_K") - 273.15, number(s, "humidity"), time_text(s));
     }
     return out;
+  }
+  if (test == "minerals") {
+    std::string ucs, times;
+    for (const auto& f : folders) {
+      const auto s = summary_of(f);
+      if (s.contains("ucs_MPa"))
+        ucs += fmt::format("{}{:.1f}", ucs.empty() ? "" : ", ", number(s, "ucs_MPa"));
+      else if (s.contains("failed"))
+        times += (times.empty() ? "" : ", ") + time_text(s);
+    }
+    return fmt::format("UCS {} MPa (minerals, seeds 1-3, then one mineral); creep at 80 %: {}", ucs,
+                       times);
   }
   if (test == "triaxial") {
     std::string peaks, times;
@@ -164,13 +179,14 @@ std::string draw_report(const fs::path& dir) {
 }  // namespace
 
 const std::vector<std::string>& suite_tests() {
-  static const std::vector<std::string> names{"ucs",    "brazilian", "tension",  "shear",
-                                              "sweeps", "ladder",    "triaxial", "temperature"};
+  static const std::vector<std::string> names{"ucs",      "brazilian",   "tension",
+                                              "shear",    "sweeps",      "ladder",
+                                              "triaxial", "temperature", "minerals"};
   return names;
 }
 
 bool optional_suite_test(const std::string& name) {
-  return name == "triaxial" || name == "temperature";
+  return name == "triaxial" || name == "temperature" || name == "minerals";
 }
 
 std::string builtin_scene(const std::string& name) {
@@ -216,7 +232,8 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
                                              {"shear", 22.8},
                                              {"sweeps", 0.7},
                                              {"triaxial", o.full ? 500.0 : 6.0},
-                                             {"temperature", o.full ? 500.0 : 2.0}};
+                                             {"temperature", o.full ? 500.0 : 2.0},
+                                             {"minerals", o.full ? 634.0 : 7.4}};
   // The ladder by level, 70 to 95 %.
   const std::vector<double> ladder_weight = o.full ? std::vector<double>{680, 1044, 735, 497, 355}
                                                    : std::vector<double>{2.3, 3.3, 2.8, 3.1, 2.6};
@@ -306,6 +323,19 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
       study(test, fs::path("triaxial") / "creep",
             o.full ? "creep-triaxial" : "creep-triaxial-small", "protocol.stress_fraction",
             triaxial_levels, {"protocol.max_time=\"100 h\""});
+    }
+    if (test == "minerals") {
+      // The mineral specimen against the one-mineral default over three grain seeds, and each at
+      // 80 % in creep (docs/minerals.md).
+      study(test, fs::path("minerals") / "ucs-minerals",
+            o.full ? "ucs-minerals" : "ucs-minerals-small", "grains.seed", mineral_seeds, {});
+      study(test, fs::path("minerals") / "ucs", o.full ? "ucs" : "ucs-small", "grains.seed",
+            mineral_seeds, {});
+      study(test, fs::path("minerals") / "creep-minerals",
+            o.full ? "creep-minerals" : "creep-minerals-small", "protocol.stress_fraction", {"0.8"},
+            {"protocol.max_time=\"100 h\""});
+      study(test, fs::path("minerals") / "creep", creep_scene, "protocol.stress_fraction", {"0.8"},
+            {"protocol.max_time=\"100 h\""});
     }
     if (test == "temperature") {
       // The 80 % creep test at three temperatures, and (quick) at half the humidity too

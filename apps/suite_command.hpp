@@ -42,7 +42,8 @@ struct SuiteOptions {
 /// The names of the suite's tests, in the report's order.
 const std::vector<std::string>& suite_tests();
 /// The optional ones among them: they run only when --only names them (triaxial: the envelope
-/// and the triaxial creep ladder, docs/suite.md).
+/// and the triaxial creep ladder; temperature; minerals: three seeds of the mineral and the
+/// one-mineral specimen and their 80 % creep, docs/suite.md).
 bool optional_suite_test(const std::string& name);
 
 /// The built-in scene `name` (apps/scenes/<name>.toml at build time).

@@ -290,9 +290,13 @@ nlohmann::json place_pass(double items, double ms_1, double ms_n, double bytes_p
 }
 
 int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contact_search,
-                    double confining, int chunk, const std::string& counts_path) {
+                    double confining, int chunk, const std::string& counts_path,
+                    const std::string& material_scene, int subgrains) {
   gbm::io::Scene scene = gbm::io::default_scene();
   scene.specimen.grains.count = grains;
+  scene.specimen.grains.subgrains = subgrains;
+  // Another scene's material (a mineral specimen's, say) on the default cylinder.
+  if (!material_scene.empty()) scene.material = gbm::io::load_scene(material_scene).material;
   const gbm::geometry::Tessellation t = gbm::geometry::tessellate(scene.specimen);
   const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(t, scene.specimen.zoning);
   // Two solvers live side by side, one at 1 thread and one at N; each run times them in
@@ -400,8 +404,10 @@ int cycle_benchmark(int grains, int threads, int cycles, int repeat, bool contac
              t.grain_count(), mesh.zones.size(), mesh.pair_front.size(), mesh.points.size())
       << fmt::format(
              "  \"contact_search\": {},\n  \"confining_pressure_MPa\": {},\n"
-             "  \"sub_contacts_in_model\": {},\n",
-             contact_search, confining * 1e-6, model_contacts)
+             "  \"sub_contacts_in_model\": {},\n  \"material_scene\": \"{}\",\n"
+             "  \"minerals\": {},\n  \"subgrains\": {},\n",
+             contact_search, confining * 1e-6, model_contacts, material_scene,
+             scene.material.minerals.list.size(), subgrains)
       << fmt::format("  \"threads\": {},\n  \"cycles\": {},\n  \"chunk\": {},\n  \"repeat\": {},\n",
                      n_threads, cycles, chunk, repeat)
       << fmt::format(
@@ -637,6 +643,15 @@ int main(int argc, char** argv) {
   cyc->add_option("--confining", confining_mpa,
                   "a confining pressure on the lateral surface (MPa): the pressure stage")
       ->capture_default_str();
+  std::string material_scene;
+  int subgrains = 1;
+  cyc->add_option("--subgrains", subgrains,
+                  "sub-grains per grain (grains.subgrains): cells of a two-scale tessellation")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  cyc->add_option("--material", material_scene,
+                  "the material of this scene (its [material] and [minerals]) instead of the "
+                  "default's");
   cyc->add_flag("--contact-search", contact_search,
                 "with contact search between grains that were not neighbours");
   int chunk = 10;
@@ -714,5 +729,5 @@ int main(int argc, char** argv) {
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
   if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
   return cycle_benchmark(grains, threads, cycles, repeat, contact_search, confining_mpa * 1e6,
-                         chunk, counts_path);
+                         chunk, counts_path, material_scene, subgrains);
 }
