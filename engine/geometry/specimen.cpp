@@ -39,7 +39,9 @@ void validate(const SpecimenSpec& spec) {
     check(d, bounds::roundness_sd, g.morphology.roundness_sd);
     check(d, bounds::iterations, g.morphology.iterations);
     check(d, bounds::subgrains, g.subgrains);
-    check(d, bounds::count, static_cast<double>(g.count) * g.subgrains);
+    // The cells in all: count x subgrains must fit the count's bound too.
+    if (g.subgrains > 1 && bounds::subgrains.holds(g.subgrains) && bounds::count.holds(g.count))
+      check(d, bounds::count, static_cast<double>(g.count) * g.subgrains, "grains.subgrains");
   } else if (g.subgrains != 1) {
     d.push_back(Diagnostic{"", 0, 0, "grains.subgrains", std::to_string(g.subgrains), "",
                            "1 for explicit polyhedra and imported cells",

@@ -69,6 +69,19 @@ TEST_CASE("The specimen check holds a spec built in code to its keys' bounds", "
     CHECK(refused_keys(spec) == std::vector<std::string>{"specimen.polyhedron.vertices"});
   }
 
+  SECTION("sub-grains: in range, within the cells' bound, for generated grains only") {
+    spec.grains.subgrains = 0;
+    CHECK(refused_keys(spec) == std::vector<std::string>{"grains.subgrains"});
+    spec.grains.subgrains = 4;
+    spec.grains.count = 1'000'000;  // 4 million cells
+    CHECK(refused_keys(spec) == std::vector<std::string>{"grains.subgrains"});
+    spec.grains.count = 100;
+    CHECK(refused_keys(spec).empty());
+    spec.domain.kind = DomainKind::polyhedra;
+    spec.domain.polyhedra = {{{{0, 0, 0}, {0.001, 0, 0}, {0, 0.001, 0}, {0, 0, 0.001}}}};
+    CHECK(refused_keys(spec) == std::vector<std::string>{"grains.subgrains"});
+  }
+
   SECTION("tessellate() refuses the spec before it seeds a grain") {
     spec.grains.count = 3'000'000;
     CHECK_THROWS_AS(tessellate(spec), InputError);

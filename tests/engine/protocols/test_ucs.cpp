@@ -461,12 +461,13 @@ TEST_CASE("One mineral with [material]'s constants runs as no minerals, to the b
   CHECK(same_bits(plain.contacts.tx, mineral.contacts.tx));
 }
 
-TEST_CASE("Elastic contrast between minerals weakens the specimen at the same mean stiffness",
+TEST_CASE("Elastic contrast between minerals weakens the specimen at about the same stiffness",
           "[protocols][slow]") {
   // Yunnan sandstone's four minerals (ucs-minerals-small.toml), with grain moduli and interface
-  // stiffnesses whose means are the one-mineral default's: the stiff quartz grains and the soft
-  // cement concentrate the stress at their boundaries, so the specimen cracks earlier and is
-  // weaker, at about the same Young's modulus.
+  // stiffnesses whose means are within 4 % of the one-mineral default's and boundaries 1.48
+  // times as strong (the calibration's, docs/minerals.md): the stiff quartz grains and the soft
+  // cement concentrate the stress at their boundaries, so the specimen is still weaker (59.2
+  // against 71.0 MPa), at about the same Young's modulus.
   SmallUcs minerals = small_minerals();
   SmallUcs plain = small_ucs();
   auto run = [](SmallUcs& s) {
