@@ -373,8 +373,8 @@ class Report:
         if "minerals" in tests:
             self.add("minerals", "Mineral grains: cracks by interface",
                      "The share of each interface type's sub-contacts that cracked (tensile and "
-                     "shear) in the mineral specimen's UCS tests, three seeds: where the "
-                     "stiffness contrast and the weaker cement concentrate the damage.",
+                     "shear) in the mineral specimen's UCS tests, summed over three seeds: which "
+                     "boundaries the stiffness contrast and the weaker cement load most.",
                      [self.minerals_figure()])
         if "ladder" in tests:
             p = self.plot_run("ladder", "ladder", "runs", "01")
