@@ -59,8 +59,11 @@ SizeEstimate estimate_size(const SpecimenSpec& spec) {
     }
   }
   e.aspect = smallest > 0 ? largest / smallest : 0.0;
-  const double grains = d.kind == DomainKind::polyhedra ? static_cast<double>(d.polyhedra.size())
-                                                        : static_cast<double>(spec.grains.count);
+  // The cells: with sub-grains, subgrains per grain (a cell of a two-scale tessellation has
+  // about a grain's zones).
+  const double grains = d.kind == DomainKind::polyhedra
+                            ? static_cast<double>(d.polyhedra.size())
+                            : static_cast<double>(spec.grains.count) * spec.grains.subgrains;
   e.zones = fan_zones_per_grain * grains;
   if (spec.zoning.mode == ZoningMode::refined && spec.zoning.max_edge > 0) {
     const double h = spec.zoning.max_edge;

@@ -39,6 +39,13 @@ TEST_CASE("estimate_size: zones of fan and refined zonings against built meshes"
   CHECK(estimate_size(s).zones == Approx(refined).epsilon(0.3));
   CHECK(estimate_size(s).aspect == Approx(2.0));
   CHECK(estimate_size(s).bytes > 2e3 * refined);
+  // Sub-grains: the cells of a two-scale tessellation, each about a grain's zones.
+  SpecimenSpec sub = small_cylinder(150);
+  sub.grains.subgrains = 4;
+  const double cells =
+      static_cast<double>(zone_tessellation(tessellate(sub), sub.zoning).zones.size());
+  INFO("sub-grains: " << cells << " zones, estimated " << estimate_size(sub).zones);
+  CHECK(estimate_size(sub).zones == Approx(cells).epsilon(0.2));
 }
 
 TEST_CASE("check_size refuses needles, 2^32 zones and what does not fit in memory",
