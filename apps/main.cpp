@@ -182,7 +182,8 @@ int main(int argc, char** argv) {
   suite
       ->add_option("--only", suite_options.only,
                    "tests to run, comma-separated (of ucs, brazilian, tension, shear, sweeps, "
-                   "ladder; and triaxial, temperature and minerals, which run only when named)")
+                   "ladder; and triaxial, temperature, minerals and intragranular, which run only "
+                   "when named)")
       ->delimiter(',');
   suite->add_flag("--quiet", suite_options.quiet, "no progress lines on stderr");
   suite->add_flag("--no-report", suite_no_report, "run the tests, write suite.json, no report");

@@ -376,6 +376,11 @@ class Report:
                      "shear) in the mineral specimen's UCS tests, summed over three seeds: which "
                      "boundaries the stiffness contrast and the weaker cement load most.",
                      [self.minerals_figure()])
+        if "intragranular" in tests:
+            self.add("intragranular", "Breakable grains: cracks by kind",
+                     "The cracks of each seed of the specimen of sub-grains by kind "
+                     "(intergranular, intragranular, transgranular), and the fracture angle to "
+                     "the axis with and without sub-grains.", [self.intragranular_figure()])
         if "ladder" in tests:
             p = self.plot_run("ladder", "ladder", "runs", "01")
             self.add("fig10", "Creep at 80 % (Figs. 10-11)",
@@ -661,6 +666,74 @@ class Report:
             out += ("<table><tr><th>creep at 80 %</th><th>stress (MPa)</th><th>t_f (s)</th>"
                     "<th>min. axial rate (1/s)</th></tr>" + "".join(creep) + "</table>")
         return out
+
+    def intragranular_runs(self, sub):
+        runs = self.folder("intragranular", sub, "runs")
+        out = []
+        for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+            s = self.summary("intragranular", sub, "runs", name)
+            if s:
+                out.append(s)
+        return out
+
+    def intragranular_figure(self):
+        """Cracks by kind per seed of the specimen of sub-grains, and the band angles of both."""
+        sub, whole = self.intragranular_runs("subgrains"), self.intragranular_runs("whole")
+        if not sub:
+            return None
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+        x = list(range(len(sub)))
+        inter = [num(s, "cracks_intergranular_tensile") + num(s, "cracks_intergranular_shear")
+                 for s in sub]
+        trans = [num(s, "cracks_transgranular") for s in sub]
+        intra = [num(s, "cracks_intragranular_tensile") + num(s, "cracks_intragranular_shear") - t
+                 for s, t in zip(sub, trans)]
+        axes[0].bar(x, inter, label="intergranular", color="#3b6fb6")
+        axes[0].bar(x, intra, bottom=inter, label="intragranular", color="#6aa84f")
+        axes[0].bar(x, trans, bottom=[a + b for a, b in zip(inter, intra)], label="transgranular",
+                    color="#cc4125")
+        axes[0].set_xticks(x, [f"seed {i + 1}" for i in x])
+        axes[0].set_ylabel("cracks")
+        axes[0].legend(fontsize=8, loc="lower right", framealpha=0.9)
+        for label, runs, marker in (("sub-grains", sub, "o"), ("whole grains", whole, "s")):
+            axes[1].plot(range(1, len(runs) + 1),
+                         [num(s, "localisation_band_angle_to_axis_deg") for s in runs], marker,
+                         label=label, markersize=8)
+        axes[1].set_xlabel("seed")
+        axes[1].set_xticks(range(1, max(len(sub), len(whole)) + 1))
+        axes[1].set_ylabel("fracture angle to the axis (deg)")
+        axes[1].legend(fontsize=8)
+        for ax in axes:
+            ax.grid(alpha=0.35)
+        fig.suptitle("Breakable grains: cracks by kind and the fracture's angle")
+        path = os.path.join(self.fig_dir, "intragranular.png")
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        return path
+
+    def table_intragranular(self):
+        """Whole grains against sub-grains: UCS, E, fracture angle, localisation, cracks by kind."""
+        sub, whole = self.intragranular_runs("subgrains"), self.intragranular_runs("whole")
+        if not sub and not whole:
+            return ""
+        rows = []
+        for label, runs in (("whole grains", whole), ("sub-grains", sub)):
+            for i, s in enumerate(runs):
+                kinds = ("&ndash;" if "grains_cut" not in s else
+                         f"{fmt_int(num(s, 'cracks_intergranular_tensile') + num(s, 'cracks_intergranular_shear'))} / "
+                         f"{fmt_int(num(s, 'cracks_intragranular_tensile') + num(s, 'cracks_intragranular_shear'))} / "
+                         f"{fmt_int(num(s, 'cracks_transgranular'))}")
+                rows.append(f"<tr><td>{label}, seed {i + 1}</td><td>{fmt_int(num(s, 'grains'))}</td>"
+                            f"<td>{fmt(num(s, 'ucs_MPa'))}</td><td>{fmt(num(s, 'E_GPa'))}</td>"
+                            f"<td>{fmt(num(s, 'localisation_band_angle_to_axis_deg'))}</td>"
+                            f"<td>{fmt(num(s, 'localisation_index'))}</td><td>{kinds}</td>"
+                            f"<td>{fmt_int(num(s, 'grains_cut')) if 'grains_cut' in s else '&ndash;'}</td>"
+                            f"<td>{fmt(num(s, 'wall_s'))}</td></tr>")
+        return ("<h2>Breakable grains against whole grains</h2><table><tr><th>specimen</th>"
+                "<th>cells</th><th>UCS (MPa)</th><th>E (GPa)</th><th>fracture angle to the axis "
+                "(deg)</th><th>localisation index</th><th>cracks inter / intra / trans</th>"
+                "<th>grains cut</th><th>wall (s)</th></tr>" + "".join(rows) + "</table><p>The "
+                "intragranular counts include the transgranular cracks.</p>")
 
     def runs_wall(self):
         """The sum of every run's wall time (also the runs kept from an earlier suite)."""
@@ -998,7 +1071,7 @@ finished {html.escape(str(s.get("finished_at", "?")))} &middot; Yunnan sandstone
 Times to failure: within a factor of {TF_FACTOR} of the lab; at 70 %, no failure within 100 h
 (the lab stopped its test there). Minimum strain rates: within a factor of {RATE_FACTOR:g} of the
 paper's model. The creep before the runaway at 80 %: within a factor of {CREEP_FACTOR:g} of the
-paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}{self.table_temperature()}{self.table_minerals()}</section>
+paper's (its only stated level).</p>{self.table_two_block()}{self.table_triaxial()}{self.table_temperature()}{self.table_minerals()}{self.table_intragranular()}</section>
 <h2>Figures</h2>{''.join(fig_html)}
 <section id="runs"><h2>Runs</h2>{self.table_runs()}</section>
 <section id="settings"><h2>Settings</h2>

@@ -105,6 +105,17 @@ std::string test_line(const std::string& test, const std::vector<fs::path>& fold
     }
     return out;
   }
+  if (test == "intragranular") {
+    std::string ucs, cut;
+    for (const auto& f : folders) {
+      const auto s = summary_of(f);
+      ucs += fmt::format("{}{:.1f}", ucs.empty() ? "" : ", ", number(s, "ucs_MPa"));
+      if (s.contains("grains_cut"))
+        cut += fmt::format("{}{:.0f}", cut.empty() ? "" : ", ", number(s, "grains_cut"));
+    }
+    return fmt::format("UCS {} MPa (sub-grains, seeds 1-3, then whole grains); grains cut {}", ucs,
+                       cut);
+  }
   if (test == "minerals") {
     std::string ucs, times;
     for (const auto& f : folders) {
@@ -179,14 +190,15 @@ std::string draw_report(const fs::path& dir) {
 }  // namespace
 
 const std::vector<std::string>& suite_tests() {
-  static const std::vector<std::string> names{"ucs",      "brazilian",   "tension",
-                                              "shear",    "sweeps",      "ladder",
-                                              "triaxial", "temperature", "minerals"};
+  static const std::vector<std::string> names{"ucs",      "brazilian",    "tension",  "shear",
+                                              "sweeps",   "ladder",       "triaxial", "temperature",
+                                              "minerals", "intragranular"};
   return names;
 }
 
 bool optional_suite_test(const std::string& name) {
-  return name == "triaxial" || name == "temperature" || name == "minerals";
+  return name == "triaxial" || name == "temperature" || name == "minerals" ||
+         name == "intragranular";
 }
 
 std::string builtin_scene(const std::string& name) {
@@ -233,7 +245,8 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
                                              {"sweeps", 0.7},
                                              {"triaxial", o.full ? 500.0 : 6.0},
                                              {"temperature", o.full ? 500.0 : 2.0},
-                                             {"minerals", o.full ? 634.0 : 7.4}};
+                                             {"minerals", o.full ? 634.0 : 7.4},
+                                             {"intragranular", o.full ? 5000.0 : 30.0}};
   // The ladder by level, 70 to 95 %.
   const std::vector<double> ladder_weight = o.full ? std::vector<double>{680, 1044, 735, 497, 355}
                                                    : std::vector<double>{2.3, 3.3, 2.8, 3.1, 2.6};
@@ -336,6 +349,14 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
             {"protocol.max_time=\"100 h\""});
       study(test, fs::path("minerals") / "creep", creep_scene, "protocol.stress_fraction", {"0.8"},
             {"protocol.max_time=\"100 h\""});
+    }
+    if (test == "intragranular") {
+      // Breakable grains against whole ones over three grain seeds (docs/intragranular.md).
+      study(test, fs::path("intragranular") / "subgrains",
+            o.full ? "ucs-intragranular" : "ucs-intragranular-small", "grains.seed", mineral_seeds,
+            {});
+      study(test, fs::path("intragranular") / "whole", o.full ? "ucs" : "ucs-small", "grains.seed",
+            mineral_seeds, {});
     }
     if (test == "temperature") {
       // The 80 % creep test at three temperatures, and (quick) at half the humidity too

@@ -43,7 +43,8 @@ struct SuiteOptions {
 const std::vector<std::string>& suite_tests();
 /// The optional ones among them: they run only when --only names them (triaxial: the envelope
 /// and the triaxial creep ladder; temperature; minerals: three seeds of the mineral and the
-/// one-mineral specimen and their 80 % creep, docs/suite.md).
+/// one-mineral specimen and their 80 % creep; intragranular: three seeds with and without
+/// sub-grains, docs/suite.md).
 bool optional_suite_test(const std::string& name);
 
 /// The built-in scene `name` (apps/scenes/<name>.toml at build time).

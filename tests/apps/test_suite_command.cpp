@@ -50,10 +50,11 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
   const std::string suite = read_file(out / "suite.json");
   CHECK(count_of(suite, "\"folder\": ") == 33);
   CHECK(count_of(suite, "\"status\": \"ok\"") == 33);
-  // The optional triaxial, temperature and mineral tests run only when named.
+  // The optional triaxial, temperature, mineral and intragranular tests run only when named.
   CHECK_FALSE(fs::exists(out / "triaxial"));
   CHECK_FALSE(fs::exists(out / "temperature"));
   CHECK_FALSE(fs::exists(out / "minerals"));
+  CHECK_FALSE(fs::exists(out / "intragranular"));
 
   // The numbers are finite and physical on the small specimens.
   const std::string ucs = read_file(out / "ucs" / "summary.json");
@@ -342,5 +343,28 @@ TEST_CASE(
   CHECK(report.find("Mineral grains against one mineral") != std::string::npos);
   CHECK(report.find("Mineral grains: cracks by interface") != std::string::npos);
   CHECK(report.find("quartz-cement") != std::string::npos);
+  CHECK(report.find("Not drawn") == std::string::npos);
+}
+
+TEST_CASE(
+    "gbm suite --only intragranular runs three seeds with and without sub-grains, and the report "
+    "counts the cracks by kind",
+    "[apps][suite]") {
+  TempDir dir;
+  const fs::path out = dir.path / "suite";
+  const Run r = run_cli("suite --only intragranular --threads 2 --out " + quoted(out), dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(count_of(read_file(out / "suite.json"), "\"status\": \"ok\"") == 6);
+  const std::string s =
+      read_file(out / "intragranular" / "subgrains" / "runs" / "00" / "summary.json");
+  CHECK(json_number(s, "parent_grains") == 150);
+  CHECK(json_number(s, "subgrains") > 3 * 150);
+  CHECK(json_number(s, "cracks_intragranular_tensile") > 0);
+  CHECK(json_number(s, "cracks_transgranular") <= json_number(s, "cracks_intragranular_tensile") +
+                                                      json_number(s, "cracks_intragranular_shear"));
+  const std::string report = read_file(out / "report.html");
+  CHECK(report.find("Breakable grains against whole grains") != std::string::npos);
+  CHECK(report.find("Breakable grains: cracks by kind") != std::string::npos);
   CHECK(report.find("Not drawn") == std::string::npos);
 }
