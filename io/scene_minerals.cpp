@@ -125,8 +125,7 @@ void read_interface_values(SceneReader& reader, const toml::table& t, const std:
     f.b1_shear = v;
   if (reader.read_quantity(t, at, "b2_shear", rule_of(kb::b2_shear, inverse_stress), v))
     f.b2_shear = v;
-  const bool own = f.b1_tension || f.b2_tension || f.b1_shear || f.b2_shear;
-  if (own && scene.protocol != Scene::Protocol::creep) {
+  if (f.own_corrosion() && scene.protocol != Scene::Protocol::creep) {
     reader.report({&t.source(), at, "", "", "a [protocol] of kind \"creep\"",
                    "an interface's corrosion constants act only in a creep test"});
   }

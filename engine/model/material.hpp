@@ -66,6 +66,8 @@ struct Interface {
   double friction = 0.0;           ///< phi (rad)
   double residual_friction = 0.0;  ///< phi_r (rad)
   std::optional<double> b1_tension, b2_tension, b1_shear, b2_shear;  ///< Pa/s and 1/Pa
+  /// True when the interface gives any corrosion constant of its own.
+  bool own_corrosion() const { return b1_tension || b2_tension || b1_shear || b2_shear; }
   bool operator==(const Interface&) const = default;
 };
 

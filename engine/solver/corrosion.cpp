@@ -74,14 +74,10 @@ Corrosion::Corrosion(const model::Model& m, const CorrosionSpec& spec) : spec_(s
   if (m.has_subgrains())
     kinds.push_back(m.material.intragranular.value_or(model::interface_of(m.material.contact)));
   bool own = false;
-  for (const model::Interface& f : kinds)
-    own = own || f.b1_tension || f.b2_tension || f.b1_shear || f.b2_shear;
-  const std::string kind_key =
-      m.material.intragranular &&
-              (m.material.intragranular->b1_tension || m.material.intragranular->b2_tension ||
-               m.material.intragranular->b1_shear || m.material.intragranular->b2_shear)
-          ? "material.intragranular"
-          : "minerals.interface";
+  for (const model::Interface& f : kinds) own = own || f.own_corrosion();
+  const std::string kind_key = m.material.intragranular && m.material.intragranular->own_corrosion()
+                                   ? "material.intragranular"
+                                   : "minerals.interface";
   check_setting(d, !(own && e.activation), kind_key, 1.0, "",
                 "corrosion constants per interface in the reference form only",
                 "an interface's own B1 and B2 are constants at the reference temperature and "
