@@ -14,6 +14,7 @@
 #include "apps/calibrate_command.hpp"
 #include "apps/calibrate_creep_command.hpp"
 #include "apps/run_command.hpp"
+#include "apps/slurm.hpp"
 #include "apps/study_command.hpp"
 #include "apps/suite_command.hpp"
 #include "apps/tessellate_command.hpp"
@@ -35,6 +36,15 @@ gbm::io::Scene checked(gbm::io::Scene s) {
 
 gbm::io::Scene scene_from(const std::string& path) {
   return checked(path.empty() ? gbm::io::default_scene() : gbm::io::load_scene(path));
+}
+
+/// The options of a command that can write a Slurm job array instead of running (apps/slurm.hpp).
+void add_slurm_options(CLI::App& c, gbm::apps::SlurmOptions& o) {
+  c.add_flag("--slurm", o.enabled,
+             "write a Slurm job array and its gathering step instead of running");
+  c.add_option("--slurm-cpus", o.cpus, "cores per array task")->capture_default_str();
+  c.add_option("--slurm-time", o.time, "time limit per array task")->capture_default_str();
+  c.add_option("--slurm-partition", o.partition, "Slurm partition");
 }
 
 }  // namespace
@@ -152,13 +162,7 @@ int main(int argc, char** argv) {
   study->add_option("--out", study_options.out_dir, "study folder")->capture_default_str();
   study->add_option("--threads", study_options.threads, "threads in all (default: all cores)");
   study->add_option("--jobs", study_options.jobs, "runs at a time (default: threads / 2)");
-  study->add_flag("--slurm", study_options.slurm,
-                  "write a Slurm job array and its gathering step instead of running");
-  study->add_option("--slurm-cpus", study_options.slurm_cpus, "cores per array task")
-      ->capture_default_str();
-  study->add_option("--slurm-time", study_options.slurm_time, "time limit per array task")
-      ->capture_default_str();
-  study->add_option("--slurm-partition", study_options.slurm_partition, "Slurm partition");
+  add_slurm_options(*study, study_options.slurm);
   study->add_flag("--gather", study_options.gather,
                   "rebuild the table of the study folder --out from its runs");
 
@@ -187,6 +191,10 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   suite->add_flag("--quiet", suite_options.quiet, "no progress lines on stderr");
   suite->add_flag("--no-report", suite_no_report, "run the tests, write suite.json, no report");
+  add_slurm_options(*suite, suite_options.slurm);
+  suite->add_flag("--gather", suite_options.gather,
+                  "run nothing: write suite.json and the report of the suite folder --out from "
+                  "its runs (the gathering step of --slurm)");
 
   auto* info = app.add_subcommand("info", "print the version and build");
 

@@ -4,6 +4,7 @@
 #include "apps/study_command.hpp"
 #include "apps/files.hpp"
 #include "apps/jobs.hpp"
+#include "apps/slurm.hpp"
 
 #include <sys/wait.h>
 
@@ -95,13 +96,6 @@ void write_file(const fs::path& p, const std::string& text) {
 
 std::string run_name(std::size_t i) {
   return fmt::format("{:02d}", i);
-}
-
-/// A shell word in single quotes.
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
 }
 
 /// One row of the table.
@@ -337,9 +331,7 @@ StudyPlan prepare_study(const StudyOptions& o, const std::string& build) {
   const int values = static_cast<int>(o.values.size());
   const int jobs = std::min(values, o.jobs > 0 ? o.jobs : std::max(1, threads / 2));
   const int per_run = std::max(1, threads / jobs);
-  if (o.slurm && (o.slurm_cpus < 1 || o.slurm_cpus > 1024))
-    refuse("--slurm-cpus", std::to_string(o.slurm_cpus), ">= 1 and <= 1024",
-           "cores per array task");
+  if (o.slurm.enabled) check_slurm_options(o.slurm);
 
   // The scenes, every one validated before the first run.
   std::string base;
@@ -442,55 +434,13 @@ std::string run_study(const StudyOptions& o, const std::string& build, const std
   const int jobs = plan.jobs, per_run = plan.per_run;
   const fs::path absolute = fs::absolute(dir).lexically_normal();
 
-  if (o.slurm) {
-    fs::create_directories(dir / "slurm");
-    std::ostringstream runs;
-    for (std::size_t i = 0; i < runs_count; ++i) runs << " " << run_name(i);
-    std::string head = "#!/bin/bash\n";
-    std::string partition =
-        o.slurm_partition.empty() ? "" : "#SBATCH --partition=" + o.slurm_partition + "\n";
-    const std::string array = fmt::format(
-        "{}# gbm study of {}: one gbm run per value, as a Slurm job array.\n"
-        "#SBATCH --job-name=gbm-study\n"
-        "#SBATCH --array=0-{}\n"
-        "#SBATCH --cpus-per-task={}\n"
-        "#SBATCH --time={}\n"
-        "{}"
-        "#SBATCH --output={}/runs/slurm-%a.log\n"
-        "set -euo pipefail\n"
-        "runs=({} )\n"
-        "run={}/runs/${{runs[$SLURM_ARRAY_TASK_ID]}}\n"
-        "exec {} run \"$run/scene.toml\" --out \"$run\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" "
-        "--quiet > \"$run/run.log\" 2>&1\n",
-        head, o.knob, runs_count - 1, o.slurm_cpus, o.slurm_time, partition, absolute.string(),
-        runs.str(), quoted(absolute.string()), quoted(exe));
-    const std::string gather_script = fmt::format(
-        "{}# gbm study of {}: the table, once every run of the array has ended.\n"
-        "#SBATCH --job-name=gbm-study-gather\n"
-        "#SBATCH --cpus-per-task=1\n"
-        "#SBATCH --time=00:10:00\n"
-        "{}"
-        "#SBATCH --output={}/slurm/gather.log\n"
-        "set -euo pipefail\n"
-        "exec {} study --gather --out {}\n",
-        head, o.knob, partition, absolute.string(), quoted(exe), quoted(absolute.string()));
-    const std::string submit = fmt::format(
-        "#!/bin/bash\n"
-        "# Submits the runs of the study as a job array and the gathering step after them.\n"
-        "set -euo pipefail\n"
-        "cd {}\n"
-        "array=$(sbatch --parsable slurm/array.sbatch)\n"
-        "sbatch --dependency=afterany:${{array%%;*}} slurm/gather.sbatch\n",
-        quoted(absolute.string()));
-    write_file(dir / "slurm" / "array.sbatch", array);
-    write_file(dir / "slurm" / "gather.sbatch", gather_script);
-    write_file(dir / "slurm" / "submit.sh", submit);
-    fs::permissions(dir / "slurm" / "submit.sh", fs::perms::owner_exec, fs::perm_options::add);
-    return fmt::format(
-        "Wrote a Slurm job array of {} runs ({} cores each) in {}/slurm.\n"
-        "Submit it with: bash {}/slurm/submit.sh\n"
-        "The table is gathered into {}/study.md once the runs have ended.\n",
-        runs_count, o.slurm_cpus, absolute.string(), absolute.string(), absolute.string());
+  if (o.slurm.enabled) {
+    return write_slurm_array({"gbm-study",
+                              fmt::format("gbm study of {}", o.knob),
+                              dir,
+                              plan.runs,
+                              {"study", "--gather", "--out", absolute.string()}},
+                             o.slurm, exe);
   }
 
   // The runs, `jobs` at a time, in the order of the values.

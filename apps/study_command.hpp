@@ -15,13 +15,14 @@
 /// A run folder that already holds the same scene.toml and a summary.json is kept rather than run
 /// again, so an interrupted study resumes where it stopped.
 ///
-/// With --slurm nothing runs: it writes DIR/slurm/array.sbatch (a job array, one `gbm run` per
-/// value), DIR/slurm/gather.sbatch (`gbm study --gather DIR` once the array has ended) and
-/// DIR/slurm/submit.sh, which submits both.
+/// With --slurm nothing runs: it writes the job array of the runs, its gathering step
+/// (`gbm study --gather --out DIR`) and DIR/slurm/submit.sh, which submits both (apps/slurm.hpp).
 
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "apps/slurm.hpp"
 
 namespace gbm::apps {
 
@@ -34,13 +35,10 @@ struct StudyOptions {
   std::vector<std::string> sets;    ///< "KEY=VALUE" set in every run
   std::string reference;            ///< value the errors are relative to; the last when empty
   std::string out_dir = "out/study";
-  int threads = 0;  ///< threads in all; 0 = the machine's
-  int jobs = 0;     ///< runs at a time; 0 = threads / 2 (at least 1, at most the values)
-  bool slurm = false;
-  int slurm_cpus = 4;                   ///< --cpus-per-task of each array task
-  std::string slurm_time = "12:00:00";  ///< --time of each array task
-  std::string slurm_partition;          ///< --partition, none when empty
-  bool gather = false;                  ///< only rebuild the table of an existing DIR
+  int threads = 0;      ///< threads in all; 0 = the machine's
+  int jobs = 0;         ///< runs at a time; 0 = threads / 2 (at least 1, at most the values)
+  SlurmOptions slurm;   ///< --slurm: write a job array instead of running
+  bool gather = false;  ///< only rebuild the table of an existing DIR
 };
 
 /// A study's folder, written and ready to run.

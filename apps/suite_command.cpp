@@ -19,6 +19,7 @@
 
 #include "apps/files.hpp"
 #include "apps/jobs.hpp"
+#include "apps/slurm.hpp"
 #include "apps/study_command.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "engine/geometry/estimate.hpp"
@@ -230,6 +231,10 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = o.threads > 0 ? o.threads : hardware;
   const std::string mode = o.full ? "full" : "quick";
+  if (o.slurm.enabled) check_slurm_options(o.slurm);
+  if (o.slurm.enabled && o.gather)
+    refuse("--gather", "with --slurm", "one of them",
+           "--slurm writes the array, --gather reads it");
 
   // The scenes: every one validated (and its specimen checked against this machine's memory)
   // before the first run starts.
@@ -377,6 +382,28 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
   }
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return runs[a].weight > runs[b].weight; });
+  if (o.slurm.enabled) {
+    // Every run of the suite is a task (a finished one does nothing), longest first; the
+    // gathering step is this suite again with --gather.
+    std::vector<fs::path> folders_in_order;
+    for (const std::size_t i : order) folders_in_order.push_back(runs[i].folder);
+    for (const auto& r : runs) {
+      if (r.finished) folders_in_order.push_back(r.folder);
+    }
+    std::vector<std::string> gather{"suite", "--" + mode};
+    if (!o.only.empty()) {
+      std::string only;
+      for (const auto& t : o.only) only += (only.empty() ? "" : ",") + t;
+      gather.insert(gather.end(), {"--only", only});
+    }
+    gather.insert(gather.end(),
+                  {"--out", fs::absolute(dir).lexically_normal().string(), "--gather", "--quiet"});
+    if (!o.report) gather.push_back("--no-report");
+    return write_slurm_array(
+        {"gbm-suite", fmt::format("gbm suite --{}", mode), dir, folders_in_order, gather}, o.slurm,
+        exe);
+  }
+  if (o.gather) order.clear();  // the runs have run elsewhere: only their folders are read
   const int at_once = std::max(1, std::min<int>(threads, static_cast<int>(order.size())));
   const int per_run = std::max(1, threads / at_once);
   std::vector<RunJob> jobs;
@@ -442,8 +469,15 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     nlohmann::ordered_json e;
     e["test"] = r.test;
     e["folder"] = fs::relative(r.folder, dir).string();
-    e["status"] = s.empty() ? "failed" : r.finished ? "kept" : r.resume ? "resumed" : "ok";
+    e["status"] = s.empty()    ? "failed"
+                  : o.gather   ? "gathered"
+                  : r.finished ? "kept"
+                  : r.resume   ? "resumed"
+                               : "ok";
     if (s.empty()) ++failed;
+    if (s.empty() && o.gather)
+      failures[r.test].push_back(fmt::format("{} (no summary.json; see {})", r.folder.string(),
+                                             (r.folder / "run.log").string()));
     const auto it = run_wall.find(r.folder.string());
     e["suite_wall_s"] = it != run_wall.end() ? io::json_number(it->second) : io::Json();
     e["wall_s"] = s.contains("wall_s") ? s["wall_s"] : nlohmann::json();

@@ -24,9 +24,15 @@
 /// interrupted resumes the runs it had not finished. At the end it writes DIR/suite.json (every
 /// run's status, wall time and cycles) and, with apps/report.py and Debian's Python,
 /// DIR/report.html.
+///
+/// With --slurm nothing runs: the planned runs become a job array, and its gathering step is
+/// `gbm suite --gather` with the same tests, which runs nothing and writes suite.json and the
+/// report from the runs' folders (apps/slurm.hpp, docs/slurm.md).
 
 #include <string>
 #include <vector>
+
+#include "apps/slurm.hpp"
 
 namespace gbm::apps {
 
@@ -37,6 +43,8 @@ struct SuiteOptions {
   std::vector<std::string> only;  ///< test names; all when empty
   bool quiet = false;             ///< no progress lines
   bool report = true;             ///< write report.html at the end
+  SlurmOptions slurm;             ///< --slurm: write a job array instead of running
+  bool gather = false;            ///< run nothing: suite.json and the report from the folders
 };
 
 /// The names of the suite's tests, in the report's order.

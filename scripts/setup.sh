@@ -11,9 +11,20 @@ packages=(
   python3-matplotlib python3-h5py python3-numpy
   chromium clang-format
 )
-# ParaView (pvpython) is optional: the test that opens a snapshot with its XDMF reader runs where
-# it is installed. `bash scripts/setup.sh --with-paraview` adds it.
-if [ "${1:-}" = "--with-paraview" ]; then packages+=(paraview python3-paraview); fi
+# Optional, each with its test that runs where it is installed (and is skipped, visibly, where it
+# is not): `--with-paraview` adds ParaView (pvpython), whose XDMF reader opens a snapshot;
+# `--with-slurm` adds Slurm and munge, for the job arrays on a local one-node cluster
+# (scripts/slurm-local.sh, docs/slurm.md).
+for option in "$@"; do
+  case "$option" in
+    --with-paraview) packages+=(paraview python3-paraview) ;;
+    --with-slurm) packages+=(slurm-wlm slurm-client munge) ;;
+    *)
+      echo "setup: unknown option $option (--with-paraview, --with-slurm)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

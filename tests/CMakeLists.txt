@@ -50,7 +50,9 @@ add_executable(gbm_tests
   apps/test_main.cpp
   apps/test_run_progress.cpp
   apps/test_jobs.cpp
+  apps/test_slurm.cpp
   ${PROJECT_SOURCE_DIR}/apps/jobs.cpp
+  ${PROJECT_SOURCE_DIR}/apps/slurm.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_zone_pass.cpp
   kernels/test_contact_pass.cpp
@@ -89,3 +91,12 @@ get_target_property(GBM_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIE
 add_test(NAME "io:scene.hpp includes plain spec headers only, not the solver or the protocols"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/check_plain_headers.sh ${CMAKE_CXX_COMPILER}
                  ${PROJECT_SOURCE_DIR} ${GBM_EIGEN_INCLUDE})
+
+# gbm's job arrays on a real Slurm: a one-node cluster on this machine (scripts/slurm-local.sh,
+# docs/slurm.md). Skipped, and shown as skipped, where the cluster cannot start (no slurm-wlm or
+# munge: bash scripts/setup.sh --with-slurm; not root).
+add_test(NAME "gbm:slurm: the quick suite's ladder and a study run as job arrays on a local Slurm and gather the local tables"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/slurm_cluster.sh $<TARGET_FILE:gbm>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties("gbm:slurm: the quick suite's ladder and a study run as job arrays on a local Slurm and gather the local tables"
+                     PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE)

@@ -143,17 +143,18 @@ TEST_CASE("gbm study --slurm writes a job array and its gathering step", "[apps]
   for (const std::string& line :
        {std::string("#SBATCH --array=0-2\n"), std::string("#SBATCH --cpus-per-task=8\n"),
         std::string("#SBATCH --time=02:00:00\n"), std::string("#SBATCH --partition=compute\n"),
-        std::string("runs=( 00 01 02 )\n"),
-        "run='" + root + "'/runs/${runs[$SLURM_ARRAY_TASK_ID]}\n",
-        std::string(" run \"$run/scene.toml\" --out \"$run\" --threads "
-                    "\"${SLURM_CPUS_PER_TASK:-1}\" --quiet")}) {
+        "root='" + root + "'\n", std::string("run=\"$root/${runs[$SLURM_ARRAY_TASK_ID]}\"\n"),
+        std::string(" run \"$run/scene.toml\" --out \"$run\" --threads \"$threads\" --quiet"),
+        std::string(" run --resume \"$run\" --threads \"$threads\" --quiet")}) {
     INFO(line);
     CHECK(array.find(line) != std::string::npos);
   }
+  CHECK(read_file(out / "slurm/runs.txt") == "runs/00\nruns/01\nruns/02\n");
   CHECK(array.find("'" + fs::canonical(GBM_CLI).string() + "' run") != std::string::npos);
-  CHECK(gather.find(" study --gather --out '" + root + "'\n") != std::string::npos);
-  CHECK(submit.find("array=$(sbatch --parsable slurm/array.sbatch)\n") != std::string::npos);
-  CHECK(submit.find("sbatch --dependency=afterany:${array%%;*} slurm/gather.sbatch\n") !=
+  CHECK(gather.find(" 'study' '--gather' '--out' '" + root + "'\n") != std::string::npos);
+  CHECK(submit.find("array=$(sbatch --parsable --array=\"$todo\" slurm/array.sbatch)\n") !=
+        std::string::npos);
+  CHECK(submit.find("--dependency=\"afterany:${array%%;*}\" slurm/gather.sbatch\n") !=
         std::string::npos);
   // Every scene of the array exists and holds its value.
   for (int i = 0; i < 3; ++i) {
