@@ -1,7 +1,7 @@
 # The gbm command line.
 add_executable(gbm main.cpp tessellate_command.cpp run_command.cpp protocol_table.cpp
                    calibrate_command.cpp
-                   calibrate_creep_command.cpp study_command.cpp jobs.cpp slurm.cpp
+                   calibrate_creep_command.cpp study_command.cpp jobs.cpp slurm.cpp batch.cpp
                    suite_command.cpp)
 # gbm study draws its figure with this script (when /usr/bin/python3 is there).
 target_compile_definitions(gbm PRIVATE GBM_PLOT_STUDY="${PROJECT_SOURCE_DIR}/apps/plot_study.py")

@@ -3,15 +3,19 @@
 
 #include "apps/calibrate_command.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "apps/files.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "io/json.hpp"
 
@@ -66,6 +70,8 @@ std::string material_fragment(const model::Material& m, const std::string& comme
 
 namespace {
 
+namespace fs = std::filesystem;
+
 io::Json stage_json(const std::string& name, const protocols::CalibrationResult& r, int evaluations,
                     const std::string& fragment_path) {
   io::Json j = io::Json::object();
@@ -81,12 +87,81 @@ io::Json stage_json(const std::string& name, const protocols::CalibrationResult&
   return j;
 }
 
+/// The inputs of a stage, as one text: a replay is taken only from a calibration of the same.
+std::string stage_inputs(const CalibrationStage& st, const protocols::CalibrationTargets& t,
+                         int rounds, const model::Material& start) {
+  auto text_of = [](const io::Scene& s) {
+    return s.source == "<default>" ? std::string(io::default_scene_text()) : read_text(s.source);
+  };
+  const std::string all =
+      st.name + "\n" + text_of(st.ucs) + "\n" + text_of(st.brazilian) + "\n" +
+      fmt::format("{:a} {:a} {:a} {:a} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a}", t.young,
+                  t.young_tolerance, t.ucs, t.ucs_tolerance, t.bts, t.bts_tolerance, rounds,
+                  start.grain.young, start.contact.normal_stiffness, start.contact.shear_stiffness,
+                  start.contact.tensile_strength, start.contact.cohesion);
+  return fmt::format("{:016x}", std::hash<std::string>{}(all));
+}
+
+/// DIR/replay-<stage>.csv: every run of the stage, exactly (hexadecimal floats), after a line
+/// naming the inputs, so that a calibration run again after an interruption replays its finished
+/// runs instead of running them (protocols::CalibrationReplay).
+struct ReplayLog {
+  fs::path path;
+  std::ofstream out;
+
+  /// Reads the runs of an earlier calibration of these inputs and starts the file anew.
+  protocols::CalibrationReplay open(const fs::path& p, const std::string& inputs,
+                                    const model::Material& start) {
+    path = p;
+    protocols::CalibrationReplay replay;
+    std::istringstream in(read_text(p));
+    std::string line;
+    if (std::getline(in, line) && line == "# inputs " + inputs) {
+      while (std::getline(in, line)) {
+        std::istringstream l(line);
+        std::string stage, field;
+        std::vector<double> v;
+        std::getline(l, stage, ',');
+        while (std::getline(l, field, ',')) v.push_back(std::strtod(field.c_str(), nullptr));
+        if (stage.empty() || v.size() != 10) break;  // a line cut short by the interruption
+        protocols::CalibrationStep st;
+        st.stage = stage;
+        st.material = start;
+        st.material.grain.young = v[0];
+        st.material.contact.normal_stiffness = v[1];
+        st.material.contact.shear_stiffness = v[2];
+        st.material.contact.tensile_strength = v[3];
+        st.material.contact.cohesion = v[4];
+        st.young = v[5];
+        st.poisson = v[6];
+        st.ucs = v[7];
+        st.bts = v[8];
+        st.cycles = static_cast<long>(v[9]);
+        replay.push_back(st);
+      }
+    }
+    out.open(p);
+    if (!out) throw std::runtime_error("cannot write " + p.string());
+    out << "# inputs " << inputs << "\n";
+    out.flush();
+    return replay;
+  }
+
+  void write(const protocols::CalibrationStep& s) {
+    const auto& m = s.material;
+    out << fmt::format("{},{:a},{:a},{:a},{:a},{:a},{:a},{:a},{:a},{:a},{}\n", s.stage,
+                       m.grain.young, m.contact.normal_stiffness, m.contact.shear_stiffness,
+                       m.contact.tensile_strength, m.contact.cohesion, s.young, s.poisson, s.ucs,
+                       s.bts, s.cycles);
+    out.flush();
+  }
+};
+
 }  // namespace
 
 std::string run_calibrate(const std::vector<CalibrationStage>& stages,
                           const protocols::CalibrationTargets& targets, int rounds,
                           const std::string& out_dir, int threads) {
-  namespace fs = std::filesystem;
   std::vector<Diagnostic> d;
   if (stages.empty()) {
     d.push_back(Diagnostic{"", 0, 0, "calibrate.stages", "0", "", ">= 1",
@@ -116,8 +191,14 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
   protocols::CalibrationResult r;
   std::string fragment;
   io::Json stages_json = io::Json::array();
+  std::size_t replayed = 0;
   for (const CalibrationStage& st : stages) {
+    ReplayLog replay_log;
+    const protocols::CalibrationReplay replay =
+        replay_log.open(fs::path(out_dir) / ("replay-" + st.name + ".csv"),
+                        stage_inputs(st, targets, rounds, material), material);
     auto on_step = [&](const protocols::CalibrationStep& s) {
+      replay_log.write(s);
       const auto& m = s.material;
       log << fmt::format(
           "{},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
@@ -134,7 +215,8 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
     spec.settings = st.ucs.solver;
     if (threads >= 0) spec.settings.threads = threads;
     spec.rounds = rounds;
-    r = protocols::calibrate(material, spec, targets, on_step);
+    r = protocols::calibrate(material, spec, targets, on_step, replay);
+    replayed += static_cast<std::size_t>(r.replayed);
     material = r.material;
     fragment = material_fragment(
         r.material,
@@ -153,6 +235,8 @@ std::string run_calibrate(const std::vector<CalibrationStage>& stages,
   io::Json j = io::Json::object();
   j["met"] = r.met;
   j["evaluations"] = evaluation;
+  // Of them, the runs an earlier, interrupted calibration of the same inputs had made.
+  j["replayed"] = static_cast<std::int64_t>(replayed);
   j["E_GPa"] = io::json_number(r.last.young * 1e-9);
   j["poisson"] = io::json_number(r.last.poisson);
   j["ucs_MPa"] = io::json_number(r.last.ucs * 1e-6);

@@ -5,10 +5,13 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "apps/calibrate_command.hpp"
@@ -36,6 +39,22 @@ gbm::io::Scene checked(gbm::io::Scene s) {
 
 gbm::io::Scene scene_from(const std::string& path) {
   return checked(path.empty() ? gbm::io::default_scene() : gbm::io::load_scene(path));
+}
+
+/// This executable's path, for the commands that start `gbm run`s.
+std::string self_exe(const char* argv0) {
+  std::error_code ec;
+  std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  return ec || exe.empty() ? std::string(argv0) : exe;
+}
+
+/// A scene file's text (the built-in default's when the path is empty).
+std::string read_scene_text(const std::string& path) {
+  if (path.empty()) return std::string(gbm::io::default_scene_text());
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 /// The options of a command that can write a Slurm job array instead of running (apps/slurm.hpp).
@@ -126,6 +145,8 @@ int main(int argc, char** argv) {
                    "target Brazilian strength (MPa); 0: none, E and UCS only")
       ->capture_default_str();
   calibrate->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
+  gbm::apps::SlurmOptions cal_slurm;
+  add_slurm_options(*calibrate, cal_slurm);
   std::string creep_scene = "apps/scenes/creep-small.toml";
   std::string creep_out = "out/calibration-creep";
   gbm::protocols::CreepCalibrationSpec creep_spec;
@@ -146,7 +167,11 @@ int main(int argc, char** argv) {
                    "stop once every level is within this factor of the lab's time")
       ->capture_default_str();
   cal_creep->add_option("--b2", creep_spec.b2, "first B2 (1/Pa)")->capture_default_str();
-  cal_creep->add_option("--threads", cal_threads, "worker threads (overrides [solver] threads)");
+  cal_creep->add_option("--threads", cal_threads,
+                        "threads in all, shared by the levels that run at once (default: the "
+                        "scene's [solver] threads, else all cores)");
+  gbm::apps::SlurmOptions creep_slurm;
+  add_slurm_options(*cal_creep, creep_slurm);
 
   gbm::apps::StudyOptions study_options;
   auto* study = app.add_subcommand(
@@ -215,10 +240,52 @@ int main(int argc, char** argv) {
         std::cout << gbm::apps::run_scene(s, run_out, build, run_threads, !quiet, c) << std::flush;
       }
     } else if (*calibrate && *cal_creep) {
-      const auto s = scene_from(creep_scene);
+      gbm::apps::CreepCalibrationJob job;
+      job.scene = scene_from(creep_scene);
+      job.scene_text = read_scene_text(creep_scene);
+      job.out_dir = creep_out;
+      job.threads = cal_threads >= 0 ? cal_threads : job.scene.solver.threads;
+      job.slurm = creep_slurm;
+      job.exe = self_exe(argv[0]);
       // The first runs use the scene's B1 (any B1 does: the times scale as 1/B1).
-      if (s.creep.corrosion.law.b1_tension > 0) creep_spec.b1 = s.creep.corrosion.law.b1_tension;
-      std::cout << gbm::apps::run_calibrate_creep(s, creep_spec, creep_out, cal_threads)
+      if (job.scene.creep.corrosion.law.b1_tension > 0)
+        creep_spec.b1 = job.scene.creep.corrosion.law.b1_tension;
+      std::cout << gbm::apps::run_calibrate_creep(job, creep_spec) << std::flush;
+    } else if (*calibrate && cal_slurm.enabled) {
+      // The search is sequential (each run waits on the one before): the whole calibration goes
+      // to one node as one job, this command line without --slurm.
+      gbm::apps::check_slurm_options(cal_slurm);
+      scene_from(cal_ucs);
+      scene_from(cal_bz);
+      if (!cal_no_full) {
+        scene_from(cal_full_ucs);
+        scene_from(cal_full_bz);
+      }
+      auto absolute = [](const std::string& p) {
+        return std::filesystem::absolute(p).lexically_normal().string();
+      };
+      std::vector<std::string> args{"calibrate",
+                                    "--ucs-scene",
+                                    absolute(cal_ucs),
+                                    "--brazilian-scene",
+                                    absolute(cal_bz),
+                                    "--out",
+                                    absolute(cal_out),
+                                    "--rounds",
+                                    std::to_string(cal_rounds),
+                                    "--E",
+                                    fmt::format("{:.17g}", target_e_gpa),
+                                    "--ucs",
+                                    fmt::format("{:.17g}", target_ucs_mpa),
+                                    "--bts",
+                                    fmt::format("{:.17g}", target_bts_mpa)};
+      if (cal_no_full)
+        args.push_back("--no-full");
+      else
+        args.insert(args.end(), {"--full-ucs-scene", absolute(cal_full_ucs),
+                                 "--full-brazilian-scene", absolute(cal_full_bz)});
+      std::cout << gbm::apps::write_slurm_job({"gbm-calibrate", "gbm calibrate", cal_out, args},
+                                              cal_slurm, self_exe(argv[0]))
                 << std::flush;
     } else if (*calibrate) {
       targets.young = target_e_gpa * 1e9;
@@ -238,15 +305,11 @@ int main(int argc, char** argv) {
         std::cout << check_path << ": valid scene \"" << s.name << "\"\n";
       }
     } else if (*study) {
-      std::error_code ec;
-      std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-      if (ec || exe.empty()) exe = argv[0];
+      const std::string exe = self_exe(argv[0]);
       std::cout << gbm::apps::run_study(study_options, build, exe) << std::flush;
     } else if (*suite) {
       suite_options.report = !suite_no_report;
-      std::error_code ec;
-      std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-      if (ec || exe.empty()) exe = argv[0];
+      const std::string exe = self_exe(argv[0]);
       std::cout << gbm::apps::run_suite(suite_options, build, exe) << std::flush;
     } else if (*info) {
       std::cout << "gbm " << build << "\n";

@@ -3,6 +3,7 @@
 
 #include "apps/slurm.hpp"
 #include "apps/files.hpp"
+#include "apps/jobs.hpp"
 
 #include <regex>
 #include <sstream>
@@ -52,7 +53,7 @@ void check_slurm_options(const SlurmOptions& o) {
            "not a partition name");
 }
 
-std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const std::string& exe) {
+void write_slurm_tasks(const SlurmArray& a, const SlurmOptions& o, const std::string& exe) {
   if (a.runs.empty()) refuse("--slurm", "", ">= 1 run", "there is nothing to run");
   const fs::path dir = fs::absolute(a.dir).lexically_normal();
   const fs::path slurm = dir / "slurm";
@@ -102,6 +103,74 @@ std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const 
       a.comment, a.job_name, a.runs.size() - 1, o.cpus, o.time, partition, dir.string(), root, gbm,
       gbm);
 
+  write_script(slurm / "array.sbatch", array);
+}
+
+int submit_slurm_tasks(const fs::path& dir_in, const std::vector<std::size_t>& tasks) {
+  if (tasks.empty()) return 0;
+  const fs::path dir = fs::absolute(dir_in).lexically_normal();
+  std::string list;
+  for (const std::size_t t : tasks) {
+    if (!list.empty()) list += ',';
+    list += std::to_string(t);
+  }
+  // Through bash, which finds sbatch on PATH.
+  const std::string command = "exec sbatch --wait --parsable --array=" + list + " " +
+                              shell_quoted((dir / "slurm" / "array.sbatch").string());
+  return wait_for(spawn("/bin/bash", {"-c", command}, dir / "slurm" / "submit.log", true));
+}
+
+std::string write_slurm_job(const SlurmJob& j, const SlurmOptions& o, const std::string& exe) {
+  const fs::path dir = fs::absolute(j.dir).lexically_normal();
+  const fs::path slurm = dir / "slurm";
+  fs::create_directories(slurm);
+  std::string args;
+  for (const std::string& a : j.args) {
+    args += ' ';
+    args += shell_quoted(a);
+  }
+  const std::string partition =
+      o.partition.empty() ? "" : "#SBATCH --partition=" + o.partition + "\n";
+  const std::string job = fmt::format(
+      "#!/bin/bash\n"
+      "# {}: the whole command as one Slurm job on one node.\n"
+      "#SBATCH --job-name={}\n"
+      "#SBATCH --cpus-per-task={}\n"
+      "#SBATCH --time={}\n"
+      "{}"
+      "#SBATCH --output={}/slurm/job.log\n"
+      "set -euo pipefail\n"
+      "exec {}{} --threads \"${{SLURM_CPUS_PER_TASK:-1}}\"\n",
+      j.comment, j.job_name, o.cpus, o.time, partition, dir.string(),
+      shell_quoted(fs::absolute(exe).lexically_normal().string()), args);
+  const std::string submit = fmt::format(
+      "#!/bin/bash\n"
+      "# {}: submits the job. Run it again after an interruption: the runs that had ended are\n"
+      "# replayed, not run. With --wait it returns when the job has ended, with its status.\n"
+      "set -euo pipefail\n"
+      "cd {}\n"
+      "wait=()\n"
+      "if [ \"${{1:-}}\" = \"--wait\" ]; then wait=(--wait); fi\n"
+      "sbatch \"${{wait[@]}}\" --parsable slurm/job.sbatch\n",
+      j.comment, shell_quoted(dir.string()));
+  write_script(slurm / "job.sbatch", job);
+  write_script(slurm / "submit.sh", submit);
+  return fmt::format(
+      "Wrote a Slurm job ({} cores) in {}/slurm.\n"
+      "Submit it with: bash {}/slurm/submit.sh\n"
+      "(again after an interruption: the runs that had ended are replayed, not run).\n",
+      o.cpus, dir.string(), dir.string());
+}
+
+std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const std::string& exe) {
+  write_slurm_tasks(a, o, exe);
+  const fs::path dir = fs::absolute(a.dir).lexically_normal();
+  const fs::path slurm = dir / "slurm";
+  const std::string gbm = shell_quoted(fs::absolute(exe).lexically_normal().string());
+  const std::string root = shell_quoted(dir.string());
+  const std::string partition =
+      o.partition.empty() ? "" : "#SBATCH --partition=" + o.partition + "\n";
+
   std::string gather_args;
   for (const std::string& g : a.gather) {
     gather_args += ' ';
@@ -144,7 +213,6 @@ std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const 
       "fi\n",
       a.comment, root);
 
-  write_script(slurm / "array.sbatch", array);
   write_script(slurm / "gather.sbatch", gather);
   write_script(slurm / "submit.sh", submit);
   return fmt::format(

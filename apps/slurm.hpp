@@ -45,10 +45,36 @@ struct SlurmArray {
   std::vector<std::string> gather;          ///< gbm's arguments of the gathering step
 };
 
+/// Writes DIR/slurm/runs.txt and DIR/slurm/array.sbatch only: the tasks, without a gathering
+/// step, for a command that submits them itself (submit_slurm_tasks).
+/// @throws as write_slurm_array.
+void write_slurm_tasks(const SlurmArray& a, const SlurmOptions& o, const std::string& exe);
+
+/// Submits tasks `tasks` (indices into DIR/slurm/runs.txt) of DIR/slurm/array.sbatch with
+/// `sbatch --wait` and returns when they have ended, with sbatch's exit status as `waitpid`
+/// gives it (not 0 when a task failed or sbatch could not submit). sbatch's own output goes to
+/// DIR/slurm/submit.log.
+int submit_slurm_tasks(const std::filesystem::path& dir, const std::vector<std::size_t>& tasks);
+
 /// Writes the scripts (see the header) and returns what to type to submit them.
 /// @param exe the gbm executable the tasks run (made absolute)
 /// @throws std::runtime_error when writing fails; InputError when there is no run.
 std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const std::string& exe);
+
+/// One command that runs whole on one node: a sequential search (`gbm calibrate`, whose every run
+/// waits on the one before) has no independent runs to spread over an array.
+struct SlurmJob {
+  std::string job_name;           ///< e.g. "gbm-calibrate"
+  std::string comment;            ///< the script's first comment line
+  std::filesystem::path dir;      ///< the command's folder; the scripts go to DIR/slurm
+  std::vector<std::string> args;  ///< gbm's arguments; the job adds --threads
+};
+
+/// Writes DIR/slurm/job.sbatch (`gbm ARGS --threads $SLURM_CPUS_PER_TASK`, its output in
+/// DIR/slurm/job.log) and DIR/slurm/submit.sh (`submit.sh --wait` returns when the job has ended,
+/// with its status); returns what to type to submit them.
+/// @throws std::runtime_error when writing fails.
+std::string write_slurm_job(const SlurmJob& j, const SlurmOptions& o, const std::string& exe);
 
 /// A shell word in single quotes.
 std::string shell_quoted(const std::string& s);

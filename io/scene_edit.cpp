@@ -88,6 +88,19 @@ std::string set_scene_key(std::string_view text, const std::string& key, const s
   return write(root);
 }
 
+std::string remove_scene_key(std::string_view text, const std::string& key,
+                             const std::string& source) {
+  toml::table root = parse_text(text, source);
+  toml::table* table = &root;
+  std::string rest = key;
+  for (auto dot = rest.find('.'); dot != std::string::npos && table; dot = rest.find('.')) {
+    table = table->get_as<toml::table>(rest.substr(0, dot));
+    rest = rest.substr(dot + 1);
+  }
+  if (table) table->erase(rest);
+  return write(root);
+}
+
 std::string absolute_tess_file(std::string_view text, const std::string& base_dir,
                                const std::string& source) {
   toml::table root = parse_text(text, source);

@@ -20,6 +20,13 @@ namespace gbm::io {
 std::string set_scene_key(std::string_view text, const std::string& key, const std::string& value,
                           const std::string& source);
 
+/// The scene text without the dotted `key` (unchanged in meaning when the scene does not give
+/// it): what a command that sets a key does to a key that would contradict it (`gbm calibrate
+/// creep` sets `protocol.stress_fraction`, so it removes `protocol.stress`).
+/// @throws InputError when the text is not TOML.
+std::string remove_scene_key(std::string_view text, const std::string& key,
+                             const std::string& source);
+
 /// The scene text with a relative `grains.tess_file` made absolute against `base_dir`, so that
 /// the text can be written to another folder and still find its file. Text without one is
 /// returned re-written but unchanged in meaning.

@@ -97,9 +97,18 @@ void validate(const CalibrationTargets& t, const CalibrationSpec& s) {
 
 }  // namespace
 
+bool same_search_point(const model::Material& a, const model::Material& b) {
+  return a.grain.young == b.grain.young &&
+         a.contact.normal_stiffness == b.contact.normal_stiffness &&
+         a.contact.shear_stiffness == b.contact.shear_stiffness &&
+         a.contact.tensile_strength == b.contact.tensile_strength &&
+         a.contact.cohesion == b.contact.cohesion;
+}
+
 CalibrationResult calibrate(const model::Material& start, const CalibrationSpec& spec,
                             const CalibrationTargets& targets,
-                            const std::function<void(const CalibrationStep&)>& log) {
+                            const std::function<void(const CalibrationStep&)>& log,
+                            const CalibrationReplay& replay) {
   validate(targets, spec);
   const geometry::Mesh ucs_mesh = geometry::zone_tessellation(
       geometry::tessellate(spec.ucs_specimen), spec.ucs_specimen.zoning);
@@ -113,27 +122,44 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
   // runs are deterministic). The Brazilian search usually ends on the round's material, and when
   // it needs no search the UCS search did too: each saves a run per round.
   CalibrationStep last_ucs, last_bts;
-  auto run_ucs_with = [&](const model::Material& mat, const std::string& stage) {
-    if (stage == "check" && last_ucs.ucs > 0 && last_ucs.material == mat) return last_ucs;
-    model::Model m = model::build_model(ucs_mesh, mat);
-    const UcsResult u = run_ucs(m, &ucs_mesh, spec.settings, spec.ucs, quiet);
-    CalibrationStep step{
-        stage, round,   mat, u.properties.young_secant, u.properties.poisson, u.properties.peak,
-        0.0,   u.cycles};
+  // The replay: the next earlier run, while it is the run asked for.
+  std::size_t replayed = 0;
+  bool replaying = !replay.empty();
+  auto recall = [&](const model::Material& mat, const std::string& stage,
+                    bool ucs) -> const CalibrationStep* {
+    if (!replaying || replayed >= replay.size()) return nullptr;
+    const CalibrationStep& r = replay[replayed];
+    if (r.stage != stage || (r.ucs > 0) != ucs || (r.bts > 0) == ucs ||
+        !same_search_point(r.material, mat)) {
+      replaying = false;
+      return nullptr;
+    }
+    ++replayed;
+    return &r;
+  };
+  auto finish = [&](CalibrationStep step, CalibrationStep& last) {
     ++result.evaluations;
     if (log) log(step);
-    last_ucs = step;
+    last = step;
     return step;
+  };
+  auto run_ucs_with = [&](const model::Material& mat, const std::string& stage) {
+    if (stage == "check" && last_ucs.ucs > 0 && last_ucs.material == mat) return last_ucs;
+    if (const CalibrationStep* r = recall(mat, stage, true))
+      return finish({stage, round, mat, r->young, r->poisson, r->ucs, 0.0, r->cycles}, last_ucs);
+    model::Model m = model::build_model(ucs_mesh, mat);
+    const UcsResult u = run_ucs(m, &ucs_mesh, spec.settings, spec.ucs, quiet);
+    return finish({stage, round, mat, u.properties.young_secant, u.properties.poisson,
+                   u.properties.peak, 0.0, u.cycles},
+                  last_ucs);
   };
   auto run_bts_with = [&](const model::Material& mat, const std::string& stage) {
     if (stage == "check" && last_bts.bts > 0 && last_bts.material == mat) return last_bts;
+    if (const CalibrationStep* r = recall(mat, stage, false))
+      return finish({stage, round, mat, 0.0, 0.0, 0.0, r->bts, r->cycles}, last_bts);
     model::Model m = model::build_model(bz_mesh, mat);
     const BrazilianResult b = run_brazilian(m, &bz_mesh, spec.settings, spec.brazilian, quiet);
-    CalibrationStep step{stage, round, mat, 0.0, 0.0, 0.0, b.tensile_strength, b.cycles};
-    ++result.evaluations;
-    if (log) log(step);
-    last_bts = step;
-    return step;
+    return finish({stage, round, mat, 0.0, 0.0, 0.0, b.tensile_strength, b.cycles}, last_bts);
   };
   using model::scaled_stiffness;
   using model::scaled_strength;
@@ -180,6 +206,7 @@ CalibrationResult calibrate(const model::Material& start, const CalibrationSpec&
     result.met = within(check);
     result.rounds = round;
   }
+  result.replayed = static_cast<int>(replayed);
   return result;
 }
 

@@ -23,6 +23,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/geometry/specimen.hpp"
 #include "engine/model/material.hpp"
@@ -70,6 +71,13 @@ struct CalibrationSpec {
   int max_evaluations = 6;  ///< per secant search
 };
 
+struct CalibrationStep;
+
+/// The search point of a step: the grain modulus, Kn, Ks, T and c of its material. Every material
+/// of a search is its start scaled by a stiffness and two strength factors, so two steps of one
+/// search with the same point ran the same material (minerals and interfaces included).
+bool same_search_point(const model::Material& a, const model::Material& b);
+
 /// One evaluation of the search, as logged.
 struct CalibrationStep {
   std::string stage;  ///< "start", "ucs", "bts" or "check"
@@ -79,17 +87,25 @@ struct CalibrationStep {
   long cycles = 0;
 };
 
+/// Runs an earlier calibration of the same inputs made, in its order (gbm calibrate reads them
+/// back after an interruption). The search is deterministic, so it asks for these very runs
+/// first: each is taken from here instead of run again while its stage, its kind (UCS: `ucs` >
+/// 0; Brazilian: `bts` > 0) and its search point match; the first that does not ends the replay.
+using CalibrationReplay = std::vector<CalibrationStep>;
+
 struct CalibrationResult {
   model::Material material;
   CalibrationStep last;  ///< the final check (or the start), with every property measured
   bool met = false;      ///< E, UCS and BTS within their tolerances at the final check
   int rounds = 0;        ///< rounds of searching run (0: the start already met the targets)
   int evaluations = 0;
+  int replayed = 0;  ///< of the evaluations, those taken from the replay rather than run
 };
 
 /// @throws InputError for impossible targets or specs; solver::SolverError from a run.
 CalibrationResult calibrate(const model::Material& start, const CalibrationSpec& spec,
                             const CalibrationTargets& targets,
-                            const std::function<void(const CalibrationStep&)>& log = {});
+                            const std::function<void(const CalibrationStep&)>& log = {},
+                            const CalibrationReplay& replay = {});
 
 }  // namespace gbm::protocols

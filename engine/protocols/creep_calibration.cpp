@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/protocols/calibration.hpp"
@@ -71,6 +73,17 @@ CreepCalibrationResult calibrate_creep(
     const CreepCalibrationSpec& spec,
     const std::function<double(double b1, double b2, double fraction)>& run,
     const std::function<void(const CreepCalibrationRun&)>& log) {
+  return calibrate_creep(
+      spec, CreepLevelsRun([&](double b1, double b2, const std::vector<double>& fractions) {
+        std::vector<double> times;
+        for (const double f : fractions) times.push_back(run(b1, b2, f));
+        return times;
+      }),
+      log);
+}
+
+CreepCalibrationResult calibrate_creep(const CreepCalibrationSpec& spec, const CreepLevelsRun& run,
+                                       const std::function<void(const CreepCalibrationRun&)>& log) {
   std::vector<Diagnostic> d;
   check_value(d, spec.targets.size() >= 2, "targets", static_cast<double>(spec.targets.size()),
               "levels", ">= 2", "B2 is fitted to the slope of the times against the stress");
@@ -98,12 +111,18 @@ CreepCalibrationResult calibrate_creep(
   double b1 = spec.b1;  // each evaluation runs at the B1 the last one fitted
   auto evaluate = [&](double b2) {
     ++result.evaluations;
-    std::vector<double> times;
-    for (const CreepTarget& t : spec.targets) {
-      CreepCalibrationRun r{result.evaluations, b1, b2, t.fraction, run(b1, b2, t.fraction)};
+    std::vector<double> fractions;
+    for (const CreepTarget& t : spec.targets) fractions.push_back(t.fraction);
+    const std::vector<double> times = run(b1, b2, fractions);
+    if (times.size() != fractions.size()) {
+      throw std::logic_error("calibrate_creep: the runs of an evaluation returned " +
+                             std::to_string(times.size()) + " times for " +
+                             std::to_string(fractions.size()) + " levels");
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const CreepCalibrationRun r{result.evaluations, b1, b2, fractions[i], times[i]};
       result.runs.push_back(r);
       if (log) log(r);
-      times.push_back(r.time);
     }
     const CreepFit f = fit_creep_b1(spec.targets, times, b1);
     if (f.worst < result.worst) {

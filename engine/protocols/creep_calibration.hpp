@@ -69,9 +69,23 @@ struct CreepFit {
 CreepFit fit_creep_b1(const std::vector<CreepTarget>& targets, const std::vector<double>& times,
                       double b1);
 
-/// The search. `log(run)` is called after every run. @throws InputError for an empty or
-/// impossible target list (fractions outside (0, 1), times not positive, fewer than two levels
-/// for B2), non-positive B1 or B2, or a tolerance not above 1.
+/// Runs one creep test per fraction, every one with the constants b1 (Pa/s) and b2 (1/Pa) in both
+/// modes, and returns their times to failure (s) in the fractions' order, <= 0 for a level that
+/// did not fail. The levels of one evaluation are independent, so a caller may run them at once
+/// (gbm calibrate creep runs them as child processes, or as a Slurm job array).
+using CreepLevelsRun =
+    std::function<std::vector<double>(double b1, double b2, const std::vector<double>& fractions)>;
+
+/// The search. `run` is called once per evaluation (a value of B2) with every level;
+/// `log(run)` after it, once per level. @throws InputError for an empty or impossible target list
+/// (fractions outside (0, 1), times not positive, fewer than two levels for B2), non-positive B1
+/// or B2, or a tolerance not above 1; std::logic_error for a `run` that returns another number of
+/// times than it was given levels.
+CreepCalibrationResult calibrate_creep(
+    const CreepCalibrationSpec& spec, const CreepLevelsRun& run,
+    const std::function<void(const CreepCalibrationRun&)>& log = {});
+
+/// The same search with one run per call, level after level.
 CreepCalibrationResult calibrate_creep(
     const CreepCalibrationSpec& spec,
     const std::function<double(double b1, double b2, double fraction)>& run,

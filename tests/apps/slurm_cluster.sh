@@ -3,7 +3,8 @@
 # (scripts/slurm-local.sh). Submits the quick suite's creep ladder and a two-value `gbm study` as
 # arrays, waits for their gathering steps, and checks that the gathered tables equal a local run's
 # to the digit (all but the wall time and memory columns); then loses one run and resubmits, and
-# checks that only it ran again. Exits 77 (skipped, in ctest's words) where the cluster cannot
+# checks that only it ran again; then fits the creep constants with `gbm calibrate creep --slurm`
+# and checks them against the local fit. Exits 77 (skipped, in ctest's words) where the cluster cannot
 # start: no slurm-wlm or munge (bash scripts/setup.sh --with-slurm), not root.
 #
 # usage: slurm_cluster.sh GBM SOURCE_DIR
@@ -80,4 +81,15 @@ echo "$out" | grep -q "tasks 1$" || {
   exit 1
 }
 same "$work/slurm/study/study.csv" "$work/local/study/study.csv"
+# gbm calibrate creep: each evaluation's levels an array that it submits and waits for; the fit
+# equals the local one's.
+creep="$src/apps/scenes/creep-small.toml"
+"$gbm" calibrate creep --scene "$creep" --rounds 1 --threads 2 --out "$work/local/creep" > /dev/null
+"$gbm" calibrate creep --scene "$creep" --rounds 1 --slurm --slurm-cpus 1 --slurm-time 20 \
+  --out "$work/slurm/creep" > /dev/null
+if ! diff "$work/slurm/creep/corrosion.toml" "$work/local/creep/corrosion.toml"; then
+  echo "FAILED: gbm calibrate creep on Slurm fitted other constants" >&2
+  exit 1
+fi
+echo "ok: gbm calibrate creep on Slurm fits the local constants"
 echo "slurm: every check passed"

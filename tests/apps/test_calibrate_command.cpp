@@ -1,12 +1,15 @@
 // Tests of `gbm calibrate`, run as a separate process on tiny scenes written to a temporary
 // folder: the two stages (small specimens first, the full ones last), the log, the fragments.
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "tests/apps/cli_helpers.hpp"
+#include "tests/apps/fake_sbatch.hpp"
 
 namespace {
 
@@ -43,6 +46,13 @@ std::vector<std::string> lines(const fs::path& path) {
     if (!line.empty()) out.push_back(line);
   }
   return out;
+}
+
+/// A number as the command line takes it, to every digit.
+std::string fmt_number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
 }
 
 /// Field `k` (from 0) of a CSV line.
@@ -115,6 +125,80 @@ TEST_CASE("gbm calibrate runs the small stage, then the full one from its materi
   CHECK(v.code == 0);
 }
 
+TEST_CASE(
+    "gbm calibrate, interrupted and run again, replays its finished runs; --slurm runs it "
+    "as one job",
+    "[apps][slow]") {
+  TempDir dir;
+  const fs::path ucs = dir.path / "ucs.toml";
+  const fs::path disc = dir.path / "disc.toml";
+  write_file(ucs, tiny_ucs);
+  write_file(disc, tiny_disc);
+  // Targets off the start, so that the stage searches: E 10 % up, the UCS 10 % down.
+  const Run u =
+      run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  REQUIRE(u.code == 0);
+  const fs::path out = dir.path / "cal";
+  auto command = [&](double e_factor, const fs::path& folder) {
+    return "calibrate --ucs-scene " + quoted(ucs) + " --brazilian-scene " + quoted(disc) +
+           " --no-full --rounds 1 --bts 0 --E " +
+           fmt_number(e_factor * json_number(u.out, "E_GPa")) + " --ucs " +
+           fmt_number(0.9 * json_number(u.out, "ucs_MPa")) + " --out " + quoted(folder);
+  };
+  const std::string args = command(1.1, out);
+  const Run first = run_cli(args + " --threads 1", dir);
+  INFO(first.err);
+  REQUIRE(first.code == 0);
+  const double evaluations = json_number(first.out, "evaluations");
+  REQUIRE(evaluations >= 4);
+  CHECK(json_number(first.out, "replayed") == 0);
+  const std::string material = read_file(out / "material.toml");
+  const auto replay = lines(out / "replay-small.csv");
+  REQUIRE(replay.size() == static_cast<std::size_t>(evaluations) + 1);  // the inputs, then runs
+  CHECK(replay[0].rfind("# inputs ", 0) == 0);
+
+  // Interrupted after three runs, the fourth half written: run again, it replays the three and
+  // runs the rest, to the same material.
+  {
+    std::ofstream cut(out / "replay-small.csv");
+    for (int i = 0; i < 4; ++i) cut << replay[static_cast<std::size_t>(i)] << "\n";
+    cut << replay[4].substr(0, replay[4].size() / 2);
+  }
+  const Run again = run_cli(args + " --threads 2", dir);
+  INFO(again.err);
+  REQUIRE(again.code == 0);
+  CHECK(json_number(again.out, "replayed") == 3);
+  CHECK(json_number(again.out, "evaluations") == evaluations);
+  CHECK(read_file(out / "material.toml") == material);
+  CHECK(lines(out / "replay-small.csv") == replay);
+  // Other targets are other inputs: nothing is replayed.
+  const fs::path other_out = dir.path / "other";
+  fs::create_directories(other_out);
+  fs::copy_file(out / "replay-small.csv", other_out / "replay-small.csv");
+  const Run other = run_cli(command(1.2, other_out), dir);
+  REQUIRE(other.code == 0);
+  CHECK(json_number(other.out, "replayed") == 0);
+
+  // --slurm writes one job of this command line; run through the stand-in sbatch into the same
+  // folder, it finds every run ended and replays them all.
+  const Run w = run_cli(args + " --slurm --slurm-cpus 2", dir);
+  INFO(w.err);
+  REQUIRE(w.code == 0);
+  CHECK(w.out.find("Slurm job (2 cores)") != std::string::npos);
+  const std::string job = read_file(out / "slurm/job.sbatch");
+  CHECK(job.find("#SBATCH --cpus-per-task=2\n") != std::string::npos);
+  CHECK(job.find("'calibrate' '--ucs-scene' '" + fs::absolute(ucs).string() + "'") !=
+        std::string::npos);
+  CHECK(job.find("'--no-full'") != std::string::npos);
+  CHECK(job.find("--threads \"${SLURM_CPUS_PER_TASK:-1}\"") != std::string::npos);
+  REQUIRE(submit(out / "slurm/submit.sh", dir, "--wait") == 0);
+  CHECK(read_file(dir.path / "sbatch.log").find("--wait --parsable slurm/job.sbatch") !=
+        std::string::npos);
+  const std::string log = read_file(out / "slurm/job.log");
+  CHECK(json_number(log, "replayed") == evaluations);
+  CHECK(read_file(out / "material.toml") == material);
+}
+
 TEST_CASE("gbm calibrate checks every stage's scenes before the first run", "[apps][fast]") {
   TempDir dir;
   const fs::path ucs = dir.path / "ucs.toml";
@@ -162,6 +246,62 @@ TEST_CASE("gbm calibrate creep fits B1 to the lab's times and logs every run", "
   int rows = -1;
   while (std::getline(csv, line)) rows += line.empty() ? 0 : 1;
   CHECK(rows == 4);
+}
+
+TEST_CASE(
+    "gbm calibrate creep --slurm runs each evaluation's levels as array tasks, fits what "
+    "the local run fits, and resumes",
+    "[apps][creep]") {
+  TempDir dir;
+  const std::string args = "calibrate creep --scene " +
+                           quoted(fs::path(GBM_SCENES) / "creep-small.toml") + " --rounds 2";
+  const Run local = run_cli(args + " --threads 2 --out " + quoted(dir.path / "local"), dir);
+  INFO(local.err);
+  REQUIRE(local.code == 0);
+  // The same, its levels submitted through the stand-in sbatch (each call runs the tasks at once).
+  const fs::path out = dir.path / "slurm";
+  const std::string command = fake_sbatch_env(dir) + quoted(GBM_CLI) + " " + args +
+                              " --slurm --slurm-cpus 1 --out " + quoted(out) + " > " +
+                              quoted(dir.path / "slurm.json") + " 2> " +
+                              quoted(dir.path / "slurm.err");
+  REQUIRE(std::system(command.c_str()) == 0);
+  const std::string submitted = read_file(dir.path / "sbatch.log");
+  INFO(submitted);
+  // Two evaluations of four levels: the second array's tasks number on from the first's.
+  CHECK(submitted.find("--wait --parsable --array=0,1,2,3 ") != std::string::npos);
+  CHECK(submitted.find("--wait --parsable --array=4,5,6,7 ") != std::string::npos);
+  CHECK(read_file(out / "slurm/runs.txt").find("runs/e02-03\n") != std::string::npos);
+  const std::string slurm = read_file(dir.path / "slurm.json");
+  for (const char* key : {"evaluations", "b1_MPa_per_s", "b2_per_Pa", "worst_factor"}) {
+    INFO(key);
+    CHECK(json_number(slurm, key) == json_number(local.out, key));
+  }
+  CHECK(read_file(out / "corrosion.toml") == read_file(dir.path / "local/corrosion.toml"));
+  // Run again, it finds every level ended: nothing is submitted, the fit is the same.
+  fs::remove(dir.path / "sbatch.log");
+  REQUIRE(std::system(command.c_str()) == 0);
+  CHECK_FALSE(fs::exists(dir.path / "sbatch.log"));
+  CHECK(read_file(out / "corrosion.toml") == read_file(dir.path / "local/corrosion.toml"));
+}
+
+TEST_CASE("gbm calibrate creep refuses a scene it cannot set the constants of", "[apps][fast]") {
+  TempDir dir;
+  // The activation form gives no B1 and B2 to fit.
+  const fs::path scene = dir.path / "activation.toml";
+  std::string text = read_file(fs::path(GBM_SCENES) / "creep-small.toml");
+  const auto at = text.find("[corrosion]\n");
+  REQUIRE(at != std::string::npos);
+  text = text.substr(0, at);
+  text +=
+      "[corrosion]\nrate_prefactor = \"1e-3 MPa/s\"\nactivation_volume = \"1e-4 m3/mol\"\n"
+      "activation_energy = \"60 kJ/mol\"\nintegrator = \"event\"\n";
+  write_file(scene, text);
+  const Run r = run_cli(
+      "calibrate creep --scene " + quoted(scene) + " --out " + quoted(dir.path / "cal"), dir);
+  INFO(r.err);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("corrosion.b1") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path / "cal" / "runs"));
 }
 
 TEST_CASE("gbm calibrate creep refuses a scene that is not a creep test", "[apps][fast]") {

@@ -1,6 +1,7 @@
 // Tests of apps/slurm.cpp: the options every --slurm command shares, and the job array, its
 // gathering step and its submission script, run end to end through a stand-in for sbatch that
-// runs each task at once (the real scheduler: tests/apps/slurm_cluster.sh).
+// runs each task at once (tests/apps/fake_sbatch.hpp; the real scheduler:
+// tests/apps/slurm_cluster.sh).
 
 #include <sstream>
 #include <string>
@@ -11,35 +12,11 @@
 #include "apps/slurm.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "tests/apps/cli_helpers.hpp"
+#include "tests/apps/fake_sbatch.hpp"
 
 namespace {
 
 using namespace gbm::test;
-
-/// A stand-in for sbatch: records its arguments in $SBATCH_LOG and runs the script at once, every
-/// task of --array in turn (with the variables Slurm sets), then prints a job id as --parsable
-/// does.
-const char* fake_sbatch = R"sh(#!/bin/bash
-echo "$*" >> "$SBATCH_LOG"
-array=""
-script=""
-for a in "$@"; do
-  case "$a" in
-    --array=*) array="${a#--array=}" ;;
-    --*) ;;
-    *) script="$a" ;;
-  esac
-done
-if [ -n "$array" ]; then
-  IFS=, read -ra ids <<< "$array"
-  for i in "${ids[@]}"; do
-    SLURM_ARRAY_TASK_ID=$i SLURM_CPUS_PER_TASK=1 bash "$script" > /dev/null 2>&1 || exit 1
-  done
-else
-  bash "$script" > /dev/null 2>&1 || exit 1
-fi
-echo 7
-)sh";
 
 /// The CSV without the columns of cost that differ from run to run (wall time, memory).
 std::string results_of(const std::string& csv) {
@@ -60,19 +37,6 @@ std::string results_of(const std::string& csv) {
     out += "\n";
   }
   return out;
-}
-
-/// Runs `bash SCRIPT ARGS` with the stand-in sbatch first on PATH; returns the exit code.
-int submit(const fs::path& script, const TempDir& dir, const std::string& args = "") {
-  const fs::path bin = dir.path / "bin";
-  fs::create_directories(bin);
-  write_file(bin / "sbatch", fake_sbatch);
-  fs::permissions(bin / "sbatch", fs::perms::owner_all);
-  const std::string command =
-      "PATH=" + quoted(bin) + ":\"$PATH\" SBATCH_LOG=" + quoted(dir.path / "sbatch.log") +
-      " bash " + quoted(script) + " " + args + " > " + quoted(dir.path / "submit.out") + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace

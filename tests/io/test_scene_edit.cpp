@@ -55,3 +55,26 @@ TEST_CASE("absolute_tess_file anchors a relative .tess path at the scene's folde
   CHECK(io::absolute_tess_file(absolute, "/some/folder", "t").find("'/abs/cells.tess'") !=
         std::string::npos);
 }
+
+TEST_CASE("remove_scene_key removes a key, and leaves a scene without it as it was", "[io][fast]") {
+  const std::string creep =
+      "[scene]\nname = \"c\"\n[protocol]\nkind = \"creep\"\n"
+      "stress = \"40 MPa\"\nmax_time = \"10 h\"\n";
+  const std::string without = io::remove_scene_key(creep, "protocol.stress", "t");
+  CHECK(without.find("stress") == std::string::npos);
+  CHECK(without.find("max_time") != std::string::npos);
+  // With the held stress removed, the stress fraction no longer contradicts it.
+  const std::string text =
+      io::set_scene_key(io::set_scene_key(without, "protocol.stress_fraction", "0.8", "t"),
+                        "protocol.ucs", "\"50 MPa\"", "t");
+  const auto s = io::parse_scene(text, "t");
+  CHECK(s.creep.stress_fraction == 0.8);
+  CHECK(s.creep.stress == 0);
+  // A key, or a table on its path, that the scene does not have: the same scene.
+  for (const char* key : {"protocol.snapshot_times", "corrosion.b1", "a.b.c"}) {
+    INFO(key);
+    CHECK(io::remove_scene_key(without, key, "t") ==
+          io::set_scene_key(without, "scene.name", "\"c\"", "t"));
+  }
+  CHECK_THROWS_AS(io::remove_scene_key("[scene", "scene.name", "t"), InputError);
+}
