@@ -4,6 +4,7 @@ target_include_directories(gbm_core INTERFACE ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(geometry)
 add_subdirectory(model)
+add_subdirectory(partition)
 add_subdirectory(solver)
 add_subdirectory(monitor)
 add_subdirectory(protocols)

@@ -1,6 +1,6 @@
 # Benchmarks that print JSON with domain counters. Not part of the default ctest run.
 add_executable(gbm-perf gbm_perf.cpp)
-target_link_libraries(gbm-perf PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_protocols CLI11::CLI11 fmt::fmt
+target_link_libraries(gbm-perf PRIVATE gbm_io gbm_geometry gbm_model gbm_partition gbm_solver gbm_protocols CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json)
 target_include_directories(gbm-perf PRIVATE ${PROJECT_SOURCE_DIR})
 # The pass counts perf/pass_counts.py measured (callgrind), which `gbm-perf cycle` places beside its

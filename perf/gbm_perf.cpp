@@ -33,6 +33,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/partition/partition.hpp"
 #include "engine/protocols/creep.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
@@ -618,6 +619,71 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
   return 0;
 }
 
+/// The default cylinder decomposed over each number of ranks (engine/partition): what a rank
+/// owns, its ghosts, and the halo bytes of one distributed cycle (docs/scaling.md).
+int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t seed) {
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  scene.specimen.grains.seed = seed;
+  const auto t0 = std::chrono::steady_clock::now();
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  const gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+  const double build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const gbm::partition::GrainGraph g = gbm::partition::grain_graph(m);
+  nlohmann::ordered_json j;
+  j["benchmark"] = "partition";
+  j["grains"] = g.grains();
+  j["zones"] = m.zones.size();
+  j["grid_points"] = m.points.size();
+  j["sub_contacts"] = m.contacts.size();
+  j["grain_graph_edges"] = g.neighbours.size() / 2;
+  j["model_bytes"] = m.bytes();
+  j["build_s"] = build_s;
+  j["peak_rss_MiB"] = peak_rss_mib();
+  j["bytes_per_ghost_point"] =
+      gbm::partition::forward_bytes_per_point + gbm::partition::reverse_bytes_per_point;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const int n : ranks) {
+    if (n < 1 || static_cast<std::size_t>(n) > g.grains()) continue;
+    const auto start = std::chrono::steady_clock::now();
+    const auto part = gbm::partition::partition_grains(g, n);
+    const double partition_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const gbm::partition::Decomposition d = gbm::partition::decompose(m, part, n);
+    std::size_t ghosts = 0, max_ghosts = 0, max_received = 0, max_bytes = 0, max_points = 0,
+                min_points = m.points.size();
+    for (const auto& r : d.ranks) {
+      ghosts += r.ghost_points;
+      max_ghosts = std::max(max_ghosts, r.ghost_points);
+      max_received = std::max(max_received, r.bytes_received);
+      max_bytes = std::max(max_bytes, r.model_bytes);
+      max_points = std::max(max_points, r.grid_points);
+      min_points = std::min(min_points, r.grid_points);
+    }
+    nlohmann::ordered_json row;
+    row["ranks"] = n;
+    row["partition_s"] = partition_s;
+    row["zone_imbalance"] = d.zone_imbalance;
+    row["cut_sub_contacts"] = d.cut_sub_contacts;
+    row["cut_fraction"] = static_cast<double>(d.cut_sub_contacts) / m.contacts.size();
+    row["ghost_points"] = ghosts;
+    row["ghost_per_owned_point"] = static_cast<double>(ghosts) / m.points.size();
+    row["max_rank_ghost_points"] = max_ghosts;
+    row["max_rank_grid_points"] = max_points;
+    row["min_rank_grid_points"] = min_points;
+    row["halo_bytes_per_cycle"] = d.halo_bytes;
+    row["max_rank_bytes_received_per_cycle"] = max_received;
+    row["max_neighbours"] = d.max_neighbours;
+    row["max_rank_model_bytes"] = max_bytes;
+    rows.push_back(row);
+  }
+  j["decompositions"] = rows;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"gbm-perf: benchmarks printing JSON"};
   app.require_subcommand(1);
@@ -700,6 +766,14 @@ int main(int argc, char** argv) {
   creep
       ->add_option("--stress-fraction", creep_fraction, "held fraction of the UCS (0: the scene's)")
       ->check(CLI::Range(0.0, 1.0));
+  std::vector<int> partition_ranks{2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
+  auto* part = app.add_subcommand(
+      "partition", "the default cylinder decomposed over N ranks: owned, ghosts, halo bytes");
+  part->add_option("--grains", grains, "number of grains")->capture_default_str();
+  part->add_option("--ranks", partition_ranks, "rank counts, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  part->add_option("--seed", seed, "tessellation seed")->capture_default_str();
   auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
   eig->add_option("--grains", grains, "number of grains")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -727,6 +801,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*tess) return tessellate_benchmark(grains, repeat, seed);
+  if (*part) return partition_benchmark(grains, partition_ranks, seed);
   if (*triad) return triad_benchmark(threads, log2_elements, triad_repeat);
   return cycle_benchmark(grains, threads, cycles, repeat, contact_search, confining_mpa * 1e6,
                          chunk, counts_path, material_scene, subgrains);

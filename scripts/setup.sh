@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtbb-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libhdf5-dev hdf5-tools catch2 libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libbenchmark-dev
+  libbenchmark-dev libmetis-dev
   python3-matplotlib python3-h5py python3-numpy
   chromium clang-format
 )

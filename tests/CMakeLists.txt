@@ -14,6 +14,7 @@ add_executable(gbm_tests
   engine/geometry/test_estimate.cpp
   engine/geometry/test_specimen.cpp
   engine/model/test_model.cpp
+  engine/partition/test_partition.cpp
   engine/solver/test_solver.cpp
   engine/solver/test_local_relaxation.cpp
   engine/solver/test_contact_search.cpp
@@ -68,7 +69,7 @@ add_executable(gbm_tests
   verification/test_creep.cpp
   regression/test_small_scenes.cpp
 )
-target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_solver gbm_monitor
+target_link_libraries(gbm_tests PRIVATE gbm_io gbm_geometry gbm_model gbm_partition gbm_solver gbm_monitor
                       gbm_protocols gbm_kernels Catch2::Catch2 HDF5::HDF5 fmt::fmt TBB::tbb)
 target_compile_definitions(gbm_tests PRIVATE
   GBM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

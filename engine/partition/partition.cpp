@@ -1,0 +1,163 @@
+/// @file partition.cpp
+/// The grain graph, METIS's partition of it, and the loads of a decomposition (partition.hpp).
+
+#include "engine/partition/partition.hpp"
+
+#include <metis.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "engine/core/diagnostics.hpp"
+
+namespace gbm::partition {
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
+                         const std::string& message) {
+  throw InputError({Diagnostic{"partition", 0, 0, key, value, "", range, message}});
+}
+
+std::size_t grain_count(const model::Model& m) {
+  return m.grains.zone_offsets.empty() ? 0 : m.grains.zone_offsets.size() - 1;
+}
+
+}  // namespace
+
+GrainGraph grain_graph(const model::Model& m) {
+  const std::size_t n = grain_count(m);
+  // Sub-contacts per unordered pair of grains; a sub-contact joins its side A's grain to its side
+  // B's (b0, b1 and b2 lie on one grain).
+  std::vector<std::map<std::uint32_t, std::int32_t>> pairs(n);
+  const auto& c = m.contacts;
+  for (std::size_t i = 0; i < c.a.size(); ++i) {
+    const std::uint32_t ga = m.points.grain[c.a[i]];
+    const std::uint32_t gb = m.points.grain[c.b0[i]];
+    if (ga == gb) continue;
+    ++pairs[ga][gb];
+    ++pairs[gb][ga];
+  }
+  GrainGraph g;
+  g.offsets.reserve(n + 1);
+  g.offsets.push_back(0);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (const auto& [other, count] : pairs[k]) {
+      g.neighbours.push_back(static_cast<std::int32_t>(other));
+      g.edge_weights.push_back(count);
+    }
+    g.offsets.push_back(static_cast<std::int32_t>(g.neighbours.size()));
+    g.vertex_weights.push_back(
+        static_cast<std::int32_t>(m.grains.zone_offsets[k + 1] - m.grains.zone_offsets[k]));
+  }
+  return g;
+}
+
+std::vector<std::uint32_t> partition_grains(const GrainGraph& g, int parts, int seed) {
+  const std::size_t n = g.grains();
+  if (parts < 1 || static_cast<std::size_t>(parts) > std::max<std::size_t>(n, 1))
+    refuse("parts", std::to_string(parts), ">= 1 and <= the grains (" + std::to_string(n) + ")",
+           "a rank owns whole grains, at least one");
+  std::vector<std::uint32_t> part(n, 0);
+  if (parts == 1 || n == 0) return part;
+  idx_t vertices = static_cast<idx_t>(n);
+  idx_t constraints = 1;
+  idx_t nparts = parts;
+  idx_t cut = 0;
+  std::vector<idx_t> xadj(g.offsets.begin(), g.offsets.end());
+  std::vector<idx_t> adjncy(g.neighbours.begin(), g.neighbours.end());
+  std::vector<idx_t> vwgt(g.vertex_weights.begin(), g.vertex_weights.end());
+  std::vector<idx_t> adjwgt(g.edge_weights.begin(), g.edge_weights.end());
+  std::vector<idx_t> result(n, 0);
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_SEED] = seed;
+  options[METIS_OPTION_UFACTOR] = 30;  // 3 % imbalance of the zones at most
+  options[METIS_OPTION_CONTIG] = 0;
+  // k-way needs an edge; a graph with none (grains that touch nothing) is cut by recursion.
+  const int rc = adjncy.empty()
+                     ? METIS_PartGraphRecursive(&vertices, &constraints, xadj.data(), adjncy.data(),
+                                                vwgt.data(), nullptr, nullptr, &nparts, nullptr,
+                                                nullptr, options, &cut, result.data())
+                     : METIS_PartGraphKway(&vertices, &constraints, xadj.data(), adjncy.data(),
+                                           vwgt.data(), nullptr, adjwgt.data(), &nparts, nullptr,
+                                           nullptr, options, &cut, result.data());
+  if (rc != METIS_OK)
+    throw std::runtime_error("METIS could not partition the grain graph (code " +
+                             std::to_string(rc) + ")");
+  for (std::size_t k = 0; k < n; ++k) part[k] = static_cast<std::uint32_t>(result[k]);
+  return part;
+}
+
+Decomposition decompose(const model::Model& m, const std::vector<std::uint32_t>& part, int parts) {
+  const std::size_t n = grain_count(m);
+  if (part.size() != n)
+    refuse("part", std::to_string(part.size()), std::to_string(n) + " (one per grain)",
+           "a part for every grain");
+  if (parts < 1) refuse("parts", std::to_string(parts), ">= 1", "at least one rank");
+  for (const std::uint32_t p : part) {
+    if (p >= static_cast<std::uint32_t>(parts))
+      refuse("part", std::to_string(p), "< " + std::to_string(parts), "a rank that exists");
+  }
+  Decomposition d;
+  d.ranks.resize(static_cast<std::size_t>(parts));
+  auto rank_of_point = [&](std::uint32_t p) { return part[m.points.grain[p]]; };
+  for (std::size_t k = 0; k < n; ++k) {
+    RankLoad& r = d.ranks[part[k]];
+    ++r.grains;
+    r.zones += m.grains.zone_offsets[k + 1] - m.grains.zone_offsets[k];
+    r.grid_points += m.grains.point_offsets[k + 1] - m.grains.point_offsets[k];
+  }
+  // Ghosts by (rank, owner of the ghost): the set of points each rank reads from each other one.
+  std::vector<std::map<std::uint32_t, std::set<std::uint32_t>>> ghosts(d.ranks.size());
+  const auto& c = m.contacts;
+  for (std::size_t i = 0; i < c.a.size(); ++i) {
+    const std::uint32_t owner = rank_of_point(c.a[i]);
+    ++d.ranks[owner].sub_contacts;
+    bool cut = false;
+    for (const std::uint32_t b : {c.b0[i], c.b1[i], c.b2[i]}) {
+      if (b == model::invalid_id) continue;
+      const std::uint32_t other = rank_of_point(b);
+      if (other == owner) continue;
+      ghosts[owner][other].insert(b);
+      cut = true;
+    }
+    d.cut_sub_contacts += cut ? 1 : 0;
+  }
+  const double total_zones = static_cast<double>(m.zones.grain.size());
+  const double model_bytes = static_cast<double>(m.bytes());
+  constexpr std::size_t per_point = forward_bytes_per_point + reverse_bytes_per_point;
+  std::vector<std::set<std::uint32_t>> partners(d.ranks.size());
+  for (std::size_t r = 0; r < d.ranks.size(); ++r) {
+    for (const auto& [other, points] : ghosts[r]) {
+      d.ranks[r].ghost_points += points.size();
+      d.ranks[other].shared_points += points.size();
+      // Forward: r receives the ghosts' state from `other`; reverse: r sends their forces back.
+      d.ranks[r].bytes_received += points.size() * forward_bytes_per_point;
+      d.ranks[r].bytes_sent += points.size() * reverse_bytes_per_point;
+      d.ranks[other].bytes_sent += points.size() * forward_bytes_per_point;
+      d.ranks[other].bytes_received += points.size() * reverse_bytes_per_point;
+      d.halo_bytes += points.size() * per_point;
+      partners[r].insert(other);
+      partners[other].insert(static_cast<std::uint32_t>(r));
+    }
+  }
+  std::size_t most_zones = 0;
+  for (std::size_t r = 0; r < d.ranks.size(); ++r) {
+    RankLoad& x = d.ranks[r];
+    x.neighbours = partners[r].size();
+    d.max_neighbours = std::max(d.max_neighbours, x.neighbours);
+    most_zones = std::max(most_zones, x.zones);
+    x.model_bytes = static_cast<std::size_t>(
+        total_zones > 0 ? model_bytes * static_cast<double>(x.zones) / total_zones : 0.0);
+    x.model_bytes += x.ghost_points * per_point;
+  }
+  const double mean_zones = total_zones / static_cast<double>(parts);
+  d.zone_imbalance = mean_zones > 0 ? static_cast<double>(most_zones) / mean_zones - 1 : 0.0;
+  return d;
+}
+
+}  // namespace gbm::partition
