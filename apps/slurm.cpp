@@ -4,6 +4,7 @@
 #include "apps/slurm.hpp"
 #include "apps/files.hpp"
 #include "apps/jobs.hpp"
+#include "apps/refuse.hpp"
 
 #include <regex>
 #include <sstream>
@@ -20,7 +21,7 @@ namespace {
 
 [[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
                          const std::string& message) {
-  throw InputError(Diagnostic{"gbm --slurm", 0, 0, key, value, "", range, message});
+  refuse_option("gbm --slurm", key, value, range, message);
 }
 
 void write_script(const fs::path& p, const std::string& text) {

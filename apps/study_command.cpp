@@ -4,6 +4,7 @@
 #include "apps/study_command.hpp"
 #include "apps/files.hpp"
 #include "apps/jobs.hpp"
+#include "apps/refuse.hpp"
 #include "apps/slurm.hpp"
 
 #include <sys/wait.h>
@@ -81,7 +82,7 @@ const std::vector<Figure> brazilian_figures{{"bts_MPa", "BTS (MPa)"},
 
 [[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
                          const std::string& message) {
-  throw InputError(Diagnostic{"gbm study", 0, 0, key, value, "", range, message});
+  refuse_option("gbm study", key, value, range, message);
 }
 
 std::string read_file(const fs::path& p) {

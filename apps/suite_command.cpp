@@ -19,6 +19,7 @@
 
 #include "apps/files.hpp"
 #include "apps/jobs.hpp"
+#include "apps/refuse.hpp"
 #include "apps/slurm.hpp"
 #include "apps/study_command.hpp"
 #include "engine/core/diagnostics.hpp"
@@ -36,7 +37,7 @@ namespace {
 
 [[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& range,
                          const std::string& message) {
-  throw InputError(Diagnostic{"gbm suite", 0, 0, key, value, "", range, message});
+  refuse_option("gbm suite", key, value, range, message);
 }
 
 /// The loads of the Fig. 8 sweeps (the tension blocks; docs/corrosion.md, "Fig. 8") and the

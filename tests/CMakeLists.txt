@@ -83,6 +83,9 @@ catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
 # The pass counter's rules (perf/pass_counts.py): operations by lanes, callgrind's positions.
 add_test(NAME "perf:pass_counts.py counts an instruction's operations by its lanes and reads callgrind's positions"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/perf/test_pass_counts.py)
+# The scaling model (perf/scaling_model.py, docs/scaling.md) on numbers worked by hand.
+add_test(NAME "perf:scaling_model.py models a distributed cycle from its compute, halo and reductions"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/perf/test_scaling_model.py)
 # The plot script, on synthetic run folders (Debian's python3-matplotlib and python3-h5py).
 add_test(NAME "gbm:plot_results.py draws every figure of UCS, Brazilian, creep and interrupted runs"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_plot_results.py)
