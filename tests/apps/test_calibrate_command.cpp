@@ -251,7 +251,7 @@ TEST_CASE("gbm calibrate creep fits B1 to the lab's times and logs every run", "
 TEST_CASE(
     "gbm calibrate creep --slurm runs each evaluation's levels as array tasks, fits what "
     "the local run fits, and resumes",
-    "[apps][creep]") {
+    "[apps][creep][slow]") {
   TempDir dir;
   const std::string args = "calibrate creep --scene " +
                            quoted(fs::path(GBM_SCENES) / "creep-small.toml") + " --rounds 2";
