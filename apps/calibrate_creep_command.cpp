@@ -113,10 +113,11 @@ std::string run_calibrate_creep(const CreepCalibrationJob& job,
     const std::vector<fs::path> failed =
         run_batch(batch, job.slurm.enabled ? all : this_one, job.exe);
     if (!failed.empty()) {
-      throw std::runtime_error(
-          fmt::format("gbm calibrate creep: the run in {} ended without a "
-                      "summary.json (see its run.log)",
-                      failed.front().string()));
+      throw std::runtime_error(fmt::format(
+          "gbm calibrate creep: the run in {} ended without a summary.json (see its run.log{})",
+          failed.front().string(),
+          job.slurm.enabled ? ", and sbatch's answer in " + (dir / "slurm" / "submit.log").string()
+                            : ""));
     }
     std::vector<double> times;
     for (const fs::path& f : this_one) {
