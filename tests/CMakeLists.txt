@@ -78,7 +78,10 @@ target_compile_definitions(gbm_tests PRIVATE
   GBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GBM_CLI="$<TARGET_FILE:gbm>")
 add_dependencies(gbm_tests gbm)
-catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" PROPERTIES TIMEOUT 600)
+# --warn NoTests: a ctest entry whose name matches no test case fails instead of passing with
+# nothing run (a ';' in a test's name splits it in CMake's list, so no name may hold one).
+catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" EXTRA_ARGS --warn NoTests
+                     PROPERTIES TIMEOUT 600)
 
 # The pass counter's rules (perf/pass_counts.py): operations by lanes, callgrind's positions.
 add_test(NAME "perf:pass_counts.py counts an instruction's operations by its lanes and reads callgrind's positions"

@@ -126,7 +126,7 @@ TEST_CASE("gbm calibrate runs the small stage, then the full one from its materi
 }
 
 TEST_CASE(
-    "gbm calibrate, interrupted and run again, replays its finished runs; --slurm runs it "
+    "gbm calibrate, interrupted and run again, replays its finished runs, --slurm runs it "
     "as one job",
     "[apps][slow]") {
   TempDir dir;

@@ -244,7 +244,7 @@ TEST_CASE("Creep settings out of range are refused by key", "[verification][cree
 }
 
 TEST_CASE(
-    "A creep step cycles at corrosion.relax_damping and hands the load's damping back; 0 is the "
+    "A creep step cycles at corrosion.relax_damping and hands the load's damping back, 0 is the "
     "solver's",
     "[verification][creep][fast]") {
   struct Outcome {

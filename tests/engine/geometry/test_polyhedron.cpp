@@ -231,7 +231,7 @@ TEST_CASE("random clips keep a closed, convex, consistently oriented cell", "[ge
   }
 }
 
-TEST_CASE("a plane that misses the cell changes nothing; one beyond it empties it",
+TEST_CASE("a plane that misses the cell changes nothing, one beyond it empties it",
           "[geometry][fast]") {
   ConvexCell c = unit_cube();
   const ConvexCell original = c;

@@ -310,7 +310,7 @@ TEST_CASE(
 
 TEST_CASE(
     "The lateral servo's switch: a take-over at a dip is handed back when the stress climbs "
-    "past the old peak; a take-over at dilatancy or at lateral_from holds",
+    "past the old peak, a take-over at dilatancy or at lateral_from holds",
     "[protocols][fast]") {
   using protocols::LateralSwitch;
   using protocols::ServoTrigger;

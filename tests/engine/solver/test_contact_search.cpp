@@ -246,7 +246,7 @@ TEST_CASE("contact search: a compressed contact is kept however far its points a
   CHECK(m.consistent());
 }
 
-TEST_CASE("contact search: bonded cubes get nothing across their face; broken far ones retire",
+TEST_CASE("contact search: bonded cubes get nothing across their face, broken far ones retire",
           "[solver][fast]") {
   Specimen s = two_cubes(0.0);
   model::Model& m = s.model;

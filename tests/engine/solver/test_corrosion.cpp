@@ -80,7 +80,7 @@ TEST_CASE(
 
 TEST_CASE(
     "Corrosion over a model: lowering the strengths for the next failure time makes that "
-    "sub-contact meet its stress first; twice B1 halves the time exactly",
+    "sub-contact meet its stress first, twice B1 halves the time exactly",
     "[solver][corrosion][fast]") {
   model::Model m = stressed_model();
   const solver::Corrosion corrosion(m, {law});
@@ -122,7 +122,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("Corrosion over a model: B1 = 0 corrodes nothing; bad constants are refused by key",
+TEST_CASE("Corrosion over a model: B1 = 0 corrodes nothing, bad constants are refused by key",
           "[solver][corrosion][fast]") {
   const model::Model m = stressed_model();
   const solver::Corrosion off(m, {});
