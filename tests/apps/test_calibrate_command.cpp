@@ -62,19 +62,29 @@ std::string field(const std::string& line, int k) {
   return line.substr(from, line.find(',', from) - from);
 }
 
+/// The tiny UCS and Brazilian scenes written to DIR, and the UCS scene's own run (its E and UCS
+/// are what the starting material gives).
+struct TinyScenes {
+  fs::path ucs, disc;
+  Run start;
+  explicit TinyScenes(const TempDir& dir)
+      : ucs(dir.path / "ucs.toml"), disc(dir.path / "disc.toml") {
+    write_file(ucs, tiny_ucs);
+    write_file(disc, tiny_disc);
+    start = run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("gbm calibrate runs the small stage, then the full one from its material",
           "[apps][fast]") {
   TempDir dir;
-  const fs::path ucs = dir.path / "ucs.toml";
-  const fs::path disc = dir.path / "disc.toml";
-  write_file(ucs, tiny_ucs);
-  write_file(disc, tiny_disc);
   // The targets are what the starting material gives on these specimens, so each stage's start
   // meets them and the calibration costs the two start runs per stage.
-  const Run u =
-      run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  const TinyScenes tiny(dir);
+  const fs::path &ucs = tiny.ucs, &disc = tiny.disc;
+  const Run& u = tiny.start;
   REQUIRE(u.code == 0);
   const Run b =
       run_cli("run " + quoted(disc) + " --out " + quoted(dir.path / "b") + " --quiet", dir);
@@ -130,13 +140,10 @@ TEST_CASE(
     "as one job",
     "[apps][slow]") {
   TempDir dir;
-  const fs::path ucs = dir.path / "ucs.toml";
-  const fs::path disc = dir.path / "disc.toml";
-  write_file(ucs, tiny_ucs);
-  write_file(disc, tiny_disc);
   // Targets off the start, so that the stage searches: E 10 % up, the UCS 10 % down.
-  const Run u =
-      run_cli("run " + quoted(ucs) + " --out " + quoted(dir.path / "u") + " --quiet", dir);
+  const TinyScenes tiny(dir);
+  const fs::path &ucs = tiny.ucs, &disc = tiny.disc;
+  const Run& u = tiny.start;
   REQUIRE(u.code == 0);
   const fs::path out = dir.path / "cal";
   auto command = [&](double e_factor, const fs::path& folder) {
