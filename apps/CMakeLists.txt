@@ -2,11 +2,17 @@
 add_executable(gbm main.cpp tessellate_command.cpp run_command.cpp protocol_table.cpp
                    calibrate_command.cpp
                    calibrate_creep_command.cpp study_command.cpp jobs.cpp slurm.cpp batch.cpp
-                   suite_command.cpp)
+                   suite_command.cpp ranks.cpp)
 # gbm study draws its figure with this script (when /usr/bin/python3 is there).
 target_compile_definitions(gbm PRIVATE GBM_PLOT_STUDY="${PROJECT_SOURCE_DIR}/apps/plot_study.py")
 target_include_directories(gbm PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gbm PRIVATE gbm_io gbm_geometry gbm_protocols CLI11::CLI11 fmt::fmt)
+target_link_libraries(gbm PRIVATE gbm_io gbm_geometry gbm_protocols gbm_partition CLI11::CLI11
+                                  fmt::fmt)
+# Started by mpirun, gbm run spreads one model over the ranks (apps/ranks.hpp).
+if(GBM_WITH_MPI)
+  target_link_libraries(gbm PRIVATE gbm_mpi)
+  target_compile_definitions(gbm PRIVATE GBM_WITH_MPI)
+endif()
 # The build it ran with, recorded in output files: the git description of the source tree, taken
 # at every build (not only at configure time), in build_id.hpp.
 add_custom_target(gbm_build_id

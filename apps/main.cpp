@@ -16,6 +16,7 @@
 
 #include "apps/calibrate_command.hpp"
 #include "apps/calibrate_creep_command.hpp"
+#include "apps/ranks.hpp"
 #include "apps/run_command.hpp"
 #include "apps/slurm.hpp"
 #include "apps/study_command.hpp"
@@ -26,6 +27,9 @@
 #include "engine/geometry/estimate.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
+#ifdef GBM_WITH_MPI
+#include "engine/mpi/mpi_communicator.hpp"
+#endif
 
 namespace {
 
@@ -68,7 +72,7 @@ void add_slurm_options(CLI::App& c, gbm::apps::SlurmOptions& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int command_line(int argc, char** argv) {
   CLI::App app{"gbm: grain-based discrete-element modelling of rock"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("gbm ") + build);
@@ -224,7 +228,13 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "print the version and build");
 
   CLI11_PARSE(app, argc, argv);
+  const bool rank0 = gbm::apps::job_ranks().rank == 0;
   try {
+    if (gbm::apps::job_ranks().many() && !*run) {
+      throw gbm::InputError(gbm::Diagnostic{
+          "", 0, 0, "mpirun", std::to_string(gbm::apps::job_ranks().size) + " ranks", "", "gbm run",
+          "only gbm run spreads one model over ranks (docs/scaling.md)"});
+    }
     if (*tessellate) {
       const auto s = scene_from(scene_path);
       std::cout << gbm::apps::run_tessellate(s, no_write ? std::string() : out_dir, build)
@@ -313,19 +323,63 @@ int main(int argc, char** argv) {
       std::cout << gbm::apps::run_suite(suite_options, build, exe) << std::flush;
     } else if (*info) {
       std::cout << "gbm " << build << "\n";
+#ifdef GBM_WITH_MPI
+      std::cout << "mpi: on (mpirun -np N gbm run SCENE spreads one model over N ranks)\n";
+#else
+      std::cout << "mpi: off (bash scripts/setup.sh --with-mpi, then rebuild)\n";
+#endif
     }
   } catch (const gbm::InputError& e) {
-    std::cerr << "gbm: invalid input:\n" << e.what() << "\n";
+    // These three are met by every rank alike (the ranks agree on the cycle's checks): rank 0
+    // reports them.
+    if (rank0) std::cerr << "gbm: invalid input:\n" << e.what() << "\n";
     return 2;
   } catch (const gbm::solver::SolverError& e) {
-    std::cerr << "gbm: the run stopped: " << e.what() << "\n";
+    if (rank0) std::cerr << "gbm: the run stopped: " << e.what() << "\n";
     return 4;
   } catch (const gbm::GeometryError& e) {
-    std::cerr << "gbm: geometry error: " << e.what() << "\n";
+    if (rank0) std::cerr << "gbm: geometry error: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "gbm: error: " << e.what() << "\n";
+    if (!gbm::apps::job_ranks().many()) {
+      std::cerr << "gbm: error: " << e.what() << "\n";
+      return 1;
+    }
+    // One rank alone (a file it could not write): the others would wait for it forever.
+    std::cerr << "gbm: error on rank " << gbm::apps::job_ranks().rank << ": " << e.what() << "\n";
+#ifdef GBM_WITH_MPI
+    gbm::mpi::Session::abort(1);
+#endif
     return 1;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+#ifdef GBM_WITH_MPI
+  // Started by mpirun: one model over the job's ranks (apps/ranks.hpp). The communicator goes
+  // before MPI_Finalize.
+  std::unique_ptr<gbm::mpi::Session> session;
+  struct Release {
+    ~Release() { gbm::apps::job_ranks() = {}; }
+  } release;
+  if (gbm::mpi::launched_by_mpirun()) {
+    try {
+      session = std::make_unique<gbm::mpi::Session>(&argc, &argv);
+    } catch (const std::exception& e) {
+      std::cerr << "gbm: " << e.what() << "\n";
+      return 1;
+    }
+    auto& ranks = gbm::apps::job_ranks();
+    ranks.rank = session->rank();
+    ranks.size = session->size();
+    if (ranks.many()) ranks.communicator = gbm::mpi::world();
+    if (ranks.rank != 0) std::cout.setstate(std::ios::failbit);  // rank 0 prints the summary
+  }
+  const int code = command_line(argc, argv);
+  gbm::apps::job_ranks() = {};
+  return code;
+#else
+  return command_line(argc, argv);
+#endif
 }

@@ -4,6 +4,7 @@
 #include "apps/run_command.hpp"
 #include "apps/build_progress.hpp"
 #include "apps/protocol_table.hpp"
+#include "apps/ranks.hpp"
 #include "apps/run_progress.hpp"
 
 #include <algorithm>
@@ -300,10 +301,22 @@ std::vector<io::SeriesColumn> columns_of(
 
 }  // namespace
 
-std::string run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& build,
-                      int threads, bool progress, const RunCheckpoints& checkpoints) {
+std::string run_scene(const io::Scene& scene, const std::string& job_dir, const std::string& build,
+                      int threads, bool progress_wanted, const RunCheckpoints& checkpoints) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  // Across ranks every rank runs the protocol; rank 0 writes the run folder and the progress.
+  const JobRanks& ranks = job_ranks();
+  refuse_across_ranks(scene, ranks);
+  const std::string out_dir = rank_folder(job_dir, ranks);
+  const bool progress = progress_wanted && ranks.rank == 0;
+  struct Scratch {
+    std::string dir;
+    ~Scratch() {
+      std::error_code ec;
+      if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+    }
+  } scratch{out_dir == job_dir ? std::string() : out_dir};
   // The specimen is built on as many threads as it will be cycled on (the same at any count).
   geometry::set_geometry_threads(threads >= 0 ? threads : scene.solver.threads);
   BuildProgress building(progress, fmt::format("{} grains", scene.specimen.grains.count));
@@ -316,6 +329,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   model::Model m = model::build_model(mesh, scene.material);
   solver::Settings settings = scene.solver;
   if (threads >= 0) settings.threads = threads;
+  settings.distribution = distribution_of(m, ranks);
   const auto built = clock::now();
 
   const ProtocolRow& row = protocol_row(scene.protocol);
@@ -338,6 +352,7 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
   summary.emplace_back("zones", static_cast<std::int64_t>(m.zones.size()));
   summary.emplace_back("grid_points", static_cast<std::int64_t>(m.points.size()));
   summary.emplace_back("sub_contacts", static_cast<std::int64_t>(m.contacts.size()));
+  if (ranks.many()) summary.emplace_back("ranks", static_cast<std::int64_t>(ranks.size));
   long cycles = 0;
   // Timings and resources, at the end of every run that writes a summary.
   const auto add_timings = [&] {

@@ -71,6 +71,10 @@ struct PointPassView {
   std::span<const std::uint8_t> drive_x, drive_y, drive_z;
   std::span<const double> drive_vx, drive_vy, drive_vz;  ///< prescribed velocities (m/s)
   std::span<double> reaction_x, reaction_y, reaction_z;  ///< out on Measure cycles (N)
+  /// Out on Measure cycles when not empty: each grid point's |unbalanced force| and the applied
+  /// force the ratio normalises by (N), from which measure_summary sums a range again (a
+  /// distributed run sums the ranks' grid points in the one order of a single process).
+  std::span<double> magnitude, applied;
   std::span<const std::uint8_t> boundary;
   /// External loads on the grid points (N), a traction boundary's share per point; empty: none.
   std::span<const double> load_x, load_y, load_z;
@@ -92,6 +96,21 @@ struct PointSummary {
   double sum_applied = 0;
   std::array<std::array<double, 3>, boundary_tags> reaction{};  ///< per tag: force of the boundary
 };
+
+/// Adds grid point i's measures to a range's: the summary's rules, kept in one place so that
+/// point_pass, point_balance and measure_summary sum the same terms in the same order.
+inline void add_measures(PointSummary& out, double magnitude, double applied) noexcept {
+  out.max_unbalanced = std::max(out.max_unbalanced, magnitude);
+  out.sum_unbalanced += magnitude;
+  out.sum_applied += applied;
+}
+/// Adds the reaction -f of a driven component d of a grid point with boundary `bits` to every
+/// tag it carries.
+inline void add_reaction(PointSummary& out, std::uint8_t bits, int d, double f) noexcept {
+  for (int tag = 1; tag < boundary_tags; ++tag) {
+    if (bits & (1u << tag)) out.reaction[tag][d] -= f;
+  }
+}
 
 /// The force on grid point i: its zone force, its sub-contacts' forces in entry order, gravity;
 /// with Measure, `applied` gets the magnitudes the ratio normalises by.
@@ -169,10 +188,7 @@ inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
         if constexpr (Measure) {
           // The boundary holds the grid point: it supplies -f (the reaction).
           (d == 0 ? v.reaction_x : d == 1 ? v.reaction_y : v.reaction_z)[i] = -f;
-          const std::uint8_t bits = v.boundary[i];
-          for (int tag = 1; tag < boundary_tags; ++tag) {
-            if (bits & (1u << tag)) out.reaction[tag][d] -= f;
-          }
+          add_reaction(out, v.boundary[i], d, f);
         }
       }
     }
@@ -186,9 +202,11 @@ inline PointSummary point_pass(const PointPassView& v, std::size_t begin,
       const double magnitude =
           std::sqrt(unbalanced[0] * unbalanced[0] + unbalanced[1] * unbalanced[1] +
                     unbalanced[2] * unbalanced[2]);
-      out.max_unbalanced = std::max(out.max_unbalanced, magnitude);
-      out.sum_unbalanced += magnitude;
-      out.sum_applied += applied;
+      add_measures(out, magnitude, applied);
+      if (!v.magnitude.empty()) {
+        v.magnitude[i] = magnitude;
+        v.applied[i] = applied;
+      }
       bad = bad || !std::isfinite(magnitude);
     }
     if (bad && out.bad_point == std::numeric_limits<std::uint32_t>::max()) {
@@ -217,23 +235,41 @@ inline PointSummary point_balance(const PointPassView& v, std::size_t begin,
       const double f = force[d];
       force[d] = 0.0;
       (d == 0 ? v.reaction_x : d == 1 ? v.reaction_y : v.reaction_z)[i] = -f;
-      const std::uint8_t bits = v.boundary[i];
-      for (int tag = 1; tag < boundary_tags; ++tag) {
-        if (bits & (1u << tag)) out.reaction[tag][d] -= f;
-      }
+      add_reaction(out, v.boundary[i], d, f);
     }
     v.fx[i] = force[0];
     v.fy[i] = force[1];
     v.fz[i] = force[2];
     const double magnitude =
         std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
-    out.max_unbalanced = std::max(out.max_unbalanced, magnitude);
-    out.sum_unbalanced += magnitude;
-    out.sum_applied += applied;
+    add_measures(out, magnitude, applied);
+    if (!v.magnitude.empty()) {
+      v.magnitude[i] = magnitude;
+      v.applied[i] = applied;
+    }
     if (!std::isfinite(magnitude) && out.bad_point == std::numeric_limits<std::uint32_t>::max()) {
       out.bad_point = static_cast<std::uint32_t>(i);
       out.bad_force = {force[0], force[1], force[2]};
     }
+  }
+  return out;
+}
+
+/// The measures of a point_pass<true> (or point_balance) over [begin, end) summed again from the
+/// columns it wrote (magnitude, applied, the reactions of the driven components): the same
+/// maxima, sums and reactions, bit for bit, wherever those grid points were stepped. bad_point
+/// and max_step are not part of it.
+inline PointSummary measure_summary(const PointPassView& v, std::size_t begin,
+                                    std::size_t end) noexcept {
+  PointSummary out;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::uint8_t drives[3] = {v.drive_x[i], v.drive_y[i], v.drive_z[i]};
+    for (int d = 0; d < 3; ++d) {
+      if (drives[d] == 0) continue;
+      const double r = (d == 0 ? v.reaction_x : d == 1 ? v.reaction_y : v.reaction_z)[i];
+      add_reaction(out, v.boundary[i], d, -r);
+    }
+    add_measures(out, v.magnitude[i], v.applied[i]);
   }
   return out;
 }

@@ -14,13 +14,15 @@ packages=(
 # Optional, each with its test that runs where it is installed (and is skipped, visibly, where it
 # is not): `--with-paraview` adds ParaView (pvpython), whose XDMF reader opens a snapshot;
 # `--with-slurm` adds Slurm and munge, for the job arrays on a local one-node cluster
-# (scripts/slurm-local.sh, docs/slurm.md).
+# (scripts/slurm-local.sh, docs/slurm.md); `--with-mpi` adds Open MPI, for one model across
+# processes (the build's GBM_MPI option finds it; docs/scaling.md).
 for option in "$@"; do
   case "$option" in
     --with-paraview) packages+=(paraview python3-paraview) ;;
     --with-slurm) packages+=(slurm-wlm slurm-client munge) ;;
+    --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
     *)
-      echo "setup: unknown option $option (--with-paraview, --with-slurm)" >&2
+      echo "setup: unknown option $option (--with-paraview, --with-slurm, --with-mpi)" >&2
       exit 2
       ;;
   esac

@@ -16,6 +16,7 @@ add_executable(gbm_tests
   engine/model/test_model.cpp
   engine/partition/test_partition.cpp
   engine/solver/test_solver.cpp
+  engine/solver/test_distributed.cpp
   engine/solver/test_local_relaxation.cpp
   engine/solver/test_contact_search.cpp
   engine/solver/test_tbb_executor.cpp
@@ -98,6 +99,15 @@ get_target_property(GBM_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIE
 add_test(NAME "io:scene.hpp includes plain spec headers only, not the solver or the protocols"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/check_plain_headers.sh ${CMAKE_CXX_COMPILER}
                  ${PROJECT_SOURCE_DIR} ${GBM_EIGEN_INCLUDE})
+
+# One model across processes: mpirun -np 1, 2 and 3 gbm run writes the single process's run
+# folder bit for bit, and a run killed on 2 ranks resumes on 1 and on 3 (docs/scaling.md).
+# Skipped, and shown as skipped, without MPI (bash scripts/setup.sh --with-mpi).
+add_test(NAME "gbm:mpi: mpirun at 1, 2 and 3 ranks writes the single process's run folder bit for bit, and resumes at another rank count"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ranks.sh $<TARGET_FILE:gbm>
+                 ${PROJECT_SOURCE_DIR}/apps/scenes)
+set_tests_properties("gbm:mpi: mpirun at 1, 2 and 3 ranks writes the single process's run folder bit for bit, and resumes at another rank count"
+                     PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
 # gbm's job arrays on a real Slurm: a one-node cluster on this machine (scripts/slurm-local.sh,
 # docs/slurm.md). Skipped, and shown as skipped, where the cluster cannot start (no slurm-wlm or

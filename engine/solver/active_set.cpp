@@ -49,6 +49,7 @@ void Solver::Impl::set_whole() {
   local_now = false;
   grain_active.assign(m.grains.size(), 1);
   point_blocks.assign(block_count(m.points.size()), kernels::PointSummary{});
+  if (dist) distributed_runs();
 }
 
 void Solver::Impl::update_active() {
@@ -139,6 +140,7 @@ void Solver::Impl::rebuild_runs() {
   point_blocks.assign(active_grains.chunk_count() + idle_grains.chunk_count(),
                       kernels::PointSummary{});
   local_now = true;
+  if (dist) distributed_runs();
 }
 
 }  // namespace gbm::solver

@@ -116,6 +116,11 @@ void Solver::set_pressure(std::span<const std::array<std::uint32_t, 3>> triangle
     d.push_back(Diagnostic{"", 0, 0, "pressure", number(pressure), "pressure (Pa)", "finite",
                            "a confining pressure must be finite"});
   }
+  if (im.dist && !triangles.empty()) {
+    d.push_back(Diagnostic{"", 0, 0, "pressure", number(pressure), "pressure (Pa)",
+                           "none with ranks",
+                           "a follower pressure (a membrane) does not run across ranks yet"});
+  }
   std::vector<std::uint32_t> flat;
   flat.reserve(3 * triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {

@@ -4,6 +4,9 @@
 /// section by io/scene, or directly by code; validated by the Solver before any cycling.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "engine/core/bound.hpp"
 
@@ -53,6 +56,14 @@ enum class MassBound {
   measured,    ///< Lanczos steps on diag(k)^-1 K at set-up, with a 10 % margin
 };
 
+class Communicator;
+
+/// A run spread over ranks (Solver::distribute): the ranks' communicator and each grain's rank.
+struct Distribution {
+  std::shared_ptr<Communicator> communicator;
+  std::vector<std::uint32_t> grain_rank;
+};
+
 struct Settings {
   Mode mode = Mode::quasi_static;
   /// Local damping factor alpha, in [0, 1) (>= min_quasi_static_damping when quasi-static): 0.7
@@ -77,6 +88,9 @@ struct Settings {
   bool contact_search = false;
   double skin = 1.0e-4;         ///< (m), > 0 when contact_search is on; 0.1 mm
   double contact_gap = 5.0e-5;  ///< (m), in [0, 2 skin]; 0.05 mm
+  /// Set by an application that runs across ranks (apps/ranks.hpp): the Solver distributes
+  /// itself at construction. Null: one process.
+  std::shared_ptr<const Distribution> distribution;
 };
 
 }  // namespace gbm::solver

@@ -239,6 +239,7 @@ void Solver::Impl::broad_phase_stage() {
 // ---------------------------------------------------------------------------------------------
 
 void Solver::Impl::zone_stage() {
+  if (dist) return distributed_zone_stage();
   const kernels::ZonePassView view = zone_view(state());
   const bool with_norms = measure;
   if (local_now) {
@@ -261,6 +262,7 @@ void Solver::Impl::zone_stage() {
 }
 
 void Solver::Impl::contact_stage() {
+  if (dist) return distributed_contact_stage();
   const std::size_t face_block_count = face_blocks.size() - 1;
   const bool with_norms = measure;
   if (local_now) {
@@ -300,6 +302,7 @@ void Solver::Impl::contact_stage() {
 }
 
 void Solver::Impl::point_stage() {
+  if (dist) return distributed_point_stage();
   const kernels::PointPassView view = point_view();
   const bool sums = measure;
   if (local_now) {
@@ -328,20 +331,37 @@ void Solver::Impl::point_stage() {
   });
 }
 
+void Solver::Impl::throw_bad_point(std::uint32_t i, const double (&force)[3],
+                                   const double (&step)[3]) const {
+  throw SolverError("cycle " + std::to_string(cycle) + ": grid point " + std::to_string(i) +
+                    " (grain " + std::to_string(m.points.grain[i]) + ") has force (" +
+                    number(force[0]) + ", " + number(force[1]) + ", " + number(force[2]) +
+                    ") N and step (" + number(step[0]) + ", " + number(step[1]) + ", " +
+                    number(step[2]) + ") m: a NaN or a runaway (step limit " +
+                    number(runaway_step) + " m)");
+}
+
+void Solver::Impl::record_failure(std::uint32_t i, std::uint8_t event) {
+  const auto mode = event == static_cast<std::uint8_t>(kernels::ContactEvent::broke_tension)
+                        ? model::ContactState::broken_tension
+                        : model::ContactState::broken_shear;
+  failures.push_back({i, cycle, time, real_time, mode});
+  m.contacts.failure_cycle[i] = cycle;
+  m.contacts.failure_time[i] = time;
+  m.contacts.failure_real_time[i] = real_time;
+}
+
 void Solver::Impl::check_stage() {
+  if (dist) return distributed_check_stage();
   ++cycle;
   time += dt;
   double largest_step = 0.0;
   for (const auto& block : point_blocks) {
     if (block.bad_point != model::invalid_id) {
       const std::uint32_t i = block.bad_point;
-      const auto& p = m.points;
-      throw SolverError("cycle " + std::to_string(cycle) + ": grid point " + std::to_string(i) +
-                        " (grain " + std::to_string(p.grain[i]) + ") has force (" +
-                        number(block.bad_force[0]) + ", " + number(block.bad_force[1]) + ", " +
-                        number(block.bad_force[2]) + ") N and step (" + number(dux[i]) + ", " +
-                        number(duy[i]) + ", " + number(duz[i]) +
-                        ") m: a NaN or a runaway (step limit " + number(runaway_step) + " m)");
+      const double force[3] = {block.bad_force[0], block.bad_force[1], block.bad_force[2]};
+      const double step[3] = {dux[i], duy[i], duz[i]};
+      throw_bad_point(i, force, step);
     }
     largest_step = std::max(largest_step, block.max_step);
   }
@@ -357,15 +377,7 @@ void Solver::Impl::check_stage() {
   };
   auto record_failures = [&](std::size_t first, std::size_t last) {
     for (std::size_t i = first; i < last; ++i) {
-      if (!contact_event[i]) continue;
-      const auto mode =
-          contact_event[i] == static_cast<std::uint8_t>(kernels::ContactEvent::broke_tension)
-              ? model::ContactState::broken_tension
-              : model::ContactState::broken_shear;
-      failures.push_back({static_cast<std::uint32_t>(i), cycle, time, real_time, mode});
-      m.contacts.failure_cycle[i] = cycle;
-      m.contacts.failure_time[i] = time;
-      m.contacts.failure_real_time[i] = real_time;
+      if (contact_event[i]) record_failure(static_cast<std::uint32_t>(i), contact_event[i]);
     }
   };
   const auto& zone_offsets = m.grains.zone_offsets;
@@ -439,6 +451,9 @@ Solver::Solver(model::Model& model, const Settings& settings,
                                                     settings.contact_gap, Retirement::search_made);
   }
   impl_->setup();
+  if (settings.distribution) {
+    impl_->distribute(settings.distribution->communicator, settings.distribution->grain_rank);
+  }
   // The first search, in the solver's arena so that it uses the solver's threads.
   if (impl_->search) impl_->arena->execute([this] { impl_->broad_phase_stage(); });
 }
@@ -446,14 +461,19 @@ Solver::Solver(model::Model& model, const Settings& settings,
 Solver::~Solver() = default;
 
 void Solver::cycle(long n) {
-  auto& im = *impl_;
+  impl_->run_cycles(n);
+  if (impl_->dist) impl_->synchronise();
+}
+
+void Solver::Impl::run_cycles(long n) {
+  auto& im = *this;
   for (long k = 0; k < n; ++k) {
     if (im.hook) im.hook();
     im.measure = k == n - 1;
     if (im.settings.serial) {
       im.graph->run_serial();
     } else {
-      im.arena->execute([this] { impl_->graph->run_graph(); });
+      im.arena->execute([this] { graph->run_graph(); });
     }
     LocalStats& st = im.local_stats;
     if (im.local_now) {
@@ -520,13 +540,14 @@ SolveResult Solver::solve(double ratio_target, long max_cycles) {
   SolveResult r;
   while (r.cycles < max_cycles) {
     const long n = std::min<long>(10, max_cycles - r.cycles);
-    cycle(n);
+    impl_->run_cycles(n);  // the ratio is every rank's: the state is gathered once, below
     r.cycles += n;
     if (impl_->max_ratio < ratio_target) {
       r.converged = true;
       break;
     }
   }
+  if (impl_->dist && r.cycles > 0) impl_->synchronise();
   r.max_ratio = impl_->max_ratio;
   r.mean_ratio = impl_->mean_ratio;
   return r;

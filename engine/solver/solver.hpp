@@ -42,6 +42,8 @@ struct StateBag;
 
 namespace gbm::solver {
 
+class Communicator;
+
 /// How one velocity component of the grid points on a tagged boundary is driven.
 enum class Drive : std::uint8_t { free = 0, fixed = 1, velocity = 2 };
 
@@ -120,6 +122,19 @@ struct LocalStats {
 class SolverError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// What a distributed solver's rank did (Solver::distributed_stats).
+struct DistributedStats {
+  int rank = 0, ranks = 1;
+  std::size_t grains = 0, zones = 0, grid_points = 0, sub_contacts = 0;  ///< owned
+  std::size_t ghost_points = 0;         ///< received every cycle (forward)
+  std::size_t remote_sub_contacts = 0;  ///< whose forces are received every cycle (reverse)
+  std::size_t neighbours = 0;
+  long exchanges = 0;         ///< halo exchanges so far, forward and reverse
+  double halo_bytes = 0;      ///< bytes this rank sent in them
+  double comm_seconds = 0;    ///< wall time in exchanges, agreements and gathers
+  long synchronisations = 0;  ///< gatherings of the whole state
 };
 
 class Solver {
@@ -247,6 +262,25 @@ class Solver {
   void save_state(StateBag& b) const;
   /// Reads what save_state wrote. @throws std::runtime_error for a column that does not fit.
   void load_state(const StateBag& b);
+  /// Spreads the cycles over the ranks of `comm` (docs/scaling.md, "One model across
+  /// processes"): every rank holds this same model and solver (built from the same scene) and
+  /// calls the same functions in the same order; `grain_rank` gives each grain's rank (the same
+  /// on every rank: partition::partition_grains). A rank then cycles its own grains' zones and
+  /// grid points and the sub-contacts of the faces whose side-A grain it owns; every cycle it
+  /// sends its grid points' positions and increments to the ranks whose sub-contacts read them
+  /// (forward) and its sub-contacts' forces to the ranks that own their side B (reverse), and
+  /// the ranks agree on failures, runaways and (measuring cycles) the Eq. 9 ratio and reactions,
+  /// summed in the one order of a single process. Results are bit for bit those of the threaded
+  /// run at any number of ranks and threads. At the end of every cycle() and solve() call every
+  /// rank gathers the whole state, so everything read between calls is the single process's.
+  /// Collective. @throws InputError for a grain_rank of another size or a rank out of range,
+  /// and for what does not run across ranks yet: contact search, search-made sub-contacts, a
+  /// follower pressure, the local relaxation.
+  void distribute(std::shared_ptr<Communicator> comm, std::vector<std::uint32_t> grain_rank);
+  /// True after distribute.
+  bool distributed() const;
+  /// This rank's share and traffic; one rank of one for a solver that was not distributed.
+  DistributedStats distributed_stats() const;
   /// The cycle's stage graph in DOT form.
   std::string graph_dot() const;
   /// Wall time spent in each stage so far (where a cycle's time goes). Zones and sub-contacts run

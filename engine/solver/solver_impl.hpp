@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/solver/communicator.hpp"
 #include "engine/solver/contact_search.hpp"
 #include "engine/solver/solver.hpp"
 #include "engine/solver/step_graph.hpp"
@@ -100,6 +101,35 @@ inline Runs make_runs(const std::vector<std::uint32_t>& ids,
   return r;
 }
 
+/// A solver spread over ranks (Solver::distribute; distributed.cpp): what this rank cycles,
+/// its halo, and every rank's owned items for gathering the state.
+struct Distributed {
+  std::shared_ptr<Communicator> comm;
+  int rank = 0, size = 1;
+  std::vector<std::uint32_t> grain_rank;
+  std::vector<std::uint32_t> own_grains, own_faces;  // ascending
+  // What this rank cycles: its grains and faces, or with the local relaxation those in the
+  // active set, and its grains at rest (measured on measuring cycles).
+  Runs grains, faces, idle;
+  std::vector<std::uint8_t> zone_bad, face_event;   // per chunk
+  std::vector<kernels::PointSummary> point_chunks;  // per chunk of grains, then of idle
+  std::vector<int> neighbours;                      // ascending
+  // Forward: grid points sent to (received from) each neighbour, concatenated in neighbour
+  // order; reverse: sub-contacts whose forces go the other way.
+  std::vector<std::uint32_t> forward_send, forward_recv, reverse_send, reverse_recv;
+  std::vector<int> forward_send_n, forward_recv_n, reverse_send_n, reverse_recv_n;  // items
+  std::vector<double> send, recv;  // message buffers
+  // Every rank's owned items (ascending within a rank, ranks in order), and their counts.
+  std::vector<std::uint32_t> points, zones, contacts, faces_owned;
+  std::vector<int> point_n, zone_n, contact_n, face_n;
+  std::vector<double> magnitude, applied;  // per grid point, the measuring cycle's
+  std::vector<double> mine, all;           // gathering buffers
+  long exchanges = 0;                      // halo exchanges so far (forward + reverse)
+  long synchronisations = 0;               // gatherings of the whole state
+  double halo_doubles = 0;                 // doubles this rank sent in them
+  double comm_seconds = 0;                 // wall time in exchanges, agreements and gathers
+};
+
 /// The damping factor's range, and its floor in quasi-static mode (validate.cpp).
 void check_damping(std::vector<Diagnostic>& d, const Settings& settings);
 
@@ -180,6 +210,7 @@ struct Solver::Impl {
   detail::Runs active_grains, idle_grains, active_faces;
   std::vector<std::uint8_t> local_zone_bad, local_face_event;  // per chunk
   LocalStats local_stats;
+  std::unique_ptr<detail::Distributed> dist;  // Solver::distribute; null in one process
 
   Impl(model::Model& model, const Settings& s, std::vector<BoundaryCondition> c)
       : m(model), settings(s), conditions(std::move(c)) {
@@ -254,6 +285,25 @@ struct Solver::Impl {
   /// Lists `triangles` (flat, three grid points each) as the pressure's and turns it on.
   void install_pressure(std::vector<std::uint32_t> flat, double p);
   void check_stage();
+  // Distributed cycles (distributed.cpp)
+  void distribute(std::shared_ptr<Communicator> comm, std::vector<std::uint32_t> grain_rank);
+  void distributed_zone_stage();
+  void distributed_contact_stage();
+  void distributed_point_stage();
+  void distributed_check_stage();
+  /// This rank's runs from its owned grains and faces (and the active set when local_now).
+  void distributed_runs();
+  /// The measuring cycle's point_blocks, as the single process's blocks or chunks sum them.
+  void distributed_summaries(const kernels::PointPassView& view);
+  void forward_exchange();
+  void reverse_exchange();
+  /// Every rank's owned columns to every rank: afterwards each holds the whole state.
+  void synchronise();
+  /// Runs n cycles (the last one measures); a distributed solver gathers its state at the end.
+  void run_cycles(long n);
+  [[noreturn]] void throw_bad_point(std::uint32_t i, const double (&force)[3],
+                                    const double (&step)[3]) const;
+  void record_failure(std::uint32_t i, std::uint8_t event);
   void ratio_stage();
 };
 

@@ -229,3 +229,34 @@ TEST_CASE("Summaries of consecutive ranges merge into the summary of their union
   merge(none, later);
   CHECK(none.bad_point == 9);
 }
+
+TEST_CASE("measure_summary sums the columns a measuring pass wrote to the pass's own bits",
+          "[kernels][point_pass][fast]") {
+  // A distributed solver steps a range's grid points on several ranks and sums them again from
+  // the gathered columns: the sums must be the pass's, to the bit.
+  Points p;
+  std::vector<double> magnitude(3, -1.0), applied(3, -1.0);
+  PointPassView v = p.view();
+  v.magnitude = magnitude;
+  v.applied = applied;
+  const PointSummary pass = point_pass<true>(v, 0, 3);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(magnitude[i] == std::sqrt(p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i]));
+    CHECK(applied[i] > 0.0);
+  }
+  const PointSummary again = measure_summary(v, 0, 3);
+  CHECK(again.max_unbalanced == pass.max_unbalanced);
+  CHECK(again.sum_unbalanced == pass.sum_unbalanced);
+  CHECK(again.sum_applied == pass.sum_applied);
+  CHECK(again.reaction == pass.reaction);
+  CHECK(pass.reaction[1][2] != 0.0);  // the driven point's tag carries its reaction
+  // point_balance writes the same columns.
+  Points q;
+  std::vector<double> m2(3, -1.0), a2(3, -1.0);
+  PointPassView w = q.view();
+  w.magnitude = m2;
+  w.applied = a2;
+  point_balance(w, 0, 3);
+  CHECK(m2 == magnitude);
+  CHECK(a2 == applied);
+}

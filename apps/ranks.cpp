@@ -1,0 +1,65 @@
+/// @file ranks.cpp
+/// The ranks of a `gbm run` started by mpirun.
+
+#include "apps/ranks.hpp"
+
+#include <filesystem>
+
+#include <unistd.h>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/partition/partition.hpp"
+
+namespace gbm::apps {
+
+JobRanks& job_ranks() {
+  static JobRanks ranks;
+  return ranks;
+}
+
+void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks) {
+  if (!ranks.many()) return;
+  std::vector<Diagnostic> d;
+  const std::string across = "does not run across ranks yet (docs/scaling.md); run it with one";
+  const std::string source = scene.source;
+  if (scene.solver.contact_search) {
+    d.push_back(Diagnostic{source, 0, 0, "solver.contact_search", "true", "", "false with ranks",
+                           "contact search " + across});
+  }
+  const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
+  const bool creep = scene.protocol == io::Scene::Protocol::creep;
+  const double pressure = ucs     ? scene.ucs.confining.pressure
+                          : creep ? scene.creep.confining.pressure
+                                  : 0.0;
+  if (pressure > 0) {
+    d.push_back(Diagnostic{source, 0, 0, "protocol.confining_pressure", std::to_string(pressure),
+                           "pressure (Pa)", "0 with ranks",
+                           "a confining pressure (a follower membrane) " + across});
+  }
+  if (creep && scene.creep.integrator.integrator == solver::CreepIntegrator::coupled) {
+    // Its clock corrodes between the cycles of one solve, when only the owners' sub-contacts
+    // are current.
+    d.push_back(Diagnostic{source, 0, 0, "corrosion.integrator", "coupled", "",
+                           "\"adaptive\" or \"event\" with ranks",
+                           "the coupled integrator " + across});
+  }
+  if (!d.empty()) throw InputError(std::move(d));
+}
+
+std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& m,
+                                                            const JobRanks& ranks) {
+  if (!ranks.many()) return nullptr;
+  auto d = std::make_shared<solver::Distribution>();
+  d->communicator = ranks.communicator;
+  d->grain_rank = partition::partition_grains(partition::grain_graph(m), ranks.size);
+  return d;
+}
+
+std::string rank_folder(const std::string& out_dir, const JobRanks& ranks) {
+  if (ranks.rank == 0) return out_dir;
+  return (std::filesystem::temp_directory_path() /
+          ("gbm-rank-" + std::to_string(::getpid()) + "-" + std::to_string(ranks.rank)))
+      .string();
+}
+
+}  // namespace gbm::apps

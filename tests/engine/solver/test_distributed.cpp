@@ -1,0 +1,266 @@
+// Tests of engine/solver/distributed.cpp: the cycle spread over ranks gives the single process's
+// bits at 1, 2 and 3 ranks (ranks as threads here; under MPI in tests/mpi), agrees on failures and
+// runaways, and refuses what does not run across ranks yet.
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <mutex>
+
+#include "engine/core/diagnostics.hpp"
+#include "engine/geometry/tessellation.hpp"
+#include "engine/geometry/zoning.hpp"
+#include "engine/model/model.hpp"
+#include "engine/partition/partition.hpp"
+#include "engine/solver/solver.hpp"
+#include "tests/engine/solver/thread_ranks.hpp"
+
+using namespace gbm;
+
+namespace {
+
+model::Model small_model(int grains) {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = grains;
+  spec.grains.morphology.iterations = 4;
+  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
+                            model::Material{});
+}
+
+std::vector<solver::BoundaryCondition> platens(double velocity) {
+  using geometry::Boundary;
+  using solver::Drive;
+  return {{Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
+          {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
+          {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, velocity}};
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+struct Run {
+  model::Model m;
+  std::vector<solver::Failure> failures;
+  double ratio = 0, mean_ratio = 0, time = 0;
+  Eigen::Vector3d top = Eigen::Vector3d::Zero();
+  solver::DistributedStats stats;
+  solver::LocalStats local;
+};
+
+/// 300 grains loaded fast enough to break bonds: cycle(50) eight times and one solve.
+void load(solver::Solver& s, Run& r) {
+  for (int k = 0; k < 8; ++k) s.cycle(50);
+  s.solve(1e-12, 30);
+  r.failures = s.failures();
+  r.ratio = s.max_ratio();
+  r.mean_ratio = s.mean_ratio();
+  r.time = s.time();
+  r.top = s.boundary_force(geometry::Boundary::top);
+  r.stats = s.distributed_stats();
+}
+
+/// After load: a bond broken by hand and the local relaxation's cycles around it, as a creep
+/// step relaxes.
+void relax_locally(solver::Solver& s, Run& r) {
+  std::uint32_t intact = 0;
+  while (r.m.contacts.state[intact] != model::ContactState::intact) ++intact;
+  s.set_local({0.05, 1, 0.5});
+  s.break_sub_contact(intact, model::ContactState::broken_tension);
+  for (int k = 0; k < 4; ++k) s.cycle(40);
+  s.solve(1e-12, 60);
+  r.failures = s.failures();
+  r.ratio = s.max_ratio();
+  r.mean_ratio = s.mean_ratio();
+  r.time = s.time();
+  r.top = s.boundary_force(geometry::Boundary::top);
+  r.stats = s.distributed_stats();
+  r.local = s.local_stats();
+}
+
+/// Every rank's run of the same scene, spread over `ranks` thread ranks.
+std::vector<Run> distributed(int ranks, int threads, bool local = false) {
+  std::vector<Run> runs(static_cast<std::size_t>(ranks));
+  testing::ThreadRanks world(ranks);
+  world.run([&](solver::Communicator& comm) {
+    Run& r = runs[static_cast<std::size_t>(comm.rank())];
+    r.m = small_model(300);
+    solver::Settings settings;
+    settings.serial = threads == 0;
+    settings.threads = threads;
+    solver::Solver s(r.m, settings, platens(-4e-8));
+    const auto part = partition::partition_grains(partition::grain_graph(r.m), ranks);
+    s.distribute(std::shared_ptr<solver::Communicator>(&comm, [](solver::Communicator*) {}), part);
+    load(s, r);
+    if (local) relax_locally(s, r);
+  });
+  return runs;
+}
+
+void check_same(const Run& a, const Run& b) {
+  CHECK(same_bits(a.m.points.x, b.m.points.x));
+  CHECK(same_bits(a.m.points.y, b.m.points.y));
+  CHECK(same_bits(a.m.points.z, b.m.points.z));
+  CHECK(same_bits(a.m.points.vx, b.m.points.vx));
+  CHECK(same_bits(a.m.points.vz, b.m.points.vz));
+  CHECK(same_bits(a.m.points.fx, b.m.points.fx));
+  CHECK(same_bits(a.m.points.fz, b.m.points.fz));
+  CHECK(same_bits(a.m.zones.sxx, b.m.zones.sxx));
+  CHECK(same_bits(a.m.zones.szz, b.m.zones.szz));
+  CHECK(same_bits(a.m.zones.szx, b.m.zones.szx));
+  CHECK(same_bits(a.m.contacts.sn, b.m.contacts.sn));
+  CHECK(same_bits(a.m.contacts.tx, b.m.contacts.tx));
+  CHECK(same_bits(a.m.contacts.tensile_strength, b.m.contacts.tensile_strength));
+  CHECK(same_bits(a.m.contacts.state, b.m.contacts.state));
+  CHECK(same_bits(a.m.contacts.failure_cycle, b.m.contacts.failure_cycle));
+  CHECK(same_bits(a.m.contact_faces.nz, b.m.contact_faces.nz));
+  CHECK(a.ratio == b.ratio);
+  CHECK(a.mean_ratio == b.mean_ratio);
+  CHECK(a.time == b.time);
+  CHECK(a.top == b.top);
+  CHECK(a.local.local_cycles == b.local.local_cycles);
+  CHECK(a.local.zone_cycles == b.local.zone_cycles);
+  CHECK(a.local.last_active_zones == b.local.last_active_zones);
+  REQUIRE(a.failures.size() == b.failures.size());
+  for (std::size_t i = 0; i < a.failures.size(); ++i) {
+    CHECK(a.failures[i].sub_contact == b.failures[i].sub_contact);
+    CHECK(a.failures[i].cycle == b.failures[i].cycle);
+    CHECK(a.failures[i].mode == b.failures[i].mode);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A cycle spread over 1, 2 and 3 ranks gives the single process's bits",
+          "[solver][distributed][fast]") {
+  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}};
+  {
+    solver::Settings settings;
+    settings.serial = true;
+    solver::Solver s(serial.m, settings, platens(-4e-8));
+    load(s, serial);
+  }
+  REQUIRE(serial.failures.size() > 20);  // bonds broke: failures are agreed on too
+  for (const auto& [ranks, threads] : {std::pair{1, 0}, {2, 0}, {3, 0}, {2, 2}}) {
+    INFO(ranks << " ranks, " << threads << " threads (0: serial)");
+    const std::vector<Run> runs = distributed(ranks, threads);
+    std::size_t owned_points = 0, owned_contacts = 0, ghosts = 0, remote = 0;
+    for (const Run& r : runs) {
+      INFO("rank " << r.stats.rank);
+      check_same(serial, r);
+      owned_points += r.stats.grid_points;
+      owned_contacts += r.stats.sub_contacts;
+      ghosts += r.stats.ghost_points;
+      remote += r.stats.remote_sub_contacts;
+      CHECK(r.stats.ranks == ranks);
+      CHECK(r.stats.synchronisations == 9);  // 8 cycle() calls and one solve()
+    }
+    // Every grid point and sub-contact is owned once; with more than one rank there is a halo.
+    CHECK(owned_points == serial.m.points.size());
+    CHECK(owned_contacts == serial.m.contacts.size());
+    if (ranks == 1) {
+      CHECK(ghosts == 0);
+      CHECK(runs[0].stats.exchanges == 0);
+    } else {
+      CHECK(ghosts > 0);
+      CHECK(remote > 0);
+      for (const Run& r : runs) {
+        CHECK(r.stats.exchanges == 2 * 430);  // forward and reverse, every cycle
+        CHECK(r.stats.halo_bytes > 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("A runaway on one rank stops every rank with the single process's message",
+          "[solver][distributed][fast]") {
+  std::string expected;
+  {
+    model::Model m = small_model(10);
+    solver::Solver s(m, solver::Settings{}, platens(-1.0));
+    try {
+      s.cycle(5);
+    } catch (const solver::SolverError& e) {
+      expected = e.what();
+    }
+  }
+  REQUIRE(expected.find("grid point") != std::string::npos);
+  std::vector<std::string> messages(2);
+  testing::ThreadRanks world(2);
+  world.run([&](solver::Communicator& comm) {
+    model::Model m = small_model(10);
+    solver::Solver s(m, solver::Settings{}, platens(-1.0));
+    s.distribute(std::shared_ptr<solver::Communicator>(&comm, [](solver::Communicator*) {}),
+                 partition::partition_grains(partition::grain_graph(m), 2));
+    try {
+      s.cycle(5);
+    } catch (const solver::SolverError& e) {
+      messages[static_cast<std::size_t>(comm.rank())] = e.what();
+    }
+  });
+  CHECK(messages[0] == expected);
+  CHECK(messages[1] == expected);
+}
+
+TEST_CASE("What does not run across ranks yet is refused by name", "[solver][distributed][fast]") {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = 10;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  model::Model m = model::build_model(mesh, model::Material{});
+  const std::size_t ng = m.grains.size();
+  auto one = std::make_shared<solver::SingleProcess>();
+  auto refused = [](const std::function<void()>& f, const std::string& key) {
+    try {
+      f();
+      FAIL("not refused: " << key);
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find(key) != std::string::npos);
+    }
+  };
+  {
+    solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+    refused([&] { s.distribute(one, std::vector<std::uint32_t>(ng + 1, 0)); }, "grain_rank");
+    refused([&] { s.distribute(one, std::vector<std::uint32_t>(ng, 1)); }, "grain_rank");
+  }
+  {
+    solver::Solver s(m, solver::Settings{}, platens(-1e-8));
+    s.distribute(one, std::vector<std::uint32_t>(ng, 0));
+    CHECK(s.distributed());
+    const std::array<std::uint32_t, 3> tri{m.zones.n0[0], m.zones.n1[0], m.zones.n2[0]};
+    refused([&] { s.set_pressure(std::span(&tri, 1), 1e6); }, "pressure");
+  }
+  {
+    solver::Settings settings;
+    settings.contact_search = true;
+    // Last: the search adds sub-contacts to the model.
+    solver::Solver s(m, settings, platens(-1e-8), &mesh);
+    refused([&] { s.distribute(one, std::vector<std::uint32_t>(ng, 0)); }, "solver.contact_search");
+  }
+}
+
+TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single process's bits",
+          "[solver][distributed][fast]") {
+  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}};
+  {
+    solver::Settings settings;
+    settings.serial = true;
+    solver::Solver s(serial.m, settings, platens(-4e-8));
+    load(s, serial);
+    relax_locally(s, serial);
+  }
+  // The set stayed local: fewer zones than the model were cycled on some cycles.
+  REQUIRE(serial.local.local_cycles > 0);
+  REQUIRE(serial.local.last_active_zones < serial.m.zones.size());
+  for (const auto& [ranks, threads] : {std::pair{2, 0}, {3, 0}, {2, 2}}) {
+    INFO(ranks << " ranks, " << threads << " threads (0: serial)");
+    for (const Run& r : distributed(ranks, threads, true)) {
+      INFO("rank " << r.stats.rank);
+      check_same(serial, r);
+    }
+  }
+}
