@@ -81,8 +81,17 @@ target_compile_definitions(gbm_tests PRIVATE
 add_dependencies(gbm_tests gbm)
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing with
 # nothing run (a ';' in a test's name splits it in CMake's list, so no name may hold one).
-catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" EXTRA_ARGS --warn NoTests
-                     PROPERTIES TIMEOUT 600)
+# The sanitizer preset lists only the fast cases (GBM_TEST_SPEC "~[slow]"), with a longer limit
+# per case, so that CI runs them through ctest on both cores.
+set(GBM_TEST_SPEC "" CACHE STRING "Catch2 test spec of the cases ctest lists (empty: all)")
+set(GBM_TEST_TIMEOUT 600 CACHE STRING "ctest's limit per test case (s)")
+if(GBM_TEST_SPEC)
+  catch_discover_tests(gbm_tests TEST_SPEC "${GBM_TEST_SPEC}" TEST_PREFIX "gbm:"
+                       EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT ${GBM_TEST_TIMEOUT} LABELS catch)
+else()
+  catch_discover_tests(gbm_tests TEST_PREFIX "gbm:" EXTRA_ARGS --warn NoTests
+                       PROPERTIES TIMEOUT ${GBM_TEST_TIMEOUT} LABELS catch)
+endif()
 
 # The pass counter's rules (perf/pass_counts.py): operations by lanes, callgrind's positions.
 add_test(NAME "perf:pass_counts.py counts an instruction's operations by its lanes and reads callgrind's positions"
