@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -35,8 +36,12 @@
 #include "engine/model/model.hpp"
 #include "engine/partition/partition.hpp"
 #include "engine/protocols/creep.hpp"
+#include "engine/solver/communicator.hpp"
 #include "engine/solver/solver.hpp"
 #include "io/scene.hpp"
+#ifdef GBM_WITH_MPI
+#include "engine/mpi/mpi_communicator.hpp"
+#endif
 
 namespace {
 
@@ -684,6 +689,144 @@ int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t
   return 0;
 }
 
+/// One model over the ranks of mpirun (or one process without it; docs/scaling.md): the default
+/// cylinder built on every rank, partitioned, loaded elastically between platens and cycled in
+/// calls of `chunk` cycles (each ends in the state's gathering, as a protocol's records do).
+/// Per rank: what it owns and receives, the halo bytes per cycle, where its communication time
+/// goes, its peak memory; for the job: cycles/s, the compulsory traffic against the triad
+/// bandwidth of every rank's threads run at once, and a checksum of the positions that a run at
+/// any rank count must repeat.
+int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains, int threads,
+                    long cycles, long chunk, std::uint64_t seed) {
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
+  const int rank = comm->rank(), ranks = comm->size();
+  gbm::io::Scene scene = gbm::io::default_scene();
+  scene.specimen.grains.count = grains;
+  scene.specimen.grains.seed = seed;
+  gbm::geometry::set_geometry_threads(threads);
+  const auto t0 = clock::now();
+  const gbm::geometry::Mesh mesh = gbm::geometry::zone_tessellation(
+      gbm::geometry::tessellate(scene.specimen), scene.specimen.zoning);
+  gbm::model::Model m = gbm::model::build_model(mesh, scene.material);
+  const double build_s = since(t0);
+  const double model_rss = peak_rss_mib();
+  gbm::solver::Settings settings;
+  settings.threads = threads;
+  // The bonded cylinder squeezed at 1e-7 of its height per cycle: elastic, nothing breaks.
+  double zmin = m.points.z[0], zmax = zmin;
+  for (double z : m.points.z) zmin = std::min(zmin, z), zmax = std::max(zmax, z);
+  using gbm::geometry::Boundary;
+  using gbm::solver::Drive;
+  const double v = -1e-7 * (zmax - zmin);
+  gbm::solver::Solver s(m, settings,
+                        {{Boundary::bottom, 0, Drive::fixed, 0},
+                         {Boundary::bottom, 1, Drive::fixed, 0},
+                         {Boundary::bottom, 2, Drive::fixed, 0},
+                         {Boundary::top, 0, Drive::fixed, 0},
+                         {Boundary::top, 1, Drive::fixed, 0},
+                         {Boundary::top, 2, Drive::velocity, v}});
+  double partition_s = 0;
+  if (ranks > 1) {
+    const auto t1 = clock::now();
+    auto part = gbm::partition::partition_grains(gbm::partition::grain_graph(m), ranks);
+    partition_s = since(t1);
+    s.distribute(comm, std::move(part));
+  }
+  s.cycle(chunk);  // warm
+  const gbm::solver::DistributedStats before = s.distributed_stats();
+  std::vector<double> all;
+  std::vector<int> counts;
+  comm->allgather(std::vector<double>{0.0}, all, counts);  // start together
+  const auto t2 = clock::now();
+  for (long done = 0; done < cycles; done += chunk) s.cycle(std::min(chunk, cycles - done));
+  const double cycle_s = since(t2);
+  const gbm::solver::DistributedStats after = s.distributed_stats();
+  // Every rank's triad at once, on its threads: the bandwidth the job's cores share.
+  comm->allgather(std::vector<double>{0.0}, all, counts);
+  const double triad = triad_bandwidth(threads);
+  std::uint64_t checksum = 0;
+  for (const auto* column : {&m.points.x, &m.points.y, &m.points.z}) {
+    for (const double x : *column) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      checksum = checksum * 1099511628211ull ^ bits;
+    }
+  }
+  const double per_cycle = 1.0 / static_cast<double>(cycles);
+  const std::vector<double> mine{static_cast<double>(after.grains),
+                                 static_cast<double>(after.zones),
+                                 static_cast<double>(after.grid_points),
+                                 static_cast<double>(after.sub_contacts),
+                                 static_cast<double>(after.ghost_points),
+                                 static_cast<double>(after.remote_sub_contacts),
+                                 static_cast<double>(after.neighbours),
+                                 (after.halo_bytes - before.halo_bytes) * per_cycle,
+                                 after.halo_seconds - before.halo_seconds,
+                                 after.agree_seconds - before.agree_seconds,
+                                 after.measure_seconds - before.measure_seconds,
+                                 after.sync_seconds - before.sync_seconds,
+                                 cycle_s,
+                                 peak_rss_mib(),
+                                 model_rss,
+                                 triad,
+                                 build_s};
+  comm->allgather(mine, all, counts);
+  if (rank != 0) return 0;
+  nlohmann::ordered_json j;
+  j["benchmark"] = "ranks";
+  j["grains"] = m.grains.size();
+  j["zones"] = m.zones.size();
+  j["grid_points"] = m.points.size();
+  j["sub_contacts"] = m.contacts.size();
+  j["ranks"] = ranks;
+  j["threads_per_rank"] = threads;
+  j["cycles"] = cycles;
+  j["cycles_per_call"] = chunk;
+  j["build_s"] = build_s;
+  j["partition_s"] = partition_s;
+  double slowest = 0, triad_sum = 0;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  const std::size_t per = mine.size();
+  for (int r = 0; r < ranks; ++r) {
+    const double* x = all.data() + per * static_cast<std::size_t>(r);
+    nlohmann::ordered_json row;
+    row["rank"] = r;
+    row["grains"] = x[0];
+    row["zones"] = x[1];
+    row["grid_points"] = x[2];
+    row["sub_contacts"] = x[3];
+    row["ghost_points"] = x[4];
+    row["remote_sub_contacts"] = x[5];
+    row["neighbours"] = x[6];
+    row["halo_bytes_sent_per_cycle"] = x[7];
+    row["halo_s"] = x[8];
+    row["agree_s"] = x[9];
+    row["measure_gather_s"] = x[10];
+    row["state_gather_s"] = x[11];
+    row["cycle_s"] = x[12];
+    row["comm_share"] = x[12] > 0 ? (x[8] + x[9] + x[10] + x[11]) / x[12] : 0.0;
+    row["peak_rss_MiB"] = x[13];
+    row["model_rss_MiB"] = x[14];
+    row["build_s"] = x[16];
+    slowest = std::max(slowest, x[12]);
+    triad_sum += x[15];
+    rows.push_back(row);
+  }
+  const double rate = slowest > 0 ? static_cast<double>(cycles) / slowest : 0.0;
+  const double bytes = static_cast<double>(s.bytes_per_cycle(false));
+  j["cycles_per_s"] = rate;
+  j["bytes_per_cycle"] = bytes;
+  j["triad_GBps_all_ranks"] = triad_sum;
+  j["bandwidth_ratio"] = triad_sum > 0 ? bytes * rate / (triad_sum * 1e9) : 0.0;
+  j["position_checksum"] = fmt::format("{:016x}", checksum);
+  j["per_rank"] = rows;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"gbm-perf: benchmarks printing JSON"};
   app.require_subcommand(1);
@@ -774,9 +917,37 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   part->add_option("--seed", seed, "tessellation seed")->capture_default_str();
+  long rank_cycles = 1000, rank_chunk = 100;
+  auto* rk = app.add_subcommand(
+      "ranks", "cycles of the default cylinder over mpirun's ranks (or one process)");
+  rk->add_option("--grains", grains, "number of grains")->capture_default_str();
+  rk->add_option("--threads", threads, "threads per rank")->capture_default_str();
+  rk->add_option("--cycles", rank_cycles, "timed cycles")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  rk->add_option("--chunk", rank_chunk, "cycles per cycle() call (each ends in a gathering)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  rk->add_option("--seed", seed, "tessellation seed")->capture_default_str();
   auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
   eig->add_option("--grains", grains, "number of grains")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (*rk) {
+    std::shared_ptr<gbm::solver::Communicator> comm =
+        std::make_shared<gbm::solver::SingleProcess>();
+#ifdef GBM_WITH_MPI
+    std::unique_ptr<gbm::mpi::Session> session;
+    if (gbm::mpi::launched_by_mpirun()) {
+      session = std::make_unique<gbm::mpi::Session>(&argc, &argv);
+      comm = gbm::mpi::world();
+    }
+    const int code = ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed);
+    comm.reset();  // before MPI_Finalize
+    return code;
+#else
+    return ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed);
+#endif
+  }
   if (*rel) {
     if (measured) relax_settings.mass_bound = gbm::solver::MassBound::measured;
     return relax_benchmark(grains, relax_settings, relax_rate, relax_load);

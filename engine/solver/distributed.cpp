@@ -224,7 +224,7 @@ void Solver::Impl::distributed_contact_stage() {
 void Solver::Impl::reverse_exchange() {
   Distributed& d = *dist;
   if (d.neighbours.empty()) return;
-  Clock clock(d.comm_seconds);
+  Clock clock(d.halo_seconds);
   // Force on side B, and on measuring cycles its magnitude (the applied force of Eq. 9).
   const int per = measure ? 4 : 3;
   std::vector<int> send_n(d.neighbours.size()), recv_n(d.neighbours.size());
@@ -256,7 +256,7 @@ void Solver::Impl::reverse_exchange() {
 void Solver::Impl::forward_exchange() {
   Distributed& d = *dist;
   if (d.neighbours.empty()) return;
-  Clock clock(d.comm_seconds);
+  Clock clock(d.halo_seconds);
   std::vector<int> send_n(d.neighbours.size()), recv_n(d.neighbours.size());
   for (std::size_t k = 0; k < d.neighbours.size(); ++k) {
     send_n[k] = 6 * d.forward_send_n[k];
@@ -313,7 +313,7 @@ void Solver::Impl::distributed_summaries(const kernels::PointPassView& view) {
   Distributed& d = *dist;
   auto& p = m.points;
   {
-    Clock clock(d.comm_seconds);
+    Clock clock(d.measure_seconds);
     std::vector<std::vector<double>*> columns{&d.magnitude, &d.applied, &reaction_x, &reaction_y,
                                               &reaction_z};
     if (local_enabled) columns.insert(columns.end(), {&p.fx, &p.fy, &p.fz});
@@ -401,7 +401,7 @@ void Solver::Impl::distributed_check_stage() {
   mine[9] = static_cast<double>((mine.size() - 10) / 2);
   std::vector<int> counts;
   {
-    Clock clock(d.comm_seconds);
+    Clock clock(d.agree_seconds);
     d.comm->allgather(mine, d.all, counts);
   }
   // The single process's order: the first bad grid point, then the first bad zone, then the
@@ -483,7 +483,7 @@ void gather_columns(Communicator& comm, const std::vector<std::uint32_t>& ids,
 
 void Solver::Impl::synchronise() {
   Distributed& d = *dist;
-  Clock clock(d.comm_seconds);
+  Clock clock(d.sync_seconds);
   auto& p = m.points;
   auto& z = m.zones;
   auto& c = m.contacts;
@@ -545,7 +545,10 @@ DistributedStats Solver::distributed_stats() const {
   s.neighbours = d.neighbours.size();
   s.exchanges = d.exchanges;
   s.halo_bytes = 8.0 * d.halo_doubles;
-  s.comm_seconds = d.comm_seconds;
+  s.halo_seconds = d.halo_seconds;
+  s.agree_seconds = d.agree_seconds;
+  s.measure_seconds = d.measure_seconds;
+  s.sync_seconds = d.sync_seconds;
   s.synchronisations = d.synchronisations;
   return s;
 }

@@ -131,9 +131,15 @@ struct DistributedStats {
   std::size_t ghost_points = 0;         ///< received every cycle (forward)
   std::size_t remote_sub_contacts = 0;  ///< whose forces are received every cycle (reverse)
   std::size_t neighbours = 0;
-  long exchanges = 0;         ///< halo exchanges so far, forward and reverse
-  double halo_bytes = 0;      ///< bytes this rank sent in them
-  double comm_seconds = 0;    ///< wall time in exchanges, agreements and gathers
+  long exchanges = 0;     ///< halo exchanges so far, forward and reverse
+  double halo_bytes = 0;  ///< bytes this rank sent in them
+  /// Wall time (s) in the halo exchanges (forward and reverse), the agreement on each cycle's
+  /// checks and failures, the measuring cycles' gathering of the grid points' measures, and the
+  /// gathering of the whole state at the end of each cycle() and solve() call.
+  double halo_seconds = 0, agree_seconds = 0, measure_seconds = 0, sync_seconds = 0;
+  double comm_seconds() const {
+    return halo_seconds + agree_seconds + measure_seconds + sync_seconds;
+  }
   long synchronisations = 0;  ///< gatherings of the whole state
 };
 

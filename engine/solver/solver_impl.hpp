@@ -127,7 +127,9 @@ struct Distributed {
   long exchanges = 0;                      // halo exchanges so far (forward + reverse)
   long synchronisations = 0;               // gatherings of the whole state
   double halo_doubles = 0;                 // doubles this rank sent in them
-  double comm_seconds = 0;                 // wall time in exchanges, agreements and gathers
+  // Wall time in the halo exchanges, the checks' agreement, the measuring cycles' gathering of
+  // the grid points' measures, and the state's gathering (s).
+  double halo_seconds = 0, agree_seconds = 0, measure_seconds = 0, sync_seconds = 0;
 };
 
 /// The damping factor's range, and its floor in quasi-static mode (validate.cpp).
