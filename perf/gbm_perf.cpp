@@ -624,6 +624,10 @@ int creep_benchmark(const std::string& path, int threads, const std::string& int
   return 0;
 }
 
+nlohmann::ordered_json decomposition_rows(const gbm::model::Model& m,
+                                          const gbm::partition::GrainGraph& g,
+                                          const std::vector<int>& ranks);
+
 /// The default cylinder decomposed over each number of ranks (engine/partition): what a rank
 /// owns, its ghosts, and the halo bytes of one distributed cycle (docs/scaling.md).
 int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t seed) {
@@ -647,8 +651,17 @@ int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t
   j["model_bytes"] = m.bytes();
   j["build_s"] = build_s;
   j["peak_rss_MiB"] = peak_rss_mib();
-  j["bytes_per_ghost_point"] =
-      gbm::partition::forward_bytes_per_point + gbm::partition::reverse_bytes_per_point;
+  j["forward_bytes_per_ghost_point"] = gbm::partition::forward_bytes_per_point;
+  j["reverse_bytes_per_cut_sub_contact"] = gbm::partition::reverse_bytes_per_contact;
+  j["decompositions"] = decomposition_rows(m, g, ranks);
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+/// Each rank count's decomposition of `m` (docs/scaling.md's tables).
+nlohmann::ordered_json decomposition_rows(const gbm::model::Model& m,
+                                          const gbm::partition::GrainGraph& g,
+                                          const std::vector<int>& ranks) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const int n : ranks) {
     if (n < 1 || static_cast<std::size_t>(n) > g.grains()) continue;
@@ -684,9 +697,7 @@ int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t
     row["max_rank_model_bytes"] = max_bytes;
     rows.push_back(row);
   }
-  j["decompositions"] = rows;
-  std::cout << j.dump(2) << "\n";
-  return 0;
+  return rows;
 }
 
 /// One model over the ranks of mpirun (or one process without it; docs/scaling.md): the default
@@ -697,7 +708,8 @@ int partition_benchmark(int grains, const std::vector<int>& ranks, std::uint64_t
 /// bandwidth of every rank's threads run at once, and a checksum of the positions that a run at
 /// any rank count must repeat.
 int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains, int threads,
-                    long cycles, long chunk, std::uint64_t seed) {
+                    long cycles, long chunk, std::uint64_t seed,
+                    const std::vector<int>& decompose) {
   using clock = std::chrono::steady_clock;
   auto since = [](clock::time_point t) {
     return std::chrono::duration<double>(clock::now() - t).count();
@@ -744,6 +756,7 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
   for (long done = 0; done < cycles; done += chunk) s.cycle(std::min(chunk, cycles - done));
   const double cycle_s = since(t2);
   const gbm::solver::DistributedStats after = s.distributed_stats();
+  const double cycled_rss = peak_rss_mib();  // before the triad's arrays
   // Every rank's triad at once, on its threads: the bandwidth the job's cores share.
   comm->allgather(std::vector<double>{0.0}, all, counts);
   const double triad = triad_bandwidth(threads);
@@ -808,8 +821,8 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
     row["state_gather_s"] = x[11];
     row["cycle_s"] = x[12];
     row["comm_share"] = x[12] > 0 ? (x[8] + x[9] + x[10] + x[11]) / x[12] : 0.0;
-    row["peak_rss_MiB"] = x[13];
-    row["model_rss_MiB"] = x[14];
+    row["peak_rss_MiB"] = x[13];   // after the cycles, before the triad
+    row["model_rss_MiB"] = x[14];  // after the build, before the solver
     row["build_s"] = x[16];
     slowest = std::max(slowest, x[12]);
     triad_sum += x[15];
@@ -823,6 +836,13 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
   j["bandwidth_ratio"] = triad_sum > 0 ? bytes * rate / (triad_sum * 1e9) : 0.0;
   j["position_checksum"] = fmt::format("{:016x}", checksum);
   j["per_rank"] = rows;
+  if (!decompose.empty()) {
+    // The model is built: its decompositions too, as `gbm-perf partition` gives them.
+    j["model_bytes"] = m.bytes();
+    j["forward_bytes_per_ghost_point"] = gbm::partition::forward_bytes_per_point;
+    j["reverse_bytes_per_cut_sub_contact"] = gbm::partition::reverse_bytes_per_contact;
+    j["decompositions"] = decomposition_rows(m, gbm::partition::grain_graph(m), decompose);
+  }
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -929,6 +949,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   rk->add_option("--seed", seed, "tessellation seed")->capture_default_str();
+  std::vector<int> rank_decompose;
+  rk->add_option("--decompose", rank_decompose,
+                 "rank 0 also prints the decompositions over these rank counts")
+      ->delimiter(',');
   auto* eig = app.add_subcommand("eigen", "largest eigenvalue of diag(k)^-1 K by Lanczos steps");
   eig->add_option("--grains", grains, "number of grains")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -941,11 +965,12 @@ int main(int argc, char** argv) {
       session = std::make_unique<gbm::mpi::Session>(&argc, &argv);
       comm = gbm::mpi::world();
     }
-    const int code = ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed);
+    const int code =
+        ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed, rank_decompose);
     comm.reset();  // before MPI_Finalize
     return code;
 #else
-    return ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed);
+    return ranks_benchmark(comm, grains, threads, rank_cycles, rank_chunk, seed, rank_decompose);
 #endif
   }
   if (*rel) {

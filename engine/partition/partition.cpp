@@ -111,8 +111,10 @@ Decomposition decompose(const model::Model& m, const std::vector<std::uint32_t>&
     r.zones += m.grains.zone_offsets[k + 1] - m.grains.zone_offsets[k];
     r.grid_points += m.grains.point_offsets[k + 1] - m.grains.point_offsets[k];
   }
-  // Ghosts by (rank, owner of the ghost): the set of points each rank reads from each other one.
+  // Ghosts by (rank, owner of the ghost): the set of points each rank reads from each other one,
+  // and the sub-contacts whose forces it sends back to each (Solver::distribute's halo).
   std::vector<std::map<std::uint32_t, std::set<std::uint32_t>>> ghosts(d.ranks.size());
+  std::vector<std::map<std::uint32_t, std::size_t>> reverse(d.ranks.size());
   const auto& c = m.contacts;
   for (std::size_t i = 0; i < c.a.size(); ++i) {
     const std::uint32_t owner = rank_of_point(c.a[i]);
@@ -123,26 +125,46 @@ Decomposition decompose(const model::Model& m, const std::vector<std::uint32_t>&
       const std::uint32_t other = rank_of_point(b);
       if (other == owner) continue;
       ghosts[owner][other].insert(b);
+      if (!cut) ++reverse[owner][other];
       cut = true;
     }
     d.cut_sub_contacts += cut ? 1 : 0;
   }
+  // A face's normal reads the side-B corners of its triangles too (its owner: its side A's).
+  const auto& cf = m.contact_faces;
+  for (std::size_t f = 0; f < cf.size(); ++f) {
+    if (cf.triangle_offsets[f + 1] == cf.triangle_offsets[f]) continue;
+    const std::uint32_t first = cf.triangle_offsets[f];
+    const std::uint32_t owner = cf.contact_offsets[f + 1] > cf.contact_offsets[f]
+                                    ? rank_of_point(c.a[cf.contact_offsets[f]])
+                                    : rank_of_point(cf.a0[first]);
+    for (std::uint32_t k = first; k < cf.triangle_offsets[f + 1]; ++k) {
+      for (const std::uint32_t b : {cf.b0[k], cf.b1[k], cf.b2[k]}) {
+        const std::uint32_t other = rank_of_point(b);
+        if (other != owner) ghosts[owner][other].insert(b);
+      }
+    }
+  }
   const double total_zones = static_cast<double>(m.zones.grain.size());
   const double model_bytes = static_cast<double>(m.bytes());
-  constexpr std::size_t per_point = forward_bytes_per_point + reverse_bytes_per_point;
   std::vector<std::set<std::uint32_t>> partners(d.ranks.size());
   for (std::size_t r = 0; r < d.ranks.size(); ++r) {
     for (const auto& [other, points] : ghosts[r]) {
       d.ranks[r].ghost_points += points.size();
       d.ranks[other].shared_points += points.size();
-      // Forward: r receives the ghosts' state from `other`; reverse: r sends their forces back.
+      // Forward: r receives the ghosts' state from `other`.
       d.ranks[r].bytes_received += points.size() * forward_bytes_per_point;
-      d.ranks[r].bytes_sent += points.size() * reverse_bytes_per_point;
       d.ranks[other].bytes_sent += points.size() * forward_bytes_per_point;
-      d.ranks[other].bytes_received += points.size() * reverse_bytes_per_point;
-      d.halo_bytes += points.size() * per_point;
+      d.halo_bytes += points.size() * forward_bytes_per_point;
       partners[r].insert(other);
       partners[other].insert(static_cast<std::uint32_t>(r));
+    }
+    for (const auto& [other, count] : reverse[r]) {
+      // Reverse: r sends the forces of its sub-contacts cut by `other`'s grid points.
+      d.ranks[r].remote_sub_contacts += count;
+      d.ranks[r].bytes_sent += count * reverse_bytes_per_contact;
+      d.ranks[other].bytes_received += count * reverse_bytes_per_contact;
+      d.halo_bytes += count * reverse_bytes_per_contact;
     }
   }
   std::size_t most_zones = 0;
@@ -153,7 +175,7 @@ Decomposition decompose(const model::Model& m, const std::vector<std::uint32_t>&
     most_zones = std::max(most_zones, x.zones);
     x.model_bytes = static_cast<std::size_t>(
         total_zones > 0 ? model_bytes * static_cast<double>(x.zones) / total_zones : 0.0);
-    x.model_bytes += x.ghost_points * per_point;
+    x.model_bytes += x.ghost_points * forward_bytes_per_point;
   }
   const double mean_zones = total_zones / static_cast<double>(parts);
   d.zone_imbalance = mean_zones > 0 ? static_cast<double>(most_zones) / mean_zones - 1 : 0.0;

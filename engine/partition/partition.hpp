@@ -9,11 +9,12 @@
 /// has to agree on two sides. Its side-B grid points that lie on another rank are that rank's
 /// ghosts here.
 ///
-/// ONE CYCLE. Forward: each ghost's position and displacement increment (48 bytes) comes from its
-/// owner. Then the local zones and the owned sub-contacts. Reverse: the force an owned sub-contact
-/// puts on a ghost (24 bytes) goes back to the ghost's owner, which adds it before it moves its
-/// grid points. Platen forces, gauges and the unbalanced-force ratio are reductions of a few
-/// numbers per rank.
+/// ONE CYCLE (as Solver::distribute runs it). Forward: each ghost's position and displacement
+/// increment (48 bytes) comes from its owner; the ghosts are the side-B grid points of a rank's
+/// sub-contacts and of its faces' triangles. Then the local zones and the owned sub-contacts.
+/// Reverse: the force of each owned sub-contact with a side-B point on another rank (24 bytes)
+/// goes to that rank, which gathers it into its grid points in the single process's order. The
+/// checks, failures, platen forces and the unbalanced-force ratio are agreed on by every rank.
 
 #include <cstddef>
 #include <cstdint>
@@ -23,10 +24,11 @@
 
 namespace gbm::partition {
 
-/// Bytes per ghost grid point and cycle: position and displacement increment forward (3 + 3
-/// doubles), force back (3 doubles).
+/// Bytes per cycle: per ghost grid point, position and displacement increment forward (3 + 3
+/// doubles); per cut sub-contact, its force back (3 doubles; a measuring cycle adds its
+/// magnitude).
 inline constexpr std::size_t forward_bytes_per_point = 48;
-inline constexpr std::size_t reverse_bytes_per_point = 24;
+inline constexpr std::size_t reverse_bytes_per_contact = 24;
 
 /// The grain graph in CSR form (METIS's idx_t is 32 bits in Debian's build): a vertex per grain
 /// weighted by its zones, an edge per pair of grains that share sub-contacts, weighted by their
@@ -50,11 +52,12 @@ std::vector<std::uint32_t> partition_grains(const GrainGraph& g, int parts, int 
 /// What one rank holds and exchanges per cycle.
 struct RankLoad {
   std::size_t grains = 0, zones = 0, grid_points = 0, sub_contacts = 0;  ///< owned
-  std::size_t ghost_points = 0;   ///< other ranks' grid points its sub-contacts read
-  std::size_t shared_points = 0;  ///< its own grid points that other ranks read
-  std::size_t neighbours = 0;     ///< ranks it exchanges with
-  /// Bytes it receives and sends per cycle: forward for its ghosts and reverse for its shared
-  /// points, as received; the same sent the other way.
+  std::size_t ghost_points = 0;         ///< other ranks' grid points its sub-contacts read
+  std::size_t shared_points = 0;        ///< its own grid points that other ranks read
+  std::size_t remote_sub_contacts = 0;  ///< owned, with a side-B point on another rank
+  std::size_t neighbours = 0;           ///< ranks it exchanges with
+  /// Bytes it receives and sends per cycle: forward for its ghosts and its shared points, reverse
+  /// for the cut sub-contacts of other ranks and its own.
   std::size_t bytes_received = 0, bytes_sent = 0;
   /// The model's bytes for its share: its owned items at the model's bytes per item, and its
   /// ghosts at the grid points' (an estimate of a rank's memory before MPI's own).

@@ -114,7 +114,7 @@ TEST_CASE("A decomposition owns every item once and counts its halo both ways",
     const auto part = partition::partition_grains(g, parts);
     const partition::Decomposition d = partition::decompose(m, part, parts);
     std::size_t grains = 0, zones = 0, points = 0, contacts = 0, ghosts = 0, shared = 0,
-                received = 0, sent = 0;
+                received = 0, sent = 0, remote = 0;
     for (const auto& r : d.ranks) {
       grains += r.grains;
       zones += r.zones;
@@ -124,6 +124,7 @@ TEST_CASE("A decomposition owns every item once and counts its halo both ways",
       shared += r.shared_points;
       received += r.bytes_received;
       sent += r.bytes_sent;
+      remote += r.remote_sub_contacts;
       CHECK(r.neighbours >= 1);
       CHECK(r.neighbours <= static_cast<std::size_t>(parts - 1));
     }
@@ -133,17 +134,26 @@ TEST_CASE("A decomposition owns every item once and counts its halo both ways",
     CHECK(contacts == m.contacts.a.size());
     CHECK(ghosts == shared);
     CHECK(received == sent);
-    CHECK(d.halo_bytes ==
-          ghosts * (partition::forward_bytes_per_point + partition::reverse_bytes_per_point));
+    CHECK(remote == d.cut_sub_contacts);
+    CHECK(d.halo_bytes == ghosts * partition::forward_bytes_per_point +
+                              remote * partition::reverse_bytes_per_contact);
     CHECK(received == d.halo_bytes);
-    // The ghosts, counted here directly: side-B points on another rank than side A's, once per
-    // reading rank.
+    // The ghosts, counted here directly: side-B points of sub-contacts and of face triangles on
+    // another rank than side A's, once per reading rank.
     std::set<std::pair<std::uint32_t, std::uint32_t>> direct;
     const auto& c = m.contacts;
     for (std::size_t i = 0; i < c.a.size(); ++i) {
       const std::uint32_t owner = part[m.points.grain[c.a[i]]];
       for (const std::uint32_t b : {c.b0[i], c.b1[i], c.b2[i]}) {
         if (b != model::invalid_id && part[m.points.grain[b]] != owner) direct.insert({owner, b});
+      }
+    }
+    const auto& cf = m.contact_faces;
+    for (std::size_t f = 0; f < cf.size(); ++f) {
+      for (std::uint32_t k = cf.triangle_offsets[f]; k < cf.triangle_offsets[f + 1]; ++k) {
+        const std::uint32_t owner = part[m.points.grain[cf.a0[k]]];
+        for (const std::uint32_t b : {cf.b0[k], cf.b1[k], cf.b2[k]})
+          if (part[m.points.grain[b]] != owner) direct.insert({owner, b});
       }
     }
     CHECK(ghosts == direct.size());

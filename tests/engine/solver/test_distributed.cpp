@@ -264,3 +264,40 @@ TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single proce
     }
   }
 }
+
+TEST_CASE("The halo a distributed solver exchanges is the one partition::decompose counts",
+          "[solver][distributed][partition][fast]") {
+  // The scaling model (docs/scaling.md) is fed by decompose: its ghosts, cut sub-contacts,
+  // neighbours and bytes must be the built exchange's.
+  for (const int ranks : {2, 3}) {
+    INFO(ranks << " ranks");
+    const model::Model probe = small_model(300);
+    const auto part = partition::partition_grains(partition::grain_graph(probe), ranks);
+    const partition::Decomposition d = partition::decompose(probe, part, ranks);
+    std::vector<solver::DistributedStats> stats(static_cast<std::size_t>(ranks));
+    testing::ThreadRanks world(ranks);
+    world.run([&](solver::Communicator& comm) {
+      model::Model m = small_model(300);
+      solver::Solver s(m, solver::Settings{}, platens(-1e-9));
+      s.distribute(std::shared_ptr<solver::Communicator>(&comm, [](solver::Communicator*) {}),
+                   part);
+      s.cycle(2);  // one plain cycle and one that measures
+      stats[static_cast<std::size_t>(comm.rank())] = s.distributed_stats();
+    });
+    for (int r = 0; r < ranks; ++r) {
+      const auto& load = d.ranks[static_cast<std::size_t>(r)];
+      const auto& st = stats[static_cast<std::size_t>(r)];
+      CHECK(st.grains == load.grains);
+      CHECK(st.zones == load.zones);
+      CHECK(st.grid_points == load.grid_points);
+      CHECK(st.sub_contacts == load.sub_contacts);
+      CHECK(st.ghost_points == load.ghost_points);
+      CHECK(st.neighbours == load.neighbours);
+      // Sent over the two cycles: forward twice, reverse twice, and the measuring cycle's
+      // magnitudes.
+      const double forward = static_cast<double>(load.shared_points * 48);
+      const double cut = static_cast<double>(load.remote_sub_contacts);
+      CHECK(st.halo_bytes == 2 * forward + 2 * 24.0 * cut + 8.0 * cut);
+    }
+  }
+}
