@@ -3,7 +3,10 @@
 
 #include "apps/ranks.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include <unistd.h>
 
@@ -53,6 +56,14 @@ std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& 
   d->communicator = ranks.communicator;
   d->grain_rank = partition::partition_grains(partition::grain_graph(m), ranks.size);
   return d;
+}
+
+int threads_per_rank(int requested, const JobRanks& ranks) {
+  if (requested > 0 || !ranks.many()) return requested;
+  int local = ranks.size;
+  if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) local = std::max(1, std::atoi(v));
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, cores / local);
 }
 
 std::string rank_folder(const std::string& out_dir, const JobRanks& ranks) {

@@ -34,6 +34,11 @@ void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks);
 std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& m,
                                                             const JobRanks& ranks);
 
+/// The threads of one rank: `requested` when it is above 0; for 0 (all cores) with several
+/// ranks, the node's cores shared among the node's ranks (Open MPI's
+/// OMPI_COMM_WORLD_LOCAL_SIZE), at least 1, so that ranks do not oversubscribe the cores.
+int threads_per_rank(int requested, const JobRanks& ranks);
+
 /// The folder a rank writes to: `out_dir` on rank 0, a scratch folder of its own elsewhere.
 std::string rank_folder(const std::string& out_dir, const JobRanks& ranks);
 

@@ -318,7 +318,9 @@ std::string run_scene(const io::Scene& scene, const std::string& job_dir, const 
     }
   } scratch{out_dir == job_dir ? std::string() : out_dir};
   // The specimen is built on as many threads as it will be cycled on (the same at any count).
-  geometry::set_geometry_threads(threads >= 0 ? threads : scene.solver.threads);
+  // Across ranks, "all cores" (0) is this node's cores shared among its ranks.
+  const int wanted = threads_per_rank(threads >= 0 ? threads : scene.solver.threads, ranks);
+  geometry::set_geometry_threads(wanted);
   BuildProgress building(progress, fmt::format("{} grains", scene.specimen.grains.count));
   geometry::TessellationReport tess_report;
   tess_report.progress = [&building](const std::string& stage) { building(stage); };
@@ -328,7 +330,7 @@ std::string run_scene(const io::Scene& scene, const std::string& job_dir, const 
   building("model");
   model::Model m = model::build_model(mesh, scene.material);
   solver::Settings settings = scene.solver;
-  if (threads >= 0) settings.threads = threads;
+  settings.threads = wanted;
   settings.distribution = distribution_of(m, ranks);
   const auto built = clock::now();
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,11 @@ std::vector<std::uint32_t> partition_grains(const GrainGraph& g, int parts, int 
   options[METIS_OPTION_SEED] = seed;
   options[METIS_OPTION_UFACTOR] = 30;  // 3 % imbalance of the zones at most
   options[METIS_OPTION_CONTIG] = 0;
+  // METIS keeps its random state in globals (GKlib's generator, seeded from the options): two
+  // partitions at once in one process would draw from each other's sequence and differ from the
+  // seed's. One at a time.
+  static std::mutex metis;
+  const std::lock_guard<std::mutex> lock(metis);
   // k-way needs an edge; a graph with none (grains that touch nothing) is cut by recursion.
   const int rc = adjncy.empty()
                      ? METIS_PartGraphRecursive(&vertices, &constraints, xadj.data(), adjncy.data(),

@@ -45,7 +45,8 @@ GrainGraph grain_graph(const model::Model& m);
 
 /// Each grain's part, 0 to parts - 1: METIS's multilevel k-way partition minimising the weight
 /// of the cut edges (the sub-contacts cut), with the zones balanced within 3 %, from a fixed seed,
-/// so that the same model gives the same partition. One part: every grain in part 0.
+/// so that the same model gives the same partition (also when threads call it at once: METIS's
+/// random state is global, so calls take turns). One part: every grain in part 0.
 /// @throws InputError for parts < 1 or above the grains; std::runtime_error when METIS fails.
 std::vector<std::uint32_t> partition_grains(const GrainGraph& g, int parts, int seed = 1);
 

@@ -489,10 +489,11 @@ void Solver::Impl::synchronise() {
   auto& c = m.contacts;
   auto& cf = m.contact_faces;
   using Doubles = std::vector<double>;
-  gather_columns<Doubles>(*d.comm, d.points, d.point_n,
-                          {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &dux, &duy,
-                           &duz, &reaction_x, &reaction_y, &reaction_z},
-                          d.mine, d.all);
+  gather_columns<Doubles>(
+      *d.comm, d.points, d.point_n,
+      {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &dux, &duy, &duz, &reaction_x,
+       &reaction_y, &reaction_z, &zone_fx, &zone_fy, &zone_fz, &zone_applied},
+      d.mine, d.all);
   gather_columns<Doubles>(*d.comm, d.zones, d.zone_n,
                           {&z.sxx, &z.syy, &z.szz, &z.sxy, &z.syz, &z.szx}, d.mine, d.all);
   gather_columns<Doubles>(

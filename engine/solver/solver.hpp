@@ -281,7 +281,8 @@ class Solver {
   /// rank gathers the whole state, so everything read between calls is the single process's.
   /// Collective. @throws InputError for a grain_rank of another size or a rank out of range,
   /// and for what does not run across ranks yet: contact search, search-made sub-contacts, a
-  /// follower pressure, the local relaxation.
+  /// follower pressure (set_pressure refuses one after distribute too). The local relaxation
+  /// runs across ranks: every rank grows the same active set and cycles its part of it.
   void distribute(std::shared_ptr<Communicator> comm, std::vector<std::uint32_t> grain_rank);
   /// True after distribute.
   bool distributed() const;

@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <thread>
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/geometry/tessellation.hpp"
@@ -169,4 +170,21 @@ TEST_CASE("Impossible partitions are refused", "[partition][fast]") {
   CHECK_THROWS_AS(partition::decompose(m, std::vector<std::uint32_t>(3, 0), 1), InputError);
   CHECK_THROWS_AS(partition::decompose(m, std::vector<std::uint32_t>(g.grains(), 2), 2),
                   InputError);
+}
+
+TEST_CASE("Partitions made by threads at once are the seed's", "[partition][fast]") {
+  // METIS's random state is global: calls at once (the thread-ranks tests, a program that
+  // partitions in threads) must still give the seed's partition.
+  const model::Model& m = cube();
+  const partition::GrainGraph g = partition::grain_graph(m);
+  const auto alone = partition::partition_grains(g, 3);
+  std::vector<std::vector<std::uint32_t>> parts(4);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < parts.size(); ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 20; ++k) parts[t] = partition::partition_grains(g, 3);
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& p : parts) CHECK(p == alone);
 }

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "engine/core/diagnostics.hpp"
+#include "engine/core/state.hpp"
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
@@ -49,6 +50,7 @@ struct Run {
   Eigen::Vector3d top = Eigen::Vector3d::Zero();
   solver::DistributedStats stats;
   solver::LocalStats local;
+  StateBag checkpoint;  ///< the model's and the solver's state at the end
 };
 
 /// 300 grains loaded fast enough to break bonds: cycle(50) eight times and one solve.
@@ -68,7 +70,8 @@ void load(solver::Solver& s, Run& r) {
 void relax_locally(solver::Solver& s, Run& r) {
   std::uint32_t intact = 0;
   while (r.m.contacts.state[intact] != model::ContactState::intact) ++intact;
-  s.set_local({0.05, 1, 0.5});
+  // full_fraction 1: the set stays local to the end, so the checkpoint holds its runs' forces.
+  s.set_local({0.05, 1, 1.0});
   s.break_sub_contact(intact, model::ContactState::broken_tension);
   for (int k = 0; k < 4; ++k) s.cycle(40);
   s.solve(1e-12, 60);
@@ -79,6 +82,8 @@ void relax_locally(solver::Solver& s, Run& r) {
   r.top = s.boundary_force(geometry::Boundary::top);
   r.stats = s.distributed_stats();
   r.local = s.local_stats();
+  model::save_state(r.m, r.checkpoint);
+  s.save_state(r.checkpoint);
 }
 
 /// Every rank's run of the same scene, spread over `ranks` thread ranks.
@@ -136,7 +141,7 @@ void check_same(const Run& a, const Run& b) {
 
 TEST_CASE("A cycle spread over 1, 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}};
+  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
   {
     solver::Settings settings;
     settings.serial = true;
@@ -245,7 +250,7 @@ TEST_CASE("What does not run across ranks yet is refused by name", "[solver][dis
 
 TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}};
+  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
   {
     solver::Settings settings;
     settings.serial = true;
@@ -256,11 +261,24 @@ TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single proce
   // The set stayed local: fewer zones than the model were cycled on some cycles.
   REQUIRE(serial.local.local_cycles > 0);
   REQUIRE(serial.local.last_active_zones < serial.m.zones.size());
+  REQUIRE(serial.checkpoint.f64.size() > 20);
+  REQUIRE(serial.checkpoint.f64.count("solver.zone_fx") == 1);  // ended in the local set
   for (const auto& [ranks, threads] : {std::pair{2, 0}, {3, 0}, {2, 2}}) {
     INFO(ranks << " ranks, " << threads << " threads (0: serial)");
     for (const Run& r : distributed(ranks, threads, true)) {
       INFO("rank " << r.stats.rank);
       check_same(serial, r);
+      // Every rank's checkpoint is the single process's, column by column: a run resumes from it
+      // at any rank count.
+      CHECK(r.checkpoint.f64.size() == serial.checkpoint.f64.size());
+      for (const auto& [name, column] : serial.checkpoint.f64) {
+        INFO(name);
+        CHECK(r.checkpoint.f64.count(name) == 1);
+        if (r.checkpoint.f64.count(name)) CHECK(same_bits(column, r.checkpoint.f64.at(name)));
+      }
+      CHECK(r.checkpoint.i64 == serial.checkpoint.i64);
+      CHECK(r.checkpoint.u32 == serial.checkpoint.u32);
+      CHECK(r.checkpoint.u8 == serial.checkpoint.u8);
     }
   }
 }

@@ -58,7 +58,10 @@ class ThreadRanks::Rank final : public solver::Communicator {
       const std::size_t from = static_cast<std::size_t>(
           std::accumulate(w_.counts_[s].begin(), w_.counts_[s].begin() + j, 0));
       if (w_.counts_[s][j] != recv_counts[k])
-        throw std::runtime_error("thread ranks: send and receive counts differ");
+        throw std::runtime_error("thread ranks: rank " + std::to_string(s) + " sends " +
+                                 std::to_string(w_.counts_[s][j]) + " doubles, rank " +
+                                 std::to_string(rank_) + " expects " +
+                                 std::to_string(recv_counts[k]));
       std::copy_n(w_.posts_[s].begin() + from, recv_counts[k], recv.begin() + at);
       at += static_cast<std::size_t>(recv_counts[k]);
     }
