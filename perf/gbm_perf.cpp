@@ -782,7 +782,7 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
                                  after.measure_seconds - before.measure_seconds,
                                  after.sync_seconds - before.sync_seconds,
                                  cycle_s,
-                                 peak_rss_mib(),
+                                 cycled_rss,
                                  model_rss,
                                  triad,
                                  build_s};

@@ -1,6 +1,7 @@
 #pragma once
 /// @file shapes.hpp
-/// Explicit polyhedra for tests: a box, and the paper's two bonded cubes.
+/// Test specimens: explicit polyhedra (a box, the paper's two bonded cubes), a small bonded
+/// Laguerre box, and the platens that squeeze it.
 
 #include <Eigen/Core>
 
@@ -8,6 +9,7 @@
 #include "engine/geometry/tessellation.hpp"
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
+#include "engine/solver/solver.hpp"
 
 namespace gbm::test {
 
@@ -37,6 +39,27 @@ inline model::Model two_cubes(const model::Material& material,
   spec.zoning = zoning;
   return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
                             material);
+}
+
+/// A small bonded Laguerre box (5 x 5 x 10 mm, `grains` grains, four morphology iterations),
+/// fan-zoned, of the default material.
+inline model::Model small_box(int grains = 40) {
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = grains;
+  spec.grains.morphology.iterations = 4;
+  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
+                            model::Material{});
+}
+
+/// The bottom held, the top held sideways and moving in z at `velocity`.
+inline std::vector<solver::BoundaryCondition> platens(double velocity) {
+  using geometry::Boundary;
+  using solver::Drive;
+  return {{Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
+          {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
+          {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, velocity}};
 }
 
 }  // namespace gbm::test

@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
-#include <mutex>
 
 #include "engine/core/diagnostics.hpp"
 #include "engine/core/state.hpp"
@@ -15,28 +14,16 @@
 #include "engine/partition/partition.hpp"
 #include "engine/solver/solver.hpp"
 #include "tests/engine/solver/thread_ranks.hpp"
+#include "tests/support/shapes.hpp"
 
 using namespace gbm;
 
 namespace {
 
-model::Model small_model(int grains) {
-  geometry::SpecimenSpec spec;
-  spec.domain.kind = geometry::DomainKind::box;
-  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
-  spec.grains.count = grains;
-  spec.grains.morphology.iterations = 4;
-  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
-                            model::Material{});
+model::Model small_model(int grains = 40) {
+  return test::small_box(grains);
 }
-
-std::vector<solver::BoundaryCondition> platens(double velocity) {
-  using geometry::Boundary;
-  using solver::Drive;
-  return {{Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
-          {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
-          {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, velocity}};
-}
+using test::platens;
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
@@ -53,16 +40,25 @@ struct Run {
   StateBag checkpoint;  ///< the model's and the solver's state at the end
 };
 
-/// 300 grains loaded fast enough to break bonds: cycle(50) eight times and one solve.
-void load(solver::Solver& s, Run& r) {
-  for (int k = 0; k < 8; ++k) s.cycle(50);
-  s.solve(1e-12, 30);
+/// What a run ended with.
+void collect(solver::Solver& s, Run& r) {
   r.failures = s.failures();
   r.ratio = s.max_ratio();
   r.mean_ratio = s.mean_ratio();
   r.time = s.time();
   r.top = s.boundary_force(geometry::Boundary::top);
   r.stats = s.distributed_stats();
+  r.local = s.local_stats();
+  r.checkpoint = {};
+  model::save_state(r.m, r.checkpoint);
+  s.save_state(r.checkpoint);
+}
+
+/// 300 grains loaded fast enough to break bonds: cycle(50) eight times and one solve.
+void load(solver::Solver& s, Run& r) {
+  for (int k = 0; k < 8; ++k) s.cycle(50);
+  s.solve(1e-12, 30);
+  collect(s, r);
 }
 
 /// After load: a bond broken by hand and the local relaxation's cycles around it, as a creep
@@ -75,15 +71,7 @@ void relax_locally(solver::Solver& s, Run& r) {
   s.break_sub_contact(intact, model::ContactState::broken_tension);
   for (int k = 0; k < 4; ++k) s.cycle(40);
   s.solve(1e-12, 60);
-  r.failures = s.failures();
-  r.ratio = s.max_ratio();
-  r.mean_ratio = s.mean_ratio();
-  r.time = s.time();
-  r.top = s.boundary_force(geometry::Boundary::top);
-  r.stats = s.distributed_stats();
-  r.local = s.local_stats();
-  model::save_state(r.m, r.checkpoint);
-  s.save_state(r.checkpoint);
+  collect(s, r);
 }
 
 /// Every rank's run of the same scene, spread over `ranks` thread ranks.
@@ -137,17 +125,22 @@ void check_same(const Run& a, const Run& b) {
   }
 }
 
+/// The same scene in one process, serial: the reference.
+Run single_process(bool local) {
+  Run r{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
+  solver::Settings settings;
+  settings.serial = true;
+  solver::Solver s(r.m, settings, platens(-4e-8));
+  load(s, r);
+  if (local) relax_locally(s, r);
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("A cycle spread over 1, 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
-  {
-    solver::Settings settings;
-    settings.serial = true;
-    solver::Solver s(serial.m, settings, platens(-4e-8));
-    load(s, serial);
-  }
+  const Run serial = single_process(false);
   REQUIRE(serial.failures.size() > 20);  // bonds broke: failures are agreed on too
   for (const auto& [ranks, threads] : {std::pair{1, 0}, {2, 0}, {3, 0}, {2, 2}}) {
     INFO(ranks << " ranks, " << threads << " threads (0: serial)");
@@ -250,14 +243,7 @@ TEST_CASE("What does not run across ranks yet is refused by name", "[solver][dis
 
 TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  Run serial{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
-  {
-    solver::Settings settings;
-    settings.serial = true;
-    solver::Solver s(serial.m, settings, platens(-4e-8));
-    load(s, serial);
-    relax_locally(s, serial);
-  }
+  const Run serial = single_process(true);
   // The set stayed local: fewer zones than the model were cycled on some cycles.
   REQUIRE(serial.local.local_cycles > 0);
   REQUIRE(serial.local.last_active_zones < serial.m.zones.size());

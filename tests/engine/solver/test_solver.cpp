@@ -15,6 +15,7 @@
 #include "kernels/contact_law.hpp"
 #include "kernels/grid_point.hpp"
 #include "kernels/tetrahedron.hpp"
+#include "tests/support/shapes.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -22,24 +23,10 @@ using namespace gbm;
 
 namespace {
 
-/// A small bonded Laguerre box, fan-zoned.
 model::Model small_model(int grains = 40) {
-  geometry::SpecimenSpec spec;
-  spec.domain.kind = geometry::DomainKind::box;
-  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
-  spec.grains.count = grains;
-  spec.grains.morphology.iterations = 4;
-  return model::build_model(geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning),
-                            model::Material{});
+  return test::small_box(grains);
 }
-
-std::vector<solver::BoundaryCondition> platens(double velocity) {
-  using geometry::Boundary;
-  using solver::Drive;
-  return {{Boundary::bottom, 0, Drive::fixed, 0}, {Boundary::bottom, 1, Drive::fixed, 0},
-          {Boundary::bottom, 2, Drive::fixed, 0}, {Boundary::top, 0, Drive::fixed, 0},
-          {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, velocity}};
-}
+using test::platens;
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
