@@ -29,16 +29,7 @@ void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks) {
     d.push_back(Diagnostic{source, 0, 0, "solver.contact_search", "true", "", "false with ranks",
                            "contact search " + across});
   }
-  const bool ucs = scene.protocol == io::Scene::Protocol::ucs;
   const bool creep = scene.protocol == io::Scene::Protocol::creep;
-  const double pressure = ucs     ? scene.ucs.confining.pressure
-                          : creep ? scene.creep.confining.pressure
-                                  : 0.0;
-  if (pressure > 0) {
-    d.push_back(Diagnostic{source, 0, 0, "protocol.confining_pressure", std::to_string(pressure),
-                           "pressure (Pa)", "0 with ranks",
-                           "a confining pressure (a follower membrane) " + across});
-  }
   if (creep && scene.creep.integrator.integrator == solver::CreepIntegrator::coupled) {
     // Its clock corrodes between the cycles of one solve, when only the owners' sub-contacts
     // are current.

@@ -26,7 +26,7 @@ struct JobRanks {
 JobRanks& job_ranks();
 
 /// @throws InputError, naming the key, for what a scene asks that does not run across ranks yet
-/// (contact search, a confining pressure, the coupled creep integrator); nothing with one rank.
+/// (contact search, the coupled creep integrator); nothing with one rank.
 void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks);
 
 /// The solver's distribution of `m` over the job's ranks: METIS's partition of its grain graph

@@ -116,7 +116,7 @@ add_test(NAME "gbm:mpi: mpirun at 1, 2 and 3 ranks writes the single process's r
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ranks.sh $<TARGET_FILE:gbm>
                  ${PROJECT_SOURCE_DIR}/apps/scenes)
 set_tests_properties("gbm:mpi: mpirun at 1, 2 and 3 ranks writes the single process's run folder bit for bit, and resumes at another rank count"
-                     PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+                     PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
 
 # gbm's job arrays on a real Slurm: a one-node cluster on this machine (scripts/slurm-local.sh,
 # docs/slurm.md). Skipped, and shown as skipped, where the cluster cannot start (no slurm-wlm or

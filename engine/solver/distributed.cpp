@@ -67,8 +67,6 @@ void Solver::Impl::distribute(std::shared_ptr<Communicator> comm,
   refuse(m.contacts.size() == twin_contacts, "model.contacts",
          std::to_string(m.contacts.size() - twin_contacts), "0 search-made sub-contacts",
          "search-made sub-contacts do not run across ranks yet");
-  refuse(!pressure_staged, "pressure", number(pressure), "none with ranks",
-         "a follower pressure (a membrane) does not run across ranks yet");
 
   auto d = std::make_unique<Distributed>();
   d->comm = std::move(comm);
@@ -162,6 +160,7 @@ void Solver::Impl::distribute(std::shared_ptr<Communicator> comm,
   d->comm->set_neighbours(d->neighbours);
   dist = std::move(d);
   distributed_runs();
+  own_pressure_points();
 }
 
 void Solver::Impl::distributed_runs() {
@@ -494,6 +493,9 @@ void Solver::Impl::synchronise() {
       {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &dux, &duy, &duz, &reaction_x,
        &reaction_y, &reaction_z, &zone_fx, &zone_fy, &zone_fz, &zone_applied},
       d.mine, d.all);
+  if (!load_x.empty())  // point loads and a pressure's share of them
+    gather_columns<Doubles>(*d.comm, d.points, d.point_n, {&load_x, &load_y, &load_z}, d.mine,
+                            d.all);
   gather_columns<Doubles>(*d.comm, d.zones, d.zone_n,
                           {&z.sxx, &z.syy, &z.szz, &z.sxy, &z.syz, &z.szx}, d.mine, d.all);
   gather_columns<Doubles>(

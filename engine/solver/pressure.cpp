@@ -35,9 +35,28 @@ kernels::PressureView Solver::Impl::pressure_view() {
 
 void Solver::Impl::pressure_stage() {
   const kernels::PressureView view = pressure_view();
+  if (dist) {
+    // A rank loads its own grid points: a surface triangle is a zone's face, so its corners are
+    // one grain's, and each point's load is the single process's.
+    const std::vector<std::uint32_t>& own = dist->pressure_points;
+    for_blocks(0, own.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) kernels::pressure_pass(view, own[k], own[k] + 1);
+    });
+    return;
+  }
   for_blocks(0, pressure_points.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
     kernels::pressure_pass(view, begin, end);
   });
+}
+
+void Solver::Impl::own_pressure_points() {
+  if (!dist) return;
+  dist->pressure_points.clear();
+  const std::uint32_t me = static_cast<std::uint32_t>(dist->rank);
+  for (std::size_t k = 0; k < pressure_points.size(); ++k) {
+    if (dist->grain_rank[m.points.grain[pressure_points[k]]] == me)
+      dist->pressure_points.push_back(static_cast<std::uint32_t>(k));
+  }
 }
 
 void Solver::Impl::install_pressure(std::vector<std::uint32_t> flat, double p) {
@@ -98,6 +117,7 @@ void Solver::Impl::install_pressure(std::vector<std::uint32_t> flat, double p) {
   }
   pressure = p;
   pressure_on = true;
+  own_pressure_points();
   // The loads now, so that point_load and a checkpoint see them before the first cycle.
   kernels::pressure_pass(pressure_view(), 0, pressure_points.size());
   if (!pressure_staged) {
@@ -116,11 +136,7 @@ void Solver::set_pressure(std::span<const std::array<std::uint32_t, 3>> triangle
     d.push_back(Diagnostic{"", 0, 0, "pressure", number(pressure), "pressure (Pa)", "finite",
                            "a confining pressure must be finite"});
   }
-  if (im.dist && !triangles.empty()) {
-    d.push_back(Diagnostic{"", 0, 0, "pressure", number(pressure), "pressure (Pa)",
-                           "none with ranks",
-                           "a follower pressure (a membrane) does not run across ranks yet"});
-  }
+
   std::vector<std::uint32_t> flat;
   flat.reserve(3 * triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {

@@ -280,9 +280,9 @@ class Solver {
   /// run at any number of ranks and threads. At the end of every cycle() and solve() call every
   /// rank gathers the whole state, so everything read between calls is the single process's.
   /// Collective. @throws InputError for a grain_rank of another size or a rank out of range,
-  /// and for what does not run across ranks yet: contact search, search-made sub-contacts, a
-  /// follower pressure (set_pressure refuses one after distribute too). The local relaxation
-  /// runs across ranks: every rank grows the same active set and cycles its part of it.
+  /// and for what does not run across ranks yet: contact search and search-made sub-contacts.
+  /// The local relaxation runs across ranks (every rank grows the same active set and cycles its
+  /// part of it), and so does a follower pressure (each rank loads its own surface points).
   void distribute(std::shared_ptr<Communicator> comm, std::vector<std::uint32_t> grain_rank);
   /// True after distribute.
   bool distributed() const;

@@ -122,11 +122,12 @@ struct Distributed {
   // Every rank's owned items (ascending within a rank, ranks in order), and their counts.
   std::vector<std::uint32_t> points, zones, contacts, faces_owned;
   std::vector<int> point_n, zone_n, contact_n, face_n;
-  std::vector<double> magnitude, applied;  // per grid point, the measuring cycle's
-  std::vector<double> mine, all;           // gathering buffers
-  long exchanges = 0;                      // halo exchanges so far (forward + reverse)
-  long synchronisations = 0;               // gatherings of the whole state
-  double halo_doubles = 0;                 // doubles this rank sent in them
+  std::vector<double> magnitude, applied;      // per grid point, the measuring cycle's
+  std::vector<std::uint32_t> pressure_points;  // indices into Impl::pressure_points it loads
+  std::vector<double> mine, all;               // gathering buffers
+  long exchanges = 0;                          // halo exchanges so far (forward + reverse)
+  long synchronisations = 0;                   // gatherings of the whole state
+  double halo_doubles = 0;                     // doubles this rank sent in them
   // Wall time in the halo exchanges, the checks' agreement, the measuring cycles' gathering of
   // the grid points' measures, and the state's gathering (s).
   double halo_seconds = 0, agree_seconds = 0, measure_seconds = 0, sync_seconds = 0;
@@ -286,6 +287,8 @@ struct Solver::Impl {
   kernels::PressureView pressure_view();
   /// Lists `triangles` (flat, three grid points each) as the pressure's and turns it on.
   void install_pressure(std::vector<std::uint32_t> flat, double p);
+  /// A distributed solver's share of the loaded points (its grains').
+  void own_pressure_points();
   void check_stage();
   // Distributed cycles (distributed.cpp)
   void distribute(std::shared_ptr<Communicator> comm, std::vector<std::uint32_t> grain_rank);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # One model across processes (docs/scaling.md): `mpirun -np N gbm run SCENE` at 1, 2 and 3 ranks
 # writes the single process's run folder, bit for bit (series.csv byte for byte, every dataset of
-# results.h5 by h5diff, the summary but for its timings and "ranks"), for a UCS, a Brazilian test
-# and an event-integrator creep test with the local relaxation; and a creep run killed on 2 ranks
-# resumes on 1 and on 3 to the same bits. Exits 77 (skipped, in ctest's words) where the build has
+# results.h5 by h5diff, the summary but for its timings and "ranks"), for a UCS, a Brazilian test,
+# an event-integrator creep test with the local relaxation, a triaxial test and a triaxial creep
+# test (the membrane's pressure); and a creep run killed on 2 ranks resumes on 1 and on 3 to the
+# same bits. Exits 77 (skipped, in ctest's words) where the build has
 # no MPI or mpirun is missing (bash scripts/setup.sh --with-mpi, then rebuild).
 #
 # usage: ranks.sh GBM SCENES_DIR
@@ -33,7 +34,7 @@ same() {
   echo "same bits: $what"
 }
 
-for scene in ucs-small brazilian-small creep-small; do
+for scene in ucs-small brazilian-small creep-small triaxial-small creep-triaxial-small; do
   "$gbm" run "$scenes/$scene.toml" --out "$work/$scene-1p" --quiet --threads 1 > /dev/null
   for n in 1 2 3; do
     mpi "$n" "$gbm" run "$scenes/$scene.toml" --out "$work/$scene-$n" --quiet --threads 1 > /dev/null

@@ -38,6 +38,7 @@ struct Run {
   solver::DistributedStats stats;
   solver::LocalStats local;
   StateBag checkpoint;  ///< the model's and the solver's state at the end
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< a pressure's resultant
 };
 
 /// What a run ended with.
@@ -229,8 +230,6 @@ TEST_CASE("What does not run across ranks yet is refused by name", "[solver][dis
     solver::Solver s(m, solver::Settings{}, platens(-1e-8));
     s.distribute(one, std::vector<std::uint32_t>(ng, 0));
     CHECK(s.distributed());
-    const std::array<std::uint32_t, 3> tri{m.zones.n0[0], m.zones.n1[0], m.zones.n2[0]};
-    refused([&] { s.set_pressure(std::span(&tri, 1), 1e6); }, "pressure");
   }
   {
     solver::Settings settings;
@@ -302,6 +301,74 @@ TEST_CASE("The halo a distributed solver exchanges is the one partition::decompo
       const double forward = static_cast<double>(load.shared_points * 48);
       const double cut = static_cast<double>(load.remote_sub_contacts);
       CHECK(st.halo_bytes == 2 * forward + 2 * 24.0 * cut + 8.0 * cut);
+    }
+  }
+}
+
+TEST_CASE("A follower pressure spread over 2 and 3 ranks gives the single process's bits",
+          "[solver][distributed][fast]") {
+  // A triaxial test's membrane on the four sides, ramped while the platens close: each rank
+  // loads its own surface points, and the loads are gathered with the state.
+  using geometry::Boundary;
+  geometry::SpecimenSpec spec;
+  spec.domain.kind = geometry::DomainKind::box;
+  spec.domain.box_size = Eigen::Vector3d(0.005, 0.005, 0.01);
+  spec.grains.count = 120;
+  spec.grains.morphology.iterations = 4;
+  const geometry::Mesh mesh = geometry::zone_tessellation(geometry::tessellate(spec), spec.zoning);
+  std::uint8_t sides = 0;
+  for (const Boundary b : {Boundary::x_min, Boundary::x_max, Boundary::y_min, Boundary::y_max})
+    sides |= static_cast<std::uint8_t>(1u << static_cast<unsigned>(b));
+  const auto triangles = geometry::surface_triangles(mesh, sides);
+  REQUIRE(triangles.size() > 50);
+  auto run = [&](solver::Solver& s, Run& r) {
+    s.set_pressure(triangles, 0.0);
+    for (int k = 1; k <= 20; ++k) {
+      s.set_pressure_value(2e6 * k / 20.0);
+      s.cycle(5);
+    }
+    s.solve(1e-12, 40);
+    r.force = s.pressure_force();
+    collect(s, r);
+  };
+  Run serial{model::build_model(mesh, model::Material{}),
+             {},
+             0,
+             0,
+             0,
+             Eigen::Vector3d::Zero(),
+             {},
+             {},
+             {}};
+  {
+    solver::Settings settings;
+    settings.serial = true;
+    solver::Solver s(serial.m, settings, platens(-2e-8));
+    run(s, serial);
+  }
+  REQUIRE(serial.checkpoint.f64.count("solver.load_x") == 1);
+  for (const int ranks : {2, 3}) {
+    INFO(ranks << " ranks");
+    std::vector<Run> runs(static_cast<std::size_t>(ranks));
+    const auto part =
+        partition::partition_grains(partition::grain_graph(serial.m), ranks);  // same graph
+    testing::ThreadRanks world(ranks);
+    world.run([&](solver::Communicator& comm) {
+      Run& r = runs[static_cast<std::size_t>(comm.rank())];
+      r.m = model::build_model(mesh, model::Material{});
+      solver::Solver s(r.m, solver::Settings{}, platens(-2e-8));
+      s.distribute(std::shared_ptr<solver::Communicator>(&comm, [](solver::Communicator*) {}),
+                   part);
+      run(s, r);
+    });
+    for (const Run& r : runs) {
+      INFO("rank " << r.stats.rank);
+      check_same(serial, r);
+      CHECK(r.force == serial.force);
+      CHECK(same_bits(r.checkpoint.f64.at("solver.load_x"),
+                      serial.checkpoint.f64.at("solver.load_x")));
+      CHECK(same_bits(r.checkpoint.f64.at("solver.load_z"),
+                      serial.checkpoint.f64.at("solver.load_z")));
     }
   }
 }
