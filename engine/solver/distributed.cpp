@@ -281,24 +281,9 @@ void Solver::Impl::distributed_point_stage() {
   kernels::PointPassView view = point_view();
   view.magnitude = dist->magnitude;
   view.applied = dist->applied;
-  const Runs& r = dist->grains;
-  const Runs& idle = dist->idle;
-  const std::size_t na = r.chunk_count();
-  const auto& offsets = m.grains.point_offsets;
+  const std::size_t na = dist->grains.chunk_count();
   const bool sums = measure;
-  // The cycled grains step; on a measuring cycle the ones at rest are measured too.
-  for_each_block(na + (sums ? idle.chunk_count() : 0), [&](std::size_t b) {
-    kernels::PointSummary out;
-    const Runs& runs = b < na ? r : idle;
-    const std::size_t chunk = b < na ? b : b - na;
-    for (std::uint32_t k = runs.chunks[chunk]; k < runs.chunks[chunk + 1]; ++k) {
-      const std::size_t begin = offsets[runs.first[k]], end = offsets[runs.last[k]];
-      kernels::merge(out, b >= na ? kernels::point_balance(view, begin, end)
-                          : sums  ? kernels::point_pass<true>(view, begin, end)
-                                  : kernels::point_pass<false>(view, begin, end));
-    }
-    dist->point_chunks[b] = out;
-  });
+  step_runs(view, dist->grains, dist->idle, dist->point_chunks);
   if (!sums) {
     for (std::size_t b = na; b < dist->point_chunks.size(); ++b) dist->point_chunks[b] = {};
   }

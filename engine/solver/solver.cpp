@@ -301,28 +301,32 @@ void Solver::Impl::contact_stage() {
   }
 }
 
+void Solver::Impl::step_runs(const kernels::PointPassView& view, const Runs& cycled,
+                             const Runs& idle, std::vector<kernels::PointSummary>& out) {
+  // The cycled grains step; on a measuring cycle the grains at rest are measured too.
+  const std::size_t na = cycled.chunk_count();
+  const auto& offsets = m.grains.point_offsets;
+  const bool sums = measure;
+  for_each_block(na + (sums ? idle.chunk_count() : 0), [&](std::size_t b) {
+    kernels::PointSummary summary;
+    const Runs& r = b < na ? cycled : idle;
+    const std::size_t chunk = b < na ? b : b - na;
+    for (std::uint32_t k = r.chunks[chunk]; k < r.chunks[chunk + 1]; ++k) {
+      const std::size_t begin = offsets[r.first[k]], end = offsets[r.last[k]];
+      kernels::merge(summary, b >= na ? kernels::point_balance(view, begin, end)
+                              : sums  ? kernels::point_pass<true>(view, begin, end)
+                                      : kernels::point_pass<false>(view, begin, end));
+    }
+    out[b] = summary;
+  });
+}
+
 void Solver::Impl::point_stage() {
   if (dist) return distributed_point_stage();
   const kernels::PointPassView view = point_view();
   const bool sums = measure;
   if (local_now) {
-    // The active grains step; on a measuring cycle the grains at rest are measured too.
-    const Runs& a = active_grains;
-    const Runs& idle = idle_grains;
-    const std::size_t na = a.chunk_count();
-    const auto& offsets = m.grains.point_offsets;
-    for_each_block(na + (sums ? idle.chunk_count() : 0), [&](std::size_t b) {
-      kernels::PointSummary out;
-      const Runs& r = b < na ? a : idle;
-      const std::size_t chunk = b < na ? b : b - na;
-      for (std::uint32_t k = r.chunks[chunk]; k < r.chunks[chunk + 1]; ++k) {
-        const std::size_t begin = offsets[r.first[k]], end = offsets[r.last[k]];
-        kernels::merge(out, b >= na ? kernels::point_balance(view, begin, end)
-                            : sums  ? kernels::point_pass<true>(view, begin, end)
-                                    : kernels::point_pass<false>(view, begin, end));
-      }
-      point_blocks[b] = out;
-    });
+    step_runs(view, active_grains, idle_grains, point_blocks);
     return;
   }
   for_blocks(0, m.points.size(), [&](std::size_t b, std::size_t begin, std::size_t end) {

@@ -283,6 +283,10 @@ struct Solver::Impl {
   void zone_stage();
   void contact_stage();
   void point_stage();
+  /// Steps the grid points of `cycled`'s runs and, on a measuring cycle, measures those of
+  /// `idle`'s (point_balance): out[b] is chunk b's summary, the cycled chunks first.
+  void step_runs(const kernels::PointPassView& view, const detail::Runs& cycled,
+                 const detail::Runs& idle, std::vector<kernels::PointSummary>& out);
   void pressure_stage();
   kernels::PressureView pressure_view();
   /// Lists `triangles` (flat, three grid points each) as the pressure's and turns it on.
