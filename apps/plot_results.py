@@ -387,6 +387,10 @@ def plot_stress_strain(run, out_dir, written):
             ax.set_ylim(min(0.0, float(np.nanmin(stress))), ymax * 1.25)
         if i == int(np.flatnonzero(np.isfinite(stress))[-1]) and run.records > 1:
             text = f"highest stress so far = {_fmt(peak)} MPa\n(run ended before the peak)"
+        elif run.has("lateral_stress") and np.nanmax(run.col("lateral_stress")) > 0:
+            # A triaxial test: its peak is the strength under its confinement, not a UCS.
+            p = float(np.nanmedian(run.col("lateral_stress"))) / 1e6
+            text = f"peak axial stress = {_fmt(peak)} MPa\n(confining pressure {_fmt(p)} MPa)"
         else:
             text = f"UCS = {_fmt(peak)} MPa"
         text += "\n" + rf"at $\varepsilon_a$ = {ea[i] * k:.3g} {unit}"
