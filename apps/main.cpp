@@ -376,9 +376,7 @@ int main(int argc, char** argv) {
     if (ranks.many()) ranks.communicator = gbm::mpi::world();
     if (ranks.rank != 0) std::cout.setstate(std::ios::failbit);  // rank 0 prints the summary
   }
-  const int code = command_line(argc, argv);
-  gbm::apps::job_ranks() = {};
-  return code;
+  return command_line(argc, argv);  // `release` drops the communicator, then the session ends
 #else
   return command_line(argc, argv);
 #endif

@@ -769,23 +769,27 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
     }
   }
   const double per_cycle = 1.0 / static_cast<double>(cycles);
-  const std::vector<double> mine{static_cast<double>(after.grains),
-                                 static_cast<double>(after.zones),
-                                 static_cast<double>(after.grid_points),
-                                 static_cast<double>(after.sub_contacts),
-                                 static_cast<double>(after.ghost_points),
-                                 static_cast<double>(after.remote_sub_contacts),
-                                 static_cast<double>(after.neighbours),
-                                 (after.halo_bytes - before.halo_bytes) * per_cycle,
-                                 after.halo_seconds - before.halo_seconds,
-                                 after.agree_seconds - before.agree_seconds,
-                                 after.measure_seconds - before.measure_seconds,
-                                 after.sync_seconds - before.sync_seconds,
-                                 cycle_s,
-                                 cycled_rss,
-                                 model_rss,
-                                 triad,
-                                 build_s};
+  // This rank's row, by name: gathered as doubles in this order, printed under these names.
+  const std::vector<std::pair<const char*, double>> fields{
+      {"grains", static_cast<double>(after.grains)},
+      {"zones", static_cast<double>(after.zones)},
+      {"grid_points", static_cast<double>(after.grid_points)},
+      {"sub_contacts", static_cast<double>(after.sub_contacts)},
+      {"ghost_points", static_cast<double>(after.ghost_points)},
+      {"remote_sub_contacts", static_cast<double>(after.remote_sub_contacts)},
+      {"neighbours", static_cast<double>(after.neighbours)},
+      {"halo_bytes_sent_per_cycle", (after.halo_bytes - before.halo_bytes) * per_cycle},
+      {"halo_s", after.halo_seconds - before.halo_seconds},
+      {"agree_s", after.agree_seconds - before.agree_seconds},
+      {"measure_gather_s", after.measure_seconds - before.measure_seconds},
+      {"state_gather_s", after.sync_seconds - before.sync_seconds},
+      {"cycle_s", cycle_s},
+      {"peak_rss_MiB", cycled_rss},  // after the cycles, before the triad
+      {"model_rss_MiB", model_rss},  // after the build, before the solver
+      {"triad_GBps", triad},
+      {"build_s", build_s}};
+  std::vector<double> mine;
+  for (const auto& f : fields) mine.push_back(f.second);
   comm->allgather(mine, all, counts);
   if (rank != 0) return 0;
   nlohmann::ordered_json j;
@@ -802,30 +806,18 @@ int ranks_benchmark(std::shared_ptr<gbm::solver::Communicator> comm, int grains,
   j["partition_s"] = partition_s;
   double slowest = 0, triad_sum = 0;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  const std::size_t per = mine.size();
   for (int r = 0; r < ranks; ++r) {
-    const double* x = all.data() + per * static_cast<std::size_t>(r);
     nlohmann::ordered_json row;
     row["rank"] = r;
-    row["grains"] = x[0];
-    row["zones"] = x[1];
-    row["grid_points"] = x[2];
-    row["sub_contacts"] = x[3];
-    row["ghost_points"] = x[4];
-    row["remote_sub_contacts"] = x[5];
-    row["neighbours"] = x[6];
-    row["halo_bytes_sent_per_cycle"] = x[7];
-    row["halo_s"] = x[8];
-    row["agree_s"] = x[9];
-    row["measure_gather_s"] = x[10];
-    row["state_gather_s"] = x[11];
-    row["cycle_s"] = x[12];
-    row["comm_share"] = x[12] > 0 ? (x[8] + x[9] + x[10] + x[11]) / x[12] : 0.0;
-    row["peak_rss_MiB"] = x[13];   // after the cycles, before the triad
-    row["model_rss_MiB"] = x[14];  // after the build, before the solver
-    row["build_s"] = x[16];
-    slowest = std::max(slowest, x[12]);
-    triad_sum += x[15];
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      row[fields[k].first] = all[fields.size() * static_cast<std::size_t>(r) + k];
+    const double cycle = row["cycle_s"];
+    const double comm_s = row["halo_s"].get<double>() + row["agree_s"].get<double>() +
+                          row["measure_gather_s"].get<double>() +
+                          row["state_gather_s"].get<double>();
+    row["comm_share"] = cycle > 0 ? comm_s / cycle : 0.0;
+    slowest = std::max(slowest, cycle);
+    triad_sum += row["triad_GBps"].get<double>();
     rows.push_back(row);
   }
   const double rate = slowest > 0 ? static_cast<double>(cycles) / slowest : 0.0;

@@ -138,6 +138,17 @@ void Solver::Impl::distribute(std::shared_ptr<Communicator> comm,
     append(d->reverse_send, d->reverse_send_n, rev_send[r]);
     append(d->reverse_recv, d->reverse_recv_n, rev_recv[r]);
   }
+  auto doubles = [](const std::vector<int>& items, int per) {
+    std::vector<int> n(items);
+    for (int& v : n) v *= per;
+    return n;
+  };
+  d->forward_send_d = doubles(d->forward_send_n, 6);
+  d->forward_recv_d = doubles(d->forward_recv_n, 6);
+  for (const int measuring : {0, 1}) {
+    d->reverse_send_d[measuring] = doubles(d->reverse_send_n, 3 + measuring);
+    d->reverse_recv_d[measuring] = doubles(d->reverse_recv_n, 3 + measuring);
+  }
   // Every rank's owned items, for the measuring cycles' and the state's gathering.
   std::vector<int> point_owner(m.points.size()), zone_owner(m.zones.size()),
       contact_owner(twin_contacts);
@@ -226,11 +237,6 @@ void Solver::Impl::reverse_exchange() {
   Clock clock(d.halo_seconds);
   // Force on side B, and on measuring cycles its magnitude (the applied force of Eq. 9).
   const int per = measure ? 4 : 3;
-  std::vector<int> send_n(d.neighbours.size()), recv_n(d.neighbours.size());
-  for (std::size_t k = 0; k < d.neighbours.size(); ++k) {
-    send_n[k] = per * d.reverse_send_n[k];
-    recv_n[k] = per * d.reverse_recv_n[k];
-  }
   d.send.resize(static_cast<std::size_t>(per) * d.reverse_send.size());
   d.recv.resize(static_cast<std::size_t>(per) * d.reverse_recv.size());
   std::size_t j = 0;
@@ -240,7 +246,7 @@ void Solver::Impl::reverse_exchange() {
     d.send[j++] = contact_fz[i];
     if (measure) d.send[j++] = contact_magnitude[i];
   }
-  d.comm->exchange(d.send, send_n, d.recv, recv_n);
+  d.comm->exchange(d.send, d.reverse_send_d[measure], d.recv, d.reverse_recv_d[measure]);
   j = 0;
   for (const std::uint32_t i : d.reverse_recv) {
     contact_fx[i] = d.recv[j++];
@@ -256,11 +262,6 @@ void Solver::Impl::forward_exchange() {
   Distributed& d = *dist;
   if (d.neighbours.empty()) return;
   Clock clock(d.halo_seconds);
-  std::vector<int> send_n(d.neighbours.size()), recv_n(d.neighbours.size());
-  for (std::size_t k = 0; k < d.neighbours.size(); ++k) {
-    send_n[k] = 6 * d.forward_send_n[k];
-    recv_n[k] = 6 * d.forward_recv_n[k];
-  }
   auto& p = m.points;
   d.send.resize(6 * d.forward_send.size());
   d.recv.resize(6 * d.forward_recv.size());
@@ -268,7 +269,7 @@ void Solver::Impl::forward_exchange() {
   for (const std::uint32_t i : d.forward_send) {
     for (const double v : {p.x[i], p.y[i], p.z[i], dux[i], duy[i], duz[i]}) d.send[j++] = v;
   }
-  d.comm->exchange(d.send, send_n, d.recv, recv_n);
+  d.comm->exchange(d.send, d.forward_send_d, d.recv, d.forward_recv_d);
   j = 0;
   for (const std::uint32_t i : d.forward_recv) {
     for (double* v : {&p.x[i], &p.y[i], &p.z[i], &dux[i], &duy[i], &duz[i]}) *v = d.recv[j++];

@@ -118,6 +118,10 @@ struct Distributed {
   // order; reverse: sub-contacts whose forces go the other way.
   std::vector<std::uint32_t> forward_send, forward_recv, reverse_send, reverse_recv;
   std::vector<int> forward_send_n, forward_recv_n, reverse_send_n, reverse_recv_n;  // items
+  // The same as message lengths in doubles, per neighbour, fixed at distribute: forward 6 a grid
+  // point; reverse 3 a sub-contact, 4 on measuring cycles ([1]).
+  std::vector<int> forward_send_d, forward_recv_d;
+  std::array<std::vector<int>, 2> reverse_send_d, reverse_recv_d;
   std::vector<double> send, recv;  // message buffers
   // Every rank's owned items (ascending within a rank, ranks in order), and their counts.
   std::vector<std::uint32_t> points, zones, contacts, faces_owned;
