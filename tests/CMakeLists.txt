@@ -82,7 +82,11 @@ add_dependencies(gbm_tests gbm)
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing with
 # nothing run (a ';' in a test's name splits it in CMake's list, so no name may hold one).
 # The sanitizer preset lists only the fast cases (GBM_TEST_SPEC "~[slow]"), with a longer limit
-# per case, so that CI runs them through ctest on both cores.
+# per case, so that CI runs them through ctest on both cores. [slow] marks a case that takes more
+# than about 20 s in Release and whose code a faster case also runs: a large specimen, a ladder of
+# scenes through `gbm suite --only`, a kill-and-resume of a kind another resume case covers.
+# Sanitized, such a case runs 6-8 times longer (437 s for the intragranular suite), which CI's 90
+# minutes cannot hold; the release stage runs every case.
 set(GBM_TEST_SPEC "" CACHE STRING "Catch2 test spec of the cases ctest lists (empty: all)")
 set(GBM_TEST_TIMEOUT 600 CACHE STRING "ctest's limit per test case (s)")
 if(GBM_TEST_SPEC)

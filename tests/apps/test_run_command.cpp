@@ -321,7 +321,7 @@ TEST_CASE("gbm run --resume continues a triaxial creep run killed at a random mo
 }
 
 TEST_CASE("gbm run --resume continues a triaxial test killed at a random moment, bit for bit",
-          "[apps][ucs]") {
+          "[apps][ucs][slow]") {
   kill_and_resume(fs::path(GBM_SCENES) / "triaxial-small.toml",
                   {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 6000);
 }
@@ -341,7 +341,7 @@ TEST_CASE("gbm run --resume refuses a folder without a checkpoint", "[apps][fast
 }
 
 TEST_CASE("gbm run --resume continues a mineral UCS killed at a random moment, bit for bit",
-          "[apps][ucs]") {
+          "[apps][ucs][slow]") {
   kill_and_resume(fs::path(GBM_SCENES) / "ucs-minerals-small.toml",
                   {"snapshot_pre_peak_50.xdmf", "snapshot_peak.xdmf", "snapshot_end.xdmf"}, 2500);
 }

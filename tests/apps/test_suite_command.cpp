@@ -189,7 +189,7 @@ TEST_CASE("gbm suite --quick runs every test and writes a report a browser rende
 TEST_CASE(
     "gbm suite --only triaxial runs the envelope and the triaxial creep ladder, and the "
     "report tabulates them",
-    "[apps][suite]") {
+    "[apps][suite][slow]") {
   TempDir dir;
   const fs::path out = dir.path / "suite";
   const Run r = run_cli("suite --only triaxial --threads 2 --out " + quoted(out), dir);
@@ -314,7 +314,7 @@ TEST_CASE("gbm suite continues an interrupted creep run from its checkpoint", "[
 TEST_CASE(
     "gbm suite --only minerals runs three seeds of the mineral and the one-mineral specimen and "
     "their 80 % creep, and the report tabulates them",
-    "[apps][suite]") {
+    "[apps][suite][slow]") {
   TempDir dir;
   const fs::path out = dir.path / "suite";
   const Run r = run_cli("suite --only minerals --threads 2 --out " + quoted(out), dir);
@@ -349,7 +349,7 @@ TEST_CASE(
 TEST_CASE(
     "gbm suite --only intragranular runs three seeds with and without sub-grains, and the report "
     "counts the cracks by kind",
-    "[apps][suite]") {
+    "[apps][suite][slow]") {
   TempDir dir;
   const fs::path out = dir.path / "suite";
   const Run r = run_cli("suite --only intragranular --threads 2 --out " + quoted(out), dir);

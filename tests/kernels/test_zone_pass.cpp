@@ -17,6 +17,7 @@
 
 #include "kernels/tetrahedron.hpp"
 #include "kernels/zone_pass.hpp"
+#include "tests/support/bits.hpp"
 
 namespace {
 
@@ -93,9 +94,7 @@ struct Grains {
   std::size_t grains() const { return bulk.size(); }
 };
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using gbm::test::same_bits;
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include "engine/protocols/creep.hpp"
 #include "engine/protocols/ucs.hpp"
 #include "io/scene.hpp"
+#include "tests/support/bits.hpp"
 
 using namespace gbm;
 
@@ -32,9 +33,7 @@ Specimen triaxial_small() {
   return {std::move(scene), std::move(mesh)};
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using gbm::test::same_bits;
 
 }  // namespace
 

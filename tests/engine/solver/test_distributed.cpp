@@ -14,6 +14,7 @@
 #include "engine/partition/partition.hpp"
 #include "engine/solver/solver.hpp"
 #include "tests/engine/solver/thread_ranks.hpp"
+#include "tests/support/bits.hpp"
 #include "tests/support/shapes.hpp"
 
 using namespace gbm;
@@ -25,10 +26,7 @@ model::Model small_model(int grains = 40) {
 }
 using test::platens;
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+using gbm::test::same_bits;
 
 struct Run {
   model::Model m;

@@ -16,6 +16,7 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
+#include "tests/support/bits.hpp"
 
 using namespace gbm;
 
@@ -43,9 +44,7 @@ std::vector<solver::BoundaryCondition> platens() {
           {Boundary::top, 1, Drive::fixed, 0},    {Boundary::top, 2, Drive::velocity, -5e-9}};
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using gbm::test::same_bits;
 
 /// The bonded sub-contacts of the face nearest the centre of the box with the largest normal
 /// stress: the breakage that disturbs the model.

@@ -12,6 +12,7 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/solver/solver.hpp"
+#include "tests/support/bits.hpp"
 
 using namespace gbm;
 using geometry::Boundary;
@@ -50,9 +51,7 @@ std::vector<solver::BoundaryCondition> bottom_held() {
   return {{Boundary::bottom, 2, solver::Drive::fixed, 0.0}};
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using gbm::test::same_bits;
 
 /// Ramps the pressure to `p` over `cycles` cycles, a step every cycle.
 void ramp(solver::Solver& s, double p, long cycles) {

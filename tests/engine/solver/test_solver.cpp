@@ -18,6 +18,7 @@
 #include "tests/support/shapes.hpp"
 
 #include <Eigen/Eigenvalues>
+#include "tests/support/bits.hpp"
 
 using namespace gbm;
 
@@ -28,9 +29,7 @@ model::Model small_model(int grains = 40) {
 }
 using test::platens;
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using gbm::test::same_bits;
 
 }  // namespace
 
