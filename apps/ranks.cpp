@@ -29,20 +29,19 @@ void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks) {
     d.push_back(Diagnostic{source, 0, 0, "solver.contact_search", "true", "", "false with ranks",
                            "contact search " + across});
   }
-  const bool creep = scene.protocol == io::Scene::Protocol::creep;
-  if (creep && scene.creep.integrator.integrator == solver::CreepIntegrator::coupled) {
-    // Its clock corrodes between the cycles of one solve, when only the owners' sub-contacts
-    // are current.
-    d.push_back(Diagnostic{source, 0, 0, "corrosion.integrator", "coupled", "",
-                           "\"adaptive\" or \"event\" with ranks",
-                           "the coupled integrator " + across});
-  }
   if (!d.empty()) throw InputError(std::move(d));
 }
 
 std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& m,
                                                             const JobRanks& ranks) {
   if (!ranks.many()) return nullptr;
+  if (static_cast<std::size_t>(ranks.size) > m.grains.size()) {
+    throw InputError(
+        Diagnostic{"", 0, 0, "mpirun -np", std::to_string(ranks.size), "",
+                   "<= the specimen's grains (" + std::to_string(m.grains.size()) + ")",
+                   "every rank owns whole grains, at least one: run this specimen "
+                   "on fewer ranks"});
+  }
   auto d = std::make_shared<solver::Distribution>();
   d->communicator = ranks.communicator;
   d->grain_rank = partition::partition_grains(partition::grain_graph(m), ranks.size);

@@ -26,11 +26,12 @@ struct JobRanks {
 JobRanks& job_ranks();
 
 /// @throws InputError, naming the key, for what a scene asks that does not run across ranks yet
-/// (contact search, the coupled creep integrator); nothing with one rank.
+/// (contact search); nothing with one rank.
 void refuse_across_ranks(const io::Scene& scene, const JobRanks& ranks);
 
 /// The solver's distribution of `m` over the job's ranks: METIS's partition of its grain graph
-/// (engine/partition), the same on every rank. Null with one rank.
+/// (engine/partition), the same on every rank. Null with one rank. @throws InputError for more
+/// ranks than grains (every rank owns whole grains).
 std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& m,
                                                             const JobRanks& ranks);
 

@@ -53,8 +53,10 @@ add_executable(gbm_tests
   apps/test_run_progress.cpp
   apps/test_jobs.cpp
   apps/test_slurm.cpp
+  apps/test_ranks.cpp
   ${PROJECT_SOURCE_DIR}/apps/jobs.cpp
   ${PROJECT_SOURCE_DIR}/apps/slurm.cpp
+  ${PROJECT_SOURCE_DIR}/apps/ranks.cpp
   kernels/test_tetrahedron.cpp
   kernels/test_zone_pass.cpp
   kernels/test_contact_pass.cpp

@@ -158,13 +158,27 @@ kernels::ReactionStress Corrosion::reaction(const model::Model& m, std::size_t i
   return kernels::reaction_stress(c.sn[i], shear, c.tan_friction[i]);
 }
 
+double Corrosion::rate_of(const model::Model& m, std::uint32_t i) const {
+  return intact(m, i)
+             ? kernels::degradation_rate(law_of(i), reaction(m, i), s0_tension_[i], s0_shear_[i])
+             : 0.0;
+}
+
+double Corrosion::failure_time_of(const model::Model& m, double rate, std::uint32_t i) {
+  const auto& c = m.contacts;
+  return intact(m, i) && rate > 0.0
+             ? kernels::time_to_failure(reaction(m, i), c.tensile_strength[i], c.cohesion[i], rate)
+             : std::numeric_limits<double>::infinity();
+}
+
 void Corrosion::rates(const model::Model& m, std::span<double> rate) const {
   const auto n = static_cast<std::uint32_t>(m.contacts.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    rate[i] = intact(m, i) ? kernels::degradation_rate(law_of(i), reaction(m, i), s0_tension_[i],
-                                                       s0_shear_[i])
-                           : 0.0;
-  }
+  for (std::uint32_t i = 0; i < n; ++i) rate[i] = rate_of(m, i);
+}
+
+void Corrosion::rates(const model::Model& m, std::span<const std::uint32_t> ids,
+                      std::span<double> rate) const {
+  for (const std::uint32_t i : ids) rate[i] = rate_of(m, i);
 }
 
 void Corrosion::apply(model::Model& m, std::span<const double> rate, double dt) {
@@ -173,13 +187,13 @@ void Corrosion::apply(model::Model& m, std::span<const double> rate, double dt) 
 
 void Corrosion::failure_times(const model::Model& m, std::span<const double> rate,
                               std::span<double> time) const {
-  const auto& c = m.contacts;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    time[i] = intact(m, static_cast<std::uint32_t>(i)) && rate[i] > 0.0
-                  ? kernels::time_to_failure(reaction(m, i), c.tensile_strength[i], c.cohesion[i],
-                                             rate[i])
-                  : std::numeric_limits<double>::infinity();
-  }
+  const auto n = static_cast<std::uint32_t>(m.contacts.size());
+  for (std::uint32_t i = 0; i < n; ++i) time[i] = failure_time_of(m, rate[i], i);
+}
+
+void Corrosion::failure_times(const model::Model& m, std::span<const std::uint32_t> ids,
+                              std::span<const double> rate, std::span<double> time) const {
+  for (const std::uint32_t i : ids) time[i] = failure_time_of(m, rate[i], i);
 }
 
 NextFailure Corrosion::next_failure(const model::Model& m, std::span<const double> rate) const {

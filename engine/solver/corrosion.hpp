@@ -51,6 +51,12 @@ class Corrosion {
   /// rates (kernels::time_to_failure); infinite where it is not intact or does not corrode.
   void failure_times(const model::Model& m, std::span<const double> rate,
                      std::span<double> time) const;
+  /// The same two at the sub-contacts `ids` only (the others' entries are left as they are):
+  /// across ranks, those a rank keeps current while it cycles (Solver::own_sub_contacts).
+  void rates(const model::Model& m, std::span<const std::uint32_t> ids,
+             std::span<double> rate) const;
+  void failure_times(const model::Model& m, std::span<const std::uint32_t> ids,
+                     std::span<const double> rate, std::span<double> time) const;
   /// The intact sub-contact whose falling strength meets its stress first, at these rates; ties
   /// go to the lowest id.
   NextFailure next_failure(const model::Model& m, std::span<const double> rate) const;
@@ -69,6 +75,11 @@ class Corrosion {
   }
 
  private:
+  /// v_D of sub-contact i, and the time its strengths meet its stresses at `rate`: the rules of
+  /// both forms of rates and failure_times.
+  double rate_of(const model::Model& m, std::uint32_t i) const;
+  static double failure_time_of(const model::Model& m, double rate, std::uint32_t i);
+
   CorrosionSpec spec_;
   std::vector<double> s0_tension_, s0_shear_;
   /// A mineral specimen's laws, one per interface, and each sub-contact's (empty when every

@@ -125,18 +125,20 @@ std::pair<double, std::size_t> Creep::corrode_interval() {
   }
   span = std::min(span, std::max(time_limit_ - solver_.real_time(), 0.0));
   if (!(span > 0.0)) return {0.0, 0};
-  corrosion_.rates(m_, rate_);
+  // Inside the cycles only the own sub-contacts are current (all of them in one process; across
+  // ranks a rank's): their rates, strengths and failures are computed here, the others' where
+  // they are owned. The others' strengths fall by stale rates until the solve's end brings their
+  // owners' values.
+  corrosion_.rates(m_, own_, rate_);
   Corrosion::apply(m_, rate_, span);
   solver_.set_real_time(solver_.real_time() + span);
-  // A strength at or below its stress now: broken here, whether its grains cycle or rest.
-  corrosion_.failure_times(m_, rate_, time_);
-  std::size_t broken = 0;
-  for (std::size_t i = 0; i < time_.size(); ++i) {
-    if (time_[i] > 0.0) continue;
-    solver_.break_sub_contact(static_cast<std::uint32_t>(i), failing_mode(m_, i));
-    ++broken;
-  }
-  return {span, broken};
+  // A strength at or below its stress now: broken here, whether its grains cycle or rest, on
+  // every rank alike.
+  corrosion_.failure_times(m_, own_, rate_, time_);
+  std::vector<std::pair<std::uint32_t, model::ContactState>> breaking;
+  for (const std::uint32_t i : own_)
+    if (!(time_[i] > 0.0)) breaking.emplace_back(i, failing_mode(m_, i));
+  return {span, solver_.break_sub_contacts(std::move(breaking))};
 }
 
 CreepStep Creep::coupled_step(std::size_t before) {
@@ -147,6 +149,7 @@ CreepStep Creep::coupled_step(std::size_t before) {
     local_on_ = true;
   }
   const LocalStats before_stats = solver_.local_stats();
+  own_ = solver_.own_sub_contacts();
   std::size_t largest = 0;
   long cycle = 0;
   solver_.set_cycle_hook([&] {
@@ -176,6 +179,9 @@ CreepStep Creep::coupled_step(std::size_t before) {
   s.max_ratio = r.max_ratio;
   s.failures = solver_.failures().size() - before;
   s.real_time = solver_.real_time();
+  // Every rank's rates and failure times of its own sub-contacts to every rank, so that the
+  // model's state and the checkpoint are the single process's.
+  solver_.share_sub_contact_columns({&rate_, &time_});
   s.corroding = std::any_of(rate_.begin(), rate_.end(), [](double v) { return v > 0.0; });
   return s;
 }

@@ -112,6 +112,9 @@ class Creep {
   double dt_;
   std::vector<double> rate_;  ///< v_D of each sub-contact (Pa/s)
   std::vector<double> time_;  ///< its time to failure at that rate (s; event)
+  /// coupled: the sub-contacts current inside the cycles (Solver::own_sub_contacts; all of them
+  /// in one process), the only ones its cycle hook corrodes and breaks.
+  std::vector<std::uint32_t> own_;
   Relaxation relaxation_;
   double time_limit_ = std::numeric_limits<double>::infinity();
   long cycle_limit_ = std::numeric_limits<long>::max();

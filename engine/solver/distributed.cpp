@@ -166,6 +166,7 @@ void Solver::Impl::distribute(std::shared_ptr<Communicator> comm,
   owned_lists(zone_owner, ranks, d->zones, d->zone_n);
   owned_lists(contact_owner, ranks, d->contacts, d->contact_n);
   owned_lists(face_owner, ranks, d->faces_owned, d->face_n);
+  for (int r = 0; r < d->rank; ++r) d->first_contact += static_cast<std::size_t>(d->contact_n[r]);
   d->magnitude.assign(m.points.size(), 0.0);
   d->applied.assign(m.points.size(), 0.0);
   d->comm->set_neighbours(d->neighbours);
@@ -506,6 +507,52 @@ void Solver::distribute(std::shared_ptr<Communicator> comm, std::vector<std::uin
 
 bool Solver::distributed() const {
   return static_cast<bool>(impl_->dist);
+}
+
+std::vector<std::uint32_t> Solver::own_sub_contacts() const {
+  const auto& im = *impl_;
+  if (!im.dist) {
+    std::vector<std::uint32_t> all(im.m.contacts.size());
+    std::iota(all.begin(), all.end(), 0u);
+    return all;
+  }
+  const Distributed& d = *im.dist;
+  const auto first = d.contacts.begin() + static_cast<std::ptrdiff_t>(d.first_contact);
+  return {first, first + d.contact_n[static_cast<std::size_t>(d.rank)]};
+}
+
+std::size_t Solver::break_sub_contacts(
+    std::vector<std::pair<std::uint32_t, model::ContactState>> breaking) {
+  if (impl_->dist) {
+    // Every rank's, as (id, mode) pairs of doubles (ids below 2^53 are exact).
+    Distributed& d = *impl_->dist;
+    std::vector<double> mine;
+    mine.reserve(2 * breaking.size());
+    for (const auto& [i, mode] : breaking) {
+      mine.push_back(i);
+      mine.push_back(static_cast<double>(mode));
+    }
+    std::vector<int> counts;
+    {
+      Clock clock(d.agree_seconds);
+      d.comm->allgather(mine, d.all, counts);
+    }
+    breaking.clear();
+    for (std::size_t k = 0; k + 1 < d.all.size(); k += 2)
+      breaking.emplace_back(
+          static_cast<std::uint32_t>(d.all[k]),
+          static_cast<model::ContactState>(static_cast<std::uint8_t>(d.all[k + 1])));
+  }
+  std::sort(breaking.begin(), breaking.end());
+  for (const auto& [i, mode] : breaking) break_sub_contact(i, mode);
+  return breaking.size();
+}
+
+void Solver::share_sub_contact_columns(const std::vector<std::vector<double>*>& columns) {
+  if (!impl_->dist || columns.empty()) return;
+  Distributed& d = *impl_->dist;
+  Clock clock(d.sync_seconds);
+  gather_columns<std::vector<double>>(*d.comm, d.contacts, d.contact_n, columns, d.mine, d.all);
 }
 
 DistributedStats Solver::distributed_stats() const {

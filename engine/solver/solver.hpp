@@ -206,6 +206,22 @@ class Solver {
   /// The event creep integrator breaks the sub-contact whose strength meets its stress this way.
   /// @throws InputError for an id out of range, a sub-contact not intact, or another mode.
   void break_sub_contact(std::uint32_t i, model::ContactState mode);
+  /// The sub-contacts whose state this process keeps current while it cycles, ascending: all of
+  /// them in one process; across ranks (distribute), those of the faces its grains own. Between
+  /// cycle() and solve() calls every process's model is whole; inside them (a cycle hook) only
+  /// these sub-contacts' stresses and strengths are current here.
+  std::vector<std::uint32_t> own_sub_contacts() const;
+  /// Breaks the sub-contacts `breaking` names (id, mode) as break_sub_contact does each, in id
+  /// order, and returns how many broke. Across ranks each rank names some of its own (from a
+  /// cycle hook, where only they are current) and every rank breaks every rank's, so that the
+  /// models and the failures stay the same everywhere. Collective across ranks.
+  /// @throws InputError as break_sub_contact.
+  std::size_t break_sub_contacts(
+      std::vector<std::pair<std::uint32_t, model::ContactState>> breaking);
+  /// Completes per-sub-contact columns (one entry per sub-contact) of which each rank computed
+  /// its own_sub_contacts' entries: every rank gets every owner's. Nothing in one process.
+  /// Collective across ranks.
+  void share_sub_contact_columns(const std::vector<std::vector<double>*>& columns);
   /// Applies a constant external force to one grid point from the next cycle on (a traction
   /// boundary's share of it), on top of whatever drives it; a driven component's load goes into
   /// its reaction. Zero removes it. @throws InputError for a point out of range or a force that is

@@ -126,6 +126,7 @@ struct Distributed {
   // Every rank's owned items (ascending within a rank, ranks in order), and their counts.
   std::vector<std::uint32_t> points, zones, contacts, faces_owned;
   std::vector<int> point_n, zone_n, contact_n, face_n;
+  std::size_t first_contact = 0;               // this rank's first in `contacts`
   std::vector<double> magnitude, applied;      // per grid point, the measuring cycle's
   std::vector<std::uint32_t> pressure_points;  // indices into Impl::pressure_points it loads
   std::vector<double> mine, all;               // gathering buffers

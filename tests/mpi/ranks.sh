@@ -2,9 +2,11 @@
 # One model across processes (docs/scaling.md): `mpirun -np N gbm run SCENE` at 1, 2 and 3 ranks
 # writes the single process's run folder, bit for bit (series.csv byte for byte, every dataset of
 # results.h5 by h5diff, the summary but for its timings and "ranks"), for a UCS, a Brazilian test,
-# an event-integrator creep test with the local relaxation, a triaxial test and a triaxial creep
-# test (the membrane's pressure); and a creep run killed on 2 ranks resumes on 1 and on 3 to the
-# same bits. Exits 77 (skipped, in ctest's words) where the build has
+# an event-integrator creep test with the local relaxation, the same under the coupled integrator
+# (the paper's time scheme, which corrodes between the cycles), a triaxial test, a triaxial creep
+# test (the membrane's pressure) and the paper's two-block tension test (two grains: at 3 ranks
+# refused, since every rank owns whole grains); and a creep run killed on 2 ranks resumes on 1 and on 3 to the same bits.
+# Exits 77 (skipped, in ctest's words) where the build has
 # no MPI or mpirun is missing (bash scripts/setup.sh --with-mpi, then rebuild).
 #
 # usage: ranks.sh GBM SCENES_DIR
@@ -34,10 +36,28 @@ same() {
   echo "same bits: $what"
 }
 
-for scene in ucs-small brazilian-small creep-small triaxial-small creep-triaxial-small; do
-  "$gbm" run "$scenes/$scene.toml" --out "$work/$scene-1p" --quiet --threads 1 > /dev/null
+# creep-small.toml with the paper's constants under the coupled integrator (about 50 steps).
+sed -e 's|^b1 = .*|b1 = "1.8e-3 MPa/s"|' -e 's|^b2 = .*|b2 = "3.5e-8 1/Pa"|' \
+  -e 's|^integrator = .*|integrator = "coupled"|' "$scenes/creep-small.toml" > "$work/creep-coupled-small.toml"
+grep -q '^integrator = "coupled"' "$work/creep-coupled-small.toml" ||
+  { echo "FAIL: creep-small.toml has no integrator line to set"; exit 1; }
+scene_file() { if [ -e "$work/$1.toml" ]; then echo "$work/$1.toml"; else echo "$scenes/$1.toml"; fi; }
+
+for scene in ucs-small brazilian-small creep-small creep-coupled-small triaxial-small \
+  creep-triaxial-small two-block-tension; do
+  file="$(scene_file "$scene")"
+  "$gbm" run "$file" --out "$work/$scene-1p" --quiet --threads 1 > /dev/null
   for n in 1 2 3; do
-    mpi "$n" "$gbm" run "$scenes/$scene.toml" --out "$work/$scene-$n" --quiet --threads 1 > /dev/null
+    if [ "$scene" = two-block-tension ] && [ "$n" -eq 3 ]; then
+      # Two grains on three ranks: refused before the run, naming the rank count.
+      code=0
+      mpi "$n" "$gbm" run "$file" --out "$work/$scene-$n" --quiet --threads 1 > "$work/refused.log" 2>&1 || code=$?
+      [ "$code" -eq 2 ] && grep -q "mpirun -np = 3" "$work/refused.log" ||
+        { echo "FAIL: two blocks on 3 ranks: exit $code"; head -5 "$work/refused.log"; exit 1; }
+      echo "refused: two blocks on 3 ranks"
+      continue
+    fi
+    mpi "$n" "$gbm" run "$file" --out "$work/$scene-$n" --quiet --threads 1 > /dev/null
     grep -q "\"ranks\": $n" "$work/$scene-$n/summary.json" || [ "$n" -eq 1 ] ||
       { echo "FAIL: $scene at $n ranks: no ranks in the summary"; exit 1; }
     same "$work/$scene-1p" "$work/$scene-$n" "$scene, 1 process against $n ranks"

@@ -12,6 +12,8 @@
 #include "engine/geometry/zoning.hpp"
 #include "engine/model/model.hpp"
 #include "engine/partition/partition.hpp"
+#include "engine/solver/corrosion.hpp"
+#include "engine/solver/creep.hpp"
 #include "engine/solver/solver.hpp"
 #include "tests/engine/solver/thread_ranks.hpp"
 #include "tests/support/bits.hpp"
@@ -73,8 +75,26 @@ void relax_locally(solver::Solver& s, Run& r) {
   collect(s, r);
 }
 
+/// After load: steps of the coupled creep integrator (the paper's time scheme), which corrode
+/// and break sub-contacts between the cycles of a solve, with the local relaxation on.
+void creep_coupled(solver::Solver& s, Run& r) {
+  const solver::Corrosion corrosion(r.m, {kernels::CorrosionLaw{1.8e3, 3.5e-8, 1.8e3, 3.5e-8}});
+  solver::CreepSettings cs;
+  cs.integrator = solver::CreepIntegrator::coupled;
+  cs.first_step = 10;
+  cs.max_step = 100;
+  cs.step_cycles = 50;
+  solver::Creep creep(s, r.m, corrosion, cs);
+  for (int k = 0; k < 6; ++k) creep.step();
+  collect(s, r);
+  creep.save_state(r.checkpoint);
+}
+
+/// What runs after the load.
+enum class Then { nothing, relax_locally, creep_coupled };
+
 /// Every rank's run of the same scene, spread over `ranks` thread ranks.
-std::vector<Run> distributed(int ranks, int threads, bool local = false) {
+std::vector<Run> distributed(int ranks, int threads, Then then = Then::nothing) {
   std::vector<Run> runs(static_cast<std::size_t>(ranks));
   testing::ThreadRanks world(ranks);
   world.run([&](solver::Communicator& comm) {
@@ -87,7 +107,8 @@ std::vector<Run> distributed(int ranks, int threads, bool local = false) {
     const auto part = partition::partition_grains(partition::grain_graph(r.m), ranks);
     s.distribute(std::shared_ptr<solver::Communicator>(&comm, [](solver::Communicator*) {}), part);
     load(s, r);
-    if (local) relax_locally(s, r);
+    if (then == Then::relax_locally) relax_locally(s, r);
+    if (then == Then::creep_coupled) creep_coupled(s, r);
   });
   return runs;
 }
@@ -125,13 +146,14 @@ void check_same(const Run& a, const Run& b) {
 }
 
 /// The same scene in one process, serial: the reference.
-Run single_process(bool local) {
+Run single_process(Then then) {
   Run r{small_model(300), {}, 0, 0, 0, Eigen::Vector3d::Zero(), {}, {}, {}};
   solver::Settings settings;
   settings.serial = true;
   solver::Solver s(r.m, settings, platens(-4e-8));
   load(s, r);
-  if (local) relax_locally(s, r);
+  if (then == Then::relax_locally) relax_locally(s, r);
+  if (then == Then::creep_coupled) creep_coupled(s, r);
   return r;
 }
 
@@ -139,7 +161,7 @@ Run single_process(bool local) {
 
 TEST_CASE("A cycle spread over 1, 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  const Run serial = single_process(false);
+  const Run serial = single_process(Then::nothing);
   REQUIRE(serial.failures.size() > 20);  // bonds broke: failures are agreed on too
   for (const auto& [ranks, threads] : {std::pair{1, 0}, {2, 0}, {3, 0}, {2, 2}}) {
     INFO(ranks << " ranks, " << threads << " threads (0: serial)");
@@ -240,7 +262,7 @@ TEST_CASE("What does not run across ranks yet is refused by name", "[solver][dis
 
 TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single process's bits",
           "[solver][distributed][fast]") {
-  const Run serial = single_process(true);
+  const Run serial = single_process(Then::relax_locally);
   // The set stayed local: fewer zones than the model were cycled on some cycles.
   REQUIRE(serial.local.local_cycles > 0);
   REQUIRE(serial.local.last_active_zones < serial.m.zones.size());
@@ -248,7 +270,7 @@ TEST_CASE("The local relaxation spread over 2 and 3 ranks gives the single proce
   REQUIRE(serial.checkpoint.f64.count("solver.zone_fx") == 1);  // ended in the local set
   for (const auto& [ranks, threads] : {std::pair{2, 0}, {3, 0}, {2, 2}}) {
     INFO(ranks << " ranks, " << threads << " threads (0: serial)");
-    for (const Run& r : distributed(ranks, threads, true)) {
+    for (const Run& r : distributed(ranks, threads, Then::relax_locally)) {
       INFO("rank " << r.stats.rank);
       check_same(serial, r);
       // Every rank's checkpoint is the single process's, column by column: a run resumes from it
@@ -367,6 +389,32 @@ TEST_CASE("A follower pressure spread over 2 and 3 ranks gives the single proces
                       serial.checkpoint.f64.at("solver.load_x")));
       CHECK(same_bits(r.checkpoint.f64.at("solver.load_z"),
                       serial.checkpoint.f64.at("solver.load_z")));
+    }
+  }
+}
+
+TEST_CASE(
+    "The coupled creep integrator spread over 2 and 3 ranks gives the single process's bits, "
+    "its checkpoint included",
+    "[solver][distributed][creep][fast]") {
+  const Run loaded = single_process(Then::nothing);
+  const Run serial = single_process(Then::creep_coupled);
+  // Sub-contacts corroded and broke between the cycles, and the clock ran.
+  REQUIRE(serial.failures.size() > loaded.failures.size());
+  REQUIRE(serial.failures.back().real_time > 0);
+  REQUIRE(serial.checkpoint.f64.count("creep.rate") == 1);
+  for (const auto& [ranks, threads] : {std::pair{2, 0}, {3, 0}, {2, 2}}) {
+    INFO(ranks << " ranks, " << threads << " threads (0: serial)");
+    for (const Run& r : distributed(ranks, threads, Then::creep_coupled)) {
+      INFO("rank " << r.stats.rank);
+      check_same(serial, r);
+      for (std::size_t i = 0; i < serial.failures.size() && i < r.failures.size(); ++i)
+        CHECK(serial.failures[i].real_time == r.failures[i].real_time);
+      for (const auto& [name, column] : serial.checkpoint.f64) {
+        INFO(name);
+        CHECK(r.checkpoint.f64.count(name) == 1);
+        if (r.checkpoint.f64.count(name)) CHECK(same_bits(column, r.checkpoint.f64.at(name)));
+      }
     }
   }
 }
