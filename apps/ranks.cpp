@@ -48,11 +48,28 @@ std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& 
   return d;
 }
 
+namespace {
+
+/// A positive count from the environment variable `name` (its leading integer: Slurm writes
+/// "2(x3)" for three nodes of two tasks), 0 when unset or not positive.
+int env_count(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? std::max(0, std::atoi(v)) : 0;
+}
+
+}  // namespace
+
 int threads_per_rank(int requested, const JobRanks& ranks) {
   if (requested > 0 || !ranks.many()) return requested;
-  int local = ranks.size;
-  if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) local = std::max(1, std::atoi(v));
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  // Slurm's cores per task, where the job asked for them (--cpus-per-task).
+  if (const int per_task = env_count("SLURM_CPUS_PER_TASK")) return per_task;
+  // Otherwise the node's cores among the node's ranks: Open MPI's count under mpirun, Slurm's
+  // under srun.
+  int local = env_count("OMPI_COMM_WORLD_LOCAL_SIZE");
+  if (local == 0) local = env_count("SLURM_STEP_TASKS_PER_NODE");
+  if (local == 0) local = ranks.size;
+  int cores = env_count("SLURM_CPUS_ON_NODE");
+  if (cores == 0) cores = static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, cores / local);
 }
 

@@ -36,8 +36,10 @@ std::shared_ptr<const solver::Distribution> distribution_of(const model::Model& 
                                                             const JobRanks& ranks);
 
 /// The threads of one rank: `requested` when it is above 0; for 0 (all cores) with several
-/// ranks, the node's cores shared among the node's ranks (Open MPI's
-/// OMPI_COMM_WORLD_LOCAL_SIZE), at least 1, so that ranks do not oversubscribe the cores.
+/// ranks, Slurm's cores per task where the job gave them (SLURM_CPUS_PER_TASK), else the node's
+/// cores (SLURM_CPUS_ON_NODE in a Slurm job) shared among the node's ranks (Open MPI's
+/// OMPI_COMM_WORLD_LOCAL_SIZE under mpirun, SLURM_STEP_TASKS_PER_NODE under srun), at least 1,
+/// so that ranks do not oversubscribe the cores.
 int threads_per_rank(int requested, const JobRanks& ranks);
 
 /// The folder a rank writes to: `out_dir` on rank 0, a scratch folder of its own elsewhere.

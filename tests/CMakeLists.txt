@@ -132,3 +132,11 @@ add_test(NAME "gbm:slurm: the quick suite's ladder and a study run as job arrays
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties("gbm:slurm: the quick suite's ladder and a study run as job arrays on a local Slurm and gather the local tables"
                      PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE)
+# One model across ranks launched by Slurm: srun --mpi=pmix, and srun and mpirun inside a batch
+# job, on the local cluster, write the single process's run folder. Skipped, and shown as
+# skipped, without MPI or Slurm.
+add_test(NAME "gbm:slurm: srun and a batch job's srun and mpirun spread one run over 2 ranks and write the single process's run folder bit for bit"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/slurm_ranks.sh $<TARGET_FILE:gbm>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties("gbm:slurm: srun and a batch job's srun and mpirun spread one run over 2 ranks and write the single process's run folder bit for bit"
+                     PROPERTIES LABELS "slurm;mpi" SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)

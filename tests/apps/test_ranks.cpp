@@ -70,14 +70,30 @@ TEST_CASE("Every rank takes the same partition of the grains, none with one rank
 
 TEST_CASE("A rank's threads share the node's cores among the node's ranks", "[apps][fast]") {
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const char* names[] = {"OMPI_COMM_WORLD_LOCAL_SIZE", "SLURM_CPUS_PER_TASK", "SLURM_CPUS_ON_NODE",
+                         "SLURM_STEP_TASKS_PER_NODE"};
+  auto clear = [&] {
+    for (const char* n : names) ::unsetenv(n);
+  };
+  clear();
   CHECK(apps::threads_per_rank(3, ranks_of(4)) == 3);  // asked for: kept
   CHECK(apps::threads_per_rank(0, ranks_of(1)) == 0);  // one process: all cores, as ever
+  CHECK(apps::threads_per_rank(0, ranks_of(2)) == std::max(1, cores / 2));  // all on this node
+  // mpirun: Open MPI's ranks on this node.
   ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "2", 1);
   CHECK(apps::threads_per_rank(0, ranks_of(4)) == std::max(1, cores / 2));
   ::setenv("OMPI_COMM_WORLD_LOCAL_SIZE", "100000", 1);
   CHECK(apps::threads_per_rank(0, ranks_of(4)) == 1);  // never below one
-  ::unsetenv("OMPI_COMM_WORLD_LOCAL_SIZE");
-  CHECK(apps::threads_per_rank(0, ranks_of(2)) == std::max(1, cores / 2));  // all on this node
+  clear();
+  // srun: the step's tasks on this node of the node's cores ("4(x2)": two nodes of four).
+  ::setenv("SLURM_CPUS_ON_NODE", "16", 1);
+  ::setenv("SLURM_STEP_TASKS_PER_NODE", "4(x2)", 1);
+  CHECK(apps::threads_per_rank(0, ranks_of(8)) == 4);
+  // --cpus-per-task: what the job asked for.
+  ::setenv("SLURM_CPUS_PER_TASK", "3", 1);
+  CHECK(apps::threads_per_rank(0, ranks_of(8)) == 3);
+  CHECK(apps::threads_per_rank(2, ranks_of(8)) == 2);  // --threads still wins
+  clear();
 }
 
 TEST_CASE("Rank 0 writes the run folder, every other rank a scratch folder of its own",

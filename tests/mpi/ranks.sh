@@ -23,18 +23,8 @@ mpi() { mpirun --oversubscribe -np "$@"; }
 work="$(mktemp -d /tmp/gbm_mpi_test_XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 
-# The summary without what differs between runs: timings, memory, threads and the rank count.
-summary() {
-  grep -v -E '"(build_s|output_s|cycle_s|cycles_per_s|wall_s|peak_rss_MiB|threads|ranks)"' "$1/summary.json"
-}
-same() {
-  local a="$1" b="$2" what="$3"
-  cmp "$a/series.csv" "$b/series.csv" || { echo "FAIL: $what: series.csv differs"; exit 1; }
-  h5diff "$a/results.h5" "$b/results.h5" > "$work/h5diff.log" ||
-    { echo "FAIL: $what: results.h5 differs"; head -20 "$work/h5diff.log"; exit 1; }
-  diff <(summary "$a") <(summary "$b") || { echo "FAIL: $what: summary.json differs"; exit 1; }
-  echo "same bits: $what"
-}
+# shellcheck source=tests/mpi/same_run.sh
+source "$(dirname "$0")/same_run.sh"
 
 # creep-small.toml with the paper's constants under the coupled integrator (about 50 steps).
 sed -e 's|^b1 = .*|b1 = "1.8e-3 MPa/s"|' -e 's|^b2 = .*|b2 = "3.5e-8 1/Pa"|' \

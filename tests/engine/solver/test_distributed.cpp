@@ -78,7 +78,9 @@ void relax_locally(solver::Solver& s, Run& r) {
 /// After load: steps of the coupled creep integrator (the paper's time scheme), which corrode
 /// and break sub-contacts between the cycles of a solve, with the local relaxation on.
 void creep_coupled(solver::Solver& s, Run& r) {
-  const solver::Corrosion corrosion(r.m, {kernels::CorrosionLaw{1.8e3, 3.5e-8, 1.8e3, 3.5e-8}});
+  solver::CorrosionSpec spec;
+  spec.law = {1.8e3, 3.5e-8, 1.8e3, 3.5e-8};  // B1 (Pa/s) and B2 (1/Pa), tension and shear
+  const solver::Corrosion corrosion(r.m, spec);
   solver::CreepSettings cs;
   cs.integrator = solver::CreepIntegrator::coupled;
   cs.first_step = 10;
