@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "apps/files.hpp"
 #include "apps/jobs.hpp"
 
 namespace gbm::apps {
@@ -15,12 +16,11 @@ std::vector<fs::path> run_batch(const Batch& b, const std::vector<fs::path>& run
                                 const std::string& exe) {
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    std::error_code ec;
-    if (!fs::exists(runs[i] / "summary.json", ec)) todo.push_back(i);
+    if (!run_ended(runs[i])) todo.push_back(i);
   }
   if (!todo.empty() && b.slurm.enabled) {
     write_slurm_tasks({b.job_name, b.comment, b.dir, runs, {}}, b.slurm, exe);
-    submit_slurm_tasks(b.dir, todo);  // a failed task shows as a missing summary.json below
+    submit_slurm_tasks(b.dir, todo);  // a failed task shows as a run not ended below
   } else if (!todo.empty()) {
     const int threads = std::max(1, b.threads);
     const int at_once = std::min<int>(threads, static_cast<int>(todo.size()));
@@ -34,8 +34,7 @@ std::vector<fs::path> run_batch(const Batch& b, const std::vector<fs::path>& run
   }
   std::vector<fs::path> failed;
   for (const std::size_t i : todo) {
-    std::error_code ec;
-    if (!fs::exists(runs[i] / "summary.json", ec)) failed.push_back(runs[i]);
+    if (!run_ended(runs[i])) failed.push_back(runs[i]);
   }
   return failed;
 }

@@ -114,7 +114,8 @@ std::string run_calibrate_creep(const CreepCalibrationJob& job,
         run_batch(batch, job.slurm.enabled ? all : this_one, job.exe);
     if (!failed.empty()) {
       throw std::runtime_error(fmt::format(
-          "gbm calibrate creep: the run in {} ended without a summary.json (see its run.log{})",
+          "gbm calibrate creep: the run in {} did not end (no summary.json, or an interrupted "
+          "one's: see its run.log{})",
           failed.front().string(),
           job.slurm.enabled ? ", and sbatch's answer in " + (dir / "slurm" / "submit.log").string()
                             : ""));

@@ -31,4 +31,21 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   std::filesystem::rename(tmp, p);
 }
 
+/// The head of an interrupted run's stop reason in its summary.json (apps/run_command.hpp).
+inline constexpr const char* interrupted_reason = "interrupted";
+
+/// The line of summary.json (io::write_summary's) that says a run was interrupted.
+inline std::string interrupted_line() {
+  return std::string("\"stop_reason\": \"") + interrupted_reason;
+}
+
+/// Whether the run of `folder` has ended: its summary.json is there and does not say that it
+/// was interrupted (such a run continues from its checkpoint). The rule of every command that
+/// keeps finished runs (study, suite, calibrate creep, and the Slurm scripts, slurm.cpp).
+inline bool run_ended(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::exists(folder / "summary.json", ec)) return false;
+  return read_text(folder / "summary.json").find(interrupted_line()) == std::string::npos;
+}
+
 }  // namespace gbm::apps

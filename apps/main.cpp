@@ -337,6 +337,10 @@ int command_line(int argc, char** argv) {
   } catch (const gbm::solver::SolverError& e) {
     if (rank0) std::cerr << "gbm: the run stopped: " << e.what() << "\n";
     return 4;
+  } catch (const gbm::protocols::Interrupted& e) {
+    // Every rank stopped at the same record (apps/run_command.hpp).
+    if (rank0) std::cerr << "gbm: " << e.what() << "\n";
+    return 128 + gbm::apps::stop_signal();
   } catch (const gbm::GeometryError& e) {
     if (rank0) std::cerr << "gbm: geometry error: " << e.what() << "\n";
     return 3;

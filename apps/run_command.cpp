@@ -11,15 +11,19 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
+#include <signal.h>
 #include <sys/resource.h>
 
 #include "engine/core/diagnostics.hpp"
@@ -35,6 +39,38 @@
 namespace gbm::apps {
 
 namespace {
+
+/// The signal that asked the run to stop (SIGTERM or SIGINT), 0 while none has.
+volatile std::sig_atomic_t stop_signal_ = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  stop_signal_ = signal;
+}
+
+/// SIGTERM and SIGINT end the run at its next place to continue from while in scope; the
+/// handler is reset by the first, so a second ends the process at once.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal_ = 0;
+    struct sigaction a {};
+    a.sa_handler = on_stop_signal;
+    sigemptyset(&a.sa_mask);
+    a.sa_flags = SA_RESETHAND;
+    sigaction(SIGTERM, &a, &term_);
+    sigaction(SIGINT, &a, &interrupt_);
+  }
+  ~StopSignals() {
+    sigaction(SIGTERM, &term_, nullptr);
+    sigaction(SIGINT, &interrupt_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction term_ {
+  }, interrupt_{};
+};
 
 double peak_rss_mib() {
   rusage u{};
@@ -64,13 +100,16 @@ class FolderObserver : public protocols::Observer {
   ///   time (a creep test's), the stress, the strain and the crack count
   FolderObserver(io::ResultsWriter& w, const model::Model& m, bool progress,
                  const std::vector<std::pair<std::string, std::string>>& columns,
-                 ProgressLimits limits, double checkpoint_s, StateBag identity)
+                 ProgressLimits limits, double checkpoint_s, StateBag identity,
+                 std::shared_ptr<solver::Communicator> ranks, std::string job_dir)
       : w_(w),
         m_(m),
         progress_(progress, limits.test),
         limits_(std::move(limits)),
         checkpoint_s_(checkpoint_s),
-        identity_(std::move(identity)) {
+        identity_(std::move(identity)),
+        ranks_(std::move(ranks)),
+        job_dir_(std::move(job_dir)) {
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string& name = columns[i].first;
       if (name == "cycle") cycle_column_ = i;
@@ -92,8 +131,29 @@ class FolderObserver : public protocols::Observer {
     return checkpoint_s_ > 0 && progress_.elapsed() - last_checkpoint_ >= checkpoint_s_;
   }
 
-  /// Writes DIR/checkpoint.h5 with the run's identity (scene, thread count) beside the state.
+  /// A stop signal on this process or, across ranks, on any rank (so that every rank stops at
+  /// the same record): the stop reason, naming what continues the run.
+  std::string stop_requested() override {
+    double signal = stop_signal_;
+    if (ranks_) {
+      std::vector<double> all;
+      std::vector<int> counts;
+      ranks_->allgather(std::span<const double>(&signal, 1), all, counts);
+      signal = *std::max_element(all.begin(), all.end());
+    }
+    if (signal == 0) return {};
+    stop_signal_ = static_cast<int>(signal);  // the code every rank exits with
+    return fmt::format("{} by {}: {}", interrupted_reason, signal == SIGINT ? "SIGINT" : "SIGTERM",
+                       checkpoint_s_ > 0
+                           ? "resume with gbm run --resume " + job_dir_
+                           : std::string("checkpoints were off (--checkpoint 0 or contact "
+                                         "search): run it again"));
+  }
+
+  /// Writes DIR/checkpoint.h5 with the run's identity (scene, thread count) beside the state;
+  /// nothing when checkpoints are off (a stop asks for one all the same).
   void checkpoint(const StateBag& state) override {
+    if (checkpoint_s_ <= 0) return;
     const ScopeTimer timer(output_s_);
     io::write_checkpoint((std::filesystem::path(w_.dir()) / "checkpoint.h5").string(), state,
                          &identity_);
@@ -285,6 +345,8 @@ class FolderObserver : public protocols::Observer {
   double output_s_ = 0;
   double checkpoint_s_ = 0;
   StateBag identity_;
+  std::shared_ptr<solver::Communicator> ranks_;  ///< null: one process
+  std::string job_dir_;                          ///< the run folder (rank 0's)
   double last_checkpoint_ = 0;
   long checkpoints_ = 0;
   std::vector<double> last_;                       ///< the last record
@@ -303,6 +365,7 @@ std::vector<io::SeriesColumn> columns_of(
 
 std::string run_scene(const io::Scene& scene, const std::string& job_dir, const std::string& build,
                       int threads, bool progress_wanted, const RunCheckpoints& checkpoints) {
+  const StopSignals signals;
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   // Across ranks every rank runs the protocol; rank 0 writes the run folder and the progress.
@@ -343,9 +406,9 @@ std::string run_scene(const io::Scene& scene, const std::string& job_dir, const 
   identity.put_text("run.scene", scene.text);
   identity.put_text("run.build", build);
   identity.put_int("run.threads", settings.threads);
-  FolderObserver observer(writer, m, progress, columns, limits,
-                          settings.contact_search ? 0.0 : checkpoints.interval_s,
-                          std::move(identity));
+  FolderObserver observer(
+      writer, m, progress, columns, limits, settings.contact_search ? 0.0 : checkpoints.interval_s,
+      std::move(identity), ranks.many() ? ranks.communicator : nullptr, job_dir);
   Summary summary;
   summary.emplace_back("scene", scene.name);
   summary.emplace_back("protocol", protocol);
@@ -387,6 +450,16 @@ std::string run_scene(const io::Scene& scene, const std::string& job_dir, const 
     add_timings();
     io::write_summary(out_dir, summary);
     throw;
+  } catch (const protocols::Interrupted& e) {
+    // Asked to stop (a signal): the same, with the checkpoint kept for the resume (exit 128 +
+    // the signal's number, as a shell reports a process the signal ended).
+    observer.finish();
+    writer.close();
+    summary.emplace_back("stop_reason", std::string(e.what()));
+    cycles = observer.measured_so_far(summary, row.compression);
+    add_timings();
+    io::write_summary(out_dir, summary);
+    throw;
   }
   observer.finish();
   writer.close();
@@ -400,6 +473,10 @@ std::string run_scene(const io::Scene& scene, const std::string& job_dir, const 
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+int stop_signal() {
+  return stop_signal_;
 }
 
 std::string resume_run(const std::string& dir, const std::string& build, int threads, bool progress,

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "apps/files.hpp"
 #include "engine/core/state.hpp"
 #include "io/scene.hpp"
 
@@ -22,8 +23,13 @@ struct RunCheckpoints {
 
 /// @param threads overrides [solver] threads when >= 0
 /// @param progress when true, shows the progress line on stderr (apps/run_progress.hpp)
-/// A run that ends removes its checkpoint.
-/// @throws InputError, GeometryError, solver::SolverError, std::runtime_error (writing).
+/// A run that ends removes its checkpoint. SIGTERM (a scheduler's time limit) or SIGINT ends the
+/// run at its next place to continue from (a record, a creep step): a checkpoint is written there
+/// (unless checkpoints are off), then summary.json with what was measured so far and the stop
+/// reason "interrupted by SIGTERM: ...", and protocols::Interrupted is thrown; across ranks every
+/// rank stops at the same place. A second signal ends the process at once.
+/// @throws InputError, GeometryError, solver::SolverError, protocols::Interrupted,
+///   std::runtime_error (writing).
 std::string run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& build,
                       int threads, bool progress, const RunCheckpoints& checkpoints = {});
 
@@ -32,5 +38,8 @@ std::string run_scene(const io::Scene& scene, const std::string& out_dir, const 
 /// @throws InputError when DIR holds no readable checkpoint; as run_scene.
 std::string resume_run(const std::string& dir, const std::string& build, int threads, bool progress,
                        double interval_s);
+
+/// The signal that interrupted the last run (SIGTERM or SIGINT), 0 if none.
+int stop_signal();
 
 }  // namespace gbm::apps

@@ -37,6 +37,17 @@ std::string shell_quoted(const std::string& s) {
   return out + "'";
 }
 
+namespace {
+
+/// run_ended's rule (files.hpp) as a bash function of the scripts: `ended FOLDER` is true when
+/// FOLDER/summary.json is there and does not say that the run was interrupted.
+std::string ended_function() {
+  return "ended() { [ -f \"$1/summary.json\" ] && ! grep -qF " + shell_quoted(interrupted_line()) +
+         " \"$1/summary.json\"; }\n";
+}
+
+}  // namespace
+
 void check_slurm_options(const SlurmOptions& o) {
   if (o.cpus < 1 || o.cpus > 1024)
     refuse("--slurm-cpus", std::to_string(o.cpus), ">= 1 and <= 1024", "cores per array task");
@@ -89,10 +100,10 @@ void write_slurm_tasks(const SlurmArray& a, const SlurmOptions& o, const std::st
       "mapfile -t runs < \"$root/slurm/runs.txt\"\n"
       "run=\"$root/${{runs[$SLURM_ARRAY_TASK_ID]}}\"\n"
       "threads=\"${{SLURM_CPUS_PER_TASK:-1}}\"\n"
-      "# A run that has its summary.json has ended: it is kept. One that was interrupted (the "
-      "time\n"
-      "# limit, a lost node) resumes from its checkpoint.\n"
-      "if [ -f \"$run/summary.json\" ]; then\n"
+      "{}"
+      "# A run that has ended is kept. One that was interrupted (the time limit's SIGTERM, a\n"
+      "# lost node) resumes from its checkpoint.\n"
+      "if ended \"$run\"; then\n"
       "  echo \"gbm: $run has ended: kept\"\n"
       "  exit 0\n"
       "fi\n"
@@ -101,8 +112,8 @@ void write_slurm_tasks(const SlurmArray& a, const SlurmOptions& o, const std::st
       "fi\n"
       "exec {} run \"$run/scene.toml\" --out \"$run\" --threads \"$threads\" --quiet "
       "> \"$run/run.log\" 2>&1\n",
-      a.comment, a.job_name, a.runs.size() - 1, o.cpus, o.time, partition, dir.string(), root, gbm,
-      gbm);
+      a.comment, a.job_name, a.runs.size() - 1, o.cpus, o.time, partition, dir.string(), root,
+      ended_function(), gbm, gbm);
 
   write_script(slurm / "array.sbatch", array);
 }
@@ -199,9 +210,10 @@ std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const 
       "wait=()\n"
       "if [ \"${{1:-}}\" = \"--wait\" ]; then wait=(--wait); fi\n"
       "mapfile -t runs < slurm/runs.txt\n"
+      "{}"
       "todo=\"\"\n"
       "for i in \"${{!runs[@]}}\"; do\n"
-      "  [ -f \"${{runs[$i]}}/summary.json\" ] || todo=\"${{todo:+$todo,}}$i\"\n"
+      "  ended \"${{runs[$i]}}\" || todo=\"${{todo:+$todo,}}$i\"\n"
       "done\n"
       "if [ -n \"$todo\" ]; then\n"
       "  array=$(sbatch --parsable --array=\"$todo\" slurm/array.sbatch)\n"
@@ -212,7 +224,7 @@ std::string write_slurm_array(const SlurmArray& a, const SlurmOptions& o, const 
       "  echo \"every run has ended: only the gathering step\"\n"
       "  sbatch \"${{wait[@]}}\" --parsable slurm/gather.sbatch\n"
       "fi\n",
-      a.comment, root);
+      a.comment, root, ended_function());
 
   write_script(slurm / "gather.sbatch", gather);
   write_script(slurm / "submit.sh", submit);

@@ -210,6 +210,8 @@ std::string gather(const fs::path& dir, const std::string& exe_note) {
     std::error_code ec;
     if (!fs::exists(summary, ec)) {
       r.status = "no summary.json (see runs/" + run_name(i) + "/run.log)";
+    } else if (!run_ended(summary.parent_path())) {
+      r.status = "interrupted (run the study again: it resumes)";
     } else {
       try {
         const nlohmann::json s = nlohmann::json::parse(read_file(summary));
@@ -394,7 +396,7 @@ StudyPlan prepare_study(const StudyOptions& o, const std::string& build) {
     std::error_code ec;
     // The scene after the first line (which names the study's knob) must match.
     auto body = [](const std::string& t) { return t.substr(std::min(t.size(), t.find('\n') + 1)); };
-    if (fs::exists(run / "summary.json", ec) && fs::exists(run / "scene.toml", ec) &&
+    if (run_ended(run) && fs::exists(run / "scene.toml", ec) &&
         body(read_file(run / "scene.toml")) == body(text)) {
       finished[i] = true;
       continue;

@@ -273,8 +273,7 @@ std::string run_suite(const SuiteOptions& o, const std::string& build, const std
     const fs::path folder = dir / test;
     fs::create_directories(folder);
     std::error_code ec;
-    const bool kept =
-        fs::exists(folder / "summary.json", ec) && read_text(folder / "scene.toml") == text;
+    const bool kept = run_ended(folder) && read_text(folder / "scene.toml") == text;
     const bool same = read_text(folder / "scene.toml") == text;
     if (!kept) {
       fs::remove(folder / "summary.json", ec);

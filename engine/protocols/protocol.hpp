@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,18 @@ class Observer {
   virtual bool checkpoint_due() { return false; }
   /// The protocol's whole state (with the model's and the solver's), to write atomically.
   virtual void checkpoint(const StateBag& state) {}
+  /// Asked at the same places as checkpoint_due: a non-empty reason to end the run there (a
+  /// signal: a scheduler's time limit, an interrupt), after a checkpoint, by throwing
+  /// Interrupted with it. Across ranks every rank must give the same answer. By default never.
+  virtual std::string stop_requested() { return {}; }
+};
+
+/// The run was asked to stop (Observer::stop_requested) where it could continue from its
+/// checkpoint, which has just been written: what it measured so far stands, and a resume
+/// finishes it.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Keeps snapshots on the rising branch of a test so that, once the peak is known, the ones nearest

@@ -120,18 +120,21 @@ class Runner {
   void add_part(Part p) { parts_.push_back(std::move(p)); }
 
   /// Calls `step` until it returns a stop reason (a non-empty string), with a checkpoint of
-  /// `state` after every step that did not stop, when the observer wants one.
-  /// @return the stop reason
+  /// `state` after every step that did not stop, when the observer wants one or asks the run to
+  /// stop. @return the stop reason. @throws Interrupted, after that checkpoint, when the
+  /// observer asks the run to stop.
   template <class S>
   std::string run(const std::function<std::string()>& step, const S& state) {
     for (;;) {
       std::string why = step();
       if (!why.empty()) return why;
-      if (observer_.checkpoint_due()) {
+      const std::string stop = observer_.stop_requested();
+      if (!stop.empty() || observer_.checkpoint_due()) {
         StateBag b = save_common();
         save_fields(b, state);
         observer_.checkpoint(b);
       }
+      if (!stop.empty()) throw Interrupted(stop);
     }
   }
 

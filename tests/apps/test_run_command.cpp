@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "apps/files.hpp"
 #include "apps/jobs.hpp"
 #include "tests/apps/cli_helpers.hpp"
 
@@ -222,8 +223,11 @@ std::string without_timings(const std::string& summary) {
 
 /// Kills `scene` (SIGKILL) at random moments after its first checkpoint, resumes it, and compares
 /// everything it wrote with an uninterrupted run's; `snapshots` are its XDMF files.
+/// With SIGKILL (a lost node) the run leaves its last checkpoint; with SIGTERM (a scheduler's
+/// time limit) it stops at its next record with a checkpoint there, a summary.json that says it
+/// was interrupted and exit 143. Either way the resume gives the uninterrupted run's bits.
 static void kill_and_resume(const fs::path& scene, const std::vector<std::string>& snapshots,
-                            int max_delay_ms) {
+                            int max_delay_ms, int signal = SIGKILL) {
   TempDir dir;
   const fs::path reference = dir.path / "reference";
   const Run ref =
@@ -251,10 +255,21 @@ static void kill_and_resume(const fs::path& scene, const std::vector<std::string
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     std::this_thread::sleep_for(
         std::chrono::milliseconds(std::uniform_int_distribution<int>(0, max_delay_ms)(random)));
-    kill(pid, SIGKILL);
-    gbm::apps::wait_for(pid);
-    if (fs::exists(out / "summary.json")) continue;  // it ended before the kill
+    kill(pid, signal);
+    const int status = gbm::apps::wait_for(pid);
+    if (gbm::apps::run_ended(out)) continue;  // it ended before the signal
     ++resumed;
+    if (signal == SIGTERM) {
+      INFO(read_file(dir.path / "killed.log"));
+      CHECK(gbm::apps::status_text(status) == "exit 143");
+      const std::string summary = read_file(out / "summary.json");
+      CHECK(summary.find("\"stop_reason\": \"interrupted by SIGTERM: resume with gbm run "
+                         "--resume") != std::string::npos);
+      REQUIRE(fs::exists(out / "checkpoint.h5"));
+      // What it measured so far stands: every record in series.csv, read back whole.
+      CHECK(fs::file_size(out / "series.csv") > 0);
+      CHECK(fs::exists(out / "results.h5"));
+    }
     const Run r = run_cli("run --resume " + quoted(out) + " --quiet", dir);
     INFO(r.err);
     REQUIRE(r.code == 0);
@@ -306,6 +321,15 @@ TEST_CASE(
   std::ofstream(scene) << text;
   kill_and_resume(
       scene, {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"}, 400);
+}
+
+TEST_CASE(
+    "SIGTERM stops gbm run at its next record with a checkpoint and a summary that says so, "
+    "and the resume gives the uninterrupted run's bits",
+    "[apps][creep]") {
+  kill_and_resume(fs::path(GBM_SCENES) / "creep-small.toml",
+                  {"snapshot_load_up.xdmf", "snapshot_before_failure.xdmf", "snapshot_end.xdmf"},
+                  600, SIGTERM);
 }
 
 TEST_CASE("gbm run --resume continues a UCS killed at a random moment, bit for bit",

@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "apps/files.hpp"
 #include "apps/slurm.hpp"
 #include "engine/core/diagnostics.hpp"
 #include "tests/apps/cli_helpers.hpp"
@@ -151,6 +152,19 @@ TEST_CASE(
   CHECK(read_file(dir.path / "sbatch.log").find("--array=1 slurm/array.sbatch") !=
         std::string::npos);
   CHECK(read_file(out / "runs/00/summary.json") == kept);
+  CHECK(results_of(read_file(out / "study.csv")) == results_of(table));
+  // An interrupted run (SIGTERM at a time limit: its summary says so) has not ended: it is
+  // submitted again, and its task runs it (here afresh: no checkpoint was left).
+  write_file(out / "runs/01/summary.json",
+             "{\n  \"stop_reason\": \"interrupted by SIGTERM: resume with gbm run --resume "
+             "runs/01\"\n}\n");
+  CHECK_FALSE(gbm::apps::run_ended(out / "runs/01"));
+  CHECK(gbm::apps::run_ended(out / "runs/00"));
+  fs::remove(dir.path / "sbatch.log");
+  REQUIRE(submit(out / "slurm/submit.sh", dir, "--wait") == 0);
+  CHECK(read_file(dir.path / "sbatch.log").find("--array=1 slurm/array.sbatch") !=
+        std::string::npos);
+  CHECK(gbm::apps::run_ended(out / "runs/01"));
   CHECK(results_of(read_file(out / "study.csv")) == results_of(table));
   // A task whose run has ended does nothing.
   const std::string again = "SLURM_ARRAY_TASK_ID=0 bash " + quoted(out / "slurm/array.sbatch") +

@@ -5,7 +5,8 @@
 # an event-integrator creep test with the local relaxation, the same under the coupled integrator
 # (the paper's time scheme, which corrodes between the cycles), a triaxial test, a triaxial creep
 # test (the membrane's pressure) and the paper's two-block tension test (two grains: at 3 ranks
-# refused, since every rank owns whole grains); and a creep run killed on 2 ranks resumes on 1 and on 3 to the same bits.
+# refused, since every rank owns whole grains); a creep run killed on 2 ranks resumes on 1 and on
+# 3, and one stopped by SIGTERM on 2 ranks resumes on 3, to the same bits.
 # Exits 77 (skipped, in ctest's words) where the build has
 # no MPI or mpirun is missing (bash scripts/setup.sh --with-mpi, then rebuild).
 #
@@ -82,4 +83,27 @@ for attempt in 1 2 3 4 5 6; do
   resumed=$((resumed + 1))
 done
 [ "$resumed" -ge 2 ] || { echo "FAIL: no run was killed after its checkpoint in 6 attempts"; exit 1; }
+
+# SIGTERM to every process of the job, as Slurm's time limit sends it (mpirun and the ranks, a
+# moment apart): every rank stops at the same record, rank 0 leaves a checkpoint and a summary
+# that says so; resumed on 3 ranks, the same bits.
+stopped=0
+for attempt in 1 2 3 4 5 6; do
+  out="$work/stopped$attempt"
+  mpirun --oversubscribe -np 2 "$gbm" run "$scenes/creep-small.toml" --out "$out" --quiet \
+    --threads 1 --checkpoint 0.02 > /dev/null 2>&1 &
+  pid=$!
+  while [ ! -e "$out/checkpoint.h5" ] && [ ! -e "$out/summary.json" ] && kill -0 "$pid" 2> /dev/null; do
+    sleep 0.01
+  done
+  pkill -TERM -f -- "--out $out " 2> /dev/null || true
+  wait "$pid" 2> /dev/null || true
+  grep -q '"stop_reason": "interrupted by SIGTERM' "$out/summary.json" 2> /dev/null || continue
+  [ -e "$out/checkpoint.h5" ] || { echo "FAIL: a run stopped by SIGTERM left no checkpoint"; exit 1; }
+  mpi 3 "$gbm" run --resume "$out" --quiet > /dev/null
+  same "$work/creep-small-1p" "$out" "creep-small stopped by SIGTERM on 2 ranks, resumed on 3"
+  stopped=1
+  break
+done
+[ "$stopped" -eq 1 ] || { echo "FAIL: no run was stopped by SIGTERM in 6 attempts"; exit 1; }
 echo "ranks: passed"

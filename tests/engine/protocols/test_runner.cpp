@@ -102,8 +102,16 @@ struct Keeper : protocols::Observer {
     ++records;
   }
   void cracks(std::span<const monitor::Crack> fresh) override { crack_count += fresh.size(); }
+  long stop_at = -1;  ///< the record after which the run is asked to stop (-1: never)
+  long checkpoints = 0;
   bool checkpoint_due() override { return records == due_at; }
-  void checkpoint(const StateBag& state) override { saved = state; }
+  void checkpoint(const StateBag& state) override {
+    saved = state;
+    ++checkpoints;
+  }
+  std::string stop_requested() override {
+    return records == stop_at ? "interrupted by a test" : std::string();
+  }
 };
 
 struct Specimen {
@@ -186,4 +194,35 @@ TEST_CASE("The runner checkpoints a protocol's state by field name and resumes i
   Keeper none;
   TensionTest third(d.model, d.mesh, d.scene.solver, rate, interval, cap, none);
   CHECK_THROWS_WITH(third.run(&missing), Catch::Contains("protocol.state.peak"));
+}
+
+TEST_CASE(
+    "A stop asked between records checkpoints the run there and ends it, and the resume ends as "
+    "the run that was not stopped",
+    "[protocols][runner]") {
+  Specimen a = specimen();
+  Keeper whole;
+  TensionTest first(a.model, a.mesh, a.scene.solver, rate, interval, cap, whole);
+  first.run(nullptr);
+  REQUIRE(whole.records > 12);
+
+  Specimen b = specimen();
+  Keeper stopped;
+  stopped.stop_at = 12;
+  TensionTest second(b.model, b.mesh, b.scene.solver, rate, interval, cap, stopped);
+  CHECK_THROWS_AS(second.run(nullptr), protocols::Interrupted);
+  // It stopped right after the record it was asked at, with one checkpoint there.
+  CHECK(stopped.records == 12);
+  CHECK(stopped.checkpoints == 1);
+  std::vector<double> cycles;
+  stopped.saved.get("protocol.series.0", cycles, 12);
+  CHECK(cycles.back() == 12 * interval);
+
+  Specimen c = specimen();
+  Keeper resumed;
+  TensionTest third(c.model, c.mesh, c.scene.solver, rate, interval, cap, resumed);
+  third.run(&stopped.saved);
+  CHECK(resumed.rows == whole.rows);
+  CHECK(third.runner().series() == first.runner().series());
+  CHECK(c.model.points.x == a.model.points.x);
 }
