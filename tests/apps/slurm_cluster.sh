@@ -11,23 +11,9 @@
 set -euo pipefail
 gbm="$1"
 src="$2"
-cluster="$src/scripts/slurm-local.sh"
-
-started=0
-if ! bash "$cluster" status > /dev/null 2>&1; then
-  if ! bash "$cluster" start; then
-    echo "skipped: a local Slurm cluster cannot start here (see above)"
-    exit 77
-  fi
-  started=1
-fi
-eval "$(bash "$cluster" env)"
-work="$(mktemp -d /tmp/gbm_slurm_test_XXXXXX)"
-cleanup() {
-  rm -rf "$work"
-  if [ "$started" -eq 1 ]; then bash "$cluster" stop > /dev/null; fi
-}
-trap cleanup EXIT
+# shellcheck source=tests/apps/local_cluster.sh
+source "$(dirname "$0")/local_cluster.sh"
+local_cluster "$src" gbm_slurm_test
 
 # The table of a study folder without the columns that differ between runs (wall time, memory).
 results() {

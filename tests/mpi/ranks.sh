@@ -55,18 +55,24 @@ for scene in ucs-small brazilian-small creep-small creep-coupled-small triaxial-
   done
 done
 
+# Starts creep-small on 2 ranks into folder $1, a checkpoint every 0.02 s, and returns once it
+# has written its first checkpoint or ended; mpirun's pid is in $pid.
+start_creep() {
+  mpirun --oversubscribe -np 2 "$gbm" run "$scenes/creep-small.toml" --out "$1" --quiet \
+    --threads 1 --checkpoint 0.02 > /dev/null 2>&1 &
+  pid=$!
+  while [ ! -e "$1/checkpoint.h5" ] && [ ! -e "$1/summary.json" ] && kill -0 "$pid" 2> /dev/null; do
+    sleep 0.01
+  done
+}
+
 # Killed on 2 ranks after its first checkpoint, resumed on 1 and on 3: the same bits. The
 # checkpoint holds the whole state (every rank's, gathered), so any rank count resumes it.
 resumed=0
 for attempt in 1 2 3 4 5 6; do
   [ "$resumed" -ge 2 ] && break
   out="$work/killed$attempt"
-  mpirun --oversubscribe -np 2 "$gbm" run "$scenes/creep-small.toml" --out "$out" --quiet \
-    --threads 1 --checkpoint 0.02 > /dev/null 2>&1 &
-  pid=$!
-  while [ ! -e "$out/checkpoint.h5" ] && [ ! -e "$out/summary.json" ] && kill -0 "$pid" 2> /dev/null; do
-    sleep 0.01
-  done
+  start_creep "$out"
   sleep "0.$((RANDOM % 3))"
   # SIGKILL to the ranks themselves (a node lost), then mpirun ends.
   pkill -KILL -f -- "--out $out " 2> /dev/null || true
@@ -90,12 +96,7 @@ done
 stopped=0
 for attempt in 1 2 3 4 5 6; do
   out="$work/stopped$attempt"
-  mpirun --oversubscribe -np 2 "$gbm" run "$scenes/creep-small.toml" --out "$out" --quiet \
-    --threads 1 --checkpoint 0.02 > /dev/null 2>&1 &
-  pid=$!
-  while [ ! -e "$out/checkpoint.h5" ] && [ ! -e "$out/summary.json" ] && kill -0 "$pid" 2> /dev/null; do
-    sleep 0.01
-  done
+  start_creep "$out"
   pkill -TERM -f -- "--out $out " 2> /dev/null || true
   wait "$pid" 2> /dev/null || true
   grep -q '"stop_reason": "interrupted by SIGTERM' "$out/summary.json" 2> /dev/null || continue

@@ -11,26 +11,13 @@
 set -euo pipefail
 gbm="$1"
 src="$2"
-cluster="$src/scripts/slurm-local.sh"
 if ! command -v mpirun > /dev/null || ! "$gbm" info | grep -q "^mpi: on"; then
   echo "skipped: this build has no MPI, or mpirun is missing (bash scripts/setup.sh --with-mpi)"
   exit 77
 fi
-started=0
-if ! bash "$cluster" status > /dev/null 2>&1; then
-  if ! bash "$cluster" start; then
-    echo "skipped: a local Slurm cluster cannot start here (see above)"
-    exit 77
-  fi
-  started=1
-fi
-eval "$(bash "$cluster" env)"
-work="$(mktemp -d /tmp/gbm_slurm_ranks_XXXXXX)"
-cleanup() {
-  rm -rf "$work"
-  if [ "$started" -eq 1 ]; then bash "$cluster" stop > /dev/null; fi
-}
-trap cleanup EXIT
+# shellcheck source=tests/apps/local_cluster.sh
+source "$(dirname "$0")/../apps/local_cluster.sh"
+local_cluster "$src" gbm_slurm_ranks
 if ! srun --mpi=list 2>&1 | grep -q pmix; then
   echo "skipped: Slurm has no PMIx plugin (srun --mpi=list)"
   exit 77
