@@ -14,18 +14,14 @@
 set -euo pipefail
 gbm="$1"
 scenes="$2"
-if ! command -v mpirun > /dev/null || ! "$gbm" info | grep -q "^mpi: on"; then
-  echo "skipped: this build has no MPI, or mpirun is missing (bash scripts/setup.sh --with-mpi)"
-  exit 77
-fi
+# shellcheck source=tests/mpi/same_run.sh
+source "$(dirname "$0")/same_run.sh"
+need_mpi "$gbm"
 # Open MPI refuses root without these, and 3 ranks on 2 cores need --oversubscribe.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 mpi() { mpirun --oversubscribe -np "$@"; }
 work="$(mktemp -d /tmp/gbm_mpi_test_XXXXXX)"
 trap 'rm -rf "$work"' EXIT
-
-# shellcheck source=tests/mpi/same_run.sh
-source "$(dirname "$0")/same_run.sh"
 
 # creep-small.toml with the paper's constants under the coupled integrator (about 50 steps).
 sed -e 's|^b1 = .*|b1 = "1.8e-3 MPa/s"|' -e 's|^b2 = .*|b2 = "3.5e-8 1/Pa"|' \

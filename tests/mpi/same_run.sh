@@ -1,7 +1,15 @@
-# Sourced by the tests of one model across ranks (ranks.sh, slurm_ranks.sh): `same A B WHAT`
+# Sourced by the tests of one model across ranks (ranks.sh, slurm_ranks.sh). `need_mpi GBM` exits
+# 77 (skipped, in ctest's words) where the build GBM has no MPI or mpirun is missing. `same A B WHAT`
 # passes when run folders A and B hold the same results, bit for bit: series.csv byte for byte,
 # every dataset of results.h5 by h5diff, and the summary but for what differs between runs of
 # the same scene (timings, memory, threads and the rank count). Needs $work, a scratch folder.
+
+need_mpi() {
+  if ! command -v mpirun > /dev/null || ! "$1" info | grep -q "^mpi: on"; then
+    echo "skipped: this build has no MPI, or mpirun is missing (bash scripts/setup.sh --with-mpi)"
+    exit 77
+  fi
+}
 
 # The summary without what differs between runs: timings, memory, threads and the rank count.
 summary() {

@@ -11,10 +11,9 @@
 set -euo pipefail
 gbm="$1"
 src="$2"
-if ! command -v mpirun > /dev/null || ! "$gbm" info | grep -q "^mpi: on"; then
-  echo "skipped: this build has no MPI, or mpirun is missing (bash scripts/setup.sh --with-mpi)"
-  exit 77
-fi
+# shellcheck source=tests/mpi/same_run.sh
+source "$(dirname "$0")/same_run.sh"
+need_mpi "$gbm"
 # shellcheck source=tests/apps/local_cluster.sh
 source "$(dirname "$0")/../apps/local_cluster.sh"
 local_cluster "$src" gbm_slurm_ranks
@@ -24,8 +23,6 @@ if ! srun --mpi=list 2>&1 | grep -q pmix; then
 fi
 # Open MPI refuses root without these; the batch job inherits them.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# shellcheck source=tests/mpi/same_run.sh
-source "$(dirname "$0")/same_run.sh"
 
 for scene in ucs-small creep-small; do
   file="$src/apps/scenes/$scene.toml"
